@@ -1,0 +1,1 @@
+# apps: see the module's headers.

@@ -1,0 +1,44 @@
+// Where the four antennas sit on the truck: the pre-measured geometry the estimator may know
+// (the paper's lever arms B_i and baseline lengths L12, L34). Positions are of each antenna's
+// phase centre relative to the articulation joint J (the control point), in the frame of the
+// section that carries it: antennas 1, 2 on the front frame F, 3, 4 on the rear frame R.
+// Section frames: x forward, y left, z up, origin at J when the articulation is zero.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "core/fields.h"
+#include "core/types.h"
+
+namespace adt {
+
+struct AntennaLayout {
+  // Defaults: antennas 1 -> 2 along the front frame's centreline, 2.8 m apart (the paper), on the
+  // cab roof; 3 -> 4 along the rear frame's centreline on the dump body's front wall and tail.
+  std::array<double, 3> p_JA1_F_m = {0.6, 0.0, 3.6};
+  std::array<double, 3> p_JA2_F_m = {3.4, 0.0, 3.6};
+  std::array<double, 3> p_JA3_R_m = {-5.6, 0.0, 3.4};
+  std::array<double, 3> p_JA4_R_m = {-1.4, 0.0, 3.4};
+
+  // Antenna i (0-based) relative to J in its section frame.
+  Eigen::Vector3d p_JA(int i) const;
+  // True 3-D distances |A2 - A1| and |A4 - A3| (the baseline-length factor's L12, L34).
+  double length_12_m() const { return (p_JA(1) - p_JA(0)).norm(); }
+  double length_34_m() const { return (p_JA(3) - p_JA(2)).norm(); }
+  // True if antenna i is on the front frame.
+  static bool OnFront(int i) { return i < 2; }
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("p_JA1_F_m", p_JA1_F_m, Field("m", "antenna 1 relative to the joint, front frame (x fwd, y left, z up)"));
+    v("p_JA2_F_m", p_JA2_F_m, Field("m", "antenna 2 relative to the joint, front frame"));
+    v("p_JA3_R_m", p_JA3_R_m, Field("m", "antenna 3 relative to the joint, rear frame"));
+    v("p_JA4_R_m", p_JA4_R_m, Field("m", "antenna 4 relative to the joint, rear frame"));
+  }
+  // Antennas of one section must not coincide (heading needs a baseline of at least 0.3 m).
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace adt

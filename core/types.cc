@@ -1,0 +1,60 @@
+#include "core/types.h"
+
+namespace adt {
+
+int PairIndex(int a, int b) {
+  for (int m = 0; m < kNumPairs; ++m) {
+    if ((kPairs[m].base == a && kPairs[m].rover == b) || (kPairs[m].base == b && kPairs[m].rover == a)) {
+      return m;
+    }
+  }
+  return -1;
+}
+
+std::string_view PairLabel(int m) {
+  static constexpr std::array<std::string_view, kNumPairs> kLabels = {"1-2", "1-3", "1-4",
+                                                                      "2-3", "2-4", "3-4"};
+  return (m >= 0 && m < kNumPairs) ? kLabels[m] : std::string_view("?");
+}
+
+std::string_view ToString(FixStatus status) {
+  switch (status) {
+    case FixStatus::kNone: return "none";
+    case FixStatus::kSingle: return "single";
+    case FixStatus::kFloat: return "float";
+    case FixStatus::kFix: return "fix";
+  }
+  return "none";
+}
+
+bool ParseFixStatus(std::string_view text, FixStatus* status) {
+  for (FixStatus s : {FixStatus::kNone, FixStatus::kSingle, FixStatus::kFloat, FixStatus::kFix}) {
+    if (text == ToString(s)) {
+      *status = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string_view ToString(FactorVerdict verdict) {
+  switch (verdict) {
+    case FactorVerdict::kAbsent: return "absent";
+    case FactorVerdict::kUsed: return "used";
+    case FactorVerdict::kDownWeighted: return "down-weighted";
+    case FactorVerdict::kRejected: return "rejected";
+  }
+  return "absent";
+}
+
+std::string_view ToString(SolveTermination termination) {
+  switch (termination) {
+    case SolveTermination::kConverged: return "converged";
+    case SolveTermination::kMaxIterations: return "max_iterations";
+    case SolveTermination::kFailed: return "failed";
+    case SolveTermination::kNotRun: return "not_run";
+  }
+  return "not_run";
+}
+
+}  // namespace adt

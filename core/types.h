@@ -1,0 +1,142 @@
+// Types that cross module boundaries: what the truck is (TruthSample), what the receivers
+// report (GnssEpoch), what was injected (GnssErrorTruth, evaluation only) and what the
+// estimator concludes (StateEstimate).
+//
+// Frames: W = local ENU at the scenario origin (x east, y north, z up), F = front frame,
+// R = rear frame, J = articulation joint (the control point), Ai = antenna i.
+// Antennas are indexed 0..3 in code and named 1..4 in files and reports (as in the paper).
+// Angles: heading is counter-clockwise from east (atan2(dN, dE), the paper's Psi = theta_12);
+// articulation = heading_front - heading_rear wrapped to (-pi, pi], positive when the front
+// section is turned left (counter-clockwise) of the rear.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace adt {
+
+inline constexpr int kNumAntennas = 4;
+inline constexpr int kNumPairs = 6;
+
+// A moving-base pair: the baseline is b_W = p_W(rover) - p_W(base). Indices are 0-based.
+struct AntennaPair {
+  int base;
+  int rover;
+};
+// Fixed order of the six pairs everywhere (files, reports, metrics): 1-2, 1-3, 1-4, 2-3, 2-4, 3-4.
+inline constexpr std::array<AntennaPair, kNumPairs> kPairs = {
+    {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+// Index of the pair (a, b) in kPairs, order-insensitive; -1 if a == b or out of range.
+int PairIndex(int a, int b);
+// "1-2" style label of pair index m.
+std::string_view PairLabel(int m);
+
+// Receiver solution status, ordered by quality.
+enum class FixStatus : std::uint8_t { kNone = 0, kSingle = 1, kFloat = 2, kFix = 3 };
+std::string_view ToString(FixStatus status);
+// Parses "none" / "single" / "float" / "fix"; returns false on anything else.
+bool ParseFixStatus(std::string_view text, FixStatus* status);
+
+// Ground truth of the truck at one instant (produced by sim/truck; never read by the estimator).
+struct TruthSample {
+  double t_sec = 0.0;
+  Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();  // front frame pose
+  Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();  // rear frame pose
+  double articulation_rad = 0.0;  // hinge angle, heading_front - heading_rear
+  double heading_rad = 0.0;       // front section heading: angle of antenna 1 -> 2
+  double heading_rear_rad = 0.0;  // rear section heading: angle of antenna 3 -> 4
+  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};  // antenna phase centres
+  Eigen::Vector3d p_WC_W = Eigen::Vector3d::Zero();    // control point (articulation joint)
+  Eigen::Vector3d v_WF_W = Eigen::Vector3d::Zero();    // front frame origin velocity
+  double speed_mps = 0.0;                              // signed forward speed of the front frame
+};
+
+// One absolute position solution (CLAS or reference-station RTK) of one antenna.
+struct PositionSolution {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov_W = Eigen::Matrix3d::Identity();  // as reported by the receiver, m^2
+  FixStatus status = FixStatus::kNone;
+  double age_sec = 0.0;  // age of the solution / corrections (latency, stuck outputs)
+};
+
+// One moving-base RTK baseline.
+struct BaselineSolution {
+  Eigen::Vector3d b_W = Eigen::Vector3d::Zero();  // p_W(rover) - p_W(base), m
+  Eigen::Matrix3d cov_W = Eigen::Matrix3d::Identity();
+  FixStatus status = FixStatus::kNone;  // none, float or fix
+  double ratio = 0.0;                   // ambiguity ratio test value as reported
+};
+
+// Everything a set of four receivers reports at one epoch.
+struct GnssEpoch {
+  double t_sec = 0.0;
+  std::array<PositionSolution, kNumAntennas> clas{};
+  std::array<BaselineSolution, kNumPairs> moving_base{};  // in kPairs order
+  std::array<PositionSolution, kNumAntennas> rtk{};       // reference-station RTK
+};
+
+// What the emulator injected into one measurement (3-vector). Only evaluation reads it.
+struct InjectedError {
+  Eigen::Vector3d true_value = Eigen::Vector3d::Zero();
+  Eigen::Vector3d common = Eigen::Vector3d::Zero();       // shared across antennas
+  Eigen::Vector3d independent = Eigen::Vector3d::Zero();  // per antenna / per pair correlated
+  Eigen::Vector3d white = Eigen::Vector3d::Zero();
+  Eigen::Vector3d fault = Eigen::Vector3d::Zero();        // wrong fix, jump, datum offset
+  bool is_wrong_fix = false;
+  // Total error = measurement - true_value (includes status-dependent float/single error).
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+};
+
+struct GnssErrorTruth {
+  double t_sec = 0.0;
+  std::array<InjectedError, kNumAntennas> clas{};
+  std::array<InjectedError, kNumPairs> moving_base{};
+  std::array<InjectedError, kNumAntennas> rtk{};
+};
+
+// What the estimator decided about one factor at one epoch.
+enum class FactorVerdict : std::uint8_t {
+  kAbsent = 0,        // no measurement, or status excluded it (e.g. CLAS none/single)
+  kUsed = 1,          // in the solution at full weight
+  kDownWeighted = 2,  // in the solution, robust kernel active
+  kRejected = 3,      // excluded by a consistency check or gate
+};
+std::string_view ToString(FactorVerdict verdict);
+
+enum class SolveTermination : std::uint8_t { kConverged = 0, kMaxIterations = 1, kFailed = 2, kNotRun = 3 };
+std::string_view ToString(SolveTermination termination);
+
+struct SolveReport {
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  SolveTermination termination = SolveTermination::kNotRun;
+  double solve_time_us = 0.0;  // wall time; never written to files compared for determinism
+};
+
+// The estimator's output for one method at one epoch. A quantity whose *_valid flag is false was
+// not determined by the epoch's measurements and its value must not be used.
+struct StateEstimate {
+  double t_sec = 0.0;
+  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};
+  std::array<bool, kNumAntennas> antenna_valid{};
+  bool heading_valid = false;
+  bool articulation_valid = false;
+  bool control_point_valid = false;
+  double heading_rad = 0.0;
+  double articulation_rad = 0.0;
+  Eigen::Vector3d p_WC_W = Eigen::Vector3d::Zero();
+  double heading_var_rad2 = 0.0;
+  double articulation_var_rad2 = 0.0;
+  Eigen::Matrix3d cov_WC_W = Eigen::Matrix3d::Zero();
+  SolveReport report;
+  std::array<FactorVerdict, kNumAntennas> clas_verdict{};
+  std::array<FactorVerdict, kNumPairs> moving_base_verdict{};
+  std::array<FactorVerdict, 2> length_verdict{};  // pairs 1-2 and 3-4
+  std::array<FactorVerdict, kNumAntennas> rtk_verdict{};
+};
+
+}  // namespace adt

@@ -1,0 +1,1 @@
+# estimator: see the module's headers.

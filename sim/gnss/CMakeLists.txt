@@ -1,0 +1,1 @@
+# sim/gnss: see the module's headers.

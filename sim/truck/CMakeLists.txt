@@ -1,0 +1,1 @@
+# sim/truck: see the module's headers.

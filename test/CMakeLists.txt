@@ -1,0 +1,7 @@
+# One test executable per source file, mirroring the source tree.
+add_subdirectory(core)
+add_subdirectory(sim/truck)
+add_subdirectory(sim/gnss)
+add_subdirectory(estimator)
+add_subdirectory(render)
+add_subdirectory(bench)
