@@ -35,6 +35,7 @@ if(ADT_BUILD_BENCHMARKS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(sim/truck)
 add_subdirectory(sim/gnss)
 add_subdirectory(estimator)

@@ -1,1 +1,2 @@
-# bench: see the module's headers.
+# bench: scenario structs + YAML, the pipeline, sweeps and regression.
+add_subdirectory(eval)

@@ -1,0 +1,1 @@
+# bench/eval: metrics, report writers and run files
