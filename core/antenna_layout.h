@@ -16,11 +16,12 @@ namespace adt {
 
 struct AntennaLayout {
   // Defaults: antennas 1 -> 2 along the front frame's centreline, 2.8 m apart (the paper), on the
-  // cab roof; 3 -> 4 along the rear frame's centreline on the dump body's front wall and tail.
-  std::array<double, 3> p_JA1_F_m = {0.6, 0.0, 3.6};
-  std::array<double, 3> p_JA2_F_m = {3.4, 0.0, 3.6};
-  std::array<double, 3> p_JA3_R_m = {-5.6, 0.0, 3.4};
-  std::array<double, 3> p_JA4_R_m = {-1.4, 0.0, 3.4};
+  // cab roof (joint ~1.2 m above ground, so ~3.7 m up); 3 -> 4 along the rear frame's centreline on
+  // the dump body's front wall and tail.
+  std::array<double, 3> p_JA1_F_m = {0.6, 0.0, 2.5};
+  std::array<double, 3> p_JA2_F_m = {3.4, 0.0, 2.5};
+  std::array<double, 3> p_JA3_R_m = {-5.6, 0.0, 2.3};
+  std::array<double, 3> p_JA4_R_m = {-1.4, 0.0, 2.3};
 
   // Antenna i (0-based) relative to J in its section frame.
   Eigen::Vector3d p_JA(int i) const;
