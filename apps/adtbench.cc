@@ -1,0 +1,94 @@
+// adtbench: the command line. Parses arguments and calls the bench; nothing else lives here.
+// Exit codes: 0 ok, 1 failure (physics blow-up, I/O error, a check that did not pass), 2 bad input.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "bench/commands.h"
+#include "core/error.h"
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "adtbench: simulation and test bench for GNSS state estimation of articulated dump trucks\n"
+      "(CLAS + moving-base RTK factor graph, after Suzuki et al., ION GNSS+ 2024)."};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+
+  adt::bench::RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "Simulate, emulate GNSS, estimate with every method, report.");
+  run->add_option("scenario", run_args.scenario, "Scenario YAML file (e.g. scenarios/figure8.yaml)")->required();
+  run->add_option("--out", run_args.out_dir,
+                  "Directory of this run's results (default: <output.dir>/<name> from the scenario)");
+  run->add_option("--seed", run_args.seed, "Override the scenario seed");
+  run->add_option("--set", run_args.overrides,
+                  "Override a scenario key: --set gnss.clas.shared_fraction=0 (repeatable)");
+  run->add_flag("--no-plots", run_args.no_plots, "Skip the figures");
+  run->add_flag("-q,--quiet", run_args.quiet, "Print nothing but errors");
+
+  std::string validate_path;
+  std::vector<std::string> validate_overrides;
+  bool validate_print = false;
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file; print the resolved scenario with --print.");
+  validate->add_option("scenario", validate_path, "Scenario YAML file")->required();
+  validate->add_option("--set", validate_overrides, "Override a scenario key (repeatable)");
+  validate->add_flag("--print", validate_print, "Print the resolved scenario (every default filled in)");
+
+  CLI::App* schema = app.add_subcommand("schema", "Print the Markdown table of every scenario key.");
+
+  adt::bench::EstimateArgs estimate_args;
+  CLI::App* estimate = app.add_subcommand(
+      "estimate", "Run the estimation methods on logged GNSS solutions (gnss.csv format, see io/GNSS_CSV.md).");
+  estimate->add_option("gnss_csv", estimate_args.gnss_csv, "GNSS log in the bench's CSV format")->required();
+  estimate->add_option("--truck", estimate_args.truck_yaml,
+                       "Scenario or truck YAML with the antenna layout and estimator options (default: built-in)");
+  estimate->add_option("--out", estimate_args.out_dir, "Output directory (default: results/estimate)");
+
+  std::string plot_dir;
+  CLI::App* plot = app.add_subcommand("plot", "Redraw a run's figures from its CSV files, without rerunning.");
+  plot->add_option("results_dir", plot_dir, "A run's results directory")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "adtbench: %s (see --help)\n", e.what());
+    return 2;
+  }
+
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  try {
+    if (*run) {
+      run_args.seed_given = run->count("--seed") > 0;
+      return adt::bench::CommandRun(run_args, &g_interrupted);
+    }
+    if (*validate) return adt::bench::CommandValidate(validate_path, validate_overrides, validate_print);
+    if (*schema) return adt::bench::CommandSchema();
+    if (*estimate) return adt::bench::CommandEstimate(estimate_args);
+    if (*plot) return adt::bench::CommandPlot(plot_dir);
+  } catch (const adt::InputError& e) {
+    std::fprintf(stderr, "adtbench: %s\n", e.what());
+    return 2;
+  } catch (const adt::RunError& e) {
+    std::fprintf(stderr, "adtbench: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adtbench: error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,84 @@
+#include "bench/commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "bench/eval/run_files.h"
+#include "bench/pipeline.h"
+#include "bench/scenario.h"
+#include "bench/truck_shape.h"
+#include "core/error.h"
+#include "io/gnss_csv.h"
+#include "render/figures.h"
+
+namespace adt::bench {
+
+namespace fs = std::filesystem;
+
+int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
+  std::vector<std::string> overrides = args.overrides;
+  if (args.seed_given) overrides.push_back("seed=" + std::to_string(args.seed));
+  const Scenario scenario = LoadScenarioFile(args.scenario, overrides);
+  RunConfig config;
+  config.out_dir = args.out_dir.empty() ? (fs::path(scenario.output.dir) / scenario.name).string() : args.out_dir;
+  config.progress = !args.quiet;
+  config.allow_plots = !args.no_plots;
+  config.cancel = cancel;
+  const RunResult r = RunScenario(scenario, config);
+  if (!args.quiet) {
+    std::cout << r.summary_text << "\n"
+              << "epochs " << r.epochs << ", wall " << r.timing.total_sec << " s (" << r.timing.realtime_factor
+              << "x real time: simulate " << r.timing.simulate_sec << " s, gnss " << r.timing.gnss_sec
+              << " s, estimate " << r.timing.estimate_sec << " s, write " << r.timing.write_sec << " s, plots "
+              << r.timing.plot_sec << " s)\n"
+              << "results in " << config.out_dir << "\n";
+  }
+  return 0;
+}
+
+int CommandValidate(const std::string& path, const std::vector<std::string>& overrides, bool print_resolved) {
+  const Scenario scenario = LoadScenarioFile(path, overrides);
+  if (print_resolved) {
+    std::cout << ResolvedScenarioYaml(scenario);
+  } else {
+    std::cout << path << ": ok (" << scenario.name << ", " << scenario.duration_sec << " s, "
+              << scenario.estimator.methods.size() << " methods)\n";
+  }
+  return 0;
+}
+
+int CommandSchema() {
+  std::cout << ScenarioSchemaMarkdown();
+  return 0;
+}
+
+int CommandEstimate(const EstimateArgs& args) {
+  const Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
+  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir);
+  std::cout << "estimated " << n << " epochs with " << scenario.estimator.methods.size() << " methods -> "
+            << (fs::path(args.out_dir) / "estimates.csv").string() << "\n";
+  return 0;
+}
+
+int CommandPlot(const std::string& results_dir) {
+  const fs::path dir(results_dir);
+  const Scenario scenario = LoadScenarioFile((dir / "resolved_scenario.yaml").string());
+  RunData run;
+  run.name = scenario.name;
+  run.antennas = scenario.truck.antennas;
+  run.shape = TruckShapeOf(scenario.truck);
+  eval::ReadRunFiles(results_dir, &run);
+  run.gnss = io::ReadGnssCsv((dir / "gnss.csv").string());
+  run.gnss_errors = io::ReadGnssErrorCsv((dir / "gnss_errors.csv").string());
+  if (run.gnss.size() != run.truth.size() || run.gnss_errors.size() != run.truth.size()) {
+    throw InputError(results_dir + ": gnss.csv, gnss_errors.csv and truth.csv have different numbers of epochs");
+  }
+  // The reference path is not stored; rebuild it from the scenario (no physics is stepped).
+  run.reference_path_W = ReferencePathOf(scenario);
+  render::RenderAllFigures(run, (dir / "plots").string(), render::FigureOptions{});
+  std::cout << "figures in " << (dir / "plots").string() << "\n";
+  return 0;
+}
+
+}  // namespace adt::bench

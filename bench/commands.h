@@ -1,0 +1,35 @@
+// The subcommands of `adtbench`, callable from tests: each returns the process exit code
+// (0 ok, 1 failure, 2 bad input) and throws InputError / RunError for main to report.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace adt::bench {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out_dir;                 // empty: <output.dir>/<name>
+  std::uint64_t seed = 0;              // overrides the scenario's when seed_given
+  bool seed_given = false;
+  std::vector<std::string> overrides;  // key.path=value
+  bool no_plots = false;
+  bool quiet = false;
+};
+int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
+
+int CommandValidate(const std::string& path, const std::vector<std::string>& overrides, bool print_resolved);
+int CommandSchema();
+
+struct EstimateArgs {
+  std::string gnss_csv;
+  std::string truck_yaml;  // a scenario file; its truck.antennas and estimator blocks are used
+  std::string out_dir = "results/estimate";
+};
+int CommandEstimate(const EstimateArgs& args);
+
+int CommandPlot(const std::string& results_dir);
+
+}  // namespace adt::bench

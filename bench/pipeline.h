@@ -1,0 +1,68 @@
+// One run of the bench: truck simulation -> GNSS emulation -> every estimation method ->
+// metrics, report and figures, streamed epoch by epoch.
+//
+//   Scenario s = LoadScenarioFile("scenarios/figure8.yaml");
+//   RunConfig config;
+//   config.out_dir = "results/figure8";
+//   RunResult r = RunScenario(s, config);     // throws RunError (physics blow-up, I/O)
+//   std::cout << r.summary_text;
+//
+// Files (all written atomically; `run.json` last, so a directory without it is not a finished
+// run): resolved_scenario.yaml, truth.csv, gnss.csv, gnss_errors.csv, estimates.csv,
+// metrics.json, summary.md, plots/*.png, run.json.
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "bench/eval/metrics.h"
+#include "bench/scenario.h"
+#include "core/run_data.h"
+
+namespace adt::bench {
+
+struct RunConfig {
+  std::string out_dir;                        // the run's own directory (created if missing)
+  bool progress = false;                      // terminal progress on stderr
+  bool allow_plots = true;                    // false disables plots whatever the scenario says
+  const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
+};
+
+// Wall-time breakdown of a run (seconds).
+struct RunTiming {
+  double total_sec = 0.0;
+  double simulate_sec = 0.0;
+  double gnss_sec = 0.0;
+  double estimate_sec = 0.0;
+  double write_sec = 0.0;
+  double plot_sec = 0.0;
+  double realtime_factor = 0.0;  // simulated seconds per wall second, whole run
+};
+
+struct RunResult {
+  eval::Metrics metrics;
+  std::string summary_text;  // the paper-style tables, for stdout
+  std::size_t epochs = 0;
+  RunTiming timing;
+  std::string scenario_hash;  // hash of the resolved scenario (hex), also in run.json
+};
+
+// Names of the files a run writes, relative to its directory (the plots directory excluded).
+const std::vector<std::string>& RunOutputFiles();
+inline constexpr const char* kRunMarkerFile = "run.json";
+
+// Runs the scenario. Throws RunError (blow-up, cancelled, unwritable directory — checked before any
+// work) and InputError (options the modules reject).
+RunResult RunScenario(const Scenario& scenario, const RunConfig& config);
+
+// The estimation methods of a scenario run on logged GNSS epochs (no truth): `adtbench estimate`.
+// Writes estimates.csv into out_dir. Returns the number of epochs.
+std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir);
+
+// Hex FNV-1a hash of a text (resolved scenarios, for resumable sweeps).
+std::string HashText(const std::string& text);
+
+// Creates `dir` (and parents) and checks that a file can be written in it. Throws RunError.
+void PrepareOutputDirectory(const std::string& dir);
+
+}  // namespace adt::bench

@@ -1,0 +1,94 @@
+// A scenario: every option of one run, as plain structs with in-class defaults, one per module.
+// YAML keys equal field names (bench/yaml_fields.h); `scenarios/README.md` documents each key.
+//
+//   Scenario s = LoadScenarioFile("scenarios/figure8.yaml");   // throws adt::InputError
+//   std::string resolved = ResolvedScenarioYaml(s);             // every default filled in
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/fields.h"
+#include "estimator/estimator_options.h"
+#include "sim/gnss/gnss_options.h"
+#include "sim/truck/truck_options.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace adt::bench {
+
+// Which of the paper's tables the report uses.
+enum class TableKind { kAuto, kStatic, kKinematic };
+inline constexpr std::array<EnumName<TableKind>, 3> kTableKindNames = {
+    {{TableKind::kAuto, "auto"}, {TableKind::kStatic, "static"}, {TableKind::kKinematic, "kinematic"}}};
+inline std::span<const EnumName<TableKind>> EnumNames(TableKind) { return kTableKindNames; }
+
+struct OutputOptions {
+  std::string dir = "results";    // parent directory; the run goes to <dir>/<scenario name>
+  bool write_truth = true;         // truth.csv
+  bool write_gnss = true;          // gnss.csv and gnss_errors.csv
+  bool write_estimates = true;     // estimates.csv
+  bool plots = true;               // plots/*.png
+  TableKind table = TableKind::kAuto;  // auto: static route -> Table 1 (std), else Table 2 (RMS)
+  double progress_interval_sec = 0.5;  // terminal progress refresh (wall time)
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("dir", dir, Field("", "parent directory of the run's results (overridden by --out)"));
+    v("write_truth", write_truth, Field("", "write truth.csv"));
+    v("write_gnss", write_gnss, Field("", "write gnss.csv and gnss_errors.csv"));
+    v("write_estimates", write_estimates, Field("", "write estimates.csv"));
+    v("plots", plots, Field("", "render plots/*.png (off-screen)"));
+    v("table", table, Field("", "paper table layout of the report: auto picks static for the static route"));
+    v("progress_interval_sec", progress_interval_sec, Field("s", "terminal progress refresh interval").Positive());
+  }
+};
+
+struct Scenario {
+  std::string name = "scenario";  // run name: results go to <output.dir>/<name>
+  std::string description;
+  std::uint64_t seed = 1;         // every random stream derives from it and its name
+  double duration_sec = 600.0;    // simulated time
+  sim::TruckOptions truck;
+  sim::TerrainOptions terrain;
+  sim::RouteOptions route;
+  gnss::GnssOptions gnss;
+  est::EstimatorOptions estimator;
+  OutputOptions output;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("name", name, Field("", "run name; results go to <output.dir>/<name>"));
+    v("description", description, Field("", "free text for the report"));
+    v("seed", seed, Field("", "scenario seed: every random stream is derived from it and the stream's name"));
+    v("duration_sec", duration_sec, Field("s", "simulated time").Positive().Max(86400.0));
+    v("truck", truck, Field("", "truck geometry, actuators, physics"));
+    v("terrain", terrain, Field("", "ground"));
+    v("route", route, Field("", "path and speed"));
+    v("gnss", gnss, Field("", "GNSS emulator"));
+    v("estimator", estimator, Field("", "estimation methods"));
+    v("output", output, Field("", "what to write"));
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// Loads and validates a scenario file. `overrides` are "key.path=value" strings (value in YAML
+// syntax) applied on top of the file before validation, e.g. "gnss.clas.shared_fraction=0".
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<std::string>& overrides = {});
+// Sets `key.path` (dots between map keys) in a YAML tree to `value_yaml`; throws InputError.
+void ApplyOverride(YAML::Node& root, const std::string& assignment, const std::string& source_name);
+
+// The resolved scenario: every field, defaults filled in, as YAML that reloads to the same values.
+std::string ResolvedScenarioYaml(const Scenario& scenario);
+// The Markdown table of every key (for scenarios/README.md and `adtbench schema`).
+std::string ScenarioSchemaMarkdown();
+// The table kind the report uses for this scenario (resolves kAuto).
+TableKind ResolveTableKind(const Scenario& scenario);
+
+}  // namespace adt::bench

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine:
+#   tools/bootstrap.sh run    install what is missing, build, run the main job (scenarios/figure8.yaml)
+#   tools/bootstrap.sh test   install what is missing, build, run the whole test suite (ctest)
+#   tools/bootstrap.sh setup  only install and build
+# Idempotent: packages already installed are not reinstalled, the build is incremental.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libode-dev libosmesa6-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev libcairo2-dev fonts-dejavu-core libbenchmark-dev)
+BUILD_DIR=${ADT_BUILD_DIR:-build}
+JOBS=${ADT_JOBS:-$(nproc)}
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "bootstrap: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo apt-get update -q -o DPkg::Lock::Timeout=600
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends \
+      -o DPkg::Lock::Timeout=600 "${missing[@]}"
+  fi
+}
+
+build() {
+  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+  fi
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+case "${1:-}" in
+  setup) install_missing; build ;;
+  run) install_missing; build; "$BUILD_DIR/apps/adtbench" run scenarios/figure8.yaml "${@:2}" ;;
+  test) install_missing; build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE slow "${@:2}" ;;
+  *) echo "usage: tools/bootstrap.sh run|test|setup [extra args]" >&2; exit 2 ;;
+esac
