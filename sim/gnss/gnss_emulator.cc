@@ -1,0 +1,418 @@
+#include "sim/gnss/gnss_emulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace adt::gnss {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::Vector3d HV(double h, double v) { return {h, h, v}; }
+Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+std::string AntennaName(int i) { return std::to_string(i + 1); }
+std::string PairName(int m) {
+  return std::to_string(kPairs[m].base + 1) + "-" + std::to_string(kPairs[m].rover + 1);
+}
+
+// Diagonal reported covariance from per-axis model variances.
+Eigen::Matrix3d ReportedCov(const Eigen::Vector3d& variance, double scale, double floor_sigma_m) {
+  Eigen::Vector3d v = variance * scale * scale;
+  v = v.cwiseMax(floor_sigma_m * floor_sigma_m);
+  return v.asDiagonal();
+}
+
+WrongFixParams WrongParams(const FaultOptions& f, double probability) {
+  WrongFixParams p;
+  p.probability = probability;
+  p.burst_probability = f.burst_wrong_fix_probability;
+  p.burst_window_sec = f.burst_window_sec;
+  p.mean_duration_sec = f.wrong_fix_mean_duration_sec;
+  p.wavelengths_m = f.wrong_fix_wavelengths_m;
+  return p;
+}
+
+void SetNone(PositionSolution* s) {
+  s->p_W.setConstant(kNaN);
+  s->cov_W.setConstant(kNaN);
+  s->status = FixStatus::kNone;
+}
+
+}  // namespace
+
+GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
+    : options_(options),
+      timing_scale_(options.noise_scale > 0.0 ? 1.0 : 0.0),
+      environment_(ResolveEnvironment(options.clas)),
+      clas_common_(HV(options.clas.common_tau_h_sec, options.clas.common_tau_v_sec),
+                   RandomStream(seed, "gnss/clas/common")),
+      rtk_common_(Eigen::Vector3d::Constant(options.rtk.common_tau_sec), RandomStream(seed, "gnss/rtk/common")),
+      sky_stream_(seed, "gnss/sky/common") {
+  std::string why;
+  ADT_CHECK(options_.IsValid(&why));
+  const ClasOptions& c = options_.clas;
+  const MovingBaseOptions& mb = options_.moving_base;
+  const RtkOptions& r = options_.rtk;
+  const FaultOptions& f = options_.faults;
+  const double ns = options_.noise_scale;
+
+  FixStateOptions clas_status = c.status;
+  clas_status.float_episode_rate_per_hour = environment_.clas_float_episode_rate_per_hour;
+  clas_status.float_episode_mean_sec = environment_.clas_float_episode_mean_sec;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const std::string a = AntennaName(i);
+    clas_.push_back(ClasAntenna{
+        GaussMarkov3(Eigen::Vector3d::Constant(c.independent_tau_sec), RandomStream(seed, "gnss/clas/antenna" + a)),
+        GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/clas/antenna" + a + "/white")),
+        GaussMarkov3(Eigen::Vector3d::Constant(c.float_tau_sec), RandomStream(seed, "gnss/clas/antenna" + a + "/float")),
+        GaussMarkov3(Eigen::Vector3d::Constant(c.single_tau_sec), RandomStream(seed, "gnss/clas/antenna" + a + "/single")),
+        FixStateMachine(clas_status, timing_scale_, true, WrongParams(f, f.clas_wrong_fix_probability),
+                        RandomStream(seed, "gnss/clas/state/antenna" + a)),
+        {}});
+    rtk_.push_back(RtkAntenna{
+        GaussMarkov3(Eigen::Vector3d::Constant(r.tau_sec), RandomStream(seed, "gnss/rtk/antenna" + a)),
+        GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/rtk/antenna" + a + "/white")),
+        GaussMarkov3(Eigen::Vector3d::Constant(r.float_tau_sec), RandomStream(seed, "gnss/rtk/antenna" + a + "/float")),
+        GaussMarkov3(Eigen::Vector3d::Constant(r.single_tau_sec), RandomStream(seed, "gnss/rtk/antenna" + a + "/single")),
+        FixStateMachine(r.status, timing_scale_, true, WrongParams(f, 0.0), RandomStream(seed, "gnss/rtk/state/antenna" + a))});
+    mb_antenna_.push_back(MbAntenna{
+        GaussMarkov3(Eigen::Vector3d::Constant(mb.fixed_tau_sec), RandomStream(seed, "gnss/mb/antenna" + a)),
+        GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/mb/antenna" + a + "/white"))});
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    const std::string p = PairName(m);
+    mb_pair_.push_back(MbPair{
+        GaussMarkov3(Eigen::Vector3d::Constant(mb.float_tau_sec), RandomStream(seed, "gnss/mb/pair" + p + "/float")),
+        FixStateMachine(mb.status, timing_scale_, false, WrongParams(f, f.mb_wrong_fix_probability),
+                        RandomStream(seed, "gnss/mb/pair" + p + "/state")),
+        RandomStream(seed, "gnss/mb/pair" + p + "/ratio")});
+  }
+  for (std::size_t k = 0; k < f.scheduled.size(); ++k) {
+    const ScheduledFault& fault = f.scheduled[k];
+    int index = -1;
+    if (fault.kind == FaultKind::kWrongFixBaseline || fault.kind == FaultKind::kDropoutPair) {
+      index = ParsePairTarget(fault.target);
+    } else if (fault.kind != FaultKind::kClasJumpCommon && fault.kind != FaultKind::kDropoutAll) {
+      index = ParseAntennaTarget(fault.target);
+    }
+    fault_index_.push_back(index);
+    Eigen::Vector3d offset = ToVector(fault.offset_W_m);
+    if (fault.kind == FaultKind::kWrongFixClas || fault.kind == FaultKind::kWrongFixBaseline) {
+      Eigen::Vector3d direction = ToVector(fault.direction_W);
+      if (direction.norm() == 0.0) {
+        RandomStream stream(seed, "gnss/faults/scheduled" + std::to_string(k));
+        direction = RandomLineOfSight(&stream);
+      }
+      offset = fault.cycles * fault.wavelength_m * direction.normalized();
+    }
+    fault_offset_W_.push_back(offset);
+  }
+  (void)ns;
+}
+
+bool GnssEmulator::FaultActive(const ScheduledFault& fault, double t_sec) const {
+  return t_sec >= fault.start_sec && t_sec < fault.start_sec + fault.duration_sec;
+}
+
+bool GnssEmulator::AntennaDropped(int antenna, double t_sec) const {
+  const auto& scheduled = options_.faults.scheduled;
+  for (std::size_t k = 0; k < scheduled.size(); ++k) {
+    if (!FaultActive(scheduled[k], t_sec)) continue;
+    if (scheduled[k].kind == FaultKind::kDropoutAll) return true;
+    if (scheduled[k].kind == FaultKind::kDropoutAntenna && fault_index_[k] == antenna) return true;
+  }
+  return false;
+}
+
+void GnssEmulator::UpdateBlockage(double t_sec) {
+  const double rate_per_sec = environment_.blockage_rate_per_hour / 3600.0;
+  if (!started_) {
+    if (timing_scale_ > 0.0 && rate_per_sec > 0.0) {
+      block_start_sec_ = t_sec + sky_stream_.Exponential(1.0 / rate_per_sec);
+      block_end_sec_ = block_start_sec_ + sky_stream_.Exponential(environment_.blockage_mean_sec);
+    } else {
+      block_start_sec_ = block_end_sec_ = kInf;
+    }
+  }
+  while (t_sec >= block_end_sec_) {
+    block_start_sec_ = block_end_sec_ + sky_stream_.Exponential(1.0 / rate_per_sec);
+    block_end_sec_ = block_start_sec_ + sky_stream_.Exponential(environment_.blockage_mean_sec);
+  }
+}
+
+bool GnssEmulator::SkyVisible(int antenna, const TruthSample& truth, double t_sec) const {
+  if (t_sec >= block_start_sec_ && t_sec < block_end_sec_) return false;
+  const Eigen::Vector3d& p = truth.p_WA_W[antenna];
+  for (const Outage& o : options_.faults.outages) {
+    if (o.radius_m > 0.0) {
+      if (std::hypot(p.x() - o.center_e_m, p.y() - o.center_n_m) <= o.radius_m) return false;
+    } else if (t_sec >= o.start_sec && t_sec < o.start_sec + o.duration_sec) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssErrorTruth* errors) {
+  ADT_CHECK(epoch != nullptr);
+  const double t = truth.t_sec;
+  if (started_) {
+    const double dt = t - last_t_sec_;
+    ADT_CHECK(dt > 0.0);
+    clas_common_.Step(dt);
+    rtk_common_.Step(dt);
+    for (auto& a : clas_) {
+      a.independent.Step(dt);
+      a.white.Step(dt);
+      a.float_error.Step(dt);
+      a.single_error.Step(dt);
+    }
+    for (auto& a : rtk_) {
+      a.independent.Step(dt);
+      a.white.Step(dt);
+      a.float_error.Step(dt);
+      a.single_error.Step(dt);
+    }
+    for (auto& a : mb_antenna_) {
+      a.correlated.Step(dt);
+      a.white.Step(dt);
+    }
+    for (auto& p : mb_pair_) p.float_error.Step(dt);
+  }
+  UpdateBlockage(t);
+  started_ = true;
+  last_t_sec_ = t;
+
+  GnssErrorTruth local_errors;
+  GnssErrorTruth& err = errors != nullptr ? *errors : local_errors;
+  epoch->t_sec = t;
+  err.t_sec = t;
+
+  const ClasOptions& c = options_.clas;
+  const MovingBaseOptions& mbo = options_.moving_base;
+  const RtkOptions& r = options_.rtk;
+  const auto& scheduled = options_.faults.scheduled;
+  const double ns = options_.noise_scale;
+  const double floor_m = options_.reported_sigma_floor_m;
+
+  std::array<bool, kNumAntennas> sky{};
+  std::array<bool, kNumAntennas> dropped{};
+  for (int i = 0; i < kNumAntennas; ++i) {
+    sky[i] = SkyVisible(i, truth, t);
+    dropped[i] = AntennaDropped(i, t);
+  }
+
+  // ---- CLAS ------------------------------------------------------------------------------
+  const double speed_mps = truth.v_WF_W.norm();
+  const double speed_factor = 1.0 + (c.moving_factor - 1.0) * std::min(speed_mps / c.moving_speed_mps, 1.0);
+  const double f = c.shared_fraction;
+  const Eigen::Vector3d sigma_corr = HV(c.correlated_sigma_h_m, c.correlated_sigma_v_m);
+  const Eigen::Vector3d sigma_common = ns * speed_factor * std::sqrt(f) * sigma_corr;
+  const Eigen::Vector3d sigma_white = ns * speed_factor * HV(c.white_sigma_h_m, c.white_sigma_v_m);
+  const Eigen::Vector3d common_W = clas_common_.Scaled(sigma_common);
+  Eigen::Vector3d jump_W = ToVector(c.datum_offset_W_m);
+  for (std::size_t k = 0; k < scheduled.size(); ++k) {
+    if (scheduled[k].kind == FaultKind::kClasJumpCommon && FaultActive(scheduled[k], t)) jump_W += fault_offset_W_[k];
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    ClasAntenna& a = clas_[i];
+    InjectedError& e = err.clas[i];
+    PositionSolution& out = epoch->clas[i];
+    const Eigen::Vector3d sigma_ind = ns * speed_factor * std::sqrt(1.0 - f) * c.multipath_scale[i] * sigma_corr;
+    FixStatus status = a.state.Update(t, sky[i]);
+    e = InjectedError{};
+    e.true_value = truth.p_WA_W[i];
+    e.common = common_W;
+    e.independent = a.independent.Scaled(sigma_ind);
+    e.white = a.white.Scaled(sigma_white);
+    e.fault = jump_W;
+    if (status == FixStatus::kFix && a.state.wrong_fix()) {
+      e.fault += a.state.wrong_fix_offset_W();
+      e.is_wrong_fix = true;
+    }
+    for (std::size_t k = 0; k < scheduled.size(); ++k) {
+      if (scheduled[k].kind == FaultKind::kWrongFixClas && fault_index_[k] == i && status != FixStatus::kNone &&
+          FaultActive(scheduled[k], t)) {
+        status = FixStatus::kFix;
+        e.fault += fault_offset_W_[k];
+        e.is_wrong_fix = true;
+      }
+    }
+    Eigen::Vector3d variance = sigma_common.cwiseAbs2() + sigma_ind.cwiseAbs2() + sigma_white.cwiseAbs2();
+    Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
+    double scale = c.reported_cov_scale_fix;
+    if (status == FixStatus::kFloat) {
+      const Eigen::Vector3d s = ns * HV(c.float_sigma_h_m, c.float_sigma_v_m);
+      status_error = a.float_error.Scaled(s);
+      variance += s.cwiseAbs2();
+      scale = c.reported_cov_scale_float;
+    } else if (status == FixStatus::kSingle) {
+      const Eigen::Vector3d s = ns * HV(c.single_sigma_h_m, c.single_sigma_v_m);
+      status_error = a.single_error.Scaled(s);
+      variance += s.cwiseAbs2();
+      scale = c.reported_cov_scale_single;
+    }
+    PositionSolution fresh;
+    fresh.status = status;
+    fresh.age_sec = 0.0;
+    if (status == FixStatus::kNone) {
+      SetNone(&fresh);
+    } else {
+      fresh.p_W = e.true_value + e.common + e.independent + e.white + status_error + e.fault;
+      fresh.cov_W = ReportedCov(variance, scale, floor_m);
+    }
+    // Output-side faults: dropout, stuck, latency act on what the receiver emits.
+    a.history.push_back({t, fresh});
+    while (a.history.size() > 1 && a.history.front().t_sec < t - 10.0) a.history.pop_front();
+    out = fresh;
+    bool stuck_now = false;
+    for (std::size_t k = 0; k < scheduled.size(); ++k) {
+      if (fault_index_[k] != i || !FaultActive(scheduled[k], t)) continue;
+      if (scheduled[k].kind == FaultKind::kLatency) {
+        const double wanted = t - scheduled[k].latency_sec;
+        const Held* best = nullptr;
+        for (const Held& h : a.history) {
+          if (h.t_sec <= wanted) best = &h;
+        }
+        if (best != nullptr) {
+          out = best->solution;
+          out.age_sec = t - best->t_sec;
+        }
+      } else if (scheduled[k].kind == FaultKind::kStuck) {
+        stuck_now = true;
+      }
+    }
+    if (stuck_now) {
+      if (!a.stuck_active) {
+        a.stuck_active = true;
+        const std::size_t n = a.history.size();
+        a.stuck = n >= 2 ? a.history[n - 2] : a.history.back();
+      }
+      out = a.stuck.solution;
+      out.age_sec = t - a.stuck.t_sec;
+    } else {
+      a.stuck_active = false;
+    }
+    if (dropped[i]) SetNone(&out);
+    if (out.status == FixStatus::kNone) {
+      e.total.setConstant(kNaN);
+      e.is_wrong_fix = false;
+    } else {
+      e.total = out.p_W - e.true_value;
+      if (out.age_sec > 0.0) {
+        // A delayed or repeated output: attribute the difference to the fault part.
+        e.fault = e.total - e.common - e.independent - e.white - status_error;
+      }
+    }
+  }
+
+  // ---- Moving base -------------------------------------------------------------------------
+  const double w = mbo.white_variance_fraction;
+  const Eigen::Vector3d sigma_mb = ns * HV(mbo.fixed_sigma_h_m, mbo.fixed_sigma_v_m);
+  std::array<Eigen::Vector3d, kNumAntennas> mb_corr_W, mb_white_W;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    mb_corr_W[i] = mb_antenna_[i].correlated.Scaled(sigma_mb * std::sqrt((1.0 - w) / 2.0));
+    mb_white_W[i] = mb_antenna_[i].white.Scaled(sigma_mb * std::sqrt(w / 2.0));
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    MbPair& p = mb_pair_[m];
+    const int base = kPairs[m].base;
+    const int rover = kPairs[m].rover;
+    InjectedError& e = err.moving_base[m];
+    BaselineSolution& out = epoch->moving_base[m];
+    FixStatus status = p.state.Update(t, sky[base] && sky[rover]);
+    const double u_ratio = p.ratio_stream.Uniform();
+    e = InjectedError{};
+    e.true_value = truth.p_WA_W[rover] - truth.p_WA_W[base];
+    e.independent = mb_corr_W[rover] - mb_corr_W[base];
+    e.white = mb_white_W[rover] - mb_white_W[base];
+    if (status == FixStatus::kFix && p.state.wrong_fix()) {
+      e.fault = p.state.wrong_fix_offset_W();
+      e.is_wrong_fix = true;
+    }
+    bool pair_dropped = dropped[base] || dropped[rover];
+    for (std::size_t k = 0; k < scheduled.size(); ++k) {
+      if (fault_index_[k] != m || !FaultActive(scheduled[k], t)) continue;
+      if (scheduled[k].kind == FaultKind::kDropoutPair) pair_dropped = true;
+      if (scheduled[k].kind == FaultKind::kWrongFixBaseline && status != FixStatus::kNone) {
+        status = FixStatus::kFix;
+        e.fault += fault_offset_W_[k];
+        e.is_wrong_fix = true;
+      }
+    }
+    if (pair_dropped) status = FixStatus::kNone;
+    Eigen::Vector3d variance = sigma_mb.cwiseAbs2();
+    Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
+    out.status = status;
+    if (status == FixStatus::kNone) {
+      out.b_W.setConstant(kNaN);
+      out.cov_W.setConstant(kNaN);
+      out.ratio = 0.0;
+      e.total.setConstant(kNaN);
+      e.is_wrong_fix = false;
+      continue;
+    }
+    double scale = mbo.reported_cov_scale_fix;
+    if (status == FixStatus::kFloat) {
+      const Eigen::Vector3d s = ns * HV(mbo.float_sigma_h_m, mbo.float_sigma_v_m);
+      status_error = p.float_error.Scaled(s);
+      variance += s.cwiseAbs2();
+      scale = mbo.reported_cov_scale_float;
+      out.ratio = 1.0 + (mbo.ratio_threshold - 1.0) * u_ratio;
+    } else {
+      out.ratio = mbo.ratio_threshold - mbo.fix_ratio_mean_extra * std::log1p(-u_ratio);
+    }
+    out.b_W = e.true_value + e.independent + e.white + status_error + e.fault;
+    out.cov_W = ReportedCov(variance, scale, floor_m);
+    e.total = out.b_W - e.true_value;
+  }
+
+  // ---- Reference-station RTK ---------------------------------------------------------------
+  const Eigen::Vector3d base_W = ToVector(r.base_position_W_m);
+  const double wr = r.white_variance_fraction;
+  const Eigen::Vector3d sigma_rtk = ns * HV(r.sigma_h_m, r.sigma_v_m);
+  for (int i = 0; i < kNumAntennas; ++i) {
+    RtkAntenna& a = rtk_[i];
+    InjectedError& e = err.rtk[i];
+    PositionSolution& out = epoch->rtk[i];
+    const FixStatus status = a.state.Update(t, sky[i]);
+    const double distance_m = (truth.p_WA_W[i] - base_W).norm();
+    const Eigen::Vector3d sigma_ppm = ns * 1e-6 * distance_m * HV(r.ppm_h, r.ppm_v);
+    const Eigen::Vector3d sigma_ind = sigma_rtk * std::sqrt(1.0 - wr);
+    const Eigen::Vector3d sigma_wh = sigma_rtk * std::sqrt(wr);
+    e = InjectedError{};
+    e.true_value = truth.p_WA_W[i];
+    e.common = rtk_common_.Scaled(sigma_ppm);
+    e.independent = a.independent.Scaled(sigma_ind);
+    e.white = a.white.Scaled(sigma_wh);
+    Eigen::Vector3d variance = sigma_ppm.cwiseAbs2() + sigma_rtk.cwiseAbs2();
+    Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
+    if (status == FixStatus::kFloat) {
+      const Eigen::Vector3d s = ns * HV(r.float_sigma_h_m, r.float_sigma_v_m);
+      status_error = a.float_error.Scaled(s);
+      variance += s.cwiseAbs2();
+    } else if (status == FixStatus::kSingle) {
+      const Eigen::Vector3d s = ns * HV(r.single_sigma_h_m, r.single_sigma_v_m);
+      status_error = a.single_error.Scaled(s);
+      variance += s.cwiseAbs2();
+    }
+    out.status = status;
+    out.age_sec = 0.0;
+    if (status == FixStatus::kNone || dropped[i]) {
+      SetNone(&out);
+      e.total.setConstant(kNaN);
+      continue;
+    }
+    out.p_W = e.true_value + e.common + e.independent + e.white + status_error;
+    out.cov_W = ReportedCov(variance, r.reported_cov_scale, floor_m);
+    e.total = out.p_W - e.true_value;
+  }
+}
+
+}  // namespace adt::gnss

@@ -1,0 +1,367 @@
+// Options of the solution-level GNSS emulator: QZSS CLAS per antenna, moving-base RTK for the six
+// antenna pairs, reference-station RTK per antenna, and the faults injected for robustness
+// studies. Plain structs with in-class defaults; every field is listed once in VisitFields (key,
+// unit, doc with the default's source, range) so YAML loading, schema docs and IsValid share it.
+//
+// Error model (per axis, E/N use the horizontal values, U the vertical ones):
+//   CLAS error of antenna i = speed_factor * (common GM + independent GM_i + white_i)
+//                             + status error (float / single GM_i) + faults + datum offset,
+//   with var(common) = shared_fraction * correlated_sigma^2 and
+//        var(independent) = (1 - shared_fraction) * correlated_sigma^2 * multipath_scale[i]^2.
+//   Moving-base baseline error of pair (a, b) = e_b - e_a (one error per antenna, so the six
+//   baselines close their triangles) + per-pair float error while float + wrong-fix offset.
+//   Reference RTK error = common GM (ppm part, distance to the base) + per-antenna GM + white.
+// Gauss-Markov (GM) processes use the exact discretisation, so statistics do not depend on the
+// epoch rate.
+//
+// Usage:
+//   adt::gnss::GnssOptions gnss;                    // calibrated defaults, open sky
+//   gnss.clas.environment = adt::gnss::Environment::kSuburban;
+//   gnss.faults.scheduled.push_back({.kind = adt::gnss::FaultKind::kWrongFixBaseline,
+//                                    .target = "1-2", .start_sec = 100, .duration_sec = 20});
+//   std::string why;
+//   if (!gnss.IsValid(&why)) throw adt::InputError(why);
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/fields.h"
+
+namespace adt::gnss {
+
+// Sky-visibility preset: random blockages (all antennas) and CLAS float episodes.
+enum class Environment : std::uint8_t { kCustom = 0, kOpenSky = 1, kSuburban = 2, kMountain = 3 };
+std::span<const EnumName<Environment>> EnumNames(Environment);
+
+// Status state machine of one receiver solution (CLAS per antenna, RTK per antenna, moving base
+// per pair). After start: `acquire_single_sec` of single (absolute solutions only), then float
+// until the first fix at TTFF = ttff_min_sec + Exponential(ttff_mean_extra_sec). While fixed,
+// float episodes arrive as a Poisson process. After a loss of sky of duration d the solution is
+// re-fixed after mean(d) * (1 + refix_spread_fraction * U(-1, 1)), mean(d) = refix_short_outage_sec
+// if d <= long_outage_threshold_sec else refix_long_outage_sec.
+struct FixStateOptions {
+  double acquire_single_sec = 5.0;
+  double ttff_min_sec = 15.0;
+  double ttff_mean_extra_sec = 12.0;
+  double float_episode_rate_per_hour = 4.0;
+  double float_episode_mean_sec = 30.0;
+  double refix_short_outage_sec = 13.0;
+  double refix_long_outage_sec = 37.0;
+  double long_outage_threshold_sec = 10.0;
+  double refix_spread_fraction = 0.5;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("acquire_single_sec", acquire_single_sec,
+      Field("s", "single (standalone) solution after start / reacquisition before float (assumption)").NonNegative());
+    v("ttff_min_sec", ttff_min_sec, Field("s", "minimum time to first fix after start").NonNegative());
+    v("ttff_mean_extra_sec", ttff_mean_extra_sec,
+      Field("s", "mean of the exponential part of TTFF; CLAS defaults give p95 = 15 + 12 ln 20 = 51 s <= 60 s (CLAS spec)")
+          .NonNegative());
+    v("float_episode_rate_per_hour", float_episode_rate_per_hour,
+      Field("1/h", "random float episodes while fixed (CLAS: used only with environment custom)").NonNegative());
+    v("float_episode_mean_sec", float_episode_mean_sec,
+      Field("s", "mean duration of a float episode, exponential (CLAS: environment custom only)").Positive());
+    v("refix_short_outage_sec", refix_short_outage_sec,
+      Field("s", "mean re-fix time after a short loss of sky (CLAS 13 s after a bridge, RTK 3 s; FACTS.md)").NonNegative());
+    v("refix_long_outage_sec", refix_long_outage_sec,
+      Field("s", "mean re-fix time after a long loss of sky (CLAS 37 s after a tunnel, RTK 7 s; FACTS.md)").NonNegative());
+    v("long_outage_threshold_sec", long_outage_threshold_sec,
+      Field("s", "outages longer than this count as long (tunnel) (assumption)").NonNegative());
+    v("refix_spread_fraction", refix_spread_fraction,
+      Field("-", "re-fix time is uniform in mean * [1 - f, 1 + f]").Range(0.0, 1.0));
+  }
+};
+
+struct ClasOptions {
+  // Per-axis 1-sigma of the correlated (Gauss-Markov) error. With the white part the total is
+  // 2.45 cm H / 6.1 cm V per axis: CLAS spec static 95% H 6 cm (radial, 2.448 sigma) / V 12 cm.
+  double correlated_sigma_h_m = 0.024;
+  double correlated_sigma_v_m = 0.060;
+  double shared_fraction = 0.9;
+  double common_tau_h_sec = 300.0;
+  double common_tau_v_sec = 300.0;
+  double independent_tau_sec = 30.0;
+  std::array<double, 4> multipath_scale = {1.0, 1.0, 1.0, 1.0};
+  double white_sigma_h_m = 0.005;
+  double white_sigma_v_m = 0.010;
+  // Moving antennas: every fixed-solution sigma grows to moving_factor times its static value
+  // (spec moving 12/24 cm vs static 6/12 cm), linearly in speed up to moving_speed_mps.
+  double moving_factor = 2.0;
+  double moving_speed_mps = 1.0;
+  // Status-dependent errors (per antenna GM) and the reported covariance.
+  double float_sigma_h_m = 0.20;
+  double float_sigma_v_m = 0.40;
+  double float_tau_sec = 20.0;
+  double single_sigma_h_m = 1.0;
+  double single_sigma_v_m = 2.0;
+  double single_tau_sec = 60.0;
+  double reported_cov_scale_fix = 1.0;
+  double reported_cov_scale_float = 1.5;
+  double reported_cov_scale_single = 1.5;
+  std::array<double, 3> datum_offset_W_m = {0.0, 0.0, 0.0};
+  Environment environment = Environment::kOpenSky;
+  double blockage_rate_per_hour = 0.0;
+  double blockage_mean_sec = 3.0;
+  FixStateOptions status;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("correlated_sigma_h_m", correlated_sigma_h_m,
+      Field("m", "1-sigma per horizontal axis of common + independent GM error; total with white 2.45 cm = spec "
+                 "static 95% H 6 cm / 2.448")
+          .NonNegative());
+    v("correlated_sigma_v_m", correlated_sigma_v_m,
+      Field("m", "1-sigma vertical of common + independent GM error; total with white 6.1 cm = spec static 95% "
+                 "V 12 cm / 1.96")
+          .NonNegative());
+    v("shared_fraction", shared_fraction,
+      Field("-", "fraction of the correlated variance common to all antennas (paper: heading std 0.112 deg "
+                 "implies largely shared, FACTS.md 0.5-0.95)")
+          .Fraction());
+    v("common_tau_h_sec", common_tau_h_sec, Field("s", "correlation time of the common horizontal error (assumption, sweep it)").Positive());
+    v("common_tau_v_sec", common_tau_v_sec, Field("s", "correlation time of the common vertical error (assumption)").Positive());
+    v("independent_tau_sec", independent_tau_sec, Field("s", "correlation time of the per-antenna (multipath) error (assumption)").Positive());
+    v("multipath_scale", multipath_scale,
+      Field("-", "per-antenna factor on the independent sigma (antennas 1..4), e.g. a rear antenna near the body"));
+    v("white_sigma_h_m", white_sigma_h_m, Field("m", "white noise per horizontal axis (assumption)").NonNegative());
+    v("white_sigma_v_m", white_sigma_v_m, Field("m", "white noise vertical (assumption)").NonNegative());
+    v("moving_factor", moving_factor, Field("-", "fixed-error growth when moving: spec moving 12/24 cm vs static 6/12 cm").Min(1.0));
+    v("moving_speed_mps", moving_speed_mps, Field("m/s", "speed at which the full moving factor applies (assumption)").Positive());
+    v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra error per horizontal axis while float (decimetre level, FACTS.md)").NonNegative());
+    v("float_sigma_v_m", float_sigma_v_m, Field("m", "extra vertical error while float").NonNegative());
+    v("float_tau_sec", float_tau_sec, Field("s", "correlation time of the float error").Positive());
+    v("single_sigma_h_m", single_sigma_h_m, Field("m", "extra error per horizontal axis while single (metre level)").NonNegative());
+    v("single_sigma_v_m", single_sigma_v_m, Field("m", "extra vertical error while single").NonNegative());
+    v("single_tau_sec", single_tau_sec, Field("s", "correlation time of the single error").Positive());
+    v("reported_cov_scale_fix", reported_cov_scale_fix, Field("-", "reported sigma / model sigma when fixed").Positive());
+    v("reported_cov_scale_float", reported_cov_scale_float, Field("-", "reported sigma / model sigma when float").Positive());
+    v("reported_cov_scale_single", reported_cov_scale_single, Field("-", "reported sigma / model sigma when single").Positive());
+    v("datum_offset_W_m", datum_offset_W_m,
+      Field("m", "CLAS datum offset against the reference frame, E N U (FACTS.md: 0.5-0.6 m possible; default 0)"));
+    v("environment", environment,
+      Field("", "open_sky | suburban | mountain (blockages and float episodes; FACTS.md fix rates) | custom"));
+    v("blockage_rate_per_hour", blockage_rate_per_hour,
+      Field("1/h", "random losses of sky for all antennas (environment custom only)").NonNegative());
+    v("blockage_mean_sec", blockage_mean_sec, Field("s", "mean random blockage duration (environment custom only)").Positive());
+    v("status", status, Field("", "CLAS status state machine"));
+  }
+};
+
+struct MovingBaseOptions {
+  // Per-axis 1-sigma of a fixed baseline (FACTS.md: ~5 mm H / 1 cm V). Each antenna carries
+  // sigma / sqrt(2) so a baseline, the difference of two antennas, has sigma.
+  double fixed_sigma_h_m = 0.005;
+  double fixed_sigma_v_m = 0.010;
+  double fixed_tau_sec = 5.0;
+  double white_variance_fraction = 0.2;
+  double float_sigma_h_m = 0.10;
+  double float_sigma_v_m = 0.20;
+  double float_tau_sec = 10.0;
+  double reported_cov_scale_fix = 1.0;
+  double reported_cov_scale_float = 1.5;
+  double ratio_threshold = 3.0;
+  double fix_ratio_mean_extra = 10.0;
+  FixStateOptions status{.acquire_single_sec = 0.0,
+                         .ttff_min_sec = 3.0,
+                         .ttff_mean_extra_sec = 2.0,
+                         .float_episode_rate_per_hour = 2.0,
+                         .float_episode_mean_sec = 5.0,
+                         .refix_short_outage_sec = 5.0,
+                         .refix_long_outage_sec = 5.0,
+                         .long_outage_threshold_sec = 10.0,
+                         .refix_spread_fraction = 0.4};
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("fixed_sigma_h_m", fixed_sigma_h_m, Field("m", "fixed baseline 1-sigma per horizontal axis (FACTS.md ~5 mm)").NonNegative());
+    v("fixed_sigma_v_m", fixed_sigma_v_m, Field("m", "fixed baseline 1-sigma vertical (FACTS.md ~1 cm)").NonNegative());
+    v("fixed_tau_sec", fixed_tau_sec, Field("s", "correlation time of the per-antenna carrier multipath (assumption)").Positive());
+    v("white_variance_fraction", white_variance_fraction, Field("-", "white part of the fixed baseline variance").Fraction());
+    v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra per-pair error per horizontal axis while float (decimetre)").NonNegative());
+    v("float_sigma_v_m", float_sigma_v_m, Field("m", "extra per-pair vertical error while float").NonNegative());
+    v("float_tau_sec", float_tau_sec, Field("s", "correlation time of the float error").Positive());
+    v("reported_cov_scale_fix", reported_cov_scale_fix, Field("-", "reported sigma / model sigma when fixed").Positive());
+    v("reported_cov_scale_float", reported_cov_scale_float, Field("-", "reported sigma / model sigma when float").Positive());
+    v("ratio_threshold", ratio_threshold, Field("-", "ambiguity ratio threshold (RTKLIB default 3.0)").Min(1.0));
+    v("fix_ratio_mean_extra", fix_ratio_mean_extra,
+      Field("-", "fixed ratio = threshold + Exponential(mean); float ratio uniform in [1, threshold)").Positive());
+    v("status", status, Field("", "per-pair state machine; default re-fix uniform 3-7 s (FACTS.md)"));
+  }
+};
+
+struct RtkOptions {
+  // 1 cm + 1 ppm (FACTS.md): the constant part per antenna, the ppm part common to all antennas
+  // (spatially correlated atmosphere), growing with the distance to the base station.
+  double sigma_h_m = 0.010;
+  double sigma_v_m = 0.020;
+  double ppm_h = 1.0;
+  double ppm_v = 2.0;
+  double tau_sec = 10.0;
+  double common_tau_sec = 300.0;
+  double white_variance_fraction = 0.2;
+  std::array<double, 3> base_position_W_m = {0.0, 0.0, 0.0};
+  double float_sigma_h_m = 0.10;
+  double float_sigma_v_m = 0.20;
+  double float_tau_sec = 10.0;
+  double single_sigma_h_m = 1.0;
+  double single_sigma_v_m = 2.0;
+  double single_tau_sec = 60.0;
+  double reported_cov_scale = 1.0;
+  FixStateOptions status{.acquire_single_sec = 1.0,
+                         .ttff_min_sec = 5.0,
+                         .ttff_mean_extra_sec = 3.0,
+                         .float_episode_rate_per_hour = 1.0,
+                         .float_episode_mean_sec = 5.0,
+                         .refix_short_outage_sec = 3.0,
+                         .refix_long_outage_sec = 7.0,
+                         .long_outage_threshold_sec = 10.0,
+                         .refix_spread_fraction = 0.5};
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("sigma_h_m", sigma_h_m, Field("m", "constant part, 1-sigma per horizontal axis (1 cm + 1 ppm, FACTS.md)").NonNegative());
+    v("sigma_v_m", sigma_v_m, Field("m", "constant part, vertical 1-sigma (assumption: twice horizontal)").NonNegative());
+    v("ppm_h", ppm_h, Field("ppm", "distance-dependent horizontal sigma per axis, parts per million").NonNegative());
+    v("ppm_v", ppm_v, Field("ppm", "distance-dependent vertical sigma").NonNegative());
+    v("tau_sec", tau_sec, Field("s", "correlation time of the per-antenna part (assumption)").Positive());
+    v("common_tau_sec", common_tau_sec, Field("s", "correlation time of the ppm (common) part (assumption)").Positive());
+    v("white_variance_fraction", white_variance_fraction, Field("-", "white part of the per-antenna variance").Fraction());
+    v("base_position_W_m", base_position_W_m, Field("m", "reference station position in W (E N U); sets the ppm distance"));
+    v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra error per horizontal axis while float").NonNegative());
+    v("float_sigma_v_m", float_sigma_v_m, Field("m", "extra vertical error while float").NonNegative());
+    v("float_tau_sec", float_tau_sec, Field("s", "correlation time of the float error").Positive());
+    v("single_sigma_h_m", single_sigma_h_m, Field("m", "extra error per horizontal axis while single").NonNegative());
+    v("single_sigma_v_m", single_sigma_v_m, Field("m", "extra vertical error while single").NonNegative());
+    v("single_tau_sec", single_tau_sec, Field("s", "correlation time of the single error").Positive());
+    v("reported_cov_scale", reported_cov_scale, Field("-", "reported sigma / model sigma").Positive());
+    v("status", status, Field("", "state machine; re-fix 3 s after a bridge, 7 s after a tunnel (FACTS.md)"));
+  }
+};
+
+enum class FaultKind : std::uint8_t {
+  kWrongFixClas = 0,      // target antenna "1".."4": whole-wavelength offset, reported as fix
+  kWrongFixBaseline = 1,  // target pair "1-2".."3-4": whole-wavelength offset, reported as fix
+  kClasJumpCommon = 2,    // all CLAS antennas jump by offset_W_m (a correction jump)
+  kDropoutAntenna = 3,    // target antenna: its receiver outputs nothing (CLAS, RTK, its pairs)
+  kDropoutAll = 4,        // no output at all
+  kDropoutPair = 5,       // target pair: no baseline output
+  kStuck = 6,             // target antenna: CLAS repeats its last solution (age grows)
+  kLatency = 7,           // target antenna: CLAS output is latency_sec old
+};
+std::span<const EnumName<FaultKind>> EnumNames(FaultKind);
+
+struct ScheduledFault {
+  FaultKind kind = FaultKind::kWrongFixClas;
+  std::string target = "1";
+  double start_sec = 0.0;
+  double duration_sec = 10.0;
+  double wavelength_m = 0.1903;
+  int cycles = 1;
+  std::array<double, 3> direction_W = {0.0, 0.0, 0.0};
+  std::array<double, 3> offset_W_m = {0.0, 0.0, 0.0};
+  double latency_sec = 0.5;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("kind", kind, Field("", "wrong_fix_clas | wrong_fix_baseline | clas_jump_common | dropout_antenna | "
+                              "dropout_all | dropout_pair | stuck | latency"));
+    v("target", target, Field("", "antenna \"1\"..\"4\" or pair \"1-2\"..\"3-4\" (ignored by *_all / *_common)"));
+    v("start_sec", start_sec, Field("s", "fault start time"));
+    v("duration_sec", duration_sec, Field("s", "fault duration").Positive());
+    v("wavelength_m", wavelength_m, Field("m", "wrong fix: L1 0.1903, L2 0.2442, wide-lane 0.8619").Positive());
+    v("cycles", cycles, Field("-", "wrong fix: whole cycles (non-zero integer)"));
+    v("direction_W", direction_W, Field("-", "wrong fix: direction in W (normalised); zero = random line of sight"));
+    v("offset_W_m", offset_W_m, Field("m", "clas_jump_common: offset E N U"));
+    v("latency_sec", latency_sec, Field("s", "latency: age of the output").Positive());
+  }
+};
+
+// A loss of sky for every antenna: a time window (radius_m = 0) or a zone, a circle in E/N that
+// blocks each antenna while it is inside (a bridge), at any time.
+struct Outage {
+  double start_sec = 0.0;
+  double duration_sec = 0.0;
+  double center_e_m = 0.0;
+  double center_n_m = 0.0;
+  double radius_m = 0.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("start_sec", start_sec, Field("s", "time window start (when radius_m = 0)"));
+    v("duration_sec", duration_sec, Field("s", "time window length (when radius_m = 0)").NonNegative());
+    v("center_e_m", center_e_m, Field("m", "zone centre east (when radius_m > 0)"));
+    v("center_n_m", center_n_m, Field("m", "zone centre north"));
+    v("radius_m", radius_m, Field("m", "zone radius; 0 = time window").NonNegative());
+  }
+};
+
+struct FaultOptions {
+  // Random wrong fixes: probability per fix event; higher within burst_window_sec of a
+  // (re)initialisation (FACTS.md: wrong fixes come mostly in the first ~10 s). Off by default.
+  double clas_wrong_fix_probability = 0.0;
+  double mb_wrong_fix_probability = 0.0;
+  double burst_window_sec = 10.0;
+  double burst_wrong_fix_probability = 0.0;
+  double wrong_fix_mean_duration_sec = 60.0;
+  std::vector<double> wrong_fix_wavelengths_m = {0.1903, 0.2442};
+  std::vector<ScheduledFault> scheduled;
+  std::vector<Outage> outages;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("clas_wrong_fix_probability", clas_wrong_fix_probability, Field("-", "CLAS: probability a fix event is wrong").Fraction());
+    v("mb_wrong_fix_probability", mb_wrong_fix_probability, Field("-", "moving base: probability a fix event is wrong").Fraction());
+    v("burst_window_sec", burst_window_sec, Field("s", "window after (re)initialisation with the burst probability (FACTS.md ~10 s)").NonNegative());
+    v("burst_wrong_fix_probability", burst_wrong_fix_probability, Field("-", "wrong-fix probability of fix events in the window").Fraction());
+    v("wrong_fix_mean_duration_sec", wrong_fix_mean_duration_sec,
+      Field("s", "mean time until the receiver resets a random wrong fix (or the next loss of lock)").Positive());
+    v("wrong_fix_wavelengths_m", wrong_fix_wavelengths_m, Field("m", "wavelengths a random wrong fix picks from (L1, L2)"));
+    v("scheduled", scheduled, Field("", "scheduled faults"));
+    v("outages", outages, Field("", "scheduled losses of sky (time windows or zones)"));
+  }
+};
+
+struct GnssOptions {
+  double rate_hz = 20.0;
+  double noise_scale = 1.0;
+  double reported_sigma_floor_m = 0.001;
+  ClasOptions clas;
+  MovingBaseOptions moving_base;
+  RtkOptions rtk;
+  FaultOptions faults;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("rate_hz", rate_hz, Field("Hz", "epoch rate (paper: 20 Hz)").Range(0.1, 100.0));
+    v("noise_scale", noise_scale,
+      Field("-", "scales every random error; 0 = exact truth: no TTFF, no random episodes or wrong fixes, instant re-fix (scheduled faults, outages and datum offset still apply)")
+          .NonNegative());
+    v("reported_sigma_floor_m", reported_sigma_floor_m, Field("m", "lower bound of every reported sigma (keeps covariances invertible)").Positive());
+    v("clas", clas, Field("", "QZSS CLAS per antenna"));
+    v("moving_base", moving_base, Field("", "moving-base RTK for the six antenna pairs"));
+    v("rtk", rtk, Field("", "reference-station RTK per antenna (comparison)"));
+    v("faults", faults, Field("", "fault injection"));
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// Random blockage and CLAS float-episode parameters of an environment (custom: from `clas`).
+struct EnvironmentParams {
+  double blockage_rate_per_hour;
+  double blockage_mean_sec;
+  double clas_float_episode_rate_per_hour;
+  double clas_float_episode_mean_sec;
+};
+EnvironmentParams ResolveEnvironment(const ClasOptions& clas);
+
+// Parses a target "1".."4" into an antenna index 0..3; -1 if not an antenna.
+int ParseAntennaTarget(const std::string& target);
+// Parses "1-2".."3-4" (either order) into a pair index in kPairs; -1 if not a pair.
+int ParsePairTarget(const std::string& target);
+
+}  // namespace adt::gnss
