@@ -1,1 +1,3 @@
 # tests of bench/eval
+adt_add_test(eval_run_files_test SOURCES run_files_test.cc DEPS adt::eval)
+adt_add_test(eval_metrics_test SOURCES metrics_test.cc DEPS adt::eval)
