@@ -1,0 +1,71 @@
+// EpochEstimator: the paper's per-epoch factor graph (Suzuki et al., ION GNSS+ 2024, Sec.
+// "Factor Graph Optimization") for one method. Unknowns are the four antenna positions of the
+// current epoch; no past epochs enter the cost. Factors, each only if the method uses it:
+//   - absolute position per antenna (CLAS and/or reference-station RTK), status float or fix,
+//     whitened by the reported covariance, robust kernel in sigmas (default Huber 2.8);
+//   - moving-base baseline x_rover - x_base - b_m per pair, status fix only;
+//   - baseline length |x2 - x1| = L12, |x4 - x3| = L34 from the AntennaLayout, sigma from options.
+// From the solution: heading = theta12 = atan2(y2 - y1, x2 - x1); articulation =
+// wrap(theta12 - theta34 - (alpha12 - alpha34)) where alpha are the layout's in-section angles of
+// 1->2 and 3->4 (zero for antennas on the centreline, then exactly the paper's formula); control
+// point = mean over i of (x_i + Rz(psi_section) B_i), B_i = -p_JA(i), psi_section = theta -
+// alpha (the paper's averaging formula, yaw only: exact on level ground). Covariances are
+// propagated to first order from the solution covariance (rho'-weighted Gauss-Newton information).
+//
+// Bad data never crashes and never passes silently: a measurement with a non-finite value, a
+// covariance that is not finite, not symmetric, not positive definite or outside
+// [min_sigma_m, max_sigma_m]^2 is rejected (verdict kRejected) and the epoch is solved without it.
+// Observability: an antenna is estimated only if it has an absolute factor or is joined to one
+// through fixed moving-base baselines; heading needs antennas 1 and 2, articulation and the
+// control point need all four. Anything not determined has its *_valid flag false and value NaN.
+//
+// Usage:
+//   adt::est::EpochEstimator proposed(adt::est::ProposedMethod(), options, layout);
+//   for (const adt::GnssEpoch& epoch : epochs) {
+//     adt::StateEstimate e = proposed.Solve(epoch);
+//     if (e.heading_valid) use(e.heading_rad, e.heading_var_rad2);
+//   }
+// Solve keeps the previous epoch's solution only as an initial guess fallback.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "core/antenna_layout.h"
+#include "core/types.h"
+#include "estimator/epoch_problem.h"
+#include "estimator/estimator_options.h"
+
+namespace adt::est {
+
+class EpochEstimator {
+ public:
+  // `method` and `options` must be valid (IsValid), `layout` too; they are copied.
+  EpochEstimator(const MethodOptions& method, const EstimatorOptions& options, const adt::AntennaLayout& layout);
+
+  adt::StateEstimate Solve(const adt::GnssEpoch& epoch);
+  const std::string& name() const { return method_.name; }
+
+  // The problem Solve would minimise for `epoch` (measurements relative to problem->origin_W)
+  // and its initial guess; verdicts for refused or absent factors are written to *estimate.
+  // Exposed for tests, the benchmark and later robustness defences (gating, re-solves).
+  // Returns false if no antenna is determined.
+  bool BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* problem, StateVector* x0,
+                    adt::StateEstimate* estimate) const;
+  // Fills positions, heading, articulation, control point, covariances and verdicts of *estimate
+  // from the solution x (relative to problem.origin_W).
+  void Evaluate(const EpochProblem& problem, const StateVector& x, adt::StateEstimate* estimate) const;
+
+ private:
+  MethodOptions method_;
+  EstimatorOptions options_;
+  adt::AntennaLayout layout_;
+  std::array<Eigen::Vector3d, kNumAntennas> p_AJ_S_;  // B_i = -p_JA(i), in the section frame
+  double alpha12_rad_ = 0.0;
+  double alpha34_rad_ = 0.0;
+  // Initial-guess fallback: the last epoch's valid antenna positions.
+  std::array<Eigen::Vector3d, kNumAntennas> previous_p_WA_W_{};
+  std::array<bool, kNumAntennas> previous_valid_{};
+};
+
+}  // namespace adt::est

@@ -1,0 +1,123 @@
+// Options of the per-epoch estimator: which factors a method uses, how robust kernels are set,
+// which solver minimises the cost, and when a reported covariance counts as bad data.
+//
+// A method is a named set of factors run on the same epochs as the others. The three named
+// defaults follow the paper: ClasOnlyMethod() ("Only CLAS"), ProposedMethod() (CLAS + moving base
+// + baseline length) and RtkReferenceMethod() (reference-station RTK + moving base + baseline
+// length, the paper's "RTK-GNSS" column).
+//
+// Usage:
+//   adt::est::EstimatorOptions options;              // the three methods, Newton solver
+//   options.solver = adt::est::Solver::kCeres;       // or kTinySolver
+//   std::string why;
+//   if (!options.IsValid(&why)) throw adt::InputError(why);
+//
+// Robust thresholds are in sigmas of the whitened block (STYLE.md 6): for a 3-D block the norm of
+// an inlier residual has median ~1.54 and 95% point ~2.80, so Huber(1.0) would put most inliers
+// in the linear region (FACTS.md: Ceres then stalls). The default 2.8 leaves ~95% of inliers
+// quadratic.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/fields.h"
+
+namespace adt::est {
+
+// Robust kernel rho(s) of the squared whitened norm s of one block; k = threshold in sigmas.
+enum class RobustLoss {
+  kNone,           // rho = s
+  kHuber,          // s <= k^2: s; else 2 k sqrt(s) - k^2
+  kCauchy,         // k^2 log(1 + s / k^2)
+  kGemanMcClure,   // k^2 s / (k^2 + s)      (redescending)
+  kDcs,            // dynamic covariance scaling: s <= k^2: s; else 3 k^2 - 4 k^4 / (k^2 + s)
+};
+std::span<const EnumName<RobustLoss>> EnumNames(RobustLoss);
+
+enum class Solver {
+  kGaussNewton,  // own 12x12 Newton with the exact robust Hessian and a line search (default)
+  kCeres,        // ceres::Solve, Levenberg-Marquardt, dense normal Cholesky, analytic functors
+  kTinySolver,   // ceres::TinySolver on a 12-parameter dense functor
+};
+std::span<const EnumName<Solver>> EnumNames(Solver);
+
+struct MethodOptions {
+  std::string name;                  // e.g. "proposed"; used in files, must be non-empty
+  bool use_clas = false;             // CLAS position factors (status float or fix)
+  bool use_rtk = false;              // reference-station RTK position factors (float or fix)
+  bool use_moving_base = false;      // moving-base baseline factors (status fix only)
+  bool use_baseline_length = false;  // |x2 - x1| = L12 and |x4 - x3| = L34 priors
+  RobustLoss clas_loss = RobustLoss::kHuber;
+  double clas_loss_sigmas = 2.8;     // 95% point of the norm of a 3-D standard normal
+  RobustLoss rtk_loss = RobustLoss::kHuber;
+  double rtk_loss_sigmas = 2.8;
+  RobustLoss moving_base_loss = RobustLoss::kNone;  // the paper: no kernel on moving base
+  double moving_base_loss_sigmas = 2.8;
+  RobustLoss baseline_length_loss = RobustLoss::kNone;
+  double baseline_length_loss_sigmas = 3.0;  // 1-D block: 3 sigma
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("name", name, Field("", "method name used in files and reports"));
+    v("use_clas", use_clas, Field("", "add CLAS position factors (status float or fix)"));
+    v("use_rtk", use_rtk, Field("", "add reference-station RTK position factors (float or fix)"));
+    v("use_moving_base", use_moving_base, Field("", "add moving-base baseline factors (status fix)"));
+    v("use_baseline_length", use_baseline_length, Field("", "add the rigid 1-2 and 3-4 length priors"));
+    v("clas_loss", clas_loss, Field("", "robust kernel on the CLAS blocks"));
+    v("clas_loss_sigmas", clas_loss_sigmas,
+      Field("sigma", "kernel threshold in whitened sigmas (2.8 = 95% of a 3-D block)").Positive());
+    v("rtk_loss", rtk_loss, Field("", "robust kernel on the RTK blocks"));
+    v("rtk_loss_sigmas", rtk_loss_sigmas, Field("sigma", "kernel threshold, whitened sigmas").Positive());
+    v("moving_base_loss", moving_base_loss, Field("", "robust kernel on the moving-base blocks"));
+    v("moving_base_loss_sigmas", moving_base_loss_sigmas,
+      Field("sigma", "kernel threshold, whitened sigmas").Positive());
+    v("baseline_length_loss", baseline_length_loss, Field("", "robust kernel on the length priors"));
+    v("baseline_length_loss_sigmas", baseline_length_loss_sigmas,
+      Field("sigma", "kernel threshold, whitened sigmas (1-D)").Positive());
+  }
+  bool IsValid(std::string* why) const;
+};
+
+MethodOptions ClasOnlyMethod();      // "clas_only": CLAS factors only
+MethodOptions ProposedMethod();      // "proposed": CLAS + moving base + baseline length
+MethodOptions RtkReferenceMethod();  // "rtk_reference": RTK + moving base + baseline length
+
+struct EstimatorOptions {
+  std::vector<MethodOptions> methods = {ClasOnlyMethod(), ProposedMethod(), RtkReferenceMethod()};
+  double baseline_length_sigma_m = 0.01;  // the paper: variance 0.01^2 m^2
+  Solver solver = Solver::kGaussNewton;
+  int max_iterations = 50;
+  // Converged when the largest position update is below this (m) or the gradient is negligible.
+  double step_tolerance_m = 1e-10;
+  double gradient_tolerance = 1e-12;   // on the whitened gradient, max norm
+  // Reported covariances outside these bounds are bad data and the factor is rejected: a sigma
+  // below the floor would let one factor dominate by numerical accident (zero covariances), one
+  // above the ceiling carries no information. Symmetry is checked relative to the largest entry.
+  double min_sigma_m = 1e-4;
+  double max_sigma_m = 1e3;
+  double symmetry_tolerance = 1e-6;
+  // Measurements farther than this from the origin of W are rejected (a corrupted coordinate).
+  double max_abs_coordinate_m = 1e7;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("methods", methods, Field("", "named factor sets, each estimated on every epoch"));
+    v("baseline_length_sigma_m", baseline_length_sigma_m,
+      Field("m", "sigma of the baseline-length priors (paper: 0.01)").Positive());
+    v("solver", solver, Field("", "gauss_newton (own Newton), ceres or tiny_solver"));
+    v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
+    v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
+    v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());
+    v("min_sigma_m", min_sigma_m, Field("m", "smallest accepted reported sigma (else rejected)").Positive());
+    v("max_sigma_m", max_sigma_m, Field("m", "largest accepted reported sigma (else rejected)").Positive());
+    v("symmetry_tolerance", symmetry_tolerance,
+      Field("-", "accepted |C - C^T| relative to max |C|").Positive());
+    v("max_abs_coordinate_m", max_abs_coordinate_m,
+      Field("m", "measurements farther from the origin are rejected").Positive());
+  }
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace adt::est
