@@ -9,6 +9,8 @@
 #include <iostream>
 
 #include "bench/commands.h"
+#include "bench/regress.h"
+#include "bench/sweep.h"
 #include "core/error.h"
 
 namespace {
@@ -58,6 +60,32 @@ int main(int argc, char** argv) {
   CLI::App* plot = app.add_subcommand("plot", "Redraw a run's figures from its CSV files, without rerunning.");
   plot->add_option("results_dir", plot_dir, "A run's results directory")->required();
 
+  adt::bench::SweepArgs sweep_args;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario sweep (all of it, a shard, or single runs).");
+  sweep->add_option("sweep", sweep_args.sweep_file, "Sweep YAML file (see scenarios/sweeps/README.md)")->required();
+  sweep->add_option("--out", sweep_args.out_dir, "Output directory of the sweep (shards may share it)");
+  sweep->add_option("-j,--jobs", sweep_args.jobs, "Runs in parallel on local cores")->check(CLI::PositiveNumber);
+  sweep->add_flag("--count", sweep_args.count_only, "Print the number of runs N and exit");
+  sweep->add_option("--index", sweep_args.indices, "Run only run i (0-based, repeatable)");
+  sweep->add_option("--shard", sweep_args.shard,
+                    "Run shard k/N (runs i with i mod N == k), or 'auto' from SLURM_ARRAY_TASK_ID, "
+                    "JOB_COMPLETION_INDEX, CI_NODE_INDEX or GTEST_SHARD_INDEX");
+  sweep->add_flag("-q,--quiet", sweep_args.quiet, "No progress or summary");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand("merge", "Merge sweep shards into summary.csv, summary.json, summary.md.");
+  merge->add_option("dirs", merge_dirs, "Sweep output directories (one per shard, or one shared)")->required();
+  merge->add_option("--out", merge_out, "Where to write the summary (default: the first directory)");
+
+  adt::bench::RegressArgs regress_args;
+  CLI::App* regress = app.add_subcommand("regress", "Run a regression suite against golden bands; JUnit XML out.");
+  regress->add_option("suite", regress_args.suite_file, "Suite YAML (e.g. scenarios/regress/default.yaml)")->required();
+  regress->add_option("--out", regress_args.out_dir, "Where the suite's runs go (default: results/regress)");
+  regress->add_option("--junit", regress_args.junit_path, "JUnit XML path (default: <out>/junit.xml)");
+  regress->add_flag("--update-golden", regress_args.update_golden, "Rewrite the golden values from this run");
+  regress->add_flag("--bit-exact", regress_args.bit_exact, "Also rerun each case and require identical files");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -80,6 +108,9 @@ int main(int argc, char** argv) {
     if (*schema) return adt::bench::CommandSchema();
     if (*estimate) return adt::bench::CommandEstimate(estimate_args);
     if (*plot) return adt::bench::CommandPlot(plot_dir);
+    if (*sweep) return adt::bench::CommandSweep(sweep_args, &g_interrupted);
+    if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
+    if (*regress) return adt::bench::CommandRegress(regress_args, &g_interrupted);
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

@@ -1,0 +1,556 @@
+#include "bench/sweep.h"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "bench/metric_keys.h"
+#include "bench/pipeline.h"
+#include "bench/progress.h"
+#include "bench/scenario.h"
+#include "bench/yaml_fields.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace adt::bench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kManifestFile = "sweep_manifest.yaml";
+constexpr const char* kErrorFile = "error.txt";
+constexpr const char* kFlatMetricsFile = "metrics.csv";
+
+const std::vector<std::string>& DefaultSummaryMetrics() {
+  static const std::vector<std::string> kKeys = [] {
+    std::vector<std::string> keys;
+    for (const char* m : {"clas_only", "proposed", "rtk_reference"}) {
+      for (const char* q : {"heading_deg.rms", "articulation_deg.rms", "east_m.rms", "north_m.rms", "up_m.rms",
+                            "heading_deg.availability_pct"}) {
+        keys.push_back(std::string("truth.") + m + "." + q);
+      }
+    }
+    return keys;
+  }();
+  return kKeys;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A YAML scalar or flow value as text that ParseYamlText reads back to the same node.
+std::string NodeText(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+void CheckKeys(const YamlSource& src, const YAML::Node& map, const std::string& path,
+               const std::vector<std::string>& known) {
+  if (!map.IsMap()) ThrowAt(src, map, path.empty() ? "(document)" : path, "expected a map of keys");
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    bool ok = false;
+    for (const auto& k : known) ok = ok || k == key;
+    if (!ok) ThrowUnknownKey(src, it->first, path, key, known);
+  }
+}
+
+std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node& node, const std::string& path,
+                                         const std::string& key) {
+  std::vector<std::string> values;
+  const int kinds = (node["values"] ? 1 : 0) + (node["range"] ? 1 : 0) + (node["draw"] ? 1 : 0);
+  if (kinds != 1) ThrowAt(src, node, path, "give exactly one of values, range or draw");
+  if (const YAML::Node list = node["values"]) {
+    if (!list.IsSequence() || list.size() == 0) ThrowAt(src, list, path + ".values", "expected a non-empty list");
+    for (const auto& v : list) values.push_back(NodeText(v));
+  } else if (const YAML::Node range = node["range"]) {
+    CheckKeys(src, range, path + ".range", {"start", "stop", "step"});
+    const double start = ParseDouble(src, range["start"], path + ".range.start");
+    const double stop = ParseDouble(src, range["stop"], path + ".range.stop");
+    const double step = ParseDouble(src, range["step"], path + ".range.step");
+    if (!(step > 0) || stop < start) ThrowAt(src, range, path + ".range", "needs step > 0 and stop >= start");
+    const double n = std::floor((stop - start) / step + 1e-9) + 1;
+    if (n > 100000) ThrowAt(src, range, path + ".range", "expands to more than 100000 values");
+    for (int i = 0; i < static_cast<int>(n); ++i) values.push_back(FormatDouble(start + i * step));
+  } else {
+    const YAML::Node draw = node["draw"];
+    CheckKeys(src, draw, path + ".draw", {"distribution", "min", "max", "mean", "std", "count", "seed"});
+    const std::string dist = ParseString(src, draw["distribution"], path + ".draw.distribution");
+    const std::int64_t count = ParseInt(src, draw["count"], path + ".draw.count");
+    if (count < 1 || count > 100000) ThrowAt(src, draw["count"], path + ".draw.count", "must be in [1, 100000]");
+    const std::uint64_t seed = draw["seed"] ? ParseUint64(src, draw["seed"], path + ".draw.seed") : 1;
+    RandomStream rng(seed, "sweep/draw/" + key);
+    for (std::int64_t i = 0; i < count; ++i) {
+      double x = 0.0;
+      if (dist == "uniform" || dist == "log_uniform") {
+        const double lo = ParseDouble(src, draw["min"], path + ".draw.min");
+        const double hi = ParseDouble(src, draw["max"], path + ".draw.max");
+        if (!(hi > lo) || (dist == "log_uniform" && !(lo > 0))) {
+          ThrowAt(src, draw, path + ".draw", "needs max > min (and min > 0 for log_uniform)");
+        }
+        x = dist == "uniform" ? rng.Uniform(lo, hi) : std::exp(rng.Uniform(std::log(lo), std::log(hi)));
+      } else if (dist == "normal") {
+        const double mean = ParseDouble(src, draw["mean"], path + ".draw.mean");
+        const double sd = ParseDouble(src, draw["std"], path + ".draw.std");
+        if (!(sd >= 0)) ThrowAt(src, draw["std"], path + ".draw.std", "must be >= 0");
+        x = rng.Normal(mean, sd);
+      } else {
+        ThrowAt(src, draw["distribution"], path + ".draw.distribution",
+                "unknown distribution '" + dist + "'; expected one of: uniform, log_uniform, normal");
+      }
+      values.push_back(FormatDouble(x));
+    }
+  }
+  return values;
+}
+
+// Flattens a nested `set:` map into "a.b=value" overrides.
+void FlattenSet(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
+    if (it->second.IsMap()) {
+      FlattenSet(it->second, key, out);
+    } else {
+      out->push_back(key + "=" + NodeText(it->second));
+    }
+  }
+}
+
+std::string ManifestYaml(const Sweep& sweep) {
+  std::ostringstream os;
+  os << "# Expansion of the sweep; identical in every shard of the same sweep.\n";
+  os << "name: " << QuoteYamlString(sweep.name) << "\n";
+  os << "base: " << QuoteYamlString(sweep.base_path) << "\n";
+  os << "seed: " << sweep.seed << "\nrepetitions: " << sweep.repetitions << "\n";
+  os << "parameters: [";
+  for (std::size_t p = 0; p < sweep.parameters.size(); ++p) os << (p ? ", " : "") << QuoteYamlString(sweep.parameters[p].key);
+  os << "]\nmetrics: [";
+  for (std::size_t m = 0; m < sweep.metrics.size(); ++m) os << (m ? ", " : "") << QuoteYamlString(sweep.metrics[m]);
+  os << "]\nruns:\n";
+  for (const auto& run : sweep.runs) {
+    os << "  - {index: " << run.index << ", seed: " << run.seed << ", values: [";
+    for (std::size_t a = 0; a < run.assignments.size(); ++a) {
+      os << (a ? ", " : "") << QuoteYamlString(run.assignments[a].second);
+    }
+    os << "]}\n";
+  }
+  return os.str();
+}
+
+bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash) {
+  const fs::path marker = run_dir / kRunMarkerFile;
+  if (!fs::exists(marker)) return false;
+  return ReadText(marker.string()).find("\"scenario_hash\": \"" + scenario_hash + "\"") != std::string::npos;
+}
+
+// Executes one run in this (child) process. Returns the exit status for _exit.
+int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::atomic<bool>* cancel) {
+  try {
+    RunConfig config;
+    config.out_dir = run_dir.string();
+    config.cancel = cancel;
+    const RunResult r = RunScenario(scenario, config);
+    CsvWriter flat((run_dir / kFlatMetricsFile).string(), {"key", "value"});
+    for (const auto& [k, v] : FlattenMetrics(r.metrics)) flat.TextRow({k, FormatDouble(v)});
+    flat.Commit();
+    return 0;
+  } catch (const std::exception& e) {
+    try {
+      WriteFileAtomic((run_dir / kErrorFile).string(), std::string(e.what()) + "\n");
+    } catch (...) {
+    }
+    return 1;
+  }
+}
+
+}  // namespace
+
+std::uint64_t SweepRunSeed(std::uint64_t base_seed, std::size_t index) {
+  return Mix64(Mix64(base_seed) ^ (0x5eedULL + static_cast<std::uint64_t>(index)));
+}
+
+std::string RunDirName(std::size_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "run-%06zu", index);
+  return buf;
+}
+
+Sweep LoadSweepFile(const std::string& path) {
+  const YamlSource src{path};
+  const YAML::Node root = ParseYamlFile(path);
+  CheckKeys(src, root, "", {"name", "base", "seed", "repetitions", "set", "parameters", "metrics"});
+  Sweep sweep;
+  sweep.file = path;
+  sweep.name = root["name"] ? ParseString(src, root["name"], "name") : fs::path(path).stem().string();
+  if (!root["base"]) ThrowAt(src, root, "base", "missing: the base scenario file");
+  const fs::path base = ParseString(src, root["base"], "base");
+  sweep.base_path = (base.is_absolute() ? base : fs::path(path).parent_path() / base).lexically_normal().string();
+  if (root["seed"]) sweep.seed = ParseUint64(src, root["seed"], "seed");
+  if (root["repetitions"]) {
+    const std::int64_t r = ParseInt(src, root["repetitions"], "repetitions");
+    if (r < 1 || r > 100000) ThrowAt(src, root["repetitions"], "repetitions", "must be in [1, 100000]");
+    sweep.repetitions = static_cast<int>(r);
+  }
+  if (const YAML::Node set = root["set"]) {
+    if (!set.IsMap()) ThrowAt(src, set, "set", "expected a map of scenario keys");
+    FlattenSet(set, "", &sweep.fixed);
+  }
+  if (const YAML::Node params = root["parameters"]) {
+    if (!params.IsSequence()) ThrowAt(src, params, "parameters", "expected a list");
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const std::string p = JoinIndex("parameters", i);
+      CheckKeys(src, params[i], p, {"key", "values", "range", "draw"});
+      SweepParameter param;
+      param.key = ParseString(src, params[i]["key"], p + ".key");
+      param.values = ExpandParameter(src, params[i], p, param.key);
+      sweep.parameters.push_back(std::move(param));
+    }
+  }
+  if (const YAML::Node metrics = root["metrics"]) {
+    if (!metrics.IsSequence()) ThrowAt(src, metrics, "metrics", "expected a list of metric keys");
+    for (std::size_t i = 0; i < metrics.size(); ++i) sweep.metrics.push_back(ParseString(src, metrics[i], JoinIndex("metrics", i)));
+  } else {
+    sweep.metrics = DefaultSummaryMetrics();
+  }
+  // Expansion: row-major over parameters (first slowest), repetitions innermost.
+  std::size_t combinations = 1;
+  for (const auto& p : sweep.parameters) {
+    combinations *= p.values.size();
+    if (combinations > 1000000) ThrowAt(src, root["parameters"], "parameters", "expands to more than 1e6 runs");
+  }
+  const std::size_t total = combinations * static_cast<std::size_t>(sweep.repetitions);
+  for (std::size_t i = 0; i < total; ++i) {
+    SweepRun run;
+    run.index = i;
+    run.seed = SweepRunSeed(sweep.seed, i);
+    std::size_t c = i / static_cast<std::size_t>(sweep.repetitions);
+    for (std::size_t p = sweep.parameters.size(); p-- > 0;) {
+      const auto& values = sweep.parameters[p].values;
+      run.assignments.insert(run.assignments.begin(), {sweep.parameters[p].key, values[c % values.size()]});
+      c /= values.size();
+    }
+    sweep.runs.push_back(std::move(run));
+  }
+  return sweep;
+}
+
+std::vector<std::string> RunOverrides(const Sweep& sweep, const SweepRun& run) {
+  std::vector<std::string> overrides = sweep.fixed;
+  for (const auto& [key, value] : run.assignments) overrides.push_back(key + "=" + value);
+  overrides.push_back("seed=" + std::to_string(run.seed));
+  overrides.push_back("name=" + RunDirName(run.index));
+  return overrides;
+}
+
+Shard ParseShard(const std::string& text) {
+  auto number = [&](const char* value, const char* what) -> long long {
+    char* end = nullptr;
+    const long long v = std::strtoll(value, &end, 10);
+    if (value[0] == '\0' || *end != '\0' || v < 0) {
+      throw InputError(std::string("--shard: ") + what + " is not a non-negative integer: '" + value + "'");
+    }
+    return v;
+  };
+  Shard shard;
+  if (text.empty()) return shard;
+  if (text == "auto") {
+    struct Convention {
+      const char* index;
+      const char* count;
+      int base;
+    };
+    const Convention conventions[] = {{"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", 0},
+                                      {"JOB_COMPLETION_INDEX", "ADT_SHARD_COUNT", 0},
+                                      {"CI_NODE_INDEX", "CI_NODE_TOTAL", 1},
+                                      {"GTEST_SHARD_INDEX", "GTEST_TOTAL_SHARDS", 0}};
+    for (const auto& c : conventions) {
+      const char* index = std::getenv(c.index);
+      if (index == nullptr) continue;
+      const char* count = std::getenv(c.count);
+      if (count == nullptr) {
+        throw InputError(std::string("--shard auto: ") + c.index + " is set but " + c.count + " is not");
+      }
+      const long long k = number(index, c.index) - c.base;
+      const long long n = number(count, c.count);
+      if (n < 1 || k < 0 || k >= n) {
+        throw InputError(std::string("--shard auto: ") + c.index + "=" + index + " is outside " + c.count + "=" + count);
+      }
+      shard.index = static_cast<std::size_t>(k);
+      shard.count = static_cast<std::size_t>(n);
+      return shard;
+    }
+    throw InputError(
+        "--shard auto: no scheduler index found (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX, CI_NODE_INDEX, "
+        "GTEST_SHARD_INDEX)");
+  }
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw InputError("--shard: expected k/N or auto, got '" + text + "'");
+  const long long k = number(text.substr(0, slash).c_str(), "k");
+  const long long n = number(text.substr(slash + 1).c_str(), "N");
+  if (n < 1 || k >= n) throw InputError("--shard: need 0 <= k < N, got '" + text + "'");
+  shard.index = static_cast<std::size_t>(k);
+  shard.count = static_cast<std::size_t>(n);
+  return shard;
+}
+
+SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
+  const Sweep sweep = LoadSweepFile(args.sweep_file);
+  const Shard shard = ParseShard(args.shard);
+  std::vector<std::size_t> selected;
+  if (!args.indices.empty()) {
+    for (std::size_t i : args.indices) {
+      if (i >= sweep.runs.size()) {
+        throw InputError("--index " + std::to_string(i) + " is outside the sweep's " +
+                         std::to_string(sweep.runs.size()) + " runs");
+      }
+      selected.push_back(i);
+    }
+  } else {
+    for (std::size_t i = shard.index; i < sweep.runs.size(); i += shard.count) selected.push_back(i);
+  }
+  // Every run's scenario is loaded up front: a bad parameter combination is recorded as that run's
+  // failure, while an unreadable base scenario stops the sweep before any work.
+  LoadScenarioFile(sweep.base_path, sweep.fixed);
+
+  const fs::path out(args.out_dir);
+  PrepareOutputDirectory(args.out_dir);
+  WriteFileAtomic((out / kManifestFile).string(), ManifestYaml(sweep));
+
+  SweepOutcome outcome;
+  outcome.selected = selected.size();
+  std::map<pid_t, std::size_t> children;
+  Progress progress(sweep.name, !args.quiet && Progress::StderrIsTerminal(), 0.5, 0.0);
+  std::size_t done = 0;
+  const auto started = std::chrono::steady_clock::now();
+  auto report = [&] {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double per_min = elapsed > 0 ? 60.0 * static_cast<double>(outcome.succeeded + outcome.failed) / elapsed : 0;
+    char detail[96];
+    std::snprintf(detail, sizeof(detail), "%zu/%zu runs, %.1f runs/min", done, selected.size(), per_min);
+    progress.Update(static_cast<double>(done), static_cast<double>(selected.size()), detail);
+  };
+  auto reap = [&](bool block) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
+    if (pid <= 0) return false;
+    const std::size_t index = children[pid];
+    children.erase(pid);
+    ++done;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      ++outcome.succeeded;
+    } else {
+      ++outcome.failed;
+      const fs::path err = out / "runs" / RunDirName(index) / kErrorFile;
+      if (!fs::exists(err)) {
+        const std::string why = WIFSIGNALED(status) ? "run crashed with signal " + std::to_string(WTERMSIG(status))
+                                                    : "run failed with exit status " + std::to_string(WEXITSTATUS(status));
+        WriteFileAtomic(err.string(), why + "\n");
+      }
+    }
+    report();
+    return true;
+  };
+
+  const int jobs = std::max(1, args.jobs);
+  for (std::size_t i : selected) {
+    if (cancel != nullptr && cancel->load()) {
+      outcome.interrupted = true;
+      break;
+    }
+    const SweepRun& run = sweep.runs[i];
+    const fs::path run_dir = out / "runs" / RunDirName(i);
+    Scenario scenario;
+    try {
+      scenario = LoadScenarioFile(sweep.base_path, RunOverrides(sweep, run));
+    } catch (const InputError& e) {
+      fs::create_directories(run_dir);
+      WriteFileAtomic((run_dir / kErrorFile).string(), std::string(e.what()) + "\n");
+      ++outcome.failed;
+      ++done;
+      continue;
+    }
+    if (RunIsFinished(run_dir, HashText(ResolvedScenarioYaml(scenario)))) {
+      ++outcome.skipped;
+      ++done;
+      continue;
+    }
+    std::error_code ec;
+    fs::remove(run_dir / kErrorFile, ec);
+    while (static_cast<int>(children.size()) >= jobs) reap(true);
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) throw RunError("cannot start a run process (fork failed)");
+    if (pid == 0) {
+      // Child: SIGINT from the terminal reaches it too; it stops its run, leaving no run.json.
+      _exit(ExecuteRun(scenario, run_dir, cancel));
+    }
+    children[pid] = i;
+  }
+  while (!children.empty()) reap(true);
+  progress.Finish();
+  if (cancel != nullptr && cancel->load()) outcome.interrupted = true;
+  return outcome;
+}
+
+int CommandSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
+  if (args.count_only) {
+    std::cout << LoadSweepFile(args.sweep_file).runs.size() << "\n";
+    return 0;
+  }
+  if (args.out_dir.empty()) throw InputError("sweep: --out DIR is required");
+  const SweepOutcome o = RunSweep(args, cancel);
+  if (!args.quiet) {
+    std::cout << "sweep: " << o.selected << " runs selected, " << o.succeeded << " finished, " << o.skipped
+              << " already done, " << o.failed << " failed" << (o.interrupted ? " (interrupted)" : "") << "\n";
+  }
+  if (o.interrupted) return 1;
+  return o.failed > 0 ? 1 : 0;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Merge
+
+namespace {
+
+struct MergedRun {
+  std::string status = "missing";  // ok | failed | missing
+  std::string error;
+  FlatMetrics metrics;
+};
+
+FlatMetrics ReadFlatMetrics(const std::string& path) {
+  const CsvTable t = CsvTable::Read(path);
+  const std::size_t k = t.Column("key");
+  const std::size_t v = t.Column("value");
+  FlatMetrics out;
+  for (std::size_t r = 0; r < t.rows(); ++r) out.emplace_back(t.Text(r, k), t.Number(r, v));
+  return out;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double x) { return std::isfinite(x) ? FormatDouble(x) : "null"; }
+
+}  // namespace
+
+int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge: give at least one sweep output directory");
+  std::string manifest_text;
+  for (const auto& d : dirs) {
+    const fs::path m = fs::path(d) / kManifestFile;
+    if (!fs::exists(m)) throw InputError("merge: '" + d + "' has no " + kManifestFile + " (not a sweep output)");
+    const std::string text = ReadText(m.string());
+    if (manifest_text.empty()) {
+      manifest_text = text;
+    } else if (text != manifest_text) {
+      throw InputError("merge: '" + d + "' holds a different sweep than '" + dirs[0] + "'");
+    }
+  }
+  const YamlSource src{(fs::path(dirs[0]) / kManifestFile).string()};
+  const YAML::Node manifest = ParseYamlText(manifest_text, src);
+  std::vector<std::string> params;
+  for (const auto& p : manifest["parameters"]) params.push_back(p.Scalar());
+  std::vector<std::string> metric_keys;
+  for (const auto& m : manifest["metrics"]) metric_keys.push_back(m.Scalar());
+  const YAML::Node runs = manifest["runs"];
+
+  std::vector<MergedRun> merged(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    for (const auto& d : dirs) {
+      const fs::path run_dir = fs::path(d) / "runs" / RunDirName(i);
+      if (fs::exists(run_dir / kRunMarkerFile) && fs::exists(run_dir / kFlatMetricsFile)) {
+        merged[i].status = "ok";
+        merged[i].metrics = ReadFlatMetrics((run_dir / kFlatMetricsFile).string());
+        break;
+      }
+      if (fs::exists(run_dir / kErrorFile)) {
+        merged[i].status = "failed";
+        merged[i].error = ReadText((run_dir / kErrorFile).string());
+        while (!merged[i].error.empty() && merged[i].error.back() == '\n') merged[i].error.pop_back();
+      }
+    }
+  }
+
+  PrepareOutputDirectory(out_dir);
+  const fs::path out(out_dir);
+  std::vector<std::string> header = {"index", "seed", "status"};
+  for (const auto& p : params) header.push_back(p);
+  for (const auto& m : metric_keys) header.push_back(m);
+  CsvWriter csv((out / "summary.csv").string(), header);
+  std::ostringstream json;
+  std::ostringstream md;
+  json << "{\n  \"sweep\": " << JsonString(manifest["name"].Scalar()) << ",\n  \"runs\": [\n";
+  md << "# Sweep " << manifest["name"].Scalar() << "\n\n" << runs.size() << " runs.\n\n| index | status |";
+  for (const auto& p : params) md << " " << p << " |";
+  for (const auto& m : metric_keys) md << " " << m << " |";
+  md << "\n|---|---|";
+  for (std::size_t c = 0; c < params.size() + metric_keys.size(); ++c) md << "---|";
+  md << "\n";
+  std::size_t ok = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const YAML::Node run = runs[i];
+    std::vector<std::string> cells = {run["index"].Scalar(), run["seed"].Scalar(), merged[i].status};
+    json << "    {\"index\": " << run["index"].Scalar() << ", \"seed\": " << run["seed"].Scalar()
+         << ", \"status\": " << JsonString(merged[i].status);
+    if (!merged[i].error.empty()) json << ", \"error\": " << JsonString(merged[i].error);
+    md << "| " << i << " | " << merged[i].status << " |";
+    json << ", \"parameters\": {";
+    for (std::size_t p = 0; p < params.size(); ++p) {
+      const std::string value = run["values"][p].Scalar();
+      cells.push_back(value);
+      json << (p ? ", " : "") << JsonString(params[p]) << ": " << JsonString(value);
+      md << " " << value << " |";
+    }
+    json << "}, \"metrics\": {";
+    for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+      double value = std::nan("");
+      FindMetric(merged[i].metrics, metric_keys[m], &value);
+      cells.push_back(FormatDouble(value));
+      json << (m ? ", " : "") << JsonString(metric_keys[m]) << ": " << JsonNumber(value);
+      char buf[32];
+      std::snprintf(buf, sizeof(buf), "%.4g", value);
+      md << " " << (std::isfinite(value) ? buf : "n/a") << " |";
+    }
+    json << "}}" << (i + 1 < runs.size() ? "," : "") << "\n";
+    md << "\n";
+    csv.TextRow(cells);
+    ok += merged[i].status == "ok";
+  }
+  json << "  ]\n}\n";
+  csv.Commit();
+  WriteFileAtomic((out / "summary.json").string(), json.str());
+  WriteFileAtomic((out / "summary.md").string(), md.str());
+  std::cout << "merged " << runs.size() << " runs (" << ok << " ok, " << (runs.size() - ok)
+            << " failed or missing) into " << out_dir << "\n";
+  return ok == runs.size() ? 0 : 1;
+}
+
+}  // namespace adt::bench
