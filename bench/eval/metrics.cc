@@ -17,6 +17,9 @@ constexpr double kTimeToleranceSec = 1e-6;
 QuantityMetrics MakeQuantity(const std::vector<double>& values, std::size_t epochs) {
   QuantityMetrics q;
   q.stats = ComputeStats(values);
+  std::vector<double> magnitudes(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) magnitudes[i] = std::abs(values[i]);
+  q.p95_abs = Percentile(std::move(magnitudes), 0.95);
   q.epochs = epochs;
   q.availability_pct = epochs > 0 ? 100.0 * static_cast<double>(values.size()) / static_cast<double>(epochs) : 0.0;
   return q;

@@ -45,7 +45,8 @@ inline constexpr double kChiSquare95Dof3 = 7.8147279032511765;
 
 // Statistics of one error quantity.
 struct QuantityMetrics {
-  SampleStats stats;               // of the errors at the epochs where the quantity was valid
+  SampleStats stats;               // of the signed errors at the epochs where the quantity was valid
+  double p95_abs = 0.0;            // 95th percentile of |error| (what "95% of the time within" means)
   std::size_t epochs = 0;          // epochs seen
   double availability_pct = 0.0;   // 100 * stats.count / epochs (0 if no epochs)
 };

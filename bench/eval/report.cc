@@ -64,7 +64,7 @@ std::string RenderMarkdown(const Table& t) {
   };
   std::string out = "### " + t.title + "\n\n" + line(t.header) + "|";
   for (std::size_t c = 0; c < t.header.size(); ++c) {
-    out += c == 0 ? ' ' + std::string(width[c], '-') + " |" : ' ' + std::string(width[c] - 1, '-') + ":|";
+    out += c == 0 ? ' ' + std::string(width[c], '-') + " |" : ' ' + std::string(width[c] - 1, '-') + ": |";
   }
   out += '\n';
   for (const auto& r : t.rows) out += line(r);
@@ -127,7 +127,7 @@ Table PaperLayoutTable(const std::vector<MethodMetrics>& list, PaperTable table,
 Table CompactTable(const std::vector<MethodMetrics>& list) {
   Table t;
   t.title = "Availability, 95th percentile, max |error| and NEES (against truth)";
-  t.header = {"Method", "Quantity", "avail %", "p95", "max", "NEES mean", "NEES dof", "in 95% bound %"};
+  t.header = {"Method", "Quantity", "avail %", "p95 |err|", "max |err|", "NEES mean", "NEES dof", "in 95% bound %"};
   struct Row {
     const char* name;
     const QuantityMetrics MethodMetrics::*q;
@@ -148,7 +148,7 @@ Table CompactTable(const std::vector<MethodMetrics>& list) {
       const QuantityMetrics& q = m.*(r.q);
       const bool have = q.stats.count > 0;
       std::vector<std::string> cells = {m.method, r.name, Fixed(q.availability_pct, 1),
-                                        have ? Fixed(r.scale * q.stats.p95, 3) : "n/a",
+                                        have ? Fixed(r.scale * q.p95_abs, 3) : "n/a",
                                         have ? Fixed(r.scale * q.stats.max_abs, 3) : "n/a"};
       if (r.nees != nullptr && (m.*(r.nees)).count > 0) {
         const NeesMetrics& n = m.*(r.nees);
@@ -268,6 +268,7 @@ void WriteQuantity(JsonWriter& j, std::string_view key, const QuantityMetrics& q
   j.Number("rms", q.stats.rms);
   j.Number("p50", q.stats.p50);
   j.Number("p95", q.stats.p95);
+  j.Number("p95_abs", q.p95_abs);
   j.Number("max_abs", q.stats.max_abs);
   j.EndObject();
 }

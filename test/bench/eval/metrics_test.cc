@@ -57,6 +57,10 @@ TEST(Metrics, HandComputedSequence) {
   EXPECT_NEAR(p.heading_deg.stats.p50, 2.5, 1e-9);
   EXPECT_NEAR(p.heading_deg.stats.p95, 3.85, 1e-9);
   EXPECT_NEAR(p.heading_deg.stats.max_abs, 4.0, 1e-9);
+  EXPECT_NEAR(p.heading_deg.p95_abs, 3.85, 1e-9);
+  // |articulation error| = 2, 0, 0, 2: sorted 0, 0, 2, 2, p95 = 2 (signed: -2, 0, 0, 2 gives 0 + 0.85 * 2 = 1.7).
+  EXPECT_NEAR(p.articulation_deg.p95_abs, 2.0, 1e-9);
+  EXPECT_NEAR(p.articulation_deg.stats.p95, 1.7, 1e-9);
   EXPECT_NEAR(p.articulation_deg.stats.mean, 0.0, 1e-9);
   EXPECT_NEAR(p.articulation_deg.stats.rms, 2.0 / std::sqrt(2.0), 1e-9);  // sqrt(8 / 4)
   EXPECT_NEAR(p.articulation_deg.stats.max_abs, 2.0, 1e-9);
