@@ -127,7 +127,7 @@ Table PaperLayoutTable(const std::vector<MethodMetrics>& list, PaperTable table,
 Table CompactTable(const std::vector<MethodMetrics>& list) {
   Table t;
   t.title = "Availability, 95th percentile, max |error| and NEES (against truth)";
-  t.header = {"Method", "Quantity", "avail %", "p95 |err|", "max |err|", "NEES mean", "NEES dof", "in 95% bound %"};
+  t.header = {"Method", "Quantity", "avail %", "p95 abs", "max abs", "NEES mean", "NEES dof", "in 95% bound %"};
   struct Row {
     const char* name;
     const QuantityMetrics MethodMetrics::*q;
