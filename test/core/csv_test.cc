@@ -1,0 +1,161 @@
+#include "core/csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/rng.h"
+
+namespace adt {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("adt_core_csv_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+double ReadBack(const std::string& text) {
+  const CsvTable t = CsvTable::Parse("x\n" + text + "\n", "mem");
+  return t.Number(0, 0);
+}
+
+TEST(Csv, FormatDoubleRoundTripsBitExact) {
+  for (double x : {0.0, -0.0, 1.0, 0.1, 1.0 / 3.0, -2.5e-300, 1.7976931348623157e308, 2.2250738585072014e-308,
+                   123456789.123456789}) {
+    EXPECT_TRUE(SameBits(ReadBack(FormatDouble(x)), x)) << FormatDouble(x);
+  }
+  RandomStream rng(3, "csv");
+  for (int i = 0; i < 20000; ++i) {
+    std::uint64_t bits = rng.NextU64();
+    double x;
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isfinite(x)) continue;
+    if (std::fpclassify(x) == FP_SUBNORMAL) continue;  // see SubnormalsRoundTrip
+    ASSERT_TRUE(SameBits(ReadBack(FormatDouble(x)), x)) << FormatDouble(x);
+  }
+  EXPECT_TRUE(std::isnan(ReadBack("nan")));
+  EXPECT_EQ(ReadBack("inf"), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ReadBack("-inf"), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ReadBack("+2.5"), 2.5);
+}
+
+TEST(Csv, SubnormalsRoundTrip) {
+  for (double x : {std::numeric_limits<double>::denorm_min(), 4.9406564584124654e-320, -1e-310}) {
+    std::string text = FormatDouble(x);
+    double back = 0.0;
+    try {
+      back = ReadBack(text);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << "subnormal " << text << " does not read back: " << e.what();
+      continue;
+    }
+    EXPECT_TRUE(SameBits(back, x)) << text;
+  }
+}
+
+TEST(Csv, WriterAndTableRoundTrip) {
+  const std::string path = TempDir("roundtrip") + "/t.csv";
+  {
+    CsvWriter w(path, {"t_sec", "status", "x_m"});
+    w.TextRow({FormatDouble(0.05), "fix", FormatDouble(-1.0 / 7.0)});
+    w.Row({0.1, 2.0, 1e-17});
+    w.Commit();
+  }
+  EXPECT_EQ(Slurp(path), "t_sec,status,x_m\n0.05,fix,-0.14285714285714285\n0.1,2,1e-17\n");
+  const CsvTable t = CsvTable::Read(path);
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.Text(0, t.Column("status")), "fix");
+  EXPECT_EQ(t.Number(0, t.Column("x_m")), -1.0 / 7.0);
+  EXPECT_EQ(t.Number(1, 2), 1e-17);
+  EXPECT_EQ(t.LineOf(1), 3u);
+}
+
+TEST(Csv, AtomicFileLeavesNothingWithoutCommit) {
+  const std::string dir = TempDir("atomic");
+  {
+    AtomicFile f(dir + "/out.txt");
+    f.Write("half a run");
+    EXPECT_TRUE(fs::exists(dir + "/out.txt.tmp"));
+    EXPECT_FALSE(fs::exists(dir + "/out.txt"));
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+  {
+    AtomicFile f(dir + "/out.txt");
+    f.Write("whole");
+    f.Commit();
+  }
+  EXPECT_EQ(Slurp(dir + "/out.txt"), "whole");
+  EXPECT_FALSE(fs::exists(dir + "/out.txt.tmp"));
+  // A committed file is replaced only by a later commit.
+  {
+    AtomicFile f(dir + "/out.txt");
+    f.Write("interrupted");
+  }
+  EXPECT_EQ(Slurp(dir + "/out.txt"), "whole");
+  WriteFileAtomic(dir + "/other.txt", "abc");
+  EXPECT_EQ(Slurp(dir + "/other.txt"), "abc");
+  EXPECT_THROW(AtomicFile(dir + "/no/such/dir/x"), RunError);
+}
+
+std::string ParseError(const std::string& text) {
+  try {
+    CsvTable::Parse(text, "f.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Csv, TableErrorsNameFileLineAndColumn) {
+  EXPECT_EQ(ParseError("a,b\n1,2\n3\n"), "f.csv:3: expected 2 cells, got 1");
+  EXPECT_EQ(ParseError("# comment\n\na,b\n1,2,3\n"), "f.csv:4: expected 2 cells, got 3");
+  EXPECT_EQ(ParseError(""), "f.csv: empty file, expected a header line");
+  EXPECT_EQ(ParseError("a,a\n"), "f.csv:1: duplicate column 'a'");
+  EXPECT_EQ(ParseError("a,,b\n"), "f.csv:1: empty column name in the header");
+  const CsvTable t = CsvTable::Parse("# c\na, b\r\n1 ,x\r\n\n2,1e\n", "f.csv");
+  EXPECT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.LineOf(0), 3u);
+  EXPECT_EQ(t.LineOf(1), 5u);
+  EXPECT_EQ(t.Number(0, t.Column("a")), 1.0);  // cells are trimmed
+  try {
+    t.Number(0, t.Column("b"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.csv:3: column 'b': 'x' is not a number");
+  }
+  try {
+    t.Number(1, 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.csv:5: column 'b': '1e' is not a number");
+  }
+  try {
+    t.Column("c");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "f.csv: missing column 'c'");
+  }
+  EXPECT_THROW(CsvTable::Read(TempDir("missing") + "/absent.csv"), InputError);
+}
+
+}  // namespace
+}  // namespace adt

@@ -1,0 +1,67 @@
+#include "core/stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace adt {
+namespace {
+
+TEST(Stats, HandComputedSequence) {
+  // 4, 1, 3, 2 (unsorted): mean 2.5, sample std sqrt(5/3), rms sqrt(30/4), median 2.5,
+  // p95 at h = 0.95 * 3 = 2.85: 3 + 0.85 * (4 - 3) = 3.85.
+  const std::vector<double> v = {4, 1, 3, 2};
+  const SampleStats s = ComputeStats(v);
+  EXPECT_EQ(s.count, 4u);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(5.0 / 3.0));
+  EXPECT_DOUBLE_EQ(s.rms, std::sqrt(7.5));
+  EXPECT_DOUBLE_EQ(s.p50, 2.5);
+  EXPECT_DOUBLE_EQ(s.p95, 3.85);
+  EXPECT_DOUBLE_EQ(s.max_abs, 4.0);
+}
+
+TEST(Stats, MaxAbsSeesNegativeValues) {
+  const std::vector<double> v = {-5, 1};
+  const SampleStats s = ComputeStats(v);
+  EXPECT_DOUBLE_EQ(s.max_abs, 5.0);
+  EXPECT_DOUBLE_EQ(s.mean, -2.0);
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(18.0));  // deviations 3, 3 over n - 1 = 1
+  EXPECT_DOUBLE_EQ(s.p50, -2.0);
+}
+
+TEST(Stats, EmptyAndSingle) {
+  const SampleStats empty = ComputeStats(std::vector<double>{});
+  EXPECT_EQ(empty.count, 0u);
+  EXPECT_EQ(empty.rms, 0.0);
+  const SampleStats one = ComputeStats(std::vector<double>{-0.25});
+  EXPECT_EQ(one.count, 1u);
+  EXPECT_EQ(one.std, 0.0);
+  EXPECT_EQ(one.p95, -0.25);
+  EXPECT_EQ(one.rms, 0.25);
+}
+
+TEST(Stats, PercentileInterpolatesBetweenOrderStatistics) {
+  const std::vector<double> v = {10, 0, 30, 20, 40};  // sorted 0..40 in steps of 10
+  EXPECT_DOUBLE_EQ(Percentile(v, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(Percentile(v, 1.0), 40.0);
+  EXPECT_DOUBLE_EQ(Percentile(v, 0.5), 20.0);
+  EXPECT_DOUBLE_EQ(Percentile(v, 0.1), 4.0);   // h = 0.4
+  EXPECT_DOUBLE_EQ(Percentile(v, 0.95), 38.0);  // h = 3.8
+  EXPECT_EQ(Percentile({}, 0.5), 0.0);
+}
+
+TEST(Stats, RunningStatsIsStableWithALargeOffset) {
+  // Naive sum-of-squares loses all digits here; Welford keeps variance 1 of 1e9 + {-1, 0, 1}.
+  RunningStats r;
+  for (double x : {1e9 - 1.0, 1e9, 1e9 + 1.0}) r.Add(x);
+  EXPECT_EQ(r.count(), 3u);
+  EXPECT_DOUBLE_EQ(r.mean(), 1e9);
+  EXPECT_NEAR(r.variance(), 1.0, 1e-9);
+  RunningStats single;
+  single.Add(3.0);
+  EXPECT_EQ(single.variance(), 0.0);
+}
+
+}  // namespace
+}  // namespace adt
