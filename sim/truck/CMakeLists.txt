@@ -1,1 +1,12 @@
-# sim/truck: see the module's headers.
+# sim/truck: the ODE articulated-truck simulation (truth), its routes, terrain and options.
+# ODE stays PRIVATE: only ode_handles.h includes it and no public header includes that.
+adt_add_library(truck
+  SOURCES ode_handles.cc route.cc terrain.cc truck_options.cc truck_simulation.cc
+  PUBLIC_DEPS adt::core
+  PRIVATE_DEPS PkgConfig::ODE)
+
+if(ADT_BUILD_BENCHMARKS)
+  add_executable(physics_benchmark physics_benchmark.cc)
+  target_link_libraries(physics_benchmark PRIVATE adt::truck)
+  adt_target_defaults(physics_benchmark)
+endif()

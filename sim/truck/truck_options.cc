@@ -1,0 +1,141 @@
+#include "sim/truck/truck_options.h"
+
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <type_traits>
+
+namespace adt::sim {
+namespace {
+
+constexpr std::array<EnumName<Stepper>, 2> kStepperNames = {{
+    {Stepper::kWorldStep, "world_step"},
+    {Stepper::kQuickStep, "quick_step"},
+}};
+constexpr std::array<EnumName<TerrainKind>, 3> kTerrainNames = {{
+    {TerrainKind::kFlat, "flat"},
+    {TerrainKind::kSlope, "slope"},
+    {TerrainKind::kHeightfield, "heightfield"},
+}};
+constexpr std::array<EnumName<RouteKind>, 5> kRouteNames = {{
+    {RouteKind::kStatic, "static"},
+    {RouteKind::kFigure8, "figure8"},
+    {RouteKind::kCircle, "circle"},
+    {RouteKind::kStraight, "straight"},
+    {RouteKind::kWaypoints, "waypoints"},
+}};
+
+// Checks every numeric field against its FieldInfo range (and finiteness), recursing into
+// nested structs; stops at the first violation and records "path.key: must be ..., got ...".
+class RangeChecker {
+ public:
+  explicit RangeChecker(std::string prefix) : prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void operator()(std::string_view key, T& field, const FieldInfo& info) {
+    if (!error_.empty()) return;
+    const std::string path = prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
+    if constexpr (std::is_same_v<T, double> || std::is_same_v<T, int>) {
+      Check(path, static_cast<double>(field), info);
+    } else if constexpr (IsStdArray<T>::value) {
+      for (std::size_t i = 0; i < field.size(); ++i) Check(path + "[" + std::to_string(i) + "]", field[i], info);
+    } else if constexpr (IsStdVector<T>::value) {
+      if constexpr (HasVisitFields<typename T::value_type>::value) {
+        for (std::size_t i = 0; i < field.size() && error_.empty(); ++i) {
+          RangeChecker inner(path + "[" + std::to_string(i) + "]");
+          field[i].VisitFields(inner);
+          error_ = inner.error_;
+        }
+      }
+    } else if constexpr (HasVisitFields<T>::value) {
+      RangeChecker inner(path);
+      field.VisitFields(inner);
+      error_ = inner.error_;
+      if (error_.empty()) {
+        if constexpr (HasIsValid<T>::value) {
+          std::string why;
+          if (!field.IsValid(&why)) error_ = path + ": " + why;
+        }
+      }
+    }
+  }
+
+  const std::string& error() const { return error_; }
+
+ private:
+  void Check(const std::string& path, double x, const FieldInfo& info) {
+    if (!error_.empty()) return;
+    std::ostringstream os;
+    if (!std::isfinite(x)) {
+      os << path << ": must be finite, got " << x;
+      error_ = os.str();
+    } else if (!info.InRange(x)) {
+      os << path << ": must be in " << info.RangeText() << ", got " << x;
+      error_ = os.str();
+    }
+  }
+
+  std::string prefix_;
+  std::string error_;
+};
+
+template <class T>
+bool CheckRanges(const T& options, std::string* why) {
+  RangeChecker checker("");
+  const_cast<T&>(options).VisitFields(checker);  // the checker only reads
+  if (!checker.error().empty()) {
+    if (why) *why = checker.error();
+    return false;
+  }
+  return true;
+}
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+}  // namespace
+
+std::span<const EnumName<Stepper>> EnumNames(Stepper) { return kStepperNames; }
+std::span<const EnumName<TerrainKind>> EnumNames(TerrainKind) { return kTerrainNames; }
+std::span<const EnumName<RouteKind>> EnumNames(RouteKind) { return kRouteNames; }
+
+bool TruckOptions::IsValid(std::string* why) const {
+  if (!CheckRanges(*this, why)) return false;
+  if (geometry.bogie_spacing_m >= 2.0 * geometry.l_r_m) {
+    return Fail(why, "geometry.bogie_spacing_m: must be < 2 * geometry.l_r_m (both rear axles behind the joint)");
+  }
+  if (physics.settle_sec > 0.0 && physics.settle_sec < physics.step_sec) {
+    return Fail(why, "physics.settle_sec: must be 0 or at least one physics.step_sec");
+  }
+  return true;
+}
+
+bool TerrainOptions::IsValid(std::string* why) const {
+  if (!CheckRanges(*this, why)) return false;
+  if (kind == TerrainKind::kHeightfield) {
+    // Keep the steepest slope of the heightfield drivable (< ~30%).
+    const double max_grade = 2.0 * 3.14159265358979 * heightfield_amplitude_m / heightfield_wavelength_m;
+    if (max_grade > 0.3) {
+      return Fail(why, "heightfield_amplitude_m: steepest grade 2*pi*A/L must be <= 0.3 (lower the amplitude or "
+                       "raise heightfield_wavelength_m)");
+    }
+  }
+  return true;
+}
+
+bool RouteOptions::IsValid(std::string* why) const {
+  if (!CheckRanges(*this, why)) return false;
+  if (kind == RouteKind::kWaypoints) {
+    if (waypoints.size() < 2) return Fail(why, "waypoints: kind waypoints needs at least 2 waypoints");
+    for (std::size_t i = 1; i < waypoints.size(); ++i) {
+      if (std::hypot(waypoints[i].x_m - waypoints[i - 1].x_m, waypoints[i].y_m - waypoints[i - 1].y_m) < 0.1) {
+        return Fail(why, "waypoints[" + std::to_string(i) + "]: closer than 0.1 m to the previous waypoint");
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace adt::sim

@@ -1,0 +1,284 @@
+// Options of the ODE articulated-truck simulation: the truck (geometry, masses, tyres, drive,
+// brakes, steering actuator, physics stepper), the terrain it drives on and the route it follows.
+// Plain structs with in-class defaults; every field is listed once in VisitFields (key, unit,
+// doc, range) so the YAML loader, the schema docs and IsValid share one list.
+//
+// Defaults describe a typical empty 6x6 articulated dump truck (Volvo A30-A40 class, FACTS.md):
+// front axle 3.4 m ahead of the hinge, tandem bogie centre 3.45 m behind it, 29.5R25 tyres.
+//
+// Usage:
+//   adt::sim::TruckOptions truck;            // defaults
+//   truck.articulation.limit_deg = 40.0;
+//   adt::sim::RouteOptions route;
+//   route.kind = adt::sim::RouteKind::kFigure8;
+//   std::string why;
+//   if (!truck.IsValid(&why)) throw adt::InputError(why);
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/antenna_layout.h"
+#include "core/fields.h"
+
+namespace adt::sim {
+
+// ---------------------------------------------------------------------------------------------
+// Truck
+
+struct GeometryOptions {
+  double l_f_m = 3.4;             // front axle -> hinge (FACTS.md)
+  double l_r_m = 3.45;            // hinge -> bogie centre (FACTS.md)
+  double bogie_spacing_m = 1.7;   // distance between the two rear axles
+  double track_m = 2.7;           // wheel centre to wheel centre across an axle
+  double wheel_radius_m = 0.87;   // 29.5R25 loaded radius
+  double joint_height_m = 1.2;    // hinge (J) height above flat ground at rest
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("l_f_m", l_f_m, Field("m", "front axle to articulation joint").Positive());
+    v("l_r_m", l_r_m, Field("m", "articulation joint to rear bogie centre").Positive());
+    v("bogie_spacing_m", bogie_spacing_m, Field("m", "distance between the two rear axles").Positive());
+    v("track_m", track_m, Field("m", "lateral distance between wheel centres of one axle").Positive());
+    v("wheel_radius_m", wheel_radius_m, Field("m", "tyre loaded radius (29.5R25 ~ 0.87)").Positive());
+    v("joint_height_m", joint_height_m, Field("m", "height of the joint above flat ground at rest").Positive());
+  }
+};
+
+struct MassOptions {
+  // Empty truck, front:rear 50:50 (FACTS.md); payload adds to the rear body.
+  double front_mass_kg = 15000.0;
+  double rear_mass_kg = 15000.0;
+  double payload_kg = 0.0;
+  // Centres of mass relative to J in the section frame (x forward, z up).
+  double front_com_x_m = 2.4;
+  double front_com_z_m = 0.4;
+  double rear_com_x_m = -3.0;
+  double rear_com_z_m = 0.5;
+  double payload_com_x_m = -3.2;
+  double payload_com_z_m = 1.2;
+  // Inertia from a solid box of these outer dimensions (length, width, height) per section.
+  std::array<double, 3> front_box_m = {5.0, 3.0, 2.5};
+  std::array<double, 3> rear_box_m = {7.0, 3.2, 2.5};
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("front_mass_kg", front_mass_kg, Field("kg", "front section mass incl. front axle").Positive());
+    v("rear_mass_kg", rear_mass_kg, Field("kg", "rear section mass incl. bogie, empty").Positive());
+    v("payload_kg", payload_kg, Field("kg", "payload in the dump body (0 = empty)").Range(0, 60000));
+    v("front_com_x_m", front_com_x_m, Field("m", "front centre of mass ahead of J"));
+    v("front_com_z_m", front_com_z_m, Field("m", "front centre of mass above J"));
+    v("rear_com_x_m", rear_com_x_m, Field("m", "rear centre of mass x relative to J (negative = behind)"));
+    v("rear_com_z_m", rear_com_z_m, Field("m", "rear centre of mass above J"));
+    v("payload_com_x_m", payload_com_x_m, Field("m", "payload centre of mass x relative to J"));
+    v("payload_com_z_m", payload_com_z_m, Field("m", "payload centre of mass above J"));
+    v("front_box_m", front_box_m, Field("m", "front inertia box: length, width, height"));
+    v("rear_box_m", rear_box_m, Field("m", "rear inertia box: length, width, height"));
+  }
+};
+
+struct TyreOptions {
+  // Vertical stiffness/damping of one tyre; the contact's soft ERP/CFM come from these.
+  double vertical_stiffness_n_per_m = 1.0e6;
+  double vertical_damping_n_s_per_m = 4.0e4;
+  // Lateral force = C_alpha * slip angle with C_alpha = cornering_coefficient * normal load
+  // (cornering stiffness grows about linearly with load); ODE slip2 = |v| / C_alpha.
+  double cornering_coefficient_per_rad = 6.0;
+  double friction_coefficient = 0.7;    // tyre-road peak friction (lateral, traction)
+  double rolling_resistance = 0.02;     // rolling resistance coefficient (haul road ~0.02-0.04)
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("vertical_stiffness_n_per_m", vertical_stiffness_n_per_m, Field("N/m", "vertical tyre stiffness").Positive());
+    v("vertical_damping_n_s_per_m", vertical_damping_n_s_per_m, Field("N s/m", "vertical tyre damping").Positive());
+    v("cornering_coefficient_per_rad", cornering_coefficient_per_rad,
+      Field("1/rad", "cornering stiffness per unit normal load (lateral force / load / slip angle)").Positive());
+    v("friction_coefficient", friction_coefficient, Field("-", "tyre-road friction coefficient").Range(0.05, 2.0));
+    v("rolling_resistance", rolling_resistance, Field("-", "rolling resistance coefficient").Range(0.0, 0.3));
+  }
+};
+
+struct DriveOptions {
+  // All six wheels driven through open differentials: equal torque per wheel, limited by the
+  // traction of the wheel with least grip (what an open differential does).
+  double max_drive_torque_nm = 150000.0;   // total at the wheels
+  double brake_friction_coefficient = 0.6; // extra friction along the rolling direction at full brake
+  double speed_kp_per_sec = 1.0;           // speed PI: commanded acceleration per m/s of error
+  double speed_ki_per_sec2 = 0.3;
+  double max_accel_mps2 = 1.0;             // PI output limit, both directions
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("max_drive_torque_nm", max_drive_torque_nm, Field("N m", "total drive torque limit at the wheels").Positive());
+    v("brake_friction_coefficient", brake_friction_coefficient,
+      Field("-", "braking friction along the rolling direction at full brake").Range(0.0, 2.0));
+    v("speed_kp_per_sec", speed_kp_per_sec, Field("1/s", "speed controller proportional gain").NonNegative());
+    v("speed_ki_per_sec2", speed_ki_per_sec2, Field("1/s^2", "speed controller integral gain").NonNegative());
+    v("max_accel_mps2", max_accel_mps2, Field("m/s^2", "speed controller acceleration limit").Positive());
+  }
+};
+
+struct ArticulationOptions {
+  double limit_deg = 45.0;               // hinge stops, both directions
+  double max_rate_deg_per_sec = 20.0;    // hydraulic flow limit (FACTS.md: 15-25)
+  double max_torque_nm = 165000.0;       // 2 x 21 MPa x 7.85e-3 m^2 x 0.5 m
+  double gain_per_sec = 4.0;             // servo: rate = gain * (command - angle), then clamped
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("limit_deg", limit_deg, Field("deg", "articulation stop, both directions").Range(0, 90, true).Min(0, true));
+    v("max_rate_deg_per_sec", max_rate_deg_per_sec, Field("deg/s", "articulation rate limit").Positive());
+    v("max_torque_nm", max_torque_nm, Field("N m", "steering cylinder torque limit").Positive());
+    v("gain_per_sec", gain_per_sec, Field("1/s", "articulation servo gain").Positive());
+  }
+};
+
+struct OscillationOptions {
+  // Roll joint between front and rear (the ADT's oscillation ring). Off: the hinge is rigid in
+  // roll. On: free roll within the stops with a spring-damper.
+  bool enabled = false;
+  double limit_deg = 15.0;
+  double stiffness_nm_per_rad = 2.0e5;
+  double damping_nm_s_per_rad = 5.0e4;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("enabled", enabled, Field("", "add a roll (oscillation) joint between front and rear"));
+    v("limit_deg", limit_deg, Field("deg", "roll stop, both directions").Range(0, 45).Min(0, true));
+    v("stiffness_nm_per_rad", stiffness_nm_per_rad, Field("N m/rad", "roll spring").NonNegative());
+    v("damping_nm_s_per_rad", damping_nm_s_per_rad, Field("N m s/rad", "roll damper").NonNegative());
+  }
+};
+
+enum class Stepper : std::uint8_t { kWorldStep = 0, kQuickStep = 1 };
+std::span<const EnumName<Stepper>> EnumNames(Stepper);
+
+struct PhysicsOptions {
+  // Default chosen from physics_benchmark (2-core shared machine, 120 s figure-8): world_step
+  // 1/2.5/5/10 ms ran 59/145/365/741x real time with the same steady-turn error (-2.2% at 15 deg,
+  // -0.9% at 35 deg: tyre slip, not the step) and 0.37 m max cross-track; quick_step was no
+  // faster (2 bodies) and needs RNG reseeding. 5 ms divides the 20 Hz epoch and keeps >= 200x.
+  Stepper stepper = Stepper::kWorldStep;
+  double step_sec = 0.005;
+  int quick_step_iterations = 20;
+  double gravity_mps2 = 9.81;
+  double settle_sec = 1.0;          // settling with brakes on before t = 0 (not counted as steps)
+  double max_speed_mps = 30.0;      // blow-up detection: faster than this is a runaway
+  double max_tilt_deg = 60.0;       // blow-up detection: a section tilted more is "flipped"
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("stepper", stepper, Field("", "ODE stepper: world_step (exact LCP, repeatable) or quick_step (iterative)"));
+    v("step_sec", step_sec, Field("s", "fixed physics step").Range(1e-4, 0.05));
+    v("quick_step_iterations", quick_step_iterations, Field("-", "QuickStep iterations").Range(1, 1000));
+    v("gravity_mps2", gravity_mps2, Field("m/s^2", "gravity").Range(0.1, 50));
+    v("settle_sec", settle_sec, Field("s", "settling time before t = 0").Range(0, 30));
+    v("max_speed_mps", max_speed_mps, Field("m/s", "runaway speed that aborts the run").Positive());
+    v("max_tilt_deg", max_tilt_deg, Field("deg", "tilt from upright that counts as flipped").Range(1, 180));
+  }
+};
+
+struct TruckOptions {
+  GeometryOptions geometry;
+  MassOptions mass;
+  TyreOptions tyre;
+  DriveOptions drive;
+  ArticulationOptions articulation;
+  OscillationOptions oscillation;
+  PhysicsOptions physics;
+  AntennaLayout antennas;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("geometry", geometry, Field("", "dimensions"));
+    v("mass", mass, Field("", "masses, centres of mass, inertia boxes"));
+    v("tyre", tyre, Field("", "tyre contact model"));
+    v("drive", drive, Field("", "drive train, brakes, speed controller"));
+    v("articulation", articulation, Field("", "steering hinge actuator"));
+    v("oscillation", oscillation, Field("", "optional roll joint between the sections"));
+    v("physics", physics, Field("", "ODE stepper and step"));
+    v("antennas", antennas, Field("", "antenna lever arms relative to the joint"));
+  }
+  // Ranges of every field plus cross-field checks; *why names the key.
+  bool IsValid(std::string* why) const;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Terrain: an analytic height function z = h(x, y) in W (smooth, so one contact per wheel).
+
+enum class TerrainKind : std::uint8_t { kFlat = 0, kSlope = 1, kHeightfield = 2 };
+std::span<const EnumName<TerrainKind>> EnumNames(TerrainKind);
+
+struct TerrainOptions {
+  TerrainKind kind = TerrainKind::kFlat;
+  double slope_grade_pct = 8.0;          // rise per run, percent (haul roads: 8-10%)
+  double slope_direction_deg = 0.0;      // direction of ascent, counter-clockwise from east
+  double heightfield_amplitude_m = 0.15; // h = A sin(2 pi x / L) sin(2 pi y / L)
+  double heightfield_wavelength_m = 20.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("kind", kind, Field("", "flat, slope or heightfield"));
+    v("slope_grade_pct", slope_grade_pct, Field("%", "slope grade (rise per run)").Range(-40, 40));
+    v("slope_direction_deg", slope_direction_deg, Field("deg", "direction of ascent, CCW from east"));
+    v("heightfield_amplitude_m", heightfield_amplitude_m, Field("m", "heightfield amplitude").Range(0, 2));
+    v("heightfield_wavelength_m", heightfield_wavelength_m, Field("m", "heightfield wavelength").Min(2.0));
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Route: a reference path for the front axle centre plus a speed.
+
+enum class RouteKind : std::uint8_t { kStatic = 0, kFigure8 = 1, kCircle = 2, kStraight = 3, kWaypoints = 4 };
+std::span<const EnumName<RouteKind>> EnumNames(RouteKind);
+
+struct Waypoint {
+  double x_m = 0.0;  // east
+  double y_m = 0.0;  // north
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("x_m", x_m, Field("m", "east"));
+    v("y_m", y_m, Field("m", "north"));
+  }
+};
+
+struct RouteOptions {
+  RouteKind kind = RouteKind::kFigure8;
+  double speed_mps = 2.78;                // 10 km/h, the paper's kinematic test
+  // Generated routes (figure8, circle, straight, static) start at (start_x_m, start_y_m) heading
+  // heading_deg; waypoints are absolute and start at the first waypoint.
+  double start_x_m = 0.0;
+  double start_y_m = 0.0;
+  double heading_deg = 0.0;               // CCW from east
+  // Figure-8: two lobes of this radius joined by straights crossing at 90 deg at the start. 20 m
+  // needs ~19.4 deg articulation at the default geometry (limit 45).
+  double figure8_lobe_radius_m = 20.0;
+  double circle_radius_m = 20.0;          // circle turns left (CCW)
+  double straight_length_m = 200.0;
+  std::vector<Waypoint> waypoints;        // at least 2 for kind waypoints; driven once, then stop
+  double lookahead_m = 6.0;               // pure-pursuit lookahead distance
+  double stop_decel_mps2 = 0.5;           // speed ramp-down before the end of an open route
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("kind", kind, Field("", "static, figure8, circle, straight or waypoints"));
+    v("speed_mps", speed_mps, Field("m/s", "commanded speed (2.78 = 10 km/h)").Range(0, 15));
+    v("start_x_m", start_x_m, Field("m", "route start, east"));
+    v("start_y_m", start_y_m, Field("m", "route start, north"));
+    v("heading_deg", heading_deg, Field("deg", "initial heading of generated routes, CCW from east"));
+    v("figure8_lobe_radius_m", figure8_lobe_radius_m, Field("m", "figure-8 lobe radius").Min(5.0));
+    v("circle_radius_m", circle_radius_m, Field("m", "circle radius").Min(5.0));
+    v("straight_length_m", straight_length_m, Field("m", "straight route length").Positive());
+    v("waypoints", waypoints, Field("", "waypoint list (kind waypoints)"));
+    v("lookahead_m", lookahead_m, Field("m", "pure-pursuit lookahead").Range(1.0, 50.0));
+    v("stop_decel_mps2", stop_decel_mps2, Field("m/s^2", "deceleration when stopping at the end").Positive());
+  }
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace adt::sim
