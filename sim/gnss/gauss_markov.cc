@@ -21,12 +21,15 @@ GaussMarkov3::GaussMarkov3(const Eigen::Vector3d& tau_sec, RandomStream stream)
 
 void GaussMarkov3::Step(double dt_sec) {
   ADT_CHECK(dt_sec > 0.0);
-  for (int k = 0; k < 3; ++k) {
-    const double a = GaussMarkovDecay(dt_sec, tau_sec_[k]);
-    // sqrt(1 - a^2) via expm1 stays accurate when dt << tau.
-    const double drive = tau_sec_[k] > 0.0 ? std::sqrt(-std::expm1(-2.0 * dt_sec / tau_sec_[k])) : 1.0;
-    z_[k] = a * z_[k] + drive * stream_.Normal();
+  if (dt_sec != cached_dt_sec_) {
+    cached_dt_sec_ = dt_sec;
+    for (int k = 0; k < 3; ++k) {
+      decay_[k] = GaussMarkovDecay(dt_sec, tau_sec_[k]);
+      // sqrt(1 - a^2) via expm1 stays accurate when dt << tau.
+      drive_[k] = tau_sec_[k] > 0.0 ? std::sqrt(-std::expm1(-2.0 * dt_sec / tau_sec_[k])) : 1.0;
+    }
   }
+  for (int k = 0; k < 3; ++k) z_[k] = decay_[k] * z_[k] + drive_[k] * stream_.Normal();
 }
 
 }  // namespace adt::gnss

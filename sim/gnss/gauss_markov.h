@@ -36,6 +36,10 @@ class GaussMarkov3 {
   Eigen::Vector3d tau_sec_;
   RandomStream stream_;
   Eigen::Vector3d z_;
+  // Coefficients of the last dt: epochs are almost always evenly spaced.
+  double cached_dt_sec_ = -1.0;
+  Eigen::Vector3d decay_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drive_ = Eigen::Vector3d::Ones();
 };
 
 }  // namespace adt::gnss
