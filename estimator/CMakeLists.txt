@@ -7,3 +7,9 @@ adt_add_library(estimator
 adt_add_library(estimator_synthetic
   SOURCES synthetic_epoch.cc
   PUBLIC_DEPS adt::core)
+
+if(ADT_BUILD_BENCHMARKS)
+  add_executable(solve_benchmark solve_benchmark.cc)
+  target_link_libraries(solve_benchmark PRIVATE adt::estimator adt::estimator_synthetic)
+  adt_target_defaults(solve_benchmark)
+endif()

@@ -31,7 +31,7 @@ adt::GnssEpoch MakeSyntheticEpoch(const adt::AntennaLayout& layout, const Synthe
   for (int i = 0; i < kNumAntennas; ++i) {
     PositionSolution& c = e.clas[i];
     c.p_W = p[i] + common + noise.noise_scale * std::sqrt(1.0 - fc) * gauss(noise.clas_sigma_h_m, noise.clas_sigma_v_m) +
-            noise.clas_jump_W;
+            noise.clas_jump_W + noise.clas_fault_W[i];
     c.cov_W = Eigen::Vector3d(noise.clas_sigma_h_m * noise.clas_sigma_h_m, noise.clas_sigma_h_m * noise.clas_sigma_h_m,
                               noise.clas_sigma_v_m * noise.clas_sigma_v_m)
                   .asDiagonal();

@@ -25,6 +25,7 @@ struct SyntheticPose {
 };
 
 struct SyntheticNoise {
+  SyntheticNoise() { clas_fault_W.fill(Eigen::Vector3d::Zero()); }
   double noise_scale = 1.0;  // multiplies every drawn error; 0 = exact measurements
   double clas_sigma_h_m = 0.025;
   double clas_sigma_v_m = 0.06;
@@ -33,6 +34,7 @@ struct SyntheticNoise {
   double mb_sigma_v_m = 0.01;
   double rtk_sigma_m = 0.01;
   Eigen::Vector3d clas_jump_W = Eigen::Vector3d::Zero();  // added to every CLAS solution, unreported
+  std::array<Eigen::Vector3d, kNumAntennas> clas_fault_W;  // per antenna, unreported
   FixStatus clas_status = FixStatus::kFix;
   FixStatus mb_status = FixStatus::kFix;
   FixStatus rtk_status = FixStatus::kFix;

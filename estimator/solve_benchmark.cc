@@ -1,0 +1,139 @@
+// Per-epoch solve time of the estimator on synthetic epochs (median and p99, microseconds), for
+// `proposed` with each back-end (own Newton, ceres::Solve, ceres::TinySolver) and for clas_only
+// and rtk_reference with the default back-end; plus each back-end's worst distance to the
+// Newton solution on the same epochs (equal accuracy check).
+//
+// Usage: solve_benchmark [num_epochs=20000] [jump_m=0]
+//   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
+// "full" = EpochEstimator::Solve (assembly + solve + outputs + covariances); "solve" = the
+// back-end alone on a prebuilt problem. Wall-clock numbers: run on an idle core.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/stats.h"
+#include "estimator/epoch_estimator.h"
+#include "estimator/synthetic_epoch.h"
+
+namespace {
+
+using adt::est::EpochEstimator;
+using adt::est::EstimatorOptions;
+using adt::est::MethodOptions;
+using adt::est::Solver;
+using Clock = std::chrono::steady_clock;
+
+struct Row {
+  std::string label;
+  double median_us;
+  double p99_us;
+  double max_dev_m;
+  double mean_iterations;
+};
+
+Row Summarise(const std::string& label, std::vector<double> t_us, double max_dev, double iters) {
+  return Row{label, adt::Percentile(t_us, 0.5), adt::Percentile(t_us, 0.99), max_dev, iters};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const double jump_m = argc > 2 ? std::atof(argv[2]) : 0.0;
+  const adt::AntennaLayout layout;
+  adt::RandomStream rng(2024, "solve_benchmark/epochs");
+  std::vector<adt::GnssEpoch> epochs;
+  epochs.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    adt::est::SyntheticNoise noise;
+    noise.clas_common_fraction = 0.7;
+    if (jump_m > 0.0) {
+      const double a = rng.Uniform(-3.14159, 3.14159);
+      for (int i = 0; i < 4; ++i) {
+        const double ai = a + i * 1.5707963267948966;
+        noise.clas_fault_W[i] = jump_m * Eigen::Vector3d(std::cos(ai), std::sin(ai), 0.0);
+      }
+    }
+    epochs.push_back(adt::est::MakeSyntheticEpoch(layout, adt::est::RandomPose(&rng), noise, &rng));
+  }
+
+  std::vector<Row> rows;
+  std::vector<std::vector<Eigen::Vector3d>> newton_solution(n, std::vector<Eigen::Vector3d>(4));
+  const Solver solvers[3] = {Solver::kGaussNewton, Solver::kCeres, Solver::kTinySolver};
+
+  // Full per-epoch estimate of `proposed` per back-end.
+  for (Solver solver : solvers) {
+    EstimatorOptions options;
+    options.solver = solver;
+    EpochEstimator estimator(adt::est::ProposedMethod(), options, layout);
+    std::vector<double> t_us(n);
+    double max_dev = 0.0, iters = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const auto start = Clock::now();
+      const adt::StateEstimate e = estimator.Solve(epochs[k]);
+      t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+      iters += e.report.iterations;
+      for (int i = 0; i < 4; ++i) {
+        if (solver == Solver::kGaussNewton) {
+          newton_solution[k][i] = e.p_WA_W[i];
+        } else {
+          max_dev = std::max(max_dev, (e.p_WA_W[i] - newton_solution[k][i]).norm());
+        }
+      }
+    }
+    rows.push_back(Summarise("proposed full, " + std::string(adt::EnumToString(solver)), t_us, max_dev, iters / n));
+  }
+  // Back-end alone on prebuilt problems.
+  {
+    EstimatorOptions options;
+    EpochEstimator builder(adt::est::ProposedMethod(), options, layout);
+    std::vector<adt::est::EpochProblem> problems(n);
+    std::vector<adt::est::StateVector> guesses(n);
+    for (int k = 0; k < n; ++k) {
+      adt::StateEstimate scratch;
+      builder.BuildProblem(epochs[k], &problems[k], &guesses[k], &scratch);
+    }
+    for (Solver solver : solvers) {
+      std::vector<double> t_us(n);
+      double iters = 0.0;
+      for (int k = 0; k < n; ++k) {
+        adt::est::StateVector x = guesses[k];
+        const auto start = Clock::now();
+        const adt::est::SolveOutcome out = adt::est::SolveWith(solver, problems[k], options, &x);
+        t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+        iters += out.iterations;
+      }
+      rows.push_back(Summarise("proposed solve only, " + std::string(adt::EnumToString(solver)), t_us, NAN, iters / n));
+    }
+  }
+  // The other two named methods with the default back-end.
+  for (const MethodOptions& method : {adt::est::ClasOnlyMethod(), adt::est::RtkReferenceMethod()}) {
+    EpochEstimator estimator(method, EstimatorOptions(), layout);
+    std::vector<double> t_us(n);
+    double iters = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const auto start = Clock::now();
+      const adt::StateEstimate e = estimator.Solve(epochs[k]);
+      t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+      iters += e.report.iterations;
+    }
+    rows.push_back(Summarise(method.name + " full, gauss_newton", t_us, NAN, iters / n));
+  }
+
+  std::printf("solve_benchmark: %d synthetic epochs, per-antenna CLAS jump %.3f m\n\n", n, jump_m);
+  std::printf("| %-36s | %10s | %10s | %12s | %10s |\n", "case", "median us", "p99 us", "max dev mm", "mean iter");
+  std::printf("|%s|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(12, '-').c_str(),
+              std::string(12, '-').c_str(), std::string(14, '-').c_str(), std::string(12, '-').c_str());
+  for (const Row& r : rows) {
+    char dev[32] = "-";
+    if (!std::isnan(r.max_dev_m)) std::snprintf(dev, sizeof dev, "%.2e", r.max_dev_m * 1e3);
+    std::printf("| %-36s | %10.2f | %10.2f | %12s | %10.2f |\n", r.label.c_str(), r.median_us, r.p99_us, dev,
+                r.mean_iterations);
+  }
+  return 0;
+}
