@@ -1,1 +1,6 @@
-# tests of render
+# tests of render: pixels, ticks, GL context, golden image, input validation.
+adt_add_test(render_ticks_test SOURCES ticks_test.cc DEPS adt::render)
+adt_add_test(render_figure_test SOURCES figure_test.cc DEPS adt::render)
+adt_add_test(render_gl_context_test SOURCES gl_context_test.cc DEPS adt::render)
+adt_add_test(render_image_test SOURCES image_test.cc DEPS adt::render)
+adt_add_test(render_figures_test SOURCES figures_test.cc DEPS adt::render)
