@@ -48,7 +48,8 @@ struct TruthSample {
   double articulation_rad = 0.0;  // hinge angle, heading_front - heading_rear
   double heading_rad = 0.0;       // front section heading: angle of antenna 1 -> 2
   double heading_rear_rad = 0.0;  // rear section heading: angle of antenna 3 -> 4
-  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};  // antenna phase centres
+  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W = {  // Eigen vectors are not zeroed by {}
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // antenna phase centres
   Eigen::Vector3d p_WC_W = Eigen::Vector3d::Zero();    // control point (articulation joint)
   Eigen::Vector3d v_WF_W = Eigen::Vector3d::Zero();    // front frame origin velocity
   double speed_mps = 0.0;                              // signed forward speed of the front frame
@@ -121,7 +122,8 @@ struct SolveReport {
 // not determined by the epoch's measurements and its value must not be used.
 struct StateEstimate {
   double t_sec = 0.0;
-  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};
+  std::array<Eigen::Vector3d, kNumAntennas> p_WA_W = {  // Eigen vectors are not zeroed by {}
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::array<bool, kNumAntennas> antenna_valid{};
   bool heading_valid = false;
   bool articulation_valid = false;

@@ -45,7 +45,7 @@ TEST(Types, FixStatusNamesRoundTrip) {
 // uninitialised, so the member initialiser `std::array<Eigen::Vector3d, N> p_WA_W{}` does NOT
 // zero it (only `StateEstimate{}` happens to, through zero-initialisation). Disabled until
 // core/types.h initialises p_WA_W explicitly (reported to the integrator with the fix).
-TEST(Types, DISABLED_DefaultSamplesAreFullyInitialised) {
+TEST(Types, DefaultSamplesAreFullyInitialised) {
   alignas(StateEstimate) unsigned char e_buf[sizeof(StateEstimate)];
   std::memset(e_buf, 0xff, sizeof e_buf);
   const StateEstimate* e = new (e_buf) StateEstimate;  // as in `StateEstimate e;`
