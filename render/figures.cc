@@ -357,7 +357,7 @@ void DrawStatic(const RunData& run, const FigureOptions& o, Canvas& canvas) {
     std::vector<double> x = errors[m].east_m, y = errors[m].north_m;
     for (auto& v : x) v *= 100.0;
     for (auto& v : y) v *= 100.0;
-    sc.Points(x, y, MethodColour(static_cast<int>(m)).WithAlpha(0.45), 1.8);
+    sc.Points(x, y, MethodColour(static_cast<int>(m)).WithAlpha(0.8), 1.6);
   }
   sc.Line({-0.06 * lim_cm, 0.06 * lim_cm}, {0, 0}, {kBlack, 2.5});
   sc.Line({0, 0}, {-0.06 * lim_cm, 0.06 * lim_cm}, {kBlack, 2.5});
@@ -483,7 +483,9 @@ void DrawStatus(const RunData& run, const FigureOptions& o, Canvas& canvas) {
     for (std::size_t q = 0; q < n; ++q) wrong[q] = rows[r].wrong(q);
     for (const auto& s : Spans(t, wrong)) {
       const double x0 = ax.X(s.first), x1 = ax.X(s.second);
-      canvas.FillRect({x0, ax.Y(y1), std::max(2.0, x1 - x0), ax.Y(y0) - ax.Y(y1)}, kWrongFix);
+      // Lower third of the row, so the reported status (usually "fix") stays visible above it.
+      const double row_h = ax.Y(y0) - ax.Y(y1);
+      canvas.FillRect({x0, ax.Y(y0) - 0.38 * row_h, std::max(2.0, x1 - x0), 0.38 * row_h}, kWrongFix);
     }
   }
   ax.Unclip();
