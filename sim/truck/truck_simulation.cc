@@ -469,6 +469,9 @@ void TruckSimulation::AdvanceTo(double t_sec) {
     if (s.inject_nan) {
       dBodySetLinearVel(s.body[kFront], std::numeric_limits<double>::quiet_NaN(), 0, 0);
       s.inject_nan = false;
+      // ODE asserts (aborts) on a non-finite state, so a corrupted state must be caught before
+      // stepping; genuine blow-ups of the step itself are caught after it.
+      s.CheckState();
     }
     s.Step();
     ++s.steps;

@@ -1,0 +1,271 @@
+#include "sim/truck/truck_simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/angles.h"
+#include "core/error.h"
+#include "sim/truck/route.h"
+
+namespace adt::sim {
+namespace {
+
+constexpr double kEpochSec = 0.05;
+
+RouteOptions Straight(double length_m = 1000.0) {
+  RouteOptions route;
+  route.kind = RouteKind::kStraight;
+  route.straight_length_m = length_m;
+  return route;
+}
+
+TEST(TruckSimulationTest, StartsAtRestOnTheRouteStartWithConsistentTruth) {
+  RouteOptions route;  // figure8, starts at the origin heading east
+  TruckSimulation sim(TruckOptions{}, TerrainOptions{}, route);
+  const TruthSample t = sim.Truth();
+  EXPECT_EQ(t.t_sec, 0.0);
+  EXPECT_EQ(sim.physics_steps(), 0u);
+  EXPECT_NEAR(sim.FrontAxleCentre().x(), 0.0, 0.01);
+  EXPECT_NEAR(sim.FrontAxleCentre().y(), 0.0, 0.01);
+  EXPECT_NEAR(t.heading_rad, 0.0, 1e-3);
+  EXPECT_NEAR(t.articulation_rad, 0.0, 1e-3);
+  EXPECT_NEAR(t.speed_mps, 0.0, 1e-9);
+  // Equilibrium: the joint sits at its height minus the static tyre deflection (~5 cm).
+  EXPECT_NEAR(t.p_WC_W.z(), 1.2 - 0.05, 0.02);
+  // The rear frame's origin is the same joint (hinge constraint error only).
+  EXPECT_LT((t.X_WR.translation() - t.X_WF.translation()).norm(), 1e-3);
+  const AntennaLayout layout;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const Eigen::Isometry3d& X = i < 2 ? t.X_WF : t.X_WR;
+    EXPECT_LT((t.p_WA_W[i] - X * layout.p_JA(i)).norm(), 1e-12);
+  }
+  EXPECT_NEAR((t.p_WA_W[1] - t.p_WA_W[0]).norm(), 2.8, 1e-9);
+  EXPECT_EQ(t.p_WC_W, t.X_WF.translation());
+  // After standing still for 5 s nothing moved.
+  sim.AdvanceTo(0.0);
+  EXPECT_EQ(sim.physics_steps(), 0u);
+}
+
+TEST(TruckSimulationTest, StraightLineTracksTheSpeedCommandAndKeepsHeading) {
+  TruckOptions truck;
+  RouteOptions route = Straight();
+  route.speed_mps = 4.0;
+  TruckSimulation sim(truck, TerrainOptions{}, route);
+  sim.AdvanceTo(20.0);
+  double max_heading_dev = 0.0, max_speed_err = 0.0;
+  for (int k = 1; k <= 200; ++k) {
+    sim.AdvanceTo(20.0 + k * kEpochSec);
+    const TruthSample t = sim.Truth();
+    max_speed_err = std::max(max_speed_err, std::abs(t.speed_mps - route.speed_mps));
+    max_heading_dev = std::max(max_heading_dev, std::abs(t.heading_rad));
+    EXPECT_NEAR(t.p_WC_W.y(), 0.0, 0.02);
+  }
+  EXPECT_LT(max_speed_err, 0.02 * route.speed_mps);  // within 2% after 20 s
+  EXPECT_LT(max_heading_dev, DegToRad(0.1));
+  // Whole steps: t is a multiple of the step and never beyond the request.
+  EXPECT_EQ(sim.physics_steps(), static_cast<std::uint64_t>(std::llround(30.0 / truck.physics.step_sec)));
+  EXPECT_NEAR(sim.time_sec(), 30.0, 1e-9);
+}
+
+TEST(TruckSimulationTest, OpenRouteStopsAtItsEnd) {
+  TruckSimulation sim(TruckOptions{}, TerrainOptions{}, Straight(40.0));
+  sim.AdvanceTo(40.0);
+  EXPECT_NEAR(sim.Truth().speed_mps, 0.0, 0.02);
+  EXPECT_NEAR(sim.FrontAxleCentre().x(), 40.0, 1.0);
+}
+
+// Yaw rate / speed of the front section in a steady turn against the kinematic articulated model
+// sin(g) / (l_f cos(g) + l_r) at the measured articulation g. The tyres slip, so ODE turns a little
+// wider; the bound is 5%.
+TEST(TruckSimulationTest, SteadyTurnMatchesTheKinematicModelAndPinsTheSign) {
+  const TruckOptions truck;
+  for (double gamma_deg : {-35.0, -20.0, -10.0, 10.0, 20.0, 35.0}) {
+    TruckSimulation sim(truck, TerrainOptions{}, Straight());
+    sim.SetManualCommand(2.78, DegToRad(gamma_deg));
+    sim.AdvanceTo(15.0);
+    double last = sim.Truth().heading_rad, turned = 0.0, speed_sum = 0.0, gamma_sum = 0.0, cross_sum = 0.0;
+    const int n = 200;
+    for (int k = 1; k <= n; ++k) {
+      sim.AdvanceTo(15.0 + k * kEpochSec);
+      const TruthSample t = sim.Truth();
+      turned += WrapToPi(t.heading_rad - last);
+      last = t.heading_rad;
+      speed_sum += t.speed_mps;
+      gamma_sum += t.articulation_rad;
+      const Eigen::Vector2d forward(std::cos(t.heading_rad), std::sin(t.heading_rad));
+      cross_sum += forward.x() * t.v_WF_W.y() - forward.y() * t.v_WF_W.x();
+    }
+    const double gamma = gamma_sum / n;
+    EXPECT_NEAR(RadToDeg(gamma), gamma_deg, 0.2) << "servo holds the command";
+    const double measured = turned / (n * kEpochSec) / (speed_sum / n);
+    const double kinematic = CurvatureForArticulation(gamma, truck.geometry.l_f_m, truck.geometry.l_r_m);
+    EXPECT_NEAR(measured / kinematic, 1.0, 0.05) << gamma_deg << " deg";
+    // Sign convention: positive articulation = front turned left = heading increases (CCW).
+    EXPECT_EQ(turned > 0.0, gamma_deg > 0.0) << gamma_deg;
+    // The joint J lies behind the front axle, so in a left turn it slides to the right.
+    EXPECT_EQ(cross_sum < 0.0, gamma_deg > 0.0) << gamma_deg;
+  }
+}
+
+TEST(TruckSimulationTest, ArticulationActuatorRespectsRateAndAngleLimits) {
+  TruckOptions truck;
+  truck.articulation.max_rate_deg_per_sec = 20.0;
+  truck.articulation.limit_deg = 40.0;
+  TruckSimulation sim(truck, TerrainOptions{}, Straight());
+  sim.SetManualCommand(2.0, DegToRad(80.0));  // beyond the stop
+  double last = sim.Truth().articulation_rad, max_rate = 0.0, max_angle = 0.0;
+  double t_reached = -1.0;
+  for (int k = 1; k <= 100; ++k) {
+    sim.AdvanceTo(k * kEpochSec);
+    const TruthSample t = sim.Truth();
+    max_rate = std::max(max_rate, std::abs(t.articulation_rad - last) / kEpochSec);
+    max_angle = std::max(max_angle, std::abs(t.articulation_rad));
+    if (t_reached < 0.0 && t.articulation_rad > DegToRad(39.0)) t_reached = t.t_sec;
+    last = t.articulation_rad;
+  }
+  EXPECT_LE(RadToDeg(max_rate), 20.0 * 1.02);
+  EXPECT_GT(RadToDeg(max_rate), 20.0 * 0.9) << "the rate limit is reached, not undercut";
+  EXPECT_LE(RadToDeg(max_angle), 40.0 + 0.2);
+  EXPECT_NEAR(RadToDeg(sim.articulation_command_rad()), 40.0, 1e-9) << "command clamped to the stop";
+  // 39 deg at 20 deg/s cannot be reached before 1.95 s.
+  EXPECT_GE(t_reached, 39.0 / 20.0 - 1e-9);
+  EXPECT_LT(t_reached, 2.5);
+  // And back the other way.
+  sim.SetManualCommand(2.0, DegToRad(-80.0));
+  for (int k = 101; k <= 200; ++k) {
+    sim.AdvanceTo(k * kEpochSec);
+    const TruthSample t = sim.Truth();
+    EXPECT_LE(RadToDeg(std::abs(t.articulation_rad - last) / kEpochSec), 20.0 * 1.02);
+    EXPECT_GE(RadToDeg(t.articulation_rad), -40.0 - 0.2);
+    last = t.articulation_rad;
+  }
+  EXPECT_LT(RadToDeg(last), -39.0);
+}
+
+TEST(TruckSimulationTest, ArticulationIsTorqueLimited) {
+  // Articulating needs lateral tyre forces about the joint; 2 kN m cannot produce them, the default
+  // 165 kN m reaches 20 deg at the rate limit (1 s).
+  auto reached_deg = [](double max_torque_nm) {
+    TruckOptions truck;
+    truck.articulation.max_torque_nm = max_torque_nm;
+    TruckSimulation sim(truck, TerrainOptions{}, Straight());
+    sim.SetManualCommand(2.0, DegToRad(20.0));
+    sim.AdvanceTo(3.0);
+    return RadToDeg(sim.Truth().articulation_rad);
+  };
+  EXPECT_LT(reached_deg(2.0e3), 6.0);
+  EXPECT_GT(reached_deg(165.0e3), 19.0);
+}
+
+// Figure-8, lobe 20 m at 10 km/h: after the first 20 s (start-up and the first lobe entry) the
+// front axle centre stays within 0.5 m of the path for a whole lap (268.5 m, ~97 s).
+TEST(TruckSimulationTest, Figure8CrossTrackErrorIsBounded) {
+  RouteOptions route;
+  TruckSimulation sim(TruckOptions{}, TerrainOptions{}, route);
+  const ReferencePath path = BuildReferencePath(route);
+  ASSERT_EQ(sim.ReferencePath().size(), path.points_W.size());
+  double max_error = 0.0, sum_sq = 0.0;
+  int count = 0;
+  double min_articulation = 0.0, max_articulation = 0.0;
+  for (int k = 1; k <= static_cast<int>(120.0 / kEpochSec); ++k) {
+    sim.AdvanceTo(k * kEpochSec);
+    if (sim.time_sec() < 20.0) continue;
+    const double e = DistanceToPath(path, sim.FrontAxleCentre().head<2>());
+    max_error = std::max(max_error, e);
+    sum_sq += e * e;
+    ++count;
+    min_articulation = std::min(min_articulation, sim.Truth().articulation_rad);
+    max_articulation = std::max(max_articulation, sim.Truth().articulation_rad);
+  }
+  EXPECT_LT(max_error, 0.5);
+  EXPECT_LT(std::sqrt(sum_sq / count), 0.2);
+  // Both lobes were driven: ~19.4 deg articulation each way.
+  EXPECT_LT(RadToDeg(min_articulation), -15.0);
+  EXPECT_GT(RadToDeg(max_articulation), 15.0);
+}
+
+bool SameBits(const TruthSample& a, const TruthSample& b) {
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof(x)) == 0; };
+  bool ok = same(a.t_sec, b.t_sec) && same(a.articulation_rad, b.articulation_rad) &&
+            same(a.heading_rad, b.heading_rad) && same(a.heading_rear_rad, b.heading_rear_rad) &&
+            same(a.speed_mps, b.speed_mps);
+  ok = ok && same(a.X_WF.matrix(), b.X_WF.matrix()) && same(a.X_WR.matrix(), b.X_WR.matrix());
+  ok = ok && same(a.p_WC_W, b.p_WC_W) && same(a.v_WF_W, b.v_WF_W);
+  for (int i = 0; i < kNumAntennas; ++i) ok = ok && same(a.p_WA_W[i], b.p_WA_W[i]);
+  return ok;
+}
+
+TEST(TruckSimulationTest, RunsAreBitIdenticalForBothSteppers) {
+  for (Stepper stepper : {Stepper::kWorldStep, Stepper::kQuickStep}) {
+    TruckOptions truck;
+    truck.physics.stepper = stepper;
+    TerrainOptions terrain;
+    terrain.kind = TerrainKind::kHeightfield;  // exercise all contact code paths
+    truck.oscillation.enabled = true;
+    RouteOptions route;
+    // Interleaved runs: any hidden global state (e.g. ODE's RNG) would make them differ.
+    TruckSimulation a(truck, terrain, route);
+    TruckSimulation b(truck, terrain, route);
+    for (int k = 1; k <= static_cast<int>(30.0 / kEpochSec); ++k) {
+      a.AdvanceTo(k * kEpochSec);
+      b.AdvanceTo(k * kEpochSec);
+      ASSERT_TRUE(SameBits(a.Truth(), b.Truth())) << EnumToString(stepper) << " at t = " << k * kEpochSec;
+    }
+    EXPECT_GT(a.Truth().speed_mps, 2.0);
+  }
+}
+
+TEST(TruckSimulationTest, BlowUpStopsWithRunErrorNamingTimeAndQuantity) {
+  TruckSimulation sim(TruckOptions{}, TerrainOptions{}, Straight());
+  sim.AdvanceTo(1.0);
+  sim.InjectNanForTest();
+  try {
+    sim.AdvanceTo(2.0);
+    FAIL() << "no exception";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("t = 1 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("not finite"), std::string::npos) << what;
+  }
+}
+
+TEST(TruckSimulationTest, RunawaySpeedIsABlowUp) {
+  // A slope with no brakes and no rolling resistance runs away downhill past max_speed_mps.
+  TruckOptions truck;
+  truck.drive.brake_friction_coefficient = 0.0;
+  truck.tyre.rolling_resistance = 0.0;
+  truck.physics.max_speed_mps = 3.0;
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kSlope;
+  terrain.slope_grade_pct = 30.0;
+  terrain.slope_direction_deg = 180.0;  // rises to the west: the truck faces downhill
+  RouteOptions route = Straight();
+  route.speed_mps = 1.0;
+  TruckSimulation sim(truck, terrain, route);
+  try {
+    sim.AdvanceTo(60.0);
+    FAIL() << "no exception";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("physics.max_speed_mps"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TruckSimulationTest, HoldsStillOnASlopeAndTiltsWithIt) {
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kSlope;
+  terrain.slope_grade_pct = 10.0;
+  RouteOptions route;
+  route.kind = RouteKind::kStatic;
+  TruckSimulation sim(TruckOptions{}, terrain, route);
+  const TruthSample t0 = sim.Truth();
+  sim.AdvanceTo(60.0);
+  const TruthSample t1 = sim.Truth();
+  EXPECT_LT((t1.p_WC_W - t0.p_WC_W).norm(), 0.01);
+  // Pitch of the front frame equals the grade: x axis rises by atan(0.1).
+  EXPECT_NEAR(std::asin(t1.X_WF.linear()(2, 0)), std::atan(0.1), DegToRad(0.3));
+}
+
+}  // namespace
+}  // namespace adt::sim
