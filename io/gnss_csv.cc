@@ -1,0 +1,309 @@
+#include "io/gnss_csv.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace adt::io {
+
+namespace {
+
+constexpr const char* kAxes[3] = {"e", "n", "u"};
+// Unique covariance entries in file order: ee, en, eu, nn, nu, uu.
+constexpr int kCovRow[6] = {0, 0, 0, 1, 1, 2};
+constexpr int kCovCol[6] = {0, 1, 2, 1, 2, 2};
+constexpr const char* kErrorParts[6] = {"true", "common", "independent", "white", "fault", "total"};
+
+std::string ClasPrefix(int i) { return "clas" + std::to_string(i + 1); }
+std::string RtkPrefix(int i) { return "rtk" + std::to_string(i + 1); }
+std::string PairPrefix(int m) {
+  return "mb" + std::to_string(kPairs[m].base + 1) + std::to_string(kPairs[m].rover + 1);
+}
+
+std::vector<std::string> VectorAndCovColumns(const std::string& p) {
+  std::vector<std::string> c;
+  for (const char* a : kAxes) c.push_back(p + "_" + a + "_m");
+  for (int k = 0; k < 6; ++k) {
+    c.push_back(p + "_cov_" + kAxes[kCovRow[k]] + kAxes[kCovCol[k]] + "_m2");
+  }
+  c.push_back(p + "_status");
+  return c;
+}
+
+std::vector<std::string> PositionColumns(const std::string& p) {
+  auto c = VectorAndCovColumns(p);
+  c.push_back(p + "_age_sec");
+  return c;
+}
+
+std::vector<std::string> BaselineColumns(const std::string& p) {
+  auto c = VectorAndCovColumns(p);
+  c.push_back(p + "_ratio");
+  return c;
+}
+
+std::vector<std::string> ErrorColumns(const std::string& p) {
+  std::vector<std::string> c;
+  for (const char* part : kErrorParts) {
+    for (const char* a : kAxes) c.push_back(p + "_" + part + "_" + a + "_m");
+  }
+  c.push_back(p + "_wrong_fix");
+  return c;
+}
+
+void AppendVector(const Eigen::Vector3d& v, std::vector<std::string>* cells) {
+  for (int k = 0; k < 3; ++k) cells->push_back(FormatDouble(v[k]));
+}
+
+void AppendCov(const Eigen::Matrix3d& cov, std::vector<std::string>* cells) {
+  for (int k = 0; k < 6; ++k) cells->push_back(FormatDouble(cov(kCovRow[k], kCovCol[k])));
+}
+
+void AppendPosition(const PositionSolution& s, std::vector<std::string>* cells) {
+  AppendVector(s.p_W, cells);
+  AppendCov(s.cov_W, cells);
+  cells->emplace_back(ToString(s.status));
+  cells->push_back(FormatDouble(s.age_sec));
+}
+
+void AppendError(const InjectedError& e, std::vector<std::string>* cells) {
+  for (const Eigen::Vector3d* v : {&e.true_value, &e.common, &e.independent, &e.white, &e.fault, &e.total}) {
+    AppendVector(*v, cells);
+  }
+  cells->push_back(e.is_wrong_fix ? "1" : "0");
+}
+
+// A table plus the header's line number, for errors about the header itself.
+struct Loaded {
+  CsvTable table;
+  std::size_t header_line;
+};
+
+Loaded Load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::size_t line = 0, pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line;
+    std::string_view l(text.data() + pos, end - pos);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (!l.empty() && l.front() != '#') break;
+    pos = end + 1;
+  }
+  return {CsvTable::Parse(text, path), line};
+}
+
+std::string Where(const CsvTable& t, std::size_t row, const std::string& column) {
+  return t.source() + ":" + std::to_string(t.LineOf(row)) + ": column '" + column + "'";
+}
+
+// Column indices of one group, or nullopt if the group is absent altogether.
+std::optional<std::vector<std::size_t>> GroupColumns(const Loaded& f, const std::vector<std::string>& names) {
+  std::size_t present = 0;
+  for (const auto& n : names) present += f.table.HasColumn(n);
+  if (present == 0) return std::nullopt;
+  std::vector<std::size_t> idx;
+  for (const auto& n : names) {
+    if (!f.table.HasColumn(n)) {
+      throw InputError(f.table.source() + ":" + std::to_string(f.header_line) + ": missing column '" + n + "'");
+    }
+    idx.push_back(f.table.Column(n));
+  }
+  return idx;
+}
+
+FixStatus Status(const CsvTable& t, std::size_t row, std::size_t col, bool baseline) {
+  FixStatus s;
+  const std::string& text = t.Text(row, col);
+  if (!ParseFixStatus(text, &s) || (baseline && s == FixStatus::kSingle)) {
+    throw InputError(Where(t, row, t.header()[col]) + ": '" + text + "' is not a status (" +
+                     (baseline ? "none, float, fix" : "none, single, float, fix") + ")");
+  }
+  return s;
+}
+
+void ReadVectorCov(const CsvTable& t, std::size_t row, const std::vector<std::size_t>& c, Eigen::Vector3d* v,
+                   Eigen::Matrix3d* cov) {
+  for (int k = 0; k < 3; ++k) (*v)[k] = t.Number(row, c[k]);
+  for (int k = 0; k < 6; ++k) {
+    const double x = t.Number(row, c[3 + k]);
+    (*cov)(kCovRow[k], kCovCol[k]) = x;
+    (*cov)(kCovCol[k], kCovRow[k]) = x;
+  }
+}
+
+void SetNone(PositionSolution* s) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s->p_W.setConstant(nan);
+  s->cov_W.setConstant(nan);
+  s->status = FixStatus::kNone;
+  s->age_sec = 0.0;
+}
+
+// t_sec of every row, checked finite and strictly increasing.
+std::vector<double> Times(const Loaded& f) {
+  const CsvTable& t = f.table;
+  if (!t.HasColumn("t_sec")) {
+    throw InputError(t.source() + ":" + std::to_string(f.header_line) + ": missing column 't_sec'");
+  }
+  const std::size_t c = t.Column("t_sec");
+  std::vector<double> times;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const double x = t.Number(r, c);
+    if (!std::isfinite(x)) throw InputError(Where(t, r, "t_sec") + ": time must be finite, got '" + t.Text(r, c) + "'");
+    if (!times.empty() && !(x > times.back())) {
+      throw InputError(Where(t, r, "t_sec") + ": time " + t.Text(r, c) + " does not increase (previous row " +
+                       FormatDouble(times.back()) + ")");
+    }
+    times.push_back(x);
+  }
+  return times;
+}
+
+}  // namespace
+
+std::vector<std::string> GnssCsvColumns() {
+  std::vector<std::string> c = {"t_sec"};
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (auto& n : PositionColumns(ClasPrefix(i))) c.push_back(n);
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    for (auto& n : BaselineColumns(PairPrefix(m))) c.push_back(n);
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (auto& n : PositionColumns(RtkPrefix(i))) c.push_back(n);
+  }
+  return c;
+}
+
+std::vector<std::string> GnssErrorCsvColumns() {
+  std::vector<std::string> c = {"t_sec"};
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (auto& n : ErrorColumns(ClasPrefix(i))) c.push_back(n);
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    for (auto& n : ErrorColumns(PairPrefix(m))) c.push_back(n);
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (auto& n : ErrorColumns(RtkPrefix(i))) c.push_back(n);
+  }
+  return c;
+}
+
+GnssCsvWriter::GnssCsvWriter(std::string path) : csv_(std::move(path), GnssCsvColumns()) {}
+
+void GnssCsvWriter::Write(const GnssEpoch& epoch) {
+  cells_.clear();
+  cells_.push_back(FormatDouble(epoch.t_sec));
+  for (const auto& s : epoch.clas) AppendPosition(s, &cells_);
+  for (const auto& b : epoch.moving_base) {
+    AppendVector(b.b_W, &cells_);
+    AppendCov(b.cov_W, &cells_);
+    cells_.emplace_back(ToString(b.status));
+    cells_.push_back(FormatDouble(b.ratio));
+  }
+  for (const auto& s : epoch.rtk) AppendPosition(s, &cells_);
+  csv_.TextRow(cells_);
+}
+
+GnssErrorCsvWriter::GnssErrorCsvWriter(std::string path) : csv_(std::move(path), GnssErrorCsvColumns()) {}
+
+void GnssErrorCsvWriter::Write(const GnssErrorTruth& errors) {
+  cells_.clear();
+  cells_.push_back(FormatDouble(errors.t_sec));
+  for (const auto& e : errors.clas) AppendError(e, &cells_);
+  for (const auto& e : errors.moving_base) AppendError(e, &cells_);
+  for (const auto& e : errors.rtk) AppendError(e, &cells_);
+  csv_.TextRow(cells_);
+}
+
+std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
+  const Loaded f = Load(path);
+  const CsvTable& t = f.table;
+  const std::vector<double> times = Times(f);
+  std::vector<GnssEpoch> out(t.rows());
+  auto read_positions = [&](auto prefix, auto member) {
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const auto cols = GroupColumns(f, PositionColumns(prefix(i)));
+      for (std::size_t r = 0; r < t.rows(); ++r) {
+        PositionSolution& s = (out[r].*member)[i];
+        if (!cols) {
+          SetNone(&s);
+          continue;
+        }
+        ReadVectorCov(t, r, *cols, &s.p_W, &s.cov_W);
+        s.status = Status(t, r, (*cols)[9], false);
+        s.age_sec = t.Number(r, (*cols)[10]);
+      }
+    }
+  };
+  for (std::size_t r = 0; r < t.rows(); ++r) out[r].t_sec = times[r];
+  read_positions(ClasPrefix, &GnssEpoch::clas);
+  read_positions(RtkPrefix, &GnssEpoch::rtk);
+  for (int m = 0; m < kNumPairs; ++m) {
+    const auto cols = GroupColumns(f, BaselineColumns(PairPrefix(m)));
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      BaselineSolution& b = out[r].moving_base[m];
+      if (!cols) {
+        b.b_W.setConstant(std::numeric_limits<double>::quiet_NaN());
+        b.cov_W.setConstant(std::numeric_limits<double>::quiet_NaN());
+        b.status = FixStatus::kNone;
+        b.ratio = 0.0;
+        continue;
+      }
+      ReadVectorCov(t, r, *cols, &b.b_W, &b.cov_W);
+      b.status = Status(t, r, (*cols)[9], true);
+      b.ratio = t.Number(r, (*cols)[10]);
+    }
+  }
+  return out;
+}
+
+std::vector<GnssErrorTruth> ReadGnssErrorsCsv(const std::string& path) {
+  const Loaded f = Load(path);
+  const CsvTable& t = f.table;
+  const std::vector<double> times = Times(f);
+  std::vector<GnssErrorTruth> out(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) out[r].t_sec = times[r];
+  auto read_group = [&](const std::string& prefix, auto get) {
+    // The side stream is our own output: every group is required.
+    std::vector<std::size_t> cols;
+    for (const auto& n : ErrorColumns(prefix)) {
+      if (!t.HasColumn(n)) {
+        throw InputError(t.source() + ":" + std::to_string(f.header_line) + ": missing column '" + n + "'");
+      }
+      cols.push_back(t.Column(n));
+    }
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      InjectedError& e = get(out[r]);
+      Eigen::Vector3d* parts[6] = {&e.true_value, &e.common, &e.independent, &e.white, &e.fault, &e.total};
+      for (int p = 0; p < 6; ++p) {
+        for (int k = 0; k < 3; ++k) (*parts[p])[k] = t.Number(r, cols[3 * p + k]);
+      }
+      const std::string& flag = t.Text(r, cols[18]);
+      if (flag != "0" && flag != "1") {
+        throw InputError(Where(t, r, t.header()[cols[18]]) + ": '" + flag + "' is not 0 or 1");
+      }
+      e.is_wrong_fix = flag == "1";
+    }
+  };
+  for (int i = 0; i < kNumAntennas; ++i) {
+    read_group(ClasPrefix(i), [i](GnssErrorTruth& g) -> InjectedError& { return g.clas[i]; });
+    read_group(RtkPrefix(i), [i](GnssErrorTruth& g) -> InjectedError& { return g.rtk[i]; });
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    read_group(PairPrefix(m), [m](GnssErrorTruth& g) -> InjectedError& { return g.moving_base[m]; });
+  }
+  return out;
+}
+
+}  // namespace adt::io

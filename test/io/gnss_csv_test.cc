@@ -1,0 +1,277 @@
+#include "io/gnss_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "core/error.h"
+#include "sim/gnss/gnss_emulator.h"
+
+namespace adt::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GnssCsvTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("adt_gnss_csv_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  void WriteText(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name), std::ios::binary) << text;
+  }
+  fs::path dir_;
+};
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return SameBits(a.x(), b.x()) && SameBits(a.y(), b.y()) && SameBits(a.z(), b.z());
+}
+bool SameBits(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      if (!SameBits(a(r, c), b(r, c))) return false;
+    }
+  }
+  return true;
+}
+
+// Emulator output over two minutes with faults, so every status and NaN rows occur.
+void Simulate(std::vector<GnssEpoch>* epochs, std::vector<GnssErrorTruth>* errors) {
+  gnss::GnssOptions o;
+  o.clas.environment = gnss::Environment::kSuburban;
+  gnss::ScheduledFault f;
+  f.kind = gnss::FaultKind::kWrongFixBaseline;
+  f.target = "1-3";
+  f.start_sec = 1030.0;
+  o.faults.scheduled.push_back(f);
+  f.kind = gnss::FaultKind::kLatency;
+  f.target = "2";
+  o.faults.scheduled.push_back(f);
+  o.faults.outages.push_back({1050.0, 5.0, 0, 0, 0});
+  gnss::GnssEmulator emulator(o, 99);
+  for (int k = 0; k < 20 * 120; ++k) {
+    TruthSample t;
+    t.t_sec = 1000.0 + k * 0.05;  // times that are not exact in binary
+    for (int i = 0; i < kNumAntennas; ++i) t.p_WA_W[i] = Eigen::Vector3d(1.0 / 3.0 * k + i, -0.1 * i, 3.5);
+    t.v_WF_W = Eigen::Vector3d(6.67, 0, 0);
+    GnssEpoch e;
+    GnssErrorTruth r;
+    emulator.Measure(t, &e, &r);
+    epochs->push_back(e);
+    errors->push_back(r);
+  }
+}
+
+TEST_F(GnssCsvTest, RoundTripIsBitExact) {
+  std::vector<GnssEpoch> epochs;
+  std::vector<GnssErrorTruth> errors;
+  Simulate(&epochs, &errors);
+  {
+    GnssCsvWriter w(Path("gnss.csv"));
+    GnssErrorCsvWriter we(Path("gnss_errors.csv"));
+    for (std::size_t k = 0; k < epochs.size(); ++k) {
+      w.Write(epochs[k]);
+      we.Write(errors[k]);
+    }
+    w.Commit();
+    we.Commit();
+  }
+  const auto back = ReadGnssCsv(Path("gnss.csv"));
+  const auto back_errors = ReadGnssErrorsCsv(Path("gnss_errors.csv"));
+  ASSERT_EQ(back.size(), epochs.size());
+  ASSERT_EQ(back_errors.size(), errors.size());
+  std::array<int, 4> statuses{};
+  int wrong = 0;
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    ASSERT_TRUE(SameBits(back[k].t_sec, epochs[k].t_sec));
+    for (int i = 0; i < kNumAntennas; ++i) {
+      for (auto member : {&GnssEpoch::clas, &GnssEpoch::rtk}) {
+        const PositionSolution& a = (epochs[k].*member)[i];
+        const PositionSolution& b = (back[k].*member)[i];
+        ASSERT_TRUE(SameBits(a.p_W, b.p_W)) << k;
+        ASSERT_TRUE(SameBits(a.cov_W, b.cov_W)) << k;
+        ASSERT_EQ(a.status, b.status);
+        ASSERT_TRUE(SameBits(a.age_sec, b.age_sec));
+        ++statuses[static_cast<int>(a.status)];
+      }
+    }
+    for (int m = 0; m < kNumPairs; ++m) {
+      const BaselineSolution& a = epochs[k].moving_base[m];
+      const BaselineSolution& b = back[k].moving_base[m];
+      ASSERT_TRUE(SameBits(a.b_W, b.b_W));
+      ASSERT_TRUE(SameBits(a.cov_W, b.cov_W));
+      ASSERT_EQ(a.status, b.status);
+      ASSERT_TRUE(SameBits(a.ratio, b.ratio));
+    }
+    auto same_error = [](const InjectedError& a, const InjectedError& b) {
+      return SameBits(a.true_value, b.true_value) && SameBits(a.common, b.common) &&
+             SameBits(a.independent, b.independent) && SameBits(a.white, b.white) && SameBits(a.fault, b.fault) &&
+             SameBits(a.total, b.total) && a.is_wrong_fix == b.is_wrong_fix;
+    };
+    for (int i = 0; i < kNumAntennas; ++i) {
+      ASSERT_TRUE(same_error(errors[k].clas[i], back_errors[k].clas[i]));
+      ASSERT_TRUE(same_error(errors[k].rtk[i], back_errors[k].rtk[i]));
+    }
+    for (int m = 0; m < kNumPairs; ++m) {
+      ASSERT_TRUE(same_error(errors[k].moving_base[m], back_errors[k].moving_base[m]));
+      wrong += errors[k].moving_base[m].is_wrong_fix;
+    }
+  }
+  // The sample exercised every status and a wrong fix (otherwise the test proves less).
+  for (int s = 0; s < 4; ++s) EXPECT_GT(statuses[s], 0) << s;
+  EXPECT_GT(wrong, 0);
+}
+
+// Header + one row; the header can be edited to build malformed files.
+std::string OneEpochText(const std::vector<std::string>& header, const std::vector<std::string>& row) {
+  std::string text;
+  for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
+  text += "\n";
+  for (std::size_t i = 0; i < row.size(); ++i) text += (i ? "," : "") + row[i];
+  return text + "\n";
+}
+
+std::vector<std::string> CleanRow(double t) {
+  std::vector<std::string> row;
+  for (const auto& c : GnssCsvColumns()) {
+    if (c == "t_sec") {
+      row.push_back(FormatDouble(t));
+    } else if (c.ends_with("_status")) {
+      row.push_back("fix");
+    } else {
+      row.push_back("0.5");
+    }
+  }
+  return row;
+}
+
+std::string Message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(GnssCsvTest, ReaderErrorsNameFileLineAndColumn) {
+  const auto header = GnssCsvColumns();
+  auto index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::string text = OneEpochText(header, CleanRow(1.0));
+  {  // A valid file reads.
+    const std::string second = OneEpochText(header, CleanRow(1.5));
+    WriteText("ok.csv", "# a comment line\n" + text + second.substr(second.find('\n') + 1));
+    const auto epochs = ReadGnssCsv(Path("ok.csv"));
+    ASSERT_EQ(epochs.size(), 2u);
+    EXPECT_EQ(epochs[1].t_sec, 1.5);
+    EXPECT_EQ(epochs[0].moving_base[5].status, FixStatus::kFix);
+  }
+  {  // Non-numeric cell.
+    auto row = CleanRow(1.0);
+    row[index("clas3_n_m")] = "abc";
+    WriteText("a.csv", OneEpochText(header, row));
+    const std::string m = Message([&] { ReadGnssCsv(Path("a.csv")); });
+    EXPECT_NE(m.find(Path("a.csv") + ":2: column 'clas3_n_m'"), std::string::npos) << m;
+  }
+  {  // Bad status name, and single on a baseline.
+    auto row = CleanRow(1.0);
+    row[index("clas2_status")] = "fixed";
+    WriteText("b.csv", OneEpochText(header, row));
+    std::string m = Message([&] { ReadGnssCsv(Path("b.csv")); });
+    EXPECT_NE(m.find(Path("b.csv") + ":2: column 'clas2_status': 'fixed' is not a status"), std::string::npos) << m;
+    row = CleanRow(1.0);
+    row[index("mb24_status")] = "single";
+    WriteText("b2.csv", OneEpochText(header, row));
+    m = Message([&] { ReadGnssCsv(Path("b2.csv")); });
+    EXPECT_NE(m.find(":2: column 'mb24_status'"), std::string::npos) << m;
+  }
+  {  // Time not increasing: the second data row is line 4 (comment, header, row).
+    WriteText("c.csv", "#x\n" + text + text.substr(text.find('\n') + 1));
+    const std::string m = Message([&] { ReadGnssCsv(Path("c.csv")); });
+    EXPECT_NE(m.find(Path("c.csv") + ":4: column 't_sec': time 1 does not increase"), std::string::npos) << m;
+  }
+  {  // A partial group: header line and the missing column.
+    auto h = header;
+    auto row = CleanRow(1.0);
+    const std::size_t k = index("rtk4_cov_nu_m2");
+    h.erase(h.begin() + k);
+    row.erase(row.begin() + k);
+    WriteText("d.csv", "# comment\n" + OneEpochText(h, row));
+    const std::string m = Message([&] { ReadGnssCsv(Path("d.csv")); });
+    EXPECT_NE(m.find(Path("d.csv") + ":2: missing column 'rtk4_cov_nu_m2'"), std::string::npos) << m;
+  }
+  {  // Missing t_sec.
+    auto h = header;
+    auto row = CleanRow(1.0);
+    h.erase(h.begin());
+    row.erase(row.begin());
+    WriteText("e.csv", OneEpochText(h, row));
+    const std::string m = Message([&] { ReadGnssCsv(Path("e.csv")); });
+    EXPECT_NE(m.find(Path("e.csv") + ":1: missing column 't_sec'"), std::string::npos) << m;
+  }
+  {  // Whole group absent: reads as none.
+    std::vector<std::string> h, row;
+    const auto full = CleanRow(2.0);
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      if (header[k].rfind("rtk", 0) == 0) continue;
+      h.push_back(header[k]);
+      row.push_back(full[k]);
+    }
+    WriteText("f.csv", OneEpochText(h, row));
+    const auto epochs = ReadGnssCsv(Path("f.csv"));
+    ASSERT_EQ(epochs.size(), 1u);
+    EXPECT_EQ(epochs[0].rtk[2].status, FixStatus::kNone);
+    EXPECT_TRUE(std::isnan(epochs[0].rtk[2].p_W.x()));
+    EXPECT_EQ(epochs[0].clas[2].status, FixStatus::kFix);
+  }
+  {  // Errors file: bad wrong_fix flag.
+    std::vector<std::string> row;
+    for (const auto& c : GnssErrorCsvColumns()) row.push_back(c.ends_with("_wrong_fix") ? "0" : "0.25");
+    row[0] = "3";
+    const auto eh = GnssErrorCsvColumns();
+    row[static_cast<std::size_t>(std::find(eh.begin(), eh.end(), "mb34_wrong_fix") - eh.begin())] = "yes";
+    WriteText("g.csv", OneEpochText(eh, row));
+    const std::string m = Message([&] { ReadGnssErrorsCsv(Path("g.csv")); });
+    EXPECT_NE(m.find(Path("g.csv") + ":2: column 'mb34_wrong_fix'"), std::string::npos) << m;
+  }
+  EXPECT_NE(Message([&] { ReadGnssCsv(Path("does_not_exist.csv")); }).find("does_not_exist.csv"), std::string::npos);
+}
+
+// io/GNSS_CSV.md documents every column (indices written as <i> and <ab>).
+TEST(GnssCsvDocTest, EveryColumnIsDocumented) {
+  std::ifstream in(std::string(ADT_SOURCE_DIR) + "/io/GNSS_CSV.md");
+  ASSERT_TRUE(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  const std::regex antenna("^(clas|rtk)[1-4]_");
+  const std::regex pair("^mb[1-4][1-4]_");
+  for (const auto& c : GnssCsvColumns()) {
+    std::string pattern = std::regex_replace(c, antenna, "$1<i>_");
+    pattern = std::regex_replace(pattern, pair, "mb<ab>_");
+    // Covariance and rtk columns are documented as ranges; check the distinctive suffix.
+    const bool listed = doc.find("`" + pattern + "`") != std::string::npos ||
+                        (c.find("_cov_") != std::string::npos && doc.find(pattern.substr(pattern.find("_cov_"))) != std::string::npos) ||
+                        (c.rfind("rtk", 0) == 0 && doc.find("`clas<i>" + pattern.substr(6) + "`") != std::string::npos);
+    EXPECT_TRUE(listed) << c << " as " << pattern;
+  }
+  for (const char* part : {"true", "common", "independent", "white", "fault", "total"}) {
+    EXPECT_NE(doc.find(std::string("`<p>_") + part + "_e_m`"), std::string::npos) << part;
+  }
+  EXPECT_NE(doc.find("`<p>_wrong_fix`"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace adt::io
