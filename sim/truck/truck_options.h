@@ -157,10 +157,11 @@ enum class Stepper : std::uint8_t { kWorldStep = 0, kQuickStep = 1 };
 std::span<const EnumName<Stepper>> EnumNames(Stepper);
 
 struct PhysicsOptions {
-  // Default chosen from physics_benchmark (2-core shared machine, 120 s figure-8): world_step
-  // 1/2.5/5/10 ms ran 59/145/365/741x real time with the same steady-turn error (-2.2% at 15 deg,
-  // -0.9% at 35 deg: tyre slip, not the step) and 0.37 m max cross-track; quick_step was no
-  // faster (2 bodies) and needs RNG reseeding. 5 ms divides the 20 Hz epoch and keeps >= 200x.
+  // Default chosen from physics_benchmark (10-minute figure-8, 2-core shared machine):
+  // world_step 1/2.5/5/10 ms ran 84/190/576/1406x real time with the same steady-turn error
+  // (-2.2% at 15 deg, -0.9% at 35 deg: tyre slip, not the step) and 0.37 m max cross-track;
+  // quick_step is no faster here (2 bodies) and needs RNG reseeding. 5 ms divides the 20 Hz
+  // epoch and keeps >= 200x with margin for the 2-3x timing swings of a shared machine.
   Stepper stepper = Stepper::kWorldStep;
   double step_sec = 0.005;
   int quick_step_iterations = 20;
