@@ -41,8 +41,10 @@ EpochEstimator::EpochEstimator(const MethodOptions& method, const EstimatorOptio
 }
 
 bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, StateVector* x0,
-                                  adt::StateEstimate* est) const {
+                                  adt::StateEstimate* est, const FactorMask* excluded) const {
   *p = EpochProblem();
+  const FactorMask none;
+  const FactorMask& mask = excluded != nullptr ? *excluded : none;
   est->clas_verdict.fill(FactorVerdict::kAbsent);
   est->rtk_verdict.fill(FactorVerdict::kAbsent);
   est->moving_base_verdict.fill(FactorVerdict::kAbsent);
@@ -54,11 +56,12 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   std::array<Eigen::Vector3d, kNumAntennas> guess{};
   auto add_absolute = [&](PositionSource which, const std::array<PositionSolution, kNumAntennas>& source,
                           std::array<FactorVerdict, kNumAntennas>& verdicts, RobustLoss loss, double k) {
+    const auto& masked = which == PositionSource::kClas ? mask.clas : mask.rtk;
     for (int i = 0; i < kNumAntennas; ++i) {
       const PositionSolution& s = source[i];
       if (!Usable(s.status)) continue;
       Eigen::Matrix3d w;
-      if (!FiniteAndBounded(s.p_W, bound) || SqrtInformation(s.cov_W, options_, &w) != CovarianceCheck::kOk) {
+      if (masked[i] || !FiniteAndBounded(s.p_W, bound) || SqrtInformation(s.cov_W, options_, &w) != CovarianceCheck::kOk) {
         verdicts[i] = FactorVerdict::kRejected;
         continue;
       }
@@ -91,7 +94,7 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
     for (int m = 0; m < kNumPairs; ++m) {
       const BaselineSolution& s = epoch.moving_base[m];
       if (s.status != FixStatus::kFix) continue;
-      if (!FiniteAndBounded(s.b_W, bound) || SqrtInformation(s.cov_W, options_, &mb_w[m]) != CovarianceCheck::kOk) {
+      if (mask.moving_base[m] || !FiniteAndBounded(s.b_W, bound) || SqrtInformation(s.cov_W, options_, &mb_w[m]) != CovarianceCheck::kOk) {
         est->moving_base_verdict[m] = FactorVerdict::kRejected;
         continue;
       }
@@ -121,6 +124,10 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
     for (int k = 0; k < 2; ++k) {
       const int a = 2 * k;
       if (!p->active[a] || !p->active[a + 1]) continue;
+      if (mask.length[k]) {
+        est->length_verdict[k] = FactorVerdict::kRejected;
+        continue;
+      }
       LengthBlock& l = p->length[p->num_length++];
       l.index = k;
       l.a = a;
@@ -255,13 +262,13 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   }
 }
 
-adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch) {
+adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded) {
   const auto start = std::chrono::steady_clock::now();
   adt::StateEstimate est;
   est.t_sec = epoch.t_sec;
   EpochProblem problem;
   StateVector x;
-  const bool any = BuildProblem(epoch, &problem, &x, &est);
+  const bool any = BuildProblem(epoch, &problem, &x, &est, excluded);
   if (any) {
     const SolveOutcome out = SolveWith(options_.solver, problem, options_, &x);
     est.report.iterations = out.iterations;

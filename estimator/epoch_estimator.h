@@ -38,12 +38,22 @@
 
 namespace adt::est {
 
+// Factors a caller excludes from an epoch (e.g. a chi-square gate or a baseline-loop check that
+// ran after a first solve, issue 7); each excluded factor that was present gets kRejected.
+struct FactorMask {
+  std::array<bool, kNumAntennas> clas{};
+  std::array<bool, kNumAntennas> rtk{};
+  std::array<bool, kNumPairs> moving_base{};
+  std::array<bool, 2> length{};  // pairs 1-2 and 3-4
+};
+
 class EpochEstimator {
  public:
   // `method` and `options` must be valid (IsValid), `layout` too; they are copied.
   EpochEstimator(const MethodOptions& method, const EstimatorOptions& options, const adt::AntennaLayout& layout);
 
-  adt::StateEstimate Solve(const adt::GnssEpoch& epoch);
+  // Estimates one epoch. `excluded` (optional) removes factors before the solve.
+  adt::StateEstimate Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded = nullptr);
   const std::string& name() const { return method_.name; }
 
   // The problem Solve would minimise for `epoch` (measurements relative to problem->origin_W)
@@ -51,7 +61,7 @@ class EpochEstimator {
   // Exposed for tests, the benchmark and later robustness defences (gating, re-solves).
   // Returns false if no antenna is determined.
   bool BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* problem, StateVector* x0,
-                    adt::StateEstimate* estimate) const;
+                    adt::StateEstimate* estimate, const FactorMask* excluded = nullptr) const;
   // Fills positions, heading, articulation, control point, covariances and verdicts of *estimate
   // from the solution x (relative to problem.origin_W).
   void Evaluate(const EpochProblem& problem, const StateVector& x, adt::StateEstimate* estimate) const;

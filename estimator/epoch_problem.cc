@@ -144,13 +144,26 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
   return 0.5 * cost;
 }
 
+namespace {
+
+// Cheap singularity test of a Cholesky factor: the pivot ratio bounds the condition number from
+// below, which is enough to catch a Huber block left with no curvature along its residual.
+bool WellConditioned(const Eigen::LLT<StateMatrix>& llt) {
+  if (llt.info() != Eigen::Success) return false;
+  const auto d = llt.matrixLLT().diagonal();
+  const double lo = d.minCoeff();
+  const double hi = d.maxCoeff();
+  return lo > 0.0 && lo * lo > 1e-13 * hi * hi;
+}
+
+}  // namespace
+
 SolveOutcome SolveNewton(const EpochProblem& p, const EstimatorOptions& options, StateVector* x) {
   SolveOutcome out;
-  StateVector g;
-  StateMatrix hn;
-  StateMatrix hw;
+  StateVector g, g_new;
+  StateMatrix hn, hn_new, hw;
   Eigen::LLT<StateMatrix> llt;
-  double cost = Linearize(p, *x, &g, &hn, &hw);
+  double cost = Linearize(p, *x, &g, &hn, nullptr);
   out.initial_cost = cost;
   out.termination = SolveTermination::kMaxIterations;
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -159,21 +172,33 @@ SolveOutcome SolveNewton(const EpochProblem& p, const EstimatorOptions& options,
       break;
     }
     out.iterations = it + 1;
-    // Exact Hessian first; the weighted one when the exact one is singular or its step does not
-    // decrease the cost.
+    // Exact Hessian first; the weighted (IRLS) one when the exact one is singular or its step
+    // does not decrease the cost. The full step is tried with a full linearisation, which the
+    // next iteration reuses; shorter steps only evaluate the cost.
     bool accepted = false;
-    StateVector dx;
+    bool relinearized = false;
+    double c_full = 0.0;
+    StateVector dx = StateVector::Zero();
     for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
-      llt.compute(attempt == 0 ? hn : hw);
-      if (llt.info() != Eigen::Success || llt.rcond() < 1e-13) continue;
+      if (attempt == 0) {
+        llt.compute(hn);
+      } else {
+        Linearize(p, *x, &g, nullptr, &hw);
+        llt.compute(hw);
+      }
+      if (!WellConditioned(llt)) continue;
       dx = -llt.solve(g);
       const double slope = g.dot(dx);
       if (!(slope < 0.0)) continue;
-      double alpha = 1.0;
+      const StateVector x_full = *x + dx;
+      c_full = Linearize(p, x_full, &g_new, &hn_new, nullptr);
+      if (c_full <= cost + 1e-4 * slope) {
+        accepted = relinearized = true;
+        break;
+      }
+      double alpha = 0.5;
       for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {
-        const StateVector x_new = *x + alpha * dx;
-        const double c_new = Cost(p, x_new);
-        if (c_new <= cost + 1e-4 * alpha * slope) {
+        if (Cost(p, *x + alpha * dx) <= cost + 1e-4 * alpha * slope) {
           dx *= alpha;
           accepted = true;
           break;
@@ -187,7 +212,13 @@ SolveOutcome SolveNewton(const EpochProblem& p, const EstimatorOptions& options,
       break;
     }
     *x += dx;
-    cost = Linearize(p, *x, &g, &hn, &hw);
+    if (relinearized) {
+      g = g_new;
+      hn = hn_new;
+      cost = c_full;
+    } else {
+      cost = Linearize(p, *x, &g, &hn, nullptr);
+    }
     if (dx.cwiseAbs().maxCoeff() < options.step_tolerance_m) {
       out.termination = SolveTermination::kConverged;
       break;

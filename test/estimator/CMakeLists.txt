@@ -1,4 +1,5 @@
 # tests of estimator
+adt_add_test(estimator_options_test SOURCES estimator_options_test.cc DEPS adt::estimator)
 adt_add_test(estimator_factors_test SOURCES factors_test.cc DEPS adt::estimator)
 adt_add_test(estimator_epoch_estimator_test SOURCES epoch_estimator_test.cc
   DEPS adt::estimator adt::estimator_synthetic)

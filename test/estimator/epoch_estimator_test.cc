@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/angles.h"
@@ -281,6 +282,76 @@ TEST(EpochEstimatorTest, InitialGuessIsCarriedAlongFixedBaselines) {
   epoch.moving_base[5].status = FixStatus::kFix;  // pair 3-4
   EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
   ExpectRecovers(proposed.Solve(epoch), layout, pose, "guess through baseline 3-4");
+}
+
+}  // namespace
+}  // namespace adt::est
+
+namespace adt::est {
+namespace {
+
+TEST(EpochEstimatorTest, ClasOutlierIsDownWeightedAndBounded) {
+  // A 1 m CLAS fault on antenna 2 (reported as fix): Huber marks it down-weighted, the others stay
+  // used, and the control point moves by far less than fault / 4 (what plain least squares would
+  // give, since the four CLAS blocks share the translation equally).
+  const AntennaLayout layout;
+  RandomStream rng(21, "est/outlier");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  noise.clas_fault_W[1] = Eigen::Vector3d(0.0, 1.0, 0.0);
+  const SyntheticPose pose{{0, 0, 0}, DegToRad(15), DegToRad(5)};
+  const GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
+  const StateEstimate e = proposed.Solve(epoch);
+  EXPECT_EQ(e.clas_verdict[1], FactorVerdict::kDownWeighted);
+  EXPECT_EQ(e.clas_verdict[0], FactorVerdict::kUsed);
+  EXPECT_EQ(e.clas_verdict[2], FactorVerdict::kUsed);
+  EXPECT_EQ(e.clas_verdict[3], FactorVerdict::kUsed);
+  const double shift_m = (e.p_WC_W - pose.p_WJ_W).norm();
+  std::printf("control point shift under a 1 m CLAS fault with Huber 2.8: %.4f m\n", shift_m);
+  // Huber bounds the outlier's pull to k sigma; shared by four blocks: about 2.8 * 2.5 cm / 3.
+  EXPECT_LT(shift_m, 0.04);
+  MethodOptions plain = ProposedMethod();
+  plain.clas_loss = RobustLoss::kNone;
+  EpochEstimator least_squares(plain, EstimatorOptions(), layout);
+  EXPECT_NEAR((least_squares.Solve(epoch).p_WC_W - pose.p_WJ_W).norm(), 0.25, 0.01);
+}
+
+TEST(EpochEstimatorTest, ExcludedFactorsAreRejectedAndLeftOut) {
+  const AntennaLayout layout;
+  RandomStream rng(22, "est/mask");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  noise.clas_fault_W[3] = Eigen::Vector3d(0.5, 0.0, 0.0);
+  const SyntheticPose pose{{2, 1, 0}, DegToRad(-100), DegToRad(12)};
+  const GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  FactorMask mask;
+  mask.clas[3] = true;
+  mask.moving_base[2] = true;
+  mask.length[0] = true;
+  EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
+  const StateEstimate e = proposed.Solve(epoch, &mask);
+  EXPECT_EQ(e.clas_verdict[3], FactorVerdict::kRejected);
+  EXPECT_EQ(e.moving_base_verdict[2], FactorVerdict::kRejected);
+  EXPECT_EQ(e.length_verdict[0], FactorVerdict::kRejected);
+  ExpectRecovers(e, layout, pose, "faulty CLAS 4 excluded");  // exact again without the fault
+}
+
+TEST(EpochEstimatorTest, SameInputsGiveBitIdenticalOutputs) {
+  const AntennaLayout layout;
+  for (Solver solver : {Solver::kGaussNewton, Solver::kCeres, Solver::kTinySolver}) {
+    EstimatorOptions options;
+    options.solver = solver;
+    EpochEstimator a(ProposedMethod(), options, layout), b(ProposedMethod(), options, layout);
+    RandomStream rng(23, "est/determinism");
+    for (int k = 0; k < 50; ++k) {
+      const GnssEpoch epoch = MakeSyntheticEpoch(layout, RandomPose(&rng), SyntheticNoise{}, &rng);
+      const StateEstimate ea = a.Solve(epoch), eb = b.Solve(epoch);
+      for (int i = 0; i < kNumAntennas; ++i) EXPECT_EQ(ea.p_WA_W[i], eb.p_WA_W[i]);
+      EXPECT_EQ(ea.heading_rad, eb.heading_rad);
+      EXPECT_EQ(ea.cov_WC_W, eb.cov_WC_W);
+    }
+  }
 }
 
 }  // namespace
