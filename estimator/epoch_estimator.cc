@@ -21,6 +21,17 @@ bool FiniteAndBounded(const Eigen::Vector3d& v, double bound) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
 }
 
+// Elevation of d above the horizontal and its gradient with respect to d.
+double Elevation(const Eigen::Vector3d& d, Eigen::Vector3d* grad) {
+  const double h = d.head<2>().norm();
+  const double n2 = d.squaredNorm();
+  if (grad != nullptr) {
+    *grad = h > 0.0 ? Eigen::Vector3d(-d.z() * d.x() / (h * n2), -d.z() * d.y() / (h * n2), h / n2)
+                    : Eigen::Vector3d::Zero();
+  }
+  return std::atan2(d.z(), h);
+}
+
 // Angle of the horizontal projection of d and its gradient with respect to d.
 double Azimuth(const Eigen::Vector3d& d, Eigen::Vector3d* grad) {
   const double h2 = d.x() * d.x() + d.y() * d.y();
@@ -38,6 +49,8 @@ EpochEstimator::EpochEstimator(const MethodOptions& method, const EstimatorOptio
   const Eigen::Vector3d d34 = layout_.p_JA(3) - layout_.p_JA(2);
   alpha12_rad_ = std::atan2(d12.y(), d12.x());
   alpha34_rad_ = std::atan2(d34.y(), d34.x());
+  epsilon12_rad_ = std::atan2(d12.z(), d12.head<2>().norm());
+  epsilon34_rad_ = std::atan2(d34.z(), d34.head<2>().norm());
 }
 
 bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, StateVector* x0,
@@ -241,17 +254,30 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   est->control_point_valid = est->articulation_valid;
   if (est->control_point_valid) {
     const double psi[2] = {theta12 - alpha12_rad_, theta34 - alpha34_rad_};
+    const bool with_pitch = options_.control_point_model == ControlPointModel::kYawPitch;
+    Eigen::Vector3d ge12 = Eigen::Vector3d::Zero(), ge34 = Eigen::Vector3d::Zero();
+    const double phi[2] = {with_pitch ? Elevation(d12, &ge12) - epsilon12_rad_ : 0.0,
+                           with_pitch ? Elevation(d34, &ge34) - epsilon34_rad_ : 0.0};
+    Eigen::Matrix<double, 1, 12> jp[2];  // gradients of the section pitches
+    for (auto& j : jp) j.setZero();
+    jp[0].segment<3>(0) = -ge12.transpose();
+    jp[0].segment<3>(3) = ge12.transpose();
+    jp[1].segment<3>(6) = -ge34.transpose();
+    jp[1].segment<3>(9) = ge34.transpose();
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     Eigen::Matrix<double, 3, 12> jc = Eigen::Matrix<double, 3, 12>::Zero();
     for (int i = 0; i < kNumAntennas; ++i) {
       const int s = i < 2 ? 0 : 1;
-      const double cs = std::cos(psi[s]);
-      const double sn = std::sin(psi[s]);
+      const Eigen::Matrix3d rz = Eigen::AngleAxisd(psi[s], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Matrix3d ry = Eigen::AngleAxisd(-phi[s], Eigen::Vector3d::UnitY()).toRotationMatrix();
+      Eigen::Matrix3d drz, dry;  // derivatives with respect to psi and phi
+      drz << -rz(1, 0), -rz(1, 1), 0, rz(0, 0), rz(0, 1), 0, 0, 0, 0;
+      dry << ry(0, 2), 0, -ry(0, 0), 0, 0, 0, ry(0, 0), 0, ry(0, 2);
       const Eigen::Vector3d& b = p_AJ_S_[i];
-      c += x.segment<3>(3 * i) + Eigen::Vector3d(cs * b.x() - sn * b.y(), sn * b.x() + cs * b.y(), b.z());
+      c += x.segment<3>(3 * i) + rz * (ry * b);
       jc.block<3, 3>(0, 3 * i) += Eigen::Matrix3d::Identity();
-      const Eigen::Vector3d dr(-sn * b.x() - cs * b.y(), cs * b.x() - sn * b.y(), 0.0);  // d(Rz B)/d psi
-      jc += dr * (s == 0 ? j12 : j34);
+      jc += (drz * (ry * b)) * (s == 0 ? j12 : j34);
+      if (with_pitch) jc += (rz * (dry * b)) * jp[s];
     }
     est->p_WC_W = 0.25 * c + p.origin_W;
     jc *= 0.25;

@@ -71,8 +71,10 @@ class EpochEstimator {
   EstimatorOptions options_;
   adt::AntennaLayout layout_;
   std::array<Eigen::Vector3d, kNumAntennas> p_AJ_S_;  // B_i = -p_JA(i), in the section frame
-  double alpha12_rad_ = 0.0;
+  double alpha12_rad_ = 0.0;  // in-section azimuth of 1 -> 2 and 3 -> 4
   double alpha34_rad_ = 0.0;
+  double epsilon12_rad_ = 0.0;  // in-section elevation of 1 -> 2 and 3 -> 4
+  double epsilon34_rad_ = 0.0;
   // Initial-guess fallback: the last epoch's valid antenna positions.
   std::array<Eigen::Vector3d, kNumAntennas> previous_p_WA_W_{};
   std::array<bool, kNumAntennas> previous_valid_{};

@@ -25,6 +25,14 @@ std::span<const EnumName<Solver>> EnumNames(Solver) {
   return kNames;
 }
 
+std::span<const EnumName<ControlPointModel>> EnumNames(ControlPointModel) {
+  static constexpr std::array<EnumName<ControlPointModel>, 2> kNames = {{
+      {ControlPointModel::kYaw, "yaw"},
+      {ControlPointModel::kYawPitch, "yaw_pitch"},
+  }};
+  return kNames;
+}
+
 bool MethodOptions::IsValid(std::string* why) const {
   if (name.empty()) {
     *why = "method name must not be empty";

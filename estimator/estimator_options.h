@@ -43,6 +43,14 @@ enum class Solver {
 };
 std::span<const EnumName<Solver>> EnumNames(Solver);
 
+// How the control point is formed from the antennas and the lever arms B_i = -p_JA(i).
+enum class ControlPointModel {
+  kYaw,       // the paper: x_i + Rz(yaw) B_i; exact on level ground, errs by |B_i| * pitch on slopes
+  kYawPitch,  // x_i + Rz(yaw) Ry(-pitch) B_i with each section's pitch from its antenna pair
+              // (roll is not observable from two antennas; exact for antennas on the centreline)
+};
+std::span<const EnumName<ControlPointModel>> EnumNames(ControlPointModel);
+
 struct MethodOptions {
   std::string name;                  // e.g. "proposed"; used in files, must be non-empty
   bool use_clas = false;             // CLAS position factors (status float or fix)
@@ -88,6 +96,7 @@ struct EstimatorOptions {
   std::vector<MethodOptions> methods = {ClasOnlyMethod(), ProposedMethod(), RtkReferenceMethod()};
   double baseline_length_sigma_m = 0.01;  // the paper: variance 0.01^2 m^2
   Solver solver = Solver::kGaussNewton;
+  ControlPointModel control_point_model = ControlPointModel::kYaw;
   int max_iterations = 50;
   // Converged when the largest position update is below this (m) or the gradient is negligible.
   double step_tolerance_m = 1e-10;
@@ -107,6 +116,8 @@ struct EstimatorOptions {
     v("baseline_length_sigma_m", baseline_length_sigma_m,
       Field("m", "sigma of the baseline-length priors (paper: 0.01)").Positive());
     v("solver", solver, Field("", "gauss_newton (own Newton), ceres or tiny_solver"));
+    v("control_point_model", control_point_model,
+      Field("", "yaw (the paper's formula) or yaw_pitch (adds each section's pitch)"));
     v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
     v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
     v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());

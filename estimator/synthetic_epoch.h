@@ -1,4 +1,4 @@
-// Synthetic GNSS epochs from an analytic, level truck pose, for the estimator's tests and
+// Synthetic GNSS epochs from an analytic truck pose (yaw, articulation, optional pitch), for the estimator's tests and
 // benchmark (the full emulator lives in sim/gnss, which the estimator may not link). Noise is
 // drawn from the reported covariances, scaled by noise_scale (0 gives exact measurements with
 // honest, non-zero reported covariances).
@@ -22,6 +22,8 @@ struct SyntheticPose {
   Eigen::Vector3d p_WJ_W = Eigen::Vector3d::Zero();  // articulation joint (control point)
   double heading_front_rad = 0.0;                    // yaw of the front frame, CCW from east
   double articulation_rad = 0.0;                     // front yaw - rear yaw
+  double pitch_front_rad = 0.0;                      // nose-up positive; rotation Rz(yaw) Ry(-pitch)
+  double pitch_rear_rad = 0.0;
 };
 
 struct SyntheticNoise {
@@ -40,7 +42,7 @@ struct SyntheticNoise {
   FixStatus rtk_status = FixStatus::kFix;
 };
 
-// Antenna phase centres of a level pose: p_WA_i = p_WJ + Rz(yaw of i's section) p_JA(i).
+// Antenna phase centres: p_WA_i = p_WJ + Rz(yaw) Ry(-pitch) p_JA(i) with i's section's angles.
 std::array<Eigen::Vector3d, kNumAntennas> SyntheticAntennaPositions(const adt::AntennaLayout& layout,
                                                                      const SyntheticPose& pose);
 

@@ -240,32 +240,66 @@ TEST(EpochEstimatorTest, DegenerateInitialGuessDoesNotBreakTheLengthFactor) {
 }
 
 // Monte Carlo of the proposed method without kernels (linear-Gaussian up to the length factors):
-// sample variances of heading, articulation and control point against the propagated ones. With
-// N = 4000 the relative standard error of a variance is sqrt(2 / N) = 2.2%; tolerance 10%.
+// sample variances of heading, articulation and control point against the propagated ones, for
+// both control-point models on a pitched pose. With N = 4000 the relative standard error of a
+// variance is sqrt(2 / N) = 2.2%; tolerance 10%.
 TEST(EpochEstimatorTest, PropagatedCovarianceMatchesMonteCarlo) {
   const AntennaLayout layout;
-  RandomStream rng(19, "est/monte_carlo");
-  MethodOptions method = ProposedMethod();
-  method.clas_loss = RobustLoss::kNone;
-  EpochEstimator estimator(method, EstimatorOptions(), layout);
-  const SyntheticPose pose{{3, 4, 0}, DegToRad(33), DegToRad(17)};
-  const int n = 4000;
-  RunningStats heading, articulation;
-  std::array<RunningStats, 3> cp;
-  StateEstimate first;
-  for (int k = 0; k < n; ++k) {
-    const StateEstimate e = estimator.Solve(MakeSyntheticEpoch(layout, pose, SyntheticNoise{}, &rng));
-    ASSERT_TRUE(e.control_point_valid);
-    if (k == 0) first = e;
-    heading.Add(WrapToPi(e.heading_rad - pose.heading_front_rad));
-    articulation.Add(WrapToPi(e.articulation_rad - pose.articulation_rad));
-    for (int a = 0; a < 3; ++a) cp[a].Add(e.p_WC_W(a) - pose.p_WJ_W(a));
+  for (ControlPointModel model : {ControlPointModel::kYaw, ControlPointModel::kYawPitch}) {
+    RandomStream rng(19, "est/monte_carlo");
+    MethodOptions method = ProposedMethod();
+    method.clas_loss = RobustLoss::kNone;
+    EstimatorOptions options;
+    options.control_point_model = model;
+    EpochEstimator estimator(method, options, layout);
+    SyntheticPose pose{{3, 4, 0}, DegToRad(33), DegToRad(17)};
+    pose.pitch_front_rad = pose.pitch_rear_rad = model == ControlPointModel::kYawPitch ? DegToRad(6) : 0.0;
+    const int n = 4000;
+    RunningStats heading, articulation;
+    std::array<RunningStats, 3> cp;
+    StateEstimate first;
+    for (int k = 0; k < n; ++k) {
+      const StateEstimate e = estimator.Solve(MakeSyntheticEpoch(layout, pose, SyntheticNoise{}, &rng));
+      ASSERT_TRUE(e.control_point_valid);
+      if (k == 0) first = e;
+      heading.Add(WrapToPi(e.heading_rad - pose.heading_front_rad));
+      articulation.Add(WrapToPi(e.articulation_rad - pose.articulation_rad));
+      for (int a = 0; a < 3; ++a) cp[a].Add(e.p_WC_W(a) - pose.p_WJ_W(a));
+    }
+    const std::string what(EnumToString(model));
+    EXPECT_NEAR(heading.variance() / first.heading_var_rad2, 1.0, 0.10) << what;
+    EXPECT_NEAR(articulation.variance() / first.articulation_var_rad2, 1.0, 0.10) << what;
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(cp[a].variance() / first.cov_WC_W(a, a), 1.0, 0.10) << what << " axis " << a;
+    // Unbiased within 4 standard errors.
+    EXPECT_LT(std::abs(heading.mean()), 4.0 * std::sqrt(first.heading_var_rad2 / n)) << what;
+    for (int a = 0; a < 3; ++a) EXPECT_LT(std::abs(cp[a].mean()), 4.0 * std::sqrt(first.cov_WC_W(a, a) / n)) << what;
   }
-  EXPECT_NEAR(heading.variance() / first.heading_var_rad2, 1.0, 0.10);
-  EXPECT_NEAR(articulation.variance() / first.articulation_var_rad2, 1.0, 0.10);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(cp[a].variance() / first.cov_WC_W(a, a), 1.0, 0.10) << "axis " << a;
-  // Unbiased within 4 standard errors.
-  EXPECT_LT(std::abs(heading.mean()), 4.0 * std::sqrt(first.heading_var_rad2 / n));
+}
+
+TEST(EpochEstimatorTest, YawPitchModelRecoversControlPointOnSlopes) {
+  const AntennaLayout layout;
+  RandomStream rng(24, "est/pitch");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  EstimatorOptions options;
+  options.control_point_model = ControlPointModel::kYawPitch;
+  EpochEstimator pitched(ProposedMethod(), options, layout);
+  EpochEstimator yaw_only(ProposedMethod(), EstimatorOptions(), layout);
+  for (int k = 0; k < 20; ++k) {
+    SyntheticPose pose = RandomPose(&rng);
+    pose.pitch_front_rad = rng.Uniform(-0.15, 0.15);
+    pose.pitch_rear_rad = rng.Uniform(-0.15, 0.15);
+    const GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+    const StateEstimate e = pitched.Solve(epoch);
+    ASSERT_TRUE(e.control_point_valid);
+    EXPECT_LT((e.p_WC_W - pose.p_WJ_W).norm(), 1e-4);
+    EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))), 1e-3);
+    EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.articulation_rad - pose.articulation_rad))), 1e-3);
+    // The paper's yaw-only formula is off on a slope by about the lever arms times the pitch.
+    if (std::abs(pose.pitch_front_rad) > 0.05 && std::abs(pose.pitch_rear_rad) > 0.05) {
+      EXPECT_GT((yaw_only.Solve(epoch).p_WC_W - pose.p_WJ_W).norm(), 0.05);
+    }
+  }
 }
 
 TEST(EpochEstimatorTest, InitialGuessIsCarriedAlongFixedBaselines) {

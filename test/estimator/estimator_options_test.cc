@@ -70,7 +70,7 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   EstimatorOptions options;
   KeyCollector c;
   options.VisitFields(c);
-  EXPECT_EQ(c.keys.size(), 10u);
+  EXPECT_EQ(c.keys.size(), 11u);
   EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m"));
   MethodOptions m;
   KeyCollector cm;
