@@ -210,11 +210,13 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
 
   // ---- CLAS ------------------------------------------------------------------------------
   const double speed_mps = truth.v_WF_W.norm();
-  const double speed_factor = 1.0 + (c.moving_factor - 1.0) * std::min(speed_mps / c.moving_speed_mps, 1.0);
+  const double moving = std::min(speed_mps / c.moving_speed_mps, 1.0);
+  const double k_common = 1.0 + (c.moving_common_factor - 1.0) * moving;
+  const double k_antenna = 1.0 + (c.moving_independent_factor - 1.0) * moving;
   const double f = c.shared_fraction;
   const Eigen::Vector3d sigma_corr = HV(c.correlated_sigma_h_m, c.correlated_sigma_v_m);
-  const Eigen::Vector3d sigma_common = ns * speed_factor * std::sqrt(f) * sigma_corr;
-  const Eigen::Vector3d sigma_white = ns * speed_factor * HV(c.white_sigma_h_m, c.white_sigma_v_m);
+  const Eigen::Vector3d sigma_common = ns * k_common * std::sqrt(f) * sigma_corr;
+  const Eigen::Vector3d sigma_white = ns * k_antenna * HV(c.white_sigma_h_m, c.white_sigma_v_m);
   const Eigen::Vector3d common_W = clas_common_.Scaled(sigma_common);
   Eigen::Vector3d jump_W = ToVector(c.datum_offset_W_m);
   for (std::size_t k = 0; k < scheduled.size(); ++k) {
@@ -224,7 +226,7 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
     ClasAntenna& a = clas_[i];
     InjectedError& e = err.clas[i];
     PositionSolution& out = epoch->clas[i];
-    const Eigen::Vector3d sigma_ind = ns * speed_factor * std::sqrt(1.0 - f) * c.multipath_scale[i] * sigma_corr;
+    const Eigen::Vector3d sigma_ind = ns * k_antenna * std::sqrt(1.0 - f) * c.multipath_scale[i] * sigma_corr;
     FixStatus status = a.state.Update(t, sky[i]);
     e = InjectedError{};
     e.true_value = truth.p_WA_W[i];
@@ -384,11 +386,13 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
     const FixStatus status = a.state.Update(t, sky[i]);
     const double distance_m = (truth.p_WA_W[i] - base_W).norm();
     const Eigen::Vector3d sigma_ppm = ns * 1e-6 * distance_m * HV(r.ppm_h, r.ppm_v);
-    const Eigen::Vector3d sigma_ind = sigma_rtk * std::sqrt(1.0 - wr);
-    const Eigen::Vector3d sigma_wh = sigma_rtk * std::sqrt(wr);
+    const Eigen::Vector3d sigma_shared =
+        (r.shared_fraction * sigma_rtk.cwiseAbs2() + sigma_ppm.cwiseAbs2()).cwiseSqrt();
+    const Eigen::Vector3d sigma_ind = sigma_rtk * std::sqrt((1.0 - r.shared_fraction) * (1.0 - wr));
+    const Eigen::Vector3d sigma_wh = sigma_rtk * std::sqrt((1.0 - r.shared_fraction) * wr);
     e = InjectedError{};
     e.true_value = truth.p_WA_W[i];
-    e.common = rtk_common_.Scaled(sigma_ppm);
+    e.common = rtk_common_.Scaled(sigma_shared);
     e.independent = a.independent.Scaled(sigma_ind);
     e.white = a.white.Scaled(sigma_wh);
     Eigen::Vector3d variance = sigma_ppm.cwiseAbs2() + sigma_rtk.cwiseAbs2();

@@ -34,8 +34,8 @@ std::span<const EnumName<Environment>> EnumNames(Environment) { return kEnvironm
 std::span<const EnumName<FaultKind>> EnumNames(FaultKind) { return kFaultNames; }
 
 EnvironmentParams ResolveEnvironment(const ClasOptions& clas) {
-  // Long-run CLAS fix fractions from these (renewal formula): open sky ~97%, suburban ~68%,
-  // mountain ~46%; FACTS.md: >= 80% open sky, >= 50% suburban, <= 40% semi-urban.
+  // Long-run CLAS fix rates with these (measured, gnss_calibration_test): open sky 97%,
+  // suburban 69%, mountain 50%; FACTS.md: >= 80% open sky, >= 50% suburban, <= 40% semi-urban.
   switch (clas.environment) {
     case Environment::kOpenSky:
       return {0.0, 3.0, 4.0, 30.0};

@@ -4,13 +4,14 @@
 // unit, doc with the default's source, range) so YAML loading, schema docs and IsValid share it.
 //
 // Error model (per axis, E/N use the horizontal values, U the vertical ones):
-//   CLAS error of antenna i = speed_factor * (common GM + independent GM_i + white_i)
+//   CLAS error of antenna i = k_c(speed) common GM + k_i(speed) (independent GM_i + white_i)
 //                             + status error (float / single GM_i) + faults + datum offset,
 //   with var(common) = shared_fraction * correlated_sigma^2 and
 //        var(independent) = (1 - shared_fraction) * correlated_sigma^2 * multipath_scale[i]^2.
 //   Moving-base baseline error of pair (a, b) = e_b - e_a (one error per antenna, so the six
 //   baselines close their triangles) + per-pair float error while float + wrong-fix offset.
-//   Reference RTK error = common GM (ppm part, distance to the base) + per-antenna GM + white.
+//   Reference RTK error = common GM (shared part + ppm of the distance to the base)
+//                         + per-antenna GM + white.
 // Gauss-Markov (GM) processes use the exact discretisation, so statistics do not depend on the
 // epoch rate.
 //
@@ -78,20 +79,26 @@ struct FixStateOptions {
 };
 
 struct ClasOptions {
-  // Per-axis 1-sigma of the correlated (Gauss-Markov) error. With the white part the total is
-  // 2.45 cm H / 6.1 cm V per axis: CLAS spec static 95% H 6 cm (radial, 2.448 sigma) / V 12 cm.
-  double correlated_sigma_h_m = 0.024;
-  double correlated_sigma_v_m = 0.060;
-  double shared_fraction = 0.9;
-  double common_tau_h_sec = 300.0;
-  double common_tau_v_sec = 300.0;
+  // Calibration (per axis; H = E and N each). Static totals 2.45 cm H / 6.1 cm V reproduce the
+  // CLAS spec static 95% H 6 cm (radial = 2.448 sigma) / V 12 cm (1.96 sigma). The per-antenna
+  // part (independent + white, 4 mm H) reproduces the paper's CLAS-only static heading std
+  // 0.112 deg over the 2.8 m baseline (sqrt(2) * 4 mm / 2.8 m = 0.115 deg), hence the high shared
+  // fraction. Moving: the per-antenna part grows 8x (paper CLAS-only moving heading RMS 0.936 deg
+  // -> 3.2 cm per antenna) and the common part 1.55x, so the totals double (spec moving 12/24 cm).
+  // The common tau of 2 min makes a 5-minute std ~0.7 sigma (paper static E 1.8 / N 2.3 cm).
+  double correlated_sigma_h_m = 0.02442;
+  double correlated_sigma_v_m = 0.06107;
+  double shared_fraction = 0.98;
+  double common_tau_h_sec = 120.0;
+  double common_tau_v_sec = 120.0;
   double independent_tau_sec = 30.0;
   std::array<double, 4> multipath_scale = {1.0, 1.0, 1.0, 1.0};
-  double white_sigma_h_m = 0.005;
-  double white_sigma_v_m = 0.010;
-  // Moving antennas: every fixed-solution sigma grows to moving_factor times its static value
-  // (spec moving 12/24 cm vs static 6/12 cm), linearly in speed up to moving_speed_mps.
-  double moving_factor = 2.0;
+  double white_sigma_h_m = 0.002;
+  double white_sigma_v_m = 0.004;
+  // Moving antennas: the common part grows by moving_common_factor and the per-antenna part
+  // (independent + white) by moving_independent_factor, linearly in speed up to moving_speed_mps.
+  double moving_common_factor = 1.55;
+  double moving_independent_factor = 8.0;
   double moving_speed_mps = 1.0;
   // Status-dependent errors (per antenna GM) and the reported covariance.
   double float_sigma_h_m = 0.20;
@@ -112,25 +119,34 @@ struct ClasOptions {
   template <class V>
   void VisitFields(V& v) {
     v("correlated_sigma_h_m", correlated_sigma_h_m,
-      Field("m", "1-sigma per horizontal axis of common + independent GM error; total with white 2.45 cm = spec "
-                 "static 95% H 6 cm / 2.448")
+      Field("m", "static 1-sigma per horizontal axis of common + independent GM error; total with white 2.45 cm = "
+                 "CLAS spec static 95% H 6 cm / 2.448")
           .NonNegative());
     v("correlated_sigma_v_m", correlated_sigma_v_m,
-      Field("m", "1-sigma vertical of common + independent GM error; total with white 6.1 cm = spec static 95% "
-                 "V 12 cm / 1.96")
+      Field("m", "static vertical 1-sigma of common + independent GM error; total with white 6.1 cm = CLAS spec "
+                 "static 95% V 12 cm / 1.96")
           .NonNegative());
     v("shared_fraction", shared_fraction,
-      Field("-", "fraction of the correlated variance common to all antennas (paper: heading std 0.112 deg "
-                 "implies largely shared, FACTS.md 0.5-0.95)")
+      Field("-", "fraction of the correlated variance common to all antennas; 0.98 with white 2 mm gives the "
+                 "paper's static CLAS-only heading std 0.112 deg (FACTS.md: largely shared)")
           .Fraction());
-    v("common_tau_h_sec", common_tau_h_sec, Field("s", "correlation time of the common horizontal error (assumption, sweep it)").Positive());
+    v("common_tau_h_sec", common_tau_h_sec,
+      Field("s", "correlation time of the common horizontal error (paper 5-min static std ~0.7 x spec sigma; sweep it)")
+          .Positive());
     v("common_tau_v_sec", common_tau_v_sec, Field("s", "correlation time of the common vertical error (assumption)").Positive());
     v("independent_tau_sec", independent_tau_sec, Field("s", "correlation time of the per-antenna (multipath) error (assumption)").Positive());
     v("multipath_scale", multipath_scale,
       Field("-", "per-antenna factor on the independent sigma (antennas 1..4), e.g. a rear antenna near the body"));
     v("white_sigma_h_m", white_sigma_h_m, Field("m", "white noise per horizontal axis (assumption)").NonNegative());
     v("white_sigma_v_m", white_sigma_v_m, Field("m", "white noise vertical (assumption)").NonNegative());
-    v("moving_factor", moving_factor, Field("-", "fixed-error growth when moving: spec moving 12/24 cm vs static 6/12 cm").Min(1.0));
+    v("moving_common_factor", moving_common_factor,
+      Field("-", "common-error growth when moving; with the per-antenna growth the totals double (spec moving 12/24 "
+                 "cm vs static 6/12 cm)")
+          .Min(0.0));
+    v("moving_independent_factor", moving_independent_factor,
+      Field("-", "per-antenna (independent + white) error growth when moving: paper CLAS-only moving heading RMS "
+                 "0.936 deg vs static 0.112 deg")
+          .Min(0.0));
     v("moving_speed_mps", moving_speed_mps, Field("m/s", "speed at which the full moving factor applies (assumption)").Positive());
     v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra error per horizontal axis while float (decimetre level, FACTS.md)").NonNegative());
     v("float_sigma_v_m", float_sigma_v_m, Field("m", "extra vertical error while float").NonNegative());
@@ -195,9 +211,12 @@ struct MovingBaseOptions {
 };
 
 struct RtkOptions {
-  // 1 cm + 1 ppm (FACTS.md): the constant part per antenna, the ppm part common to all antennas
-  // (spatially correlated atmosphere), growing with the distance to the base station.
+  // 1 cm + 1 ppm (FACTS.md). The ppm part (atmosphere, growing with the distance to the base)
+  // and shared_fraction of the constant part (base-station errors, same satellites) are common
+  // to all antennas; the rest is per antenna. 0.94 leaves 2.45 mm per antenna, the paper's RTK
+  // static heading std 0.072 deg over 2.8 m.
   double sigma_h_m = 0.010;
+  double shared_fraction = 0.94;
   double sigma_v_m = 0.020;
   double ppm_h = 1.0;
   double ppm_v = 2.0;
@@ -226,10 +245,12 @@ struct RtkOptions {
   void VisitFields(V& v) {
     v("sigma_h_m", sigma_h_m, Field("m", "constant part, 1-sigma per horizontal axis (1 cm + 1 ppm, FACTS.md)").NonNegative());
     v("sigma_v_m", sigma_v_m, Field("m", "constant part, vertical 1-sigma (assumption: twice horizontal)").NonNegative());
+    v("shared_fraction", shared_fraction,
+      Field("-", "common fraction of the constant variance (paper: RTK static heading std 0.072 deg -> 0.94)").Fraction());
     v("ppm_h", ppm_h, Field("ppm", "distance-dependent horizontal sigma per axis, parts per million").NonNegative());
     v("ppm_v", ppm_v, Field("ppm", "distance-dependent vertical sigma").NonNegative());
     v("tau_sec", tau_sec, Field("s", "correlation time of the per-antenna part (assumption)").Positive());
-    v("common_tau_sec", common_tau_sec, Field("s", "correlation time of the ppm (common) part (assumption)").Positive());
+    v("common_tau_sec", common_tau_sec, Field("s", "correlation time of the common part (assumption)").Positive());
     v("white_variance_fraction", white_variance_fraction, Field("-", "white part of the per-antenna variance").Fraction());
     v("base_position_W_m", base_position_W_m, Field("m", "reference station position in W (E N U); sets the ppm distance"));
     v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra error per horizontal axis while float").NonNegative());

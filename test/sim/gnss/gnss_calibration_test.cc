@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/stats.h"
@@ -229,6 +230,66 @@ TEST(GnssCalibrationTest, RefixTimesAfterBridgeAndTunnel) {
     check("clas", clas, c.clas_mean, o.clas.status.refix_spread_fraction);
     check("rtk", rtk, c.rtk_mean, o.rtk.status.refix_spread_fraction);
     check("moving base", mb, 5.0, 0.4);
+  }
+}
+
+// CLAS-only heading from antennas 1 -> 2 (2.8 m apart): long-run std against the closed form
+// sqrt(2) * sigma_per_antenna / L, and the closed form against the paper (Table 1 static
+// 0.112 deg, Table 2 moving RMS 0.936 deg at ~10 km/h).
+void CheckHeading(double speed_mps, double paper_deg) {
+  GnssOptions o;
+  o.clas.environment = Environment::kCustom;
+  o.clas.status.float_episode_rate_per_hour = 0.0;
+  GnssEmulator emulator(o, 51);
+  std::vector<double> heading_deg;
+  GnssEpoch epoch;
+  for (int k = 0; k < 60000; ++k) {
+    emulator.Measure(StraightTruth(k * 1.0, speed_mps), &epoch, nullptr);
+    if (epoch.clas[0].status != FixStatus::kFix || epoch.clas[1].status != FixStatus::kFix) continue;
+    const Eigen::Vector3d d = epoch.clas[1].p_W - epoch.clas[0].p_W;
+    heading_deg.push_back(std::atan2(d.y(), d.x()) * 180.0 / M_PI);
+  }
+  const double k = speed_mps >= o.clas.moving_speed_mps ? o.clas.moving_independent_factor : 1.0;
+  const double sigma_ind = std::sqrt(1.0 - o.clas.shared_fraction) * o.clas.correlated_sigma_h_m;
+  const double per_antenna = k * std::hypot(sigma_ind, o.clas.white_sigma_h_m);
+  const double expected_deg = std::sqrt(2.0) * per_antenna / 2.8 * 180.0 / M_PI;
+  const double phi = std::exp(-1.0 / o.clas.independent_tau_sec);
+  const double se = testing::SigmaStdErrorAr1(expected_deg, phi, heading_deg.size());
+  const double measured = testing::StdDev(heading_deg);
+  std::printf("[measured] CLAS-only heading std at %.1f m/s: %.4f deg (closed form %.4f, se %.4f; paper %.3f)\n",
+              speed_mps, measured, expected_deg, se, paper_deg);
+  EXPECT_NEAR(measured, expected_deg, 4.0 * se);
+  EXPECT_NEAR(expected_deg, paper_deg, 0.05 * paper_deg);
+}
+
+TEST(GnssCalibrationTest, ClasOnlyHeadingMatchesThePaperStatic) { CheckHeading(0.0, 0.112); }
+TEST(GnssCalibrationTest, ClasOnlyHeadingMatchesThePaperMoving) { CheckHeading(2.8, 0.936); }
+
+// Environment presets against the measured CLAS fix rates of FACTS.md (>= 80% open sky,
+// >= 50% suburban) and the renewal-formula value of each preset.
+TEST(GnssCalibrationTest, EnvironmentPresetFixRates) {
+  double previous = 1.0;
+  for (Environment env : {Environment::kOpenSky, Environment::kSuburban, Environment::kMountain}) {
+    GnssOptions o;
+    o.clas.environment = env;
+    GnssEmulator emulator(o, 61);
+    double fix = 0.0, total = 0.0;
+    GnssEpoch epoch;
+    for (int k = 0; k < 2 * 100000; ++k) {
+      emulator.Measure(StraightTruth(k * 0.5, 0.0), &epoch, nullptr);
+      if (k < 2 * 100) continue;
+      for (const auto& s : epoch.clas) fix += s.status == FixStatus::kFix;
+      total += kNumAntennas;
+    }
+    const double rate = fix / total;
+    std::printf("[measured] environment %s: CLAS fix rate %.3f\n", std::string(EnumToString(env)).c_str(), rate);
+    if (env == Environment::kOpenSky) {
+      EXPECT_GE(rate, 0.8);
+    } else if (env == Environment::kSuburban) {
+      EXPECT_GE(rate, 0.5);
+    }
+    EXPECT_LT(rate, previous);
+    previous = rate;
   }
 }
 

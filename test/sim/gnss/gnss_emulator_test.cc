@@ -71,9 +71,9 @@ TEST(GnssEmulatorTest, EachErrorProcessHasItsSigmaAndTauAt5And20Hz) {
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.moving_base[0].independent.x(); }},
       {"mb 3-4 correlated U", o.moving_base.fixed_sigma_v_m * std::sqrt(1 - w_mb), o.moving_base.fixed_tau_sec,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.moving_base[5].independent.z(); }},
-      {"rtk antenna E", o.rtk.sigma_h_m * std::sqrt(1 - w_rtk), o.rtk.tau_sec,
+      {"rtk antenna E", o.rtk.sigma_h_m * std::sqrt((1 - o.rtk.shared_fraction) * (1 - w_rtk)), o.rtk.tau_sec,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.rtk[0].independent.x(); }},
-      {"rtk common (ppm) N", 1e-6 * 20000.6 * o.rtk.ppm_h, 6.0,
+      {"rtk common N", std::hypot(std::sqrt(o.rtk.shared_fraction) * o.rtk.sigma_h_m, 1e-6 * 20000.6 * o.rtk.ppm_h), 6.0,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.rtk[0].common.y(); }},
   };
   const double duration_sec = 6000.0;
