@@ -268,7 +268,7 @@ std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
   return out;
 }
 
-std::vector<GnssErrorTruth> ReadGnssErrorsCsv(const std::string& path) {
+std::vector<GnssErrorTruth> ReadGnssErrorCsv(const std::string& path) {
   const Loaded f = Load(path);
   const CsvTable& t = f.table;
   const std::vector<double> times = Times(f);

@@ -56,6 +56,6 @@ class GnssErrorCsvWriter {
 
 // Throws InputError (file:line: column 'x': what) on any malformed content.
 std::vector<GnssEpoch> ReadGnssCsv(const std::string& path);
-std::vector<GnssErrorTruth> ReadGnssErrorsCsv(const std::string& path);
+std::vector<GnssErrorTruth> ReadGnssErrorCsv(const std::string& path);
 
 }  // namespace adt::io

@@ -1,6 +1,8 @@
 #include "sim/gnss/gnss_options.h"
 
 #include <cmath>
+#include <sstream>
+#include <type_traits>
 
 #include "core/types.h"
 
@@ -28,6 +30,40 @@ bool Fail(std::string* why, std::string text) {
   if (why != nullptr) *why = std::move(text);
   return false;
 }
+
+// Checks every numeric field against its FieldInfo range (also rejects NaN), recursively, so
+// options built in code get the same checks as options loaded from YAML.
+struct RangeCheck {
+  std::string prefix;
+  std::string* why;
+  bool ok = true;
+
+  template <class U>
+  void operator()(std::string_view key, U& field, const FieldInfo& info) {
+    if (!ok) return;
+    const std::string path = prefix + "." + std::string(key);
+    if constexpr (std::is_same_v<U, double> || std::is_same_v<U, int>) {
+      const double x = static_cast<double>(field);
+      if (!info.InRange(x)) {
+        std::ostringstream os;
+        os << path << ": must be " << (info.RangeText().empty() ? "a number" : info.RangeText()) << ", got " << x;
+        ok = Fail(why, os.str());
+      }
+    } else if constexpr (HasVisitFields<U>::value) {
+      RangeCheck sub{path, why};
+      field.VisitFields(sub);
+      ok = sub.ok;
+    } else if constexpr (IsStdVector<U>::value) {
+      if constexpr (HasVisitFields<typename U::value_type>::value) {
+        for (std::size_t i = 0; i < field.size() && ok; ++i) {
+          RangeCheck sub{path + "[" + std::to_string(i) + "]", why};
+          field[i].VisitFields(sub);
+          ok = sub.ok;
+        }
+      }
+    }
+  }
+};
 }  // namespace
 
 std::span<const EnumName<Environment>> EnumNames(Environment) { return kEnvironmentNames; }
@@ -64,6 +100,10 @@ int ParsePairTarget(const std::string& target) {
 }
 
 bool GnssOptions::IsValid(std::string* why) const {
+  GnssOptions copy = *this;  // VisitFields is non-const by convention
+  RangeCheck ranges{"gnss", why};
+  copy.VisitFields(ranges);
+  if (!ranges.ok) return false;
   for (std::size_t i = 0; i < clas.multipath_scale.size(); ++i) {
     if (!(clas.multipath_scale[i] >= 0.0)) {
       return Fail(why, "gnss.clas.multipath_scale[" + std::to_string(i) + "]: must be >= 0");

@@ -87,7 +87,7 @@ TEST_F(GnssCsvTest, RoundTripIsBitExact) {
     we.Commit();
   }
   const auto back = ReadGnssCsv(Path("gnss.csv"));
-  const auto back_errors = ReadGnssErrorsCsv(Path("gnss_errors.csv"));
+  const auto back_errors = ReadGnssErrorCsv(Path("gnss_errors.csv"));
   ASSERT_EQ(back.size(), epochs.size());
   ASSERT_EQ(back_errors.size(), errors.size());
   std::array<int, 4> statuses{};
@@ -243,7 +243,7 @@ TEST_F(GnssCsvTest, ReaderErrorsNameFileLineAndColumn) {
     const auto eh = GnssErrorCsvColumns();
     row[static_cast<std::size_t>(std::find(eh.begin(), eh.end(), "mb34_wrong_fix") - eh.begin())] = "yes";
     WriteText("g.csv", OneEpochText(eh, row));
-    const std::string m = Message([&] { ReadGnssErrorsCsv(Path("g.csv")); });
+    const std::string m = Message([&] { ReadGnssErrorCsv(Path("g.csv")); });
     EXPECT_NE(m.find(Path("g.csv") + ":2: column 'mb34_wrong_fix'"), std::string::npos) << m;
   }
   EXPECT_NE(Message([&] { ReadGnssCsv(Path("does_not_exist.csv")); }).find("does_not_exist.csv"), std::string::npos);

@@ -458,6 +458,18 @@ TEST(GnssOptionsTest, IsValidNamesTheBadKey) {
   EXPECT_TRUE(o.IsValid(&why)) << why;
   o.faults.scheduled[0].cycles = 0;
   EXPECT_FALSE(o.IsValid(&why));
+  o.faults.scheduled[0].cycles = 1;
+  o.faults.scheduled[0].duration_sec = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("gnss.faults.scheduled[0].duration_sec: must be > 0"), std::string::npos) << why;
+  o.faults.scheduled.clear();
+  o.clas.status.refix_spread_fraction = 1.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("gnss.clas.status.refix_spread_fraction"), std::string::npos) << why;
+  o.clas.status.refix_spread_fraction = 0.5;
+  o.moving_base.fixed_sigma_h_m = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("gnss.moving_base.fixed_sigma_h_m"), std::string::npos) << why;
   EXPECT_EQ(ParsePairTarget("3-4"), 5);
   EXPECT_EQ(ParseAntennaTarget("5"), -1);
   Environment env;
