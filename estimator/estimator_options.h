@@ -36,6 +36,12 @@ enum class RobustLoss {
 };
 std::span<const EnumName<RobustLoss>> EnumNames(RobustLoss);
 
+// Back-ends minimise the same cost and agree to < 1e-4 mm on 20k synthetic epochs
+// (solve_benchmark). The own Newton solver is the default because it is the fastest (measured on
+// the 2-core CI-class machine, proposed, solve only, median/p99 us: Newton 4.1/6.7, TinySolver
+// 9.6/26.9, ceres::Solve 27.7/63.6) and, with Huber active on all four CLAS blocks, the only one
+// that still terminates by convergence on every epoch (Ceres hit the iteration limit on 2%,
+// TinySolver on 10%, both within 4e-5 mm of the optimum; Newton 4.9/10.8 us, Ceres 134 us).
 enum class Solver {
   kGaussNewton,  // own 12x12 Newton with the exact robust Hessian and a line search (default)
   kCeres,        // ceres::Solve, Levenberg-Marquardt, dense normal Cholesky, analytic functors

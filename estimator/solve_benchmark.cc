@@ -1,7 +1,8 @@
 // Per-epoch solve time of the estimator on synthetic epochs (median and p99, microseconds), for
 // `proposed` with each back-end (own Newton, ceres::Solve, ceres::TinySolver) and for clas_only
 // and rtk_reference with the default back-end; plus each back-end's worst distance to the
-// Newton solution on the same epochs (equal accuracy check).
+// Newton solution on the same epochs (equal accuracy check) and how many epochs did not end
+// with termination kConverged.
 //
 // Usage: solve_benchmark [num_epochs=20000] [jump_m=0]
 //   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
@@ -34,10 +35,11 @@ struct Row {
   double p99_us;
   double max_dev_m;
   double mean_iterations;
+  int not_converged;
 };
 
-Row Summarise(const std::string& label, std::vector<double> t_us, double max_dev, double iters) {
-  return Row{label, adt::Percentile(t_us, 0.5), adt::Percentile(t_us, 0.99), max_dev, iters};
+Row Summarise(const std::string& label, std::vector<double> t_us, double max_dev, double iters, int not_converged) {
+  return Row{label, adt::Percentile(t_us, 0.5), adt::Percentile(t_us, 0.99), max_dev, iters, not_converged};
 }
 
 }  // namespace
@@ -73,11 +75,13 @@ int main(int argc, char** argv) {
     EpochEstimator estimator(adt::est::ProposedMethod(), options, layout);
     std::vector<double> t_us(n);
     double max_dev = 0.0, iters = 0.0;
+    int bad = 0;
     for (int k = 0; k < n; ++k) {
       const auto start = Clock::now();
       const adt::StateEstimate e = estimator.Solve(epochs[k]);
       t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
       iters += e.report.iterations;
+      bad += e.report.termination != adt::SolveTermination::kConverged;
       for (int i = 0; i < 4; ++i) {
         if (solver == Solver::kGaussNewton) {
           newton_solution[k][i] = e.p_WA_W[i];
@@ -86,7 +90,7 @@ int main(int argc, char** argv) {
         }
       }
     }
-    rows.push_back(Summarise("proposed full, " + std::string(adt::EnumToString(solver)), t_us, max_dev, iters / n));
+    rows.push_back(Summarise("proposed full, " + std::string(adt::EnumToString(solver)), t_us, max_dev, iters / n, bad));
   }
   // Back-end alone on prebuilt problems.
   {
@@ -101,14 +105,17 @@ int main(int argc, char** argv) {
     for (Solver solver : solvers) {
       std::vector<double> t_us(n);
       double iters = 0.0;
+      int bad = 0;
       for (int k = 0; k < n; ++k) {
         adt::est::StateVector x = guesses[k];
         const auto start = Clock::now();
         const adt::est::SolveOutcome out = adt::est::SolveWith(solver, problems[k], options, &x);
         t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
         iters += out.iterations;
+        bad += out.termination != adt::SolveTermination::kConverged;
       }
-      rows.push_back(Summarise("proposed solve only, " + std::string(adt::EnumToString(solver)), t_us, NAN, iters / n));
+      rows.push_back(
+          Summarise("proposed solve only, " + std::string(adt::EnumToString(solver)), t_us, NAN, iters / n, bad));
     }
   }
   // The other two named methods with the default back-end.
@@ -116,24 +123,28 @@ int main(int argc, char** argv) {
     EpochEstimator estimator(method, EstimatorOptions(), layout);
     std::vector<double> t_us(n);
     double iters = 0.0;
+    int bad = 0;
     for (int k = 0; k < n; ++k) {
       const auto start = Clock::now();
       const adt::StateEstimate e = estimator.Solve(epochs[k]);
       t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
       iters += e.report.iterations;
+      bad += e.report.termination != adt::SolveTermination::kConverged;
     }
-    rows.push_back(Summarise(method.name + " full, gauss_newton", t_us, NAN, iters / n));
+    rows.push_back(Summarise(method.name + " full, gauss_newton", t_us, NAN, iters / n, bad));
   }
 
   std::printf("solve_benchmark: %d synthetic epochs, per-antenna CLAS jump %.3f m\n\n", n, jump_m);
-  std::printf("| %-36s | %10s | %10s | %12s | %10s |\n", "case", "median us", "p99 us", "max dev mm", "mean iter");
-  std::printf("|%s|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(12, '-').c_str(),
-              std::string(12, '-').c_str(), std::string(14, '-').c_str(), std::string(12, '-').c_str());
+  std::printf("| %-36s | %10s | %10s | %12s | %10s | %13s |\n", "case", "median us", "p99 us", "max dev mm",
+              "mean iter", "not converged");
+  std::printf("|%s|%s|%s|%s|%s|%s|\n", std::string(38, '-').c_str(), std::string(12, '-').c_str(),
+              std::string(12, '-').c_str(), std::string(14, '-').c_str(), std::string(12, '-').c_str(),
+              std::string(15, '-').c_str());
   for (const Row& r : rows) {
     char dev[32] = "-";
     if (!std::isnan(r.max_dev_m)) std::snprintf(dev, sizeof dev, "%.2e", r.max_dev_m * 1e3);
-    std::printf("| %-36s | %10.2f | %10.2f | %12s | %10.2f |\n", r.label.c_str(), r.median_us, r.p99_us, dev,
-                r.mean_iterations);
+    std::printf("| %-36s | %10.2f | %10.2f | %12s | %10.2f | %13d |\n", r.label.c_str(), r.median_us, r.p99_us, dev,
+                r.mean_iterations, r.not_converged);
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include "core/angles.h"
 #include "core/rng.h"
@@ -385,6 +386,38 @@ TEST(EpochEstimatorTest, SameInputsGiveBitIdenticalOutputs) {
       EXPECT_EQ(ea.heading_rad, eb.heading_rad);
       EXPECT_EQ(ea.cov_WC_W, eb.cov_WC_W);
     }
+  }
+}
+
+TEST(EpochEstimatorTest, EmptyEpochIsInvalidNotACrash) {
+  const AntennaLayout layout;
+  for (const MethodOptions& m : EstimatorOptions().methods) {
+    EpochEstimator estimator(m, EstimatorOptions(), layout);
+    GnssEpoch empty;
+    empty.t_sec = std::numeric_limits<double>::quiet_NaN();
+    const StateEstimate e = estimator.Solve(empty);
+    EXPECT_FALSE(e.heading_valid || e.articulation_valid || e.control_point_valid) << m.name;
+    EXPECT_EQ(e.report.termination, SolveTermination::kNotRun) << m.name;
+  }
+}
+
+// Per-epoch means per epoch: backwards or repeated timestamps cannot change a result.
+TEST(EpochEstimatorTest, ResultsDoNotDependOnEpochOrder) {
+  const AntennaLayout layout;
+  RandomStream rng(25, "est/order");
+  std::vector<GnssEpoch> epochs;
+  for (int k = 0; k < 40; ++k) {
+    epochs.push_back(MakeSyntheticEpoch(layout, RandomPose(&rng), SyntheticNoise{}, &rng));
+    epochs.back().t_sec = 0.05 * k;
+  }
+  EpochEstimator forward(ProposedMethod(), EstimatorOptions(), layout);
+  EpochEstimator backward(ProposedMethod(), EstimatorOptions(), layout);
+  std::vector<StateEstimate> f, b(epochs.size());
+  for (const GnssEpoch& e : epochs) f.push_back(forward.Solve(e));
+  for (int k = static_cast<int>(epochs.size()) - 1; k >= 0; --k) b[k] = backward.Solve(epochs[k]);
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    EXPECT_EQ(f[k].p_WC_W, b[k].p_WC_W);
+    EXPECT_EQ(f[k].heading_rad, b[k].heading_rad);
   }
 }
 
