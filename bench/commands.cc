@@ -76,7 +76,7 @@ int CommandPlot(const std::string& results_dir) {
   }
   // The reference path is not stored; rebuild it from the scenario (no physics is stepped).
   run.reference_path_W = ReferencePathOf(scenario);
-  render::RenderAllFigures(run, (dir / "plots").string(), render::FigureOptions{});
+  render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
   std::cout << "figures in " << (dir / "plots").string() << "\n";
   return 0;
 }

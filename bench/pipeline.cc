@@ -204,7 +204,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   }
   if (plots) {
     ScopedTimer timer(&timing.plot_sec);
-    render::RenderAllFigures(run, (dir / "plots").string(), render::FigureOptions{});
+    render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
   }
   WriteFileAtomic(path(kRunMarkerFile), RunJson(scenario, result));
   timing.total_sec = Seconds(Clock::now() - t_start);

@@ -12,6 +12,7 @@
 
 #include "core/fields.h"
 #include "estimator/estimator_options.h"
+#include "render/figures.h"
 #include "sim/gnss/gnss_options.h"
 #include "sim/truck/truck_options.h"
 
@@ -35,6 +36,12 @@ struct OutputOptions {
   bool plots = true;               // plots/*.png
   TableKind table = TableKind::kAuto;  // auto: static route -> Table 1 (std), else Table 2 (RMS)
   double progress_interval_sec = 0.5;  // terminal progress refresh (wall time)
+  // Figure layout. SVG is opt-in here: a 10-minute run's scatter makes multi-MB SVG files.
+  render::FigureOptions figures = [] {
+    render::FigureOptions f;
+    f.write_svg = false;
+    return f;
+  }();
 
   template <class V>
   void VisitFields(V& v) {
@@ -45,6 +52,7 @@ struct OutputOptions {
     v("plots", plots, Field("", "render plots/*.png (off-screen)"));
     v("table", table, Field("", "paper table layout of the report: auto picks static for the static route"));
     v("progress_interval_sec", progress_interval_sec, Field("s", "terminal progress refresh interval").Positive());
+    v("figures", figures, Field("", "figure size, fonts, 3-D view instants (joint_height_m is taken from the truck)"));
   }
 };
 

@@ -18,6 +18,12 @@ TruckShape TruckShapeOf(const sim::TruckOptions& truck) {
   return shape;
 }
 
+render::FigureOptions FigureOptionsOf(const Scenario& scenario) {
+  render::FigureOptions f = scenario.output.figures;
+  f.joint_height_m = scenario.truck.geometry.joint_height_m;
+  return f;
+}
+
 std::vector<Eigen::Vector2d> ReferencePathOf(const Scenario& scenario) {
   return sim::BuildReferencePath(scenario.route).points_W;
 }
