@@ -81,12 +81,16 @@ TEST(SolverTest, NewtonReachesReferenceOnNominalEpochs) {
   for (const MethodOptions& m : {ProposedMethod(), ClasOnlyMethod(), RtkReferenceMethod()}) {
     const Comparison c = Compare(m, Solver::kGaussNewton, Nominal(), 150, 1);
     EXPECT_EQ(c.misses, 0) << m.name << " max error " << c.max_error_m;
+    std::printf("newton, %s nominal: %d of %d epochs > 0.1 mm, max %.3g m\n", m.name.c_str(), c.misses, c.epochs,
+                c.max_error_m);
   }
 }
 
 TEST(SolverTest, NewtonReachesReferenceWithHuberActiveOnAllClasBlocks) {
   const Comparison c = Compare(ProposedMethod(), Solver::kGaussNewton, Jump(), 300, 2);
   EXPECT_EQ(c.misses, 0) << "max error " << c.max_error_m;
+  std::printf("newton, proposed pinwheel: %d of %d epochs > 0.1 mm, max %.3g m, all four down-weighted in %d\n",
+              c.misses, c.epochs, c.max_error_m, c.all_clas_down_weighted);
   // The test covers what it claims: the kernel is active on all four blocks in most epochs.
   EXPECT_GT(c.all_clas_down_weighted, c.epochs * 9 / 10);
 }
