@@ -1,11 +1,18 @@
 #include "bench/metric_keys.h"
 
+#include <cmath>
+
 namespace adt::bench {
 
 namespace {
 
 void AddQuantity(const std::string& prefix, const eval::QuantityMetrics& q, FlatMetrics* out) {
-  const SampleStats& s = q.stats;
+  // A quantity never estimated has no statistics: NaN, so nobody mistakes 0 for a perfect score.
+  SampleStats s = q.stats;
+  if (s.count == 0) {
+    const double nan = std::nan("");
+    s.mean = s.std = s.rms = s.p50 = s.p95 = s.max_abs = nan;
+  }
   out->emplace_back(prefix + ".count", static_cast<double>(s.count));
   out->emplace_back(prefix + ".mean", s.mean);
   out->emplace_back(prefix + ".std", s.std);

@@ -134,7 +134,7 @@ TEST(Shard, ExplicitAndSchedulerConventions) {
 // A sweep split in two shards and merged gives exactly the unsplit result; rerunning skips
 // finished runs; a bad parameter combination is recorded and does not stop the others.
 TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
-  Write("base.yaml", "name: b\nduration_sec: 3\nroute: {kind: circle}\noutput: {plots: false}\n");
+  Write("base.yaml", "name: b\nduration_sec: 40\nroute: {kind: circle}\noutput: {plots: false}\n");
   const std::string sweep = Write("s.yaml",
                                   "base: base.yaml\nseed: 11\nrepetitions: 2\nparameters:\n"
                                   "  - {key: route.speed_mps, values: [2.0, 3.0, -1.0]}\n"
@@ -175,6 +175,7 @@ TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
   std::getline(lines, r0);
   std::getline(lines, r1);
   EXPECT_NE(r0.substr(r0.find(",ok,")), r1.substr(r1.find(",ok,")));
+  EXPECT_EQ(r0.find("nan"), std::string::npos) << r0;
 }
 
 }  // namespace
