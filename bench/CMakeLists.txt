@@ -10,4 +10,5 @@ if(TARGET adt::truck AND TARGET adt::gnss AND TARGET adt::io AND TARGET adt::est
   adt_add_library(bench
     SOURCES commands.cc metric_keys.cc pipeline.cc progress.cc regress.cc scenario.cc sweep.cc truck_shape.cc
     PUBLIC_DEPS adt::yaml_fields adt::eval adt::truck adt::gnss adt::io adt::estimator adt::render)
+  add_subdirectory(study)
 endif()

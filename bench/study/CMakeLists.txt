@@ -1,0 +1,1 @@
+# bench/study: robustness studies (adtbench study)
