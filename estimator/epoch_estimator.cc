@@ -288,33 +288,138 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   }
 }
 
+bool EpochEstimator::SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem,
+                                 StateVector* x, adt::StateEstimate* est) const {
+  *est = adt::StateEstimate();
+  est->t_sec = epoch.t_sec;
+  const bool any = BuildProblem(epoch, problem, x, est, &mask);
+  if (any) {
+    const SolveOutcome out = SolveWith(options_.solver, *problem, options_, x);
+    est->report.iterations = out.iterations;
+    est->report.initial_cost = out.initial_cost;
+    est->report.final_cost = out.final_cost;
+    est->report.termination = out.termination;
+  }
+  if (any && est->report.termination != SolveTermination::kFailed && x->allFinite()) {
+    Evaluate(*problem, *x, est);
+    return true;
+  }
+  est->antenna_valid.fill(false);
+  for (auto& p : est->p_WA_W) p = Eigen::Vector3d::Constant(kNaN);
+  est->heading_rad = est->articulation_rad = est->heading_var_rad2 = est->articulation_var_rad2 = kNaN;
+  est->p_WC_W = Eigen::Vector3d::Constant(kNaN);
+  est->cov_WC_W = Eigen::Matrix3d::Constant(kNaN);
+  return false;
+}
+
+void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask) {
+  BaselineCandidates c;
+  for (int m = 0; m < kNumPairs; ++m) {
+    const BaselineSolution& s = epoch.moving_base[m];
+    Eigen::Matrix3d w;
+    c.present[m] = s.status == FixStatus::kFix && !mask->moving_base[m] &&
+                   FiniteAndBounded(s.b_W, options_.max_abs_coordinate_m) &&
+                   SqrtInformation(s.cov_W, options_, &w) == CovarianceCheck::kOk;
+    if (c.present[m]) {
+      c.b_W[m] = s.b_W;
+      c.cov_W[m] = s.cov_W;
+    }
+  }
+  const BaselineCheck r = CheckBaselines(c, layout_, method_, &baseline_memory_, epoch.t_sec);
+  defence_.triangles_tested = r.triangles_tested;
+  defence_.triangles_failed = r.triangles_failed;
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (r.reason[m] == RejectReason::kNone) continue;
+    mask->moving_base[m] = true;
+    defence_.moving_base[m] = r.reason[m];
+  }
+}
+
+bool EpochEstimator::GateOnce(const EpochProblem& p, const StateVector& x, FactorMask* mask) {
+  const double q3 = ChiSquareUpperQuantile(3, method_.gate_false_alarm);
+  const BlockNorms n = SquaredNorms(p, x);
+  double worst = 1.0;
+  int kind = -1, index = -1;  // kind 0: position block, 1: baseline block
+  // A position block is gated only while another one remains (the epoch keeps an anchor).
+  for (int k = 0; p.num_position > 1 && k < p.num_position; ++k) {
+    if (n.position[k] / q3 > worst) {
+      worst = n.position[k] / q3;
+      kind = 0;
+      index = k;
+    }
+  }
+  for (int k = 0; k < p.num_baseline; ++k) {
+    if (n.baseline[k] / q3 > worst) {
+      worst = n.baseline[k] / q3;
+      kind = 1;
+      index = k;
+    }
+  }
+  if (kind < 0) return false;
+  if (kind == 0) {
+    const PositionBlock& b = p.position[index];
+    if (b.source == PositionSource::kClas) {
+      mask->clas[b.antenna] = true;
+      defence_.clas[b.antenna] = RejectReason::kGate;
+    } else {
+      mask->rtk[b.antenna] = true;
+      defence_.rtk[b.antenna] = RejectReason::kGate;
+    }
+  } else {
+    mask->moving_base[p.baseline[index].pair] = true;
+    defence_.moving_base[p.baseline[index].pair] = RejectReason::kGate;
+  }
+  return true;
+}
+
 adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded) {
   const auto start = std::chrono::steady_clock::now();
+  defence_ = DefenceReport();
+  FactorMask mask = excluded != nullptr ? *excluded : FactorMask();
+  auto mark_caller = [](const auto& masked, auto& reasons) {
+    for (std::size_t i = 0; i < masked.size(); ++i) {
+      if (masked[i]) reasons[i] = RejectReason::kCaller;
+    }
+  };
+  mark_caller(mask.clas, defence_.clas);
+  mark_caller(mask.rtk, defence_.rtk);
+  mark_caller(mask.moving_base, defence_.moving_base);
+  const bool checks = method_.use_moving_base && (method_.check_baseline_length || method_.check_loop_closure ||
+                                                  method_.check_hinge_radius || method_.check_temporal);
+  if (checks) RunConsistencyChecks(epoch, &mask);
+
   adt::StateEstimate est;
-  est.t_sec = epoch.t_sec;
   EpochProblem problem;
   StateVector x;
-  const bool any = BuildProblem(epoch, &problem, &x, &est, excluded);
-  if (any) {
-    const SolveOutcome out = SolveWith(options_.solver, problem, options_, &x);
-    est.report.iterations = out.iterations;
-    est.report.initial_cost = out.initial_cost;
-    est.report.final_cost = out.final_cost;
-    est.report.termination = out.termination;
+  bool solved = SolveMasked(epoch, mask, &problem, &x, &est);
+  if (method_.chi2_gate) {
+    for (int g = 0; solved && g < method_.gate_max_rejections && GateOnce(problem, x, &mask); ++g) {
+      solved = SolveMasked(epoch, mask, &problem, &x, &est);
+      ++defence_.gate_resolves;
+    }
   }
-  if (any && est.report.termination != SolveTermination::kFailed && x.allFinite()) {
-    Evaluate(problem, x, &est);
-  } else {
-    est.antenna_valid.fill(false);
-    for (auto& p : est.p_WA_W) p = Eigen::Vector3d::Constant(kNaN);
-    est.heading_rad = est.articulation_rad = est.heading_var_rad2 = est.articulation_var_rad2 = kNaN;
-    est.p_WC_W = Eigen::Vector3d::Constant(kNaN);
-    est.cov_WC_W = Eigen::Matrix3d::Constant(kNaN);
-  }
+  // Rejections nobody asked for are the bad-data checks of BuildProblem.
+  auto mark_bad = [](const auto& verdicts, auto& reasons) {
+    for (std::size_t i = 0; i < verdicts.size(); ++i) {
+      if (verdicts[i] == FactorVerdict::kRejected && reasons[i] == RejectReason::kNone) reasons[i] = RejectReason::kBadData;
+    }
+  };
+  mark_bad(est.clas_verdict, defence_.clas);
+  mark_bad(est.rtk_verdict, defence_.rtk);
+  mark_bad(est.moving_base_verdict, defence_.moving_base);
+
   for (int i = 0; i < kNumAntennas; ++i) {
     if (est.antenna_valid[i]) {
       previous_p_WA_W_[i] = est.p_WA_W[i];
       previous_valid_[i] = true;
+    }
+  }
+  if (method_.check_temporal) {
+    for (int m = 0; m < kNumPairs; ++m) {
+      const FactorVerdict v = est.moving_base_verdict[m];
+      if (v == FactorVerdict::kUsed || v == FactorVerdict::kDownWeighted) {
+        baseline_memory_.Accept(m, epoch.moving_base[m].b_W, epoch.t_sec);
+      }
     }
   }
   est.report.solve_time_us =

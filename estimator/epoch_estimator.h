@@ -25,7 +25,12 @@
 //     adt::StateEstimate e = proposed.Solve(epoch);
 //     if (e.heading_valid) use(e.heading_rad, e.heading_var_rad2);
 //   }
-// Solve keeps the previous epoch's solution only as an initial guess fallback.
+// Solve keeps the previous epoch's solution only as an initial guess fallback, and, for a method
+// with check_temporal, the last accepted baseline of each pair (consistency.h).
+//
+// Defences (MethodOptions::check_*, chi2_gate; issue 7): the consistency checks run on the fixed
+// baselines before the solve, the gate after it (re-solving without the worst factor). Each
+// exclusion shows as kRejected in the estimate's verdicts; last_defence_report() says why.
 #pragma once
 
 #include <array>
@@ -33,6 +38,7 @@
 
 #include "core/antenna_layout.h"
 #include "core/types.h"
+#include "estimator/consistency.h"
 #include "estimator/epoch_problem.h"
 #include "estimator/estimator_options.h"
 
@@ -47,6 +53,16 @@ struct FactorMask {
   std::array<bool, 2> length{};  // pairs 1-2 and 3-4
 };
 
+// Why each factor of the last solved epoch was excluded (kNone: not excluded).
+struct DefenceReport {
+  std::array<RejectReason, kNumAntennas> clas{};
+  std::array<RejectReason, kNumAntennas> rtk{};
+  std::array<RejectReason, kNumPairs> moving_base{};
+  int gate_resolves = 0;      // re-solves after a gate exclusion
+  int triangles_tested = 0;   // loop closures tested / failed before exclusions
+  int triangles_failed = 0;
+};
+
 class EpochEstimator {
  public:
   // `method` and `options` must be valid (IsValid), `layout` too; they are copied.
@@ -55,6 +71,7 @@ class EpochEstimator {
   // Estimates one epoch. `excluded` (optional) removes factors before the solve.
   adt::StateEstimate Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded = nullptr);
   const std::string& name() const { return method_.name; }
+  const DefenceReport& last_defence_report() const { return defence_; }
 
   // The problem Solve would minimise for `epoch` (measurements relative to problem->origin_W)
   // and its initial guess; verdicts for refused or absent factors are written to *estimate.
@@ -67,6 +84,14 @@ class EpochEstimator {
   void Evaluate(const EpochProblem& problem, const StateVector& x, adt::StateEstimate* estimate) const;
 
  private:
+  // One build + solve + evaluate with `mask`; false if nothing could be solved (est filled NaN).
+  bool SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem, StateVector* x,
+                   adt::StateEstimate* est) const;
+  // The pre-solve consistency checks; adds their exclusions to *mask and defence_.
+  void RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask);
+  // One gate step on the solved problem: excludes the worst factor beyond the threshold.
+  bool GateOnce(const EpochProblem& problem, const StateVector& x, FactorMask* mask);
+
   MethodOptions method_;
   EstimatorOptions options_;
   adt::AntennaLayout layout_;
@@ -78,6 +103,8 @@ class EpochEstimator {
   // Initial-guess fallback: the last epoch's valid antenna positions.
   std::array<Eigen::Vector3d, kNumAntennas> previous_p_WA_W_{};
   std::array<bool, kNumAntennas> previous_valid_{};
+  TemporalReference baseline_memory_;
+  DefenceReport defence_;
 };
 
 }  // namespace adt::est

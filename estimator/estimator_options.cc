@@ -48,6 +48,21 @@ bool MethodOptions::IsValid(std::string* why) const {
       return false;
     }
   }
+  for (double pf : {consistency_false_alarm, gate_false_alarm}) {
+    if (!(pf >= 1e-15) || !(pf <= 0.5)) {
+      *why = "method '" + name + "': false-alarm probabilities must be in [1e-15, 0.5]";
+      return false;
+    }
+  }
+  if (!(hinge_model_tolerance_m >= 0.0) || !(max_yaw_rate_radps > 0.0) || !(max_articulation_rate_radps > 0.0) ||
+      !(temporal_max_gap_sec > 0.0)) {
+    *why = "method '" + name + "': hinge tolerance must be >= 0, rates and temporal gap > 0";
+    return false;
+  }
+  if (gate_max_rejections < 1) {
+    *why = "method '" + name + "': gate_max_rejections must be >= 1";
+    return false;
+  }
   return true;
 }
 
@@ -73,6 +88,17 @@ MethodOptions RtkReferenceMethod() {
   m.use_rtk = true;
   m.use_moving_base = true;
   m.use_baseline_length = true;
+  return m;
+}
+
+MethodOptions ProposedRobustMethod() {
+  MethodOptions m = ProposedMethod();
+  m.name = "proposed_robust";
+  m.check_baseline_length = true;
+  m.check_loop_closure = true;
+  m.check_hinge_radius = true;
+  m.check_temporal = true;
+  m.chi2_gate = true;
   return m;
 }
 

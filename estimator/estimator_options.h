@@ -72,6 +72,37 @@ struct MethodOptions {
   RobustLoss baseline_length_loss = RobustLoss::kNone;
   double baseline_length_loss_sigmas = 3.0;  // 1-D block: 3 sigma
 
+  // Wrong-fix defences (issue 7), all off by default so the three named methods stay the paper's.
+  // A wrong fix is reported as fixed with a small covariance; these checks use what the truck
+  // guarantees instead of the receiver's word. Every test is a chi-square test on whitened
+  // residuals at a stated false-alarm probability per test (1-D or 3-D), so one setting serves
+  // all factors. Factors that fail get the verdict kRejected and the epoch is solved without them.
+  //  - check_baseline_length: |b12|, |b34| of fixed rigid pairs against the layout's lengths;
+  //  - check_loop_closure: the four triangles of the six baselines (three independent); a single
+  //    wrong baseline breaks exactly the two triangles it belongs to and is identified as their
+  //    common edge; several candidates that explain the failures equally are all rejected;
+  //  - check_hinge_radius: each rear antenna reached through a cross baseline from a front antenna
+  //    must lie at its layout distance from the articulation joint, located in the front pair's
+  //    frame (yaw and pitch of b12; the joint lets the rear section turn and roll about it);
+  //  - check_temporal: a fixed baseline may not move against its last accepted value by more than
+  //    the truck can rotate it (|b| * rate limit * dt) plus noise; state kept: last accepted
+  //    baseline per pair (deterministic, depends only on the epochs solved so far);
+  //  - chi2_gate: after a first solve the factor (CLAS, RTK or moving base) with the largest
+  //    whitened residual beyond the chi-square threshold is excluded and the epoch re-solved, at
+  //    most gate_max_rejections times.
+  bool check_baseline_length = false;
+  bool check_loop_closure = false;
+  bool check_hinge_radius = false;
+  bool check_temporal = false;
+  double consistency_false_alarm = 1e-6;    // per check; chi-square quantile of 1-D or 3-D
+  double hinge_model_tolerance_m = 0.03;    // added in quadrature: section roll, joint height
+  double max_yaw_rate_radps = 0.6;          // ADT: v / R_min = 15 m/s / 25 m; figure-8 ~0.15
+  double max_articulation_rate_radps = 0.44;  // 25 deg/s hydraulic limit (FACTS.md)
+  double temporal_max_gap_sec = 1.0;        // older references are not compared
+  bool chi2_gate = false;
+  double gate_false_alarm = 1e-4;           // per factor and epoch
+  int gate_max_rejections = 2;
+
   template <class V>
   void VisitFields(V& v) {
     v("name", name, Field("", "method name used in files and reports"));
@@ -90,6 +121,27 @@ struct MethodOptions {
     v("baseline_length_loss", baseline_length_loss, Field("", "robust kernel on the length priors"));
     v("baseline_length_loss_sigmas", baseline_length_loss_sigmas,
       Field("sigma", "kernel threshold, whitened sigmas (1-D)").Positive());
+    v("check_baseline_length", check_baseline_length,
+      Field("", "defence: reject fixed 1-2 / 3-4 baselines whose length disagrees with the layout"));
+    v("check_loop_closure", check_loop_closure,
+      Field("", "defence: triangle closure of the six baselines; identify and reject the wrong one"));
+    v("check_hinge_radius", check_hinge_radius,
+      Field("", "defence: rear antennas via cross baselines at their layout distance from the joint"));
+    v("check_temporal", check_temporal,
+      Field("", "defence: reject baseline jumps against the last accepted value beyond the truck's rates"));
+    v("consistency_false_alarm", consistency_false_alarm,
+      Field("-", "false-alarm probability of each consistency check (chi-square, 1-D or 3-D)").Range(1e-15, 0.5));
+    v("hinge_model_tolerance_m", hinge_model_tolerance_m,
+      Field("m", "hinge-radius check: model error added in quadrature (roll, joint height)").NonNegative());
+    v("max_yaw_rate_radps", max_yaw_rate_radps, Field("rad/s", "temporal check: largest section yaw rate").Positive());
+    v("max_articulation_rate_radps", max_articulation_rate_radps,
+      Field("rad/s", "temporal check: largest articulation rate (25 deg/s)").Positive());
+    v("temporal_max_gap_sec", temporal_max_gap_sec,
+      Field("s", "temporal check: last accepted baseline older than this is not compared").Positive());
+    v("chi2_gate", chi2_gate, Field("", "defence: chi-square gate of each factor after a first solve, re-solve"));
+    v("gate_false_alarm", gate_false_alarm,
+      Field("-", "chi-square gate: false-alarm probability per factor and epoch").Range(1e-15, 0.5));
+    v("gate_max_rejections", gate_max_rejections, Field("-", "chi-square gate: most factors excluded per epoch").Min(1));
   }
   bool IsValid(std::string* why) const;
 };
@@ -97,6 +149,9 @@ struct MethodOptions {
 MethodOptions ClasOnlyMethod();      // "clas_only": CLAS factors only
 MethodOptions ProposedMethod();      // "proposed": CLAS + moving base + baseline length
 MethodOptions RtkReferenceMethod();  // "rtk_reference": RTK + moving base + baseline length
+// "proposed_robust": proposed + the defences that won the ambiguity study (bench/study):
+// baseline-length, loop-closure, hinge-radius and temporal checks plus the chi-square gate.
+MethodOptions ProposedRobustMethod();
 
 struct EstimatorOptions {
   std::vector<MethodOptions> methods = {ClasOnlyMethod(), ProposedMethod(), RtkReferenceMethod()};

@@ -4,3 +4,4 @@ adt_add_test(estimator_factors_test SOURCES factors_test.cc DEPS adt::estimator)
 adt_add_test(estimator_epoch_estimator_test SOURCES epoch_estimator_test.cc
   DEPS adt::estimator adt::estimator_synthetic)
 adt_add_test(estimator_solver_test SOURCES solver_test.cc DEPS adt::estimator adt::estimator_synthetic)
+adt_add_test(estimator_defences_test SOURCES defences_test.cc DEPS adt::estimator adt::estimator_synthetic)
