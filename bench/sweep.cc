@@ -5,6 +5,8 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +24,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "render/image.h"
+#include "render/sweep_figures.h"
 
 namespace adt::bench {
 
@@ -459,6 +463,138 @@ std::string JsonString(const std::string& s) {
 
 std::string JsonNumber(double x) { return std::isfinite(x) ? FormatDouble(x) : "null"; }
 
+// Mean/min/max of each metric over the repetitions of each combination, as a Markdown table and
+// as figures: a metric against the parameter (one parameter) or a heat map (two parameters).
+void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>& params,
+                     const std::vector<std::string>& metric_keys, const std::vector<MergedRun>& merged,
+                     const fs::path& out, std::ostringstream* md) {
+  const std::size_t reps = std::max<std::size_t>(1, manifest["repetitions"].as<std::size_t>());
+  const YAML::Node runs = manifest["runs"];
+  const std::size_t combos = runs.size() / reps;
+  if (combos == 0) return;
+  struct Agg {
+    double mean = std::nan(""), lo = std::nan(""), hi = std::nan("");
+  };
+  std::vector<std::vector<Agg>> agg(combos, std::vector<Agg>(metric_keys.size()));
+  std::vector<std::size_t> ok_count(combos, 0);
+  for (std::size_t c = 0; c < combos; ++c) {
+    for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+      double sum = 0.0;
+      std::size_t n = 0;
+      Agg& a = agg[c][m];
+      for (std::size_t r = c * reps; r < (c + 1) * reps; ++r) {
+        double v = std::nan("");
+        if (merged[r].status != "ok" || !FindMetric(merged[r].metrics, metric_keys[m], &v) || !std::isfinite(v)) continue;
+        sum += v;
+        ++n;
+        a.lo = n == 1 ? v : std::min(a.lo, v);
+        a.hi = n == 1 ? v : std::max(a.hi, v);
+      }
+      if (n > 0) a.mean = sum / static_cast<double>(n);
+      ok_count[c] = std::max(ok_count[c], n);
+    }
+  }
+  auto value_of = [&](std::size_t c, std::size_t p) { return runs[c * reps]["values"][p].Scalar(); };
+  *md << "\n## Mean over the " << reps << " repetitions of each combination\n\n|";
+  for (const auto& p : params) *md << " " << p << " |";
+  *md << " runs ok |";
+  for (const auto& k : metric_keys) *md << " " << k << " |";
+  *md << "\n|";
+  for (std::size_t c = 0; c < params.size() + 1 + metric_keys.size(); ++c) *md << "---|";
+  *md << "\n";
+  for (std::size_t c = 0; c < combos; ++c) {
+    *md << "|";
+    for (std::size_t p = 0; p < params.size(); ++p) *md << " " << value_of(c, p) << " |";
+    *md << " " << ok_count[c] << " |";
+    for (const auto& a : agg[c]) {
+      char buf[32];
+      std::snprintf(buf, sizeof(buf), "%.4g", a.mean);
+      *md << " " << (std::isfinite(a.mean) ? buf : "n/a") << " |";
+    }
+    *md << "\n";
+  }
+
+  // Figures: group metric keys "<ref>.<method>.<rest>" by (ref, rest), methods as series.
+  const fs::path fig_dir = out / "figures";
+  std::vector<std::string> written;
+  auto split = [](const std::string& key, std::string* group, std::string* method) {
+    const std::size_t a = key.find('.');
+    const std::size_t b = a == std::string::npos ? a : key.find('.', a + 1);
+    if (b == std::string::npos) return false;
+    *group = key.substr(0, a) + "." + key.substr(b + 1);
+    *method = key.substr(a + 1, b - a - 1);
+    return true;
+  };
+  auto file_of = [&](const std::string& name) {
+    std::string f = name;
+    for (char& ch : f) {
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+    }
+    return (fig_dir / (f + ".png")).string();
+  };
+  if (params.size() == 1) {
+    std::vector<double> x(combos);
+    for (std::size_t c = 0; c < combos; ++c) {
+      char* end = nullptr;
+      const std::string v = value_of(c, 0);
+      x[c] = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0') return;  // categorical parameter: the table says it all
+    }
+    std::vector<std::string> groups;
+    for (const auto& k : metric_keys) {
+      std::string g, m;
+      if (split(k, &g, &m) && std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    }
+    fs::create_directories(fig_dir);
+    for (const auto& g : groups) {
+      render::SweepLinePlot plot;
+      plot.title = g + " against " + params[0];
+      plot.x_label = params[0];
+      plot.x = x;
+      plot.y_label = g;
+      for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+        std::string kg, method;
+        if (!split(metric_keys[m], &kg, &method) || kg != g) continue;
+        render::SweepSeries s;
+        s.label = method;
+        for (std::size_t c = 0; c < combos; ++c) {
+          s.mean.push_back(agg[c][m].mean);
+          s.lo.push_back(agg[c][m].lo);
+          s.hi.push_back(agg[c][m].hi);
+        }
+        plot.series.push_back(std::move(s));
+      }
+      render::WritePngAtomic(render::RenderSweepLinePlot(plot), file_of(g));
+      written.push_back(file_of(g));
+    }
+  } else if (params.size() == 2) {
+    std::vector<std::string> xs, ys;
+    for (std::size_t c = 0; c < combos; ++c) {
+      if (std::find(xs.begin(), xs.end(), value_of(c, 0)) == xs.end()) xs.push_back(value_of(c, 0));
+      if (std::find(ys.begin(), ys.end(), value_of(c, 1)) == ys.end()) ys.push_back(value_of(c, 1));
+    }
+    if (xs.size() * ys.size() != combos) return;
+    fs::create_directories(fig_dir);
+    for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+      render::SweepHeatMap map;
+      map.title = metric_keys[m] + " (mean over repetitions)";
+      map.x_label = params[0];
+      map.y_label = params[1];
+      map.x_values = xs;
+      map.y_values = ys;
+      map.values.assign(ys.size(), std::vector<double>(xs.size(), std::nan("")));
+      for (std::size_t c = 0; c < combos; ++c) map.values[c % ys.size()][c / ys.size()] = agg[c][m].mean;
+      render::WritePngAtomic(render::RenderSweepHeatMap(map), file_of(metric_keys[m]));
+      written.push_back(file_of(metric_keys[m]));
+    }
+  }
+  if (!written.empty()) {
+    *md << "\nFigures:";
+    for (const auto& w : written) *md << " `figures/" << fs::path(w).filename().string() << "`";
+    *md << "\n";
+  }
+}
+
 }  // namespace
 
 int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_dir) {
@@ -545,6 +681,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
     ok += merged[i].status == "ok";
   }
   json << "  ]\n}\n";
+  WriteAggregates(manifest, params, metric_keys, merged, out, &md);
   csv.Commit();
   WriteFileAtomic((out / "summary.json").string(), json.str());
   WriteFileAtomic((out / "summary.md").string(), md.str());
