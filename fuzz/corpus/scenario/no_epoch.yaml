@@ -1,0 +1,3 @@
+name: x
+duration_sec: 1e-3
+route: {kind: straight}

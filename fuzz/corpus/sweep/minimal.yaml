@@ -1,0 +1,2 @@
+base: base.yaml
+set: {estimator: {methods: [{name: a}]}}
