@@ -294,6 +294,21 @@ bool EpochEstimator::SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& 
   est->t_sec = epoch.t_sec;
   const bool any = BuildProblem(epoch, problem, x, est, &mask);
   if (any) {
+    // Redescending kernels (Cauchy, Geman-McClure, DCS) give blocks far from the initial guess
+    // almost no weight: from the CLAS-based guess (cm off) every mm-level baseline starts there
+    // and would be ignored. Solve first with Huber at the same threshold, then from there.
+    bool redescending = false;
+    EpochProblem convex = *problem;
+    auto soften = [&](RobustKernel& k) {
+      if (k.loss == RobustLoss::kCauchy || k.loss == RobustLoss::kGemanMcClure || k.loss == RobustLoss::kDcs) {
+        k.loss = RobustLoss::kHuber;
+        redescending = true;
+      }
+    };
+    for (int k = 0; k < convex.num_position; ++k) soften(convex.position[k].kernel);
+    for (int k = 0; k < convex.num_baseline; ++k) soften(convex.baseline[k].kernel);
+    for (int k = 0; k < convex.num_length; ++k) soften(convex.length[k].kernel);
+    if (redescending) SolveWith(options_.solver, convex, options_, x);
     const SolveOutcome out = SolveWith(options_.solver, *problem, options_, x);
     est->report.iterations = out.iterations;
     est->report.initial_cost = out.initial_cost;

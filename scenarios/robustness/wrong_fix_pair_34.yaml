@@ -1,0 +1,27 @@
+# A single wrong moving-base fix (one L1 cycle) on the rear pair 3-4, 60-90 s
+# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# `adtbench run scenarios/robustness/wrong_fix_pair_34.yaml`; `adtbench study ambiguity` runs them all with
+# every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
+name: wrong_fix_pair_34
+description: "A single wrong moving-base fix (one L1 cycle) on the rear pair 3-4, 60-90 s"
+seed: 702
+duration_sec: 120
+route:
+  kind: figure8
+  speed_mps: 2.78
+  figure8_lobe_radius_m: 20
+output:
+  table: kinematic
+  plots: false
+estimator:
+  methods:
+    - {name: clas_only, use_clas: true}
+    - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
+    - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true,
+       check_baseline_length: true, check_loop_closure: true, check_hinge_radius: true,
+       check_temporal: true, chi2_gate: true}
+gnss:
+  faults:
+    scheduled:
+      - {kind: wrong_fix_baseline, target: "3-4", start_sec: 60, duration_sec: 30, cycles: 1}
