@@ -267,9 +267,8 @@ int CommandStudy(const StudyArgs& args, const std::atomic<bool>* cancel) {
       flat.emplace_back("clean." + s.method + ".false_reject_pct", s.clean.false_reject_pct);
       flat.emplace_back("clean." + s.method + ".heading_deg.rms", s.clean.heading_deg.rms);
     }
-    md << "\nThe paper's Huber on CLAS down-weights inliers beyond 2.8 sigma by design (~5% of a 3-D block's "
-          "inliers), which is why `proposed` itself shows a false-flag rate; the defences' own cost is the "
-          "false-reject column and the difference in accuracy.\n\n";
+    md << "\nThe reported CLAS covariance includes the error common to all antennas, which the solution absorbs, "
+          "so whitened CLAS residuals stay small and the Huber kernel rarely activates on clean data.\n\n";
 
     // 3. Error vs wrong-fix rate.
     const std::vector<double> rates = args.quick ? std::vector<double>{0.0, 0.1, 0.3}
