@@ -10,6 +10,7 @@
 
 #include "bench/commands.h"
 #include "bench/regress.h"
+#include "bench/study/study.h"
 #include "bench/sweep.h"
 #include "core/error.h"
 
@@ -86,6 +87,15 @@ int main(int argc, char** argv) {
   regress->add_flag("--update-golden", regress_args.update_golden, "Rewrite the golden values from this run");
   regress->add_flag("--bit-exact", regress_args.bit_exact, "Also rerun each case and require identical files");
 
+  adt::bench::StudyArgs study_args;
+  CLI::App* study = app.add_subcommand(
+      "study", "Robustness studies: `study ambiguity` runs scenarios/robustness with every wrong-fix defence "
+               "and writes report.md and figures.");
+  study->add_option("study", study_args.study, "Which study (ambiguity)")->check(CLI::IsMember({"ambiguity"}));
+  study->add_option("--out", study_args.out_dir, "Output directory (default: results/study_ambiguity)");
+  study->add_option("--scenarios", study_args.scenario_dir, "Directory of the fault scenarios (default: scenarios/robustness)");
+  study->add_flag("--quick", study_args.quick, "CI size: 120 s clean run, 3 rates, 1 seed");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -111,6 +121,7 @@ int main(int argc, char** argv) {
     if (*sweep) return adt::bench::CommandSweep(sweep_args, &g_interrupted);
     if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
     if (*regress) return adt::bench::CommandRegress(regress_args, &g_interrupted);
+    if (*study) return adt::bench::CommandStudy(study_args, &g_interrupted);
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

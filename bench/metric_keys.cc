@@ -52,7 +52,7 @@ void AddRates(const std::string& prefix, const eval::StatusRates& r, FlatMetrics
 
 }  // namespace
 
-FlatMetrics FlattenMetrics(const eval::Metrics& metrics) {
+FlatMetrics FlattenMetrics(const eval::Metrics& metrics, const eval::FaultMetrics* faults) {
   FlatMetrics out;
   out.emplace_back("epochs", static_cast<double>(metrics.epochs));
   for (const auto& m : metrics.vs_truth) AddMethod("truth", m, true, &out);
@@ -60,6 +60,7 @@ FlatMetrics FlattenMetrics(const eval::Metrics& metrics) {
   AddRates("inputs.clas_all", metrics.inputs.clas_all, &out);
   AddRates("inputs.moving_base_all", metrics.inputs.moving_base_all, &out);
   AddRates("inputs.rtk_all", metrics.inputs.rtk_all, &out);
+  if (faults != nullptr) eval::AppendFaultMetricKeys(*faults, &out);
   return out;
 }
 

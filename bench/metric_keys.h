@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/eval/fault_metrics.h"
 #include "bench/eval/metrics.h"
 
 namespace adt::bench {
@@ -19,7 +20,8 @@ using FlatMetrics = std::vector<std::pair<std::string, double>>;
 //   truth.<method>.<heading|articulation|control_point>_nees.<mean|inside_95_pct>
 //   inputs.<clas_all|moving_base_all|rtk_all>.<none|single|float|fix>_pct
 //   epochs
-FlatMetrics FlattenMetrics(const eval::Metrics& metrics);
+//   faults.<method>...                       (with `faults`: see eval::AppendFaultMetricKeys)
+FlatMetrics FlattenMetrics(const eval::Metrics& metrics, const eval::FaultMetrics* faults = nullptr);
 // The value of `key` in `flat`; false if absent.
 bool FindMetric(const FlatMetrics& flat, const std::string& key, double* value);
 

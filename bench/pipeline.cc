@@ -9,6 +9,7 @@
 
 #include "bench/eval/report.h"
 #include "bench/eval/run_files.h"
+#include "bench/metric_keys.h"
 #include "bench/progress.h"
 #include "bench/truck_shape.h"
 #include "core/csv.h"
@@ -77,7 +78,7 @@ std::string RunJson(const Scenario& scenario, const RunResult& r) {
 const std::vector<std::string>& RunOutputFiles() {
   static const std::vector<std::string> kFiles = {"resolved_scenario.yaml", "truth.csv",   "gnss.csv",
                                                   "gnss_errors.csv",        "estimates.csv", "metrics.json",
-                                                  "summary.md"};
+                                                  "faults.json", "metrics.csv", "summary.md"};
   return kFiles;
 }
 
@@ -115,6 +116,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
   const std::vector<std::string> methods = MethodNames(scenario);
   eval::MetricsAccumulator metrics(methods);
+  eval::FaultMetricsAccumulator fault_metrics(methods);
 
   const OutputOptions& out = scenario.output;
   const bool plots = out.plots && config.allow_plots;
@@ -166,6 +168,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       for (std::size_t m = 0; m < estimators.size(); ++m) estimates[m] = estimators[m].Solve(epoch);
     }
     metrics.Add(truth, epoch, estimates);
+    fault_metrics.Add(truth, epoch, errors, estimates);
     {
       ScopedTimer timer(&timing.write_sec);
       if (truth_csv) truth_csv->Write(truth);
@@ -188,6 +191,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   progress.Finish();
   result.epochs = epochs;
   result.metrics = metrics.Finish();
+  result.faults = fault_metrics.Finish();
 
   const eval::PaperTable table =
       ResolveTableKind(scenario) == TableKind::kStatic ? eval::PaperTable::kStatic : eval::PaperTable::kKinematic;
@@ -200,6 +204,11 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     if (errors_csv) errors_csv->Commit();
     if (estimates_csv) estimates_csv->Commit();
     eval::WriteMetricsJson(path("metrics.json"), result.metrics);
+    WriteFileAtomic(path("faults.json"), eval::FaultMetricsJson(result.faults));
+    // Every number as key,value: what sweeps, regression suites and scripts read.
+    CsvWriter flat(path("metrics.csv"), {"key", "value"});
+    for (const auto& [k, v] : FlattenMetrics(result.metrics, &result.faults)) flat.TextRow({k, FormatDouble(v)});
+    flat.Commit();
     eval::WriteSummaryMarkdown(path("summary.md"), result.metrics, table, scenario.name);
   }
   if (plots) {

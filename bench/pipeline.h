@@ -9,12 +9,13 @@
 //
 // Files (all written atomically; `run.json` last, so a directory without it is not a finished
 // run): resolved_scenario.yaml, truth.csv, gnss.csv, gnss_errors.csv, estimates.csv,
-// metrics.json, summary.md, plots/*.png, run.json.
+// metrics.json, faults.json, metrics.csv, summary.md, plots/*.png, run.json.
 #pragma once
 
 #include <atomic>
 #include <string>
 
+#include "bench/eval/fault_metrics.h"
 #include "bench/eval/metrics.h"
 #include "bench/scenario.h"
 #include "core/run_data.h"
@@ -41,6 +42,7 @@ struct RunTiming {
 
 struct RunResult {
   eval::Metrics metrics;
+  eval::FaultMetrics faults;  // per injected fault: detection, delay, exclusion, errors
   std::string summary_text;  // the paper-style tables, for stdout
   std::size_t epochs = 0;
   RunTiming timing;

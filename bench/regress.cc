@@ -212,7 +212,7 @@ int CommandRegress(const RegressArgs& args, const std::atomic<bool>* cancel) {
     config.allow_plots = false;
     config.cancel = cancel;
     const RunResult r = RunScenario(scenario, config);
-    const FlatMetrics flat = FlattenMetrics(r.metrics);
+    const FlatMetrics flat = FlattenMetrics(r.metrics, &r.faults);
     if (args.bit_exact) {
       RunConfig again = config;
       again.out_dir = config.out_dir + "-rerun";

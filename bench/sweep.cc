@@ -170,10 +170,7 @@ int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::ato
     RunConfig config;
     config.out_dir = run_dir.string();
     config.cancel = cancel;
-    const RunResult r = RunScenario(scenario, config);
-    CsvWriter flat((run_dir / kFlatMetricsFile).string(), {"key", "value"});
-    for (const auto& [k, v] : FlattenMetrics(r.metrics)) flat.TextRow({k, FormatDouble(v)});
-    flat.Commit();
+    RunScenario(scenario, config);  // writes metrics.csv (kFlatMetricsFile) before run.json
     return 0;
   } catch (const std::exception& e) {
     try {
