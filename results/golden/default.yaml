@@ -33,4 +33,7 @@ bridge:
   truth.proposed.heading_deg.availability_pct: {value: 87.85202466255625, rel_tol: 0.05, abs_tol: 0}
   truth.proposed.heading_deg.rms: {value: 2.1726314095404606, rel_tol: 0.3, abs_tol: 0}
 wrong_fix_pair_1_3:
-  truth.proposed.heading_deg.max: {value: 0.4739086813491651, rel_tol: 0.3, abs_tol: 0}
+  faults.proposed.pair_1-3.heading_deg.max: {value: 0.646496799949066, rel_tol: 0.3, abs_tol: 0}
+  faults.proposed_robust.pair_1-3.heading_deg.max: {value: 0.3187102398143002, rel_tol: 0.3, abs_tol: 0}
+wrong_fix_clas_3:
+  faults.proposed.horizontal_m.max: {value: 0.12739930556969564, rel_tol: 0.3, abs_tol: 0}

@@ -51,11 +51,18 @@ cases:
       - {metric: truth.proposed.heading_deg.availability_pct, max: 99, what: "passing under the bridge interrupts the estimates"}
       - {metric: truth.proposed.heading_deg.availability_pct, min: 50, what: "the estimates come back after the bridge"}
   - name: wrong_fix_pair_1_3
-    scenario: ../figure8.yaml
-    set:
-      duration_sec: 180
-      gnss.faults.scheduled: [{kind: wrong_fix_baseline, target: "1-3", start_sec: 60, duration_sec: 30, wavelength_m: 0.1903, cycles: 1}]
+    scenario: ../robustness/wrong_fix_pair_13.yaml
     checks:
-      - {metric: truth.proposed.heading_deg.max, golden: {rel_tol: 0.3}}
+      - {metric: faults.proposed.pair_1-3.heading_deg.max, golden: {rel_tol: 0.3}}
+      - {metric: faults.proposed_robust.pair_1-3.heading_deg.max, golden: {rel_tol: 0.3}}
     expect:
-      - {metric: truth.proposed.heading_deg.max, min: 0.3, what: "an undefended wrong baseline fix visibly hurts the proposed heading"}
+      - {metric: faults.proposed.pair_1-3.heading_deg.max, min: 0.3, what: "an undefended wrong baseline fix visibly hurts the proposed heading"}
+      - {metric: faults.proposed_robust.pair_1-3.detected_pct, min: 100, what: "the wrong fix on pair 1-3 is detected"}
+      - {metric: faults.proposed_robust.pair_1-3.time_to_detection_sec, max: 0.05, what: "within one epoch"}
+      - {metric: faults.proposed_robust.excluded_pct, min: 99, what: "and excluded while it lasts"}
+  - name: wrong_fix_clas_3
+    scenario: ../robustness/wrong_fix_clas_3_x4.yaml
+    checks:
+      - {metric: faults.proposed.horizontal_m.max, golden: {rel_tol: 0.3}}
+    expect:
+      - {metric: faults.proposed.detected_pct, min: 100, what: "Huber down-weights a 4-cycle wrong CLAS fix"}
