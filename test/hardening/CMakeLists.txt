@@ -1,0 +1,14 @@
+# End-to-end hardening tests of the whole bench: absurd-but-valid scenarios, output-directory
+# faults, interrupted runs, byte-identical outputs across processes, jobs and shards, and the
+# regression inputs found by the fuzzers (fuzz/).
+if(TARGET adt::bench)
+  # ~25 s in Release (300 short runs, one process each): slow label, run by tools/ci_hardening.sh.
+  adt_add_test(absurd_scenario_test SOURCES absurd_scenario_test.cc DEPS adt::bench LABELS slow)
+  adt_add_test(run_files_test SOURCES run_files_test.cc DEPS adt::bench)
+  adt_add_test(fuzz_regression_test SOURCES fuzz_regression_test.cc DEPS adt::bench)
+  if(TARGET adtbench)
+    adt_add_test(determinism_test SOURCES determinism_test.cc DEPS adt::bench)
+    target_compile_definitions(determinism_test PRIVATE ADTBENCH_EXE="$<TARGET_FILE:adtbench>")
+    add_dependencies(determinism_test adtbench)
+  endif()
+endif()

@@ -1,0 +1,68 @@
+// Regression inputs found by the fuzzers (fuzz/) and the absurd-scenario walk: each input that once
+// crashed, hung, blew up memory or threw something other than adt::InputError is replayed here
+// through the loader it broke, and must give a clean InputError (or load and resolve-reload).
+// Inputs live in fuzz/regressions/<target>/ so the fuzzers also use them as seeds. Inputs that
+// only break a *run* (the loader accepts them) are exercised by absurd_scenario_test.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "bench/scenario.h"
+#include "bench/sweep.h"
+#include "core/error.h"
+#include "io/gnss_csv.h"
+
+namespace adt {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRegressions = fs::path(ADT_SOURCE_DIR) / "fuzz" / "regressions";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs `body` on every file of fuzz/regressions/<target>; only InputError (or success) may come out.
+template <class F>
+void ForEachInput(const std::string& target, F body) {
+  const fs::path dir = kRegressions / target;
+  if (!fs::exists(dir)) GTEST_SKIP() << "no regression inputs for " << target;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    try {
+      body(e.path());
+    } catch (const InputError&) {
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << "unexpected exception: " << ex.what();
+    }
+  }
+}
+
+TEST(FuzzRegression, ScenarioInputs) {
+  ForEachInput("scenario", [](const fs::path& p) {
+    const bench::Scenario s = bench::LoadScenarioText(Slurp(p), p.string());
+    const std::string resolved = bench::ResolvedScenarioYaml(s);
+    EXPECT_EQ(bench::ResolvedScenarioYaml(bench::LoadScenarioText(resolved, "resolved")), resolved);
+  });
+}
+
+// DISABLED until bench/sweep.cc bounds combinations x repetitions (today
+// fuzz/regressions/sweep/expansion_1e10_runs.yaml allocates 1e10 SweepRuns: bad_alloc or the OOM
+// killer, which would take the whole suite down). Run with --gtest_also_run_disabled_tests.
+TEST(FuzzRegression, DISABLED_SweepInputs) {
+  ForEachInput("sweep", [](const fs::path& p) { (void)bench::LoadSweepFile(p.string()); });
+}
+
+TEST(FuzzRegression, GnssCsvInputs) {
+  ForEachInput("gnss_csv", [](const fs::path& p) { (void)io::ReadGnssCsv(p.string()); });
+}
+
+}  // namespace
+}  // namespace adt

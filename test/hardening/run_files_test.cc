@@ -1,0 +1,95 @@
+// Output-directory faults and interrupted runs, end to end through RunScenario: an unwritable
+// output directory is a RunError before any simulation; a cancelled run leaves no run.json and no
+// complete-looking output file, not even the ones of an older finished run in the same directory.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include <unistd.h>
+
+#include "bench/pipeline.h"
+#include "bench/scenario.h"
+#include "core/error.h"
+
+namespace adt::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("adt-hardening-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Scenario ShortScenario(double duration_sec, bool plots) {
+  return LoadScenarioText("name: t\nroute: {kind: figure8}\n", "test.yaml",
+                          {"duration_sec=" + std::to_string(duration_sec),
+                           std::string("output.plots=") + (plots ? "true" : "false")});
+}
+
+// A day of simulated time: if any simulation happened before the directory check, this test would
+// run for hours instead of failing fast (no wall-clock assertion needed).
+TEST(RunFiles, OutputUnderARegularFileIsARunErrorBeforeAnyWork) {
+  const fs::path dir = FreshDir("unwritable");
+  std::ofstream(dir / "file") << "x";
+  RunConfig config;
+  config.out_dir = (dir / "file" / "run").string();
+  const Scenario day = ShortScenario(86400.0, false);
+  try {
+    RunScenario(day, config);
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find(config.out_dir), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RunFiles, OutputDirectoryThatIsAFileIsARunError) {
+  const fs::path dir = FreshDir("isfile");
+  std::ofstream(dir / "run") << "x";
+  RunConfig config;
+  config.out_dir = (dir / "run").string();
+  EXPECT_THROW(RunScenario(ShortScenario(86400.0, false), config), RunError);
+  fs::remove_all(dir);
+}
+
+// A cancel flag raised while the run is in its epoch loop: RunError, no run.json, none of the run's
+// files (an older complete run in the same directory included), only *.tmp leftovers allowed.
+TEST(RunFiles, CancelledRunLeavesNothingThatLooksComplete) {
+  const fs::path dir = FreshDir("cancel");
+  // First a complete short run, so the directory holds a finished-looking result.
+  RunConfig config;
+  config.out_dir = dir.string();
+  RunScenario(ShortScenario(2.0, false), config);
+  ASSERT_TRUE(fs::exists(dir / kRunMarkerFile));
+  for (const auto& name : RunOutputFiles()) ASSERT_TRUE(fs::exists(dir / name)) << name;
+
+  std::atomic<bool> cancel{false};
+  config.cancel = &cancel;
+  // Raise the flag as soon as the new run has removed the old marker (it does so before the loop);
+  // the run itself is a day long, so it cannot finish before the flag is seen.
+  std::thread canceller([&] {
+    while (fs::exists(dir / kRunMarkerFile)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    cancel = true;
+  });
+  EXPECT_THROW(RunScenario(ShortScenario(86400.0, true), config), RunError);
+  canceller.join();
+  EXPECT_FALSE(fs::exists(dir / kRunMarkerFile));
+  for (const auto& name : RunOutputFiles()) EXPECT_FALSE(fs::exists(dir / name)) << name;
+  EXPECT_FALSE(fs::exists(dir / "plots"));
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().extension(), ".tmp") << "unexpected file " << entry.path();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace adt::bench

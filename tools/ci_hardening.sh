@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# CI hardening step (issue 8): the whole test suite under AddressSanitizer + UndefinedBehavior-
+# Sanitizer in its own tree, then every libFuzzer target (clang) for a bounded time on the
+# committed seed corpus. Fails on any test failure, sanitizer report or fuzzer finding.
+#
+#   tools/ci_hardening.sh            both steps (ADT_FUZZ_SECONDS=60 per target)
+#   tools/ci_hardening.sh asan       only the sanitizer test run
+#   tools/ci_hardening.sh fuzz       only the fuzzers
+# Environment: ADT_ASAN_DIR (build-asan), ADT_FUZZ_DIR (build-fuzz), ADT_FUZZ_SECONDS (60),
+# ADT_JOBS (nproc). Idempotent: installs clang only when missing, builds incrementally.
+# A finding leaves its input in <fuzz dir>/findings/<target>/crash-*: replay it with
+#   <fuzz dir>/fuzz/<target> <that file>
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+ASAN_DIR=${ADT_ASAN_DIR:-build-asan}
+FUZZ_DIR=${ADT_FUZZ_DIR:-build-fuzz}
+FUZZ_SECONDS=${ADT_FUZZ_SECONDS:-60}
+JOBS=${ADT_JOBS:-$(nproc)}
+FUZZERS=(scenario_fuzzer override_fuzzer sweep_fuzzer gnss_csv_fuzzer)
+
+# halt_on_error + abort: a report is a failure, never a warning in a log nobody reads.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+
+install_clang() {
+  local missing=()
+  for p in clang libclang-rt-14-dev; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "ci_hardening: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo apt-get update -q -o DPkg::Lock::Timeout=600
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends \
+      -o DPkg::Lock::Timeout=600 "${missing[@]}"
+  fi
+}
+
+step_asan() {
+  echo "== ci_hardening: ASan+UBSan build in $ASAN_DIR"
+  if [ ! -f "$ASAN_DIR/CMakeCache.txt" ]; then
+    cmake -S . -B "$ASAN_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADT_SANITIZE=ON \
+      -DADT_BUILD_BENCHMARKS=OFF
+  fi
+  cmake --build "$ASAN_DIR" -j "$JOBS"
+  echo "== ci_hardening: ctest under ASan+UBSan"
+  ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -LE slow --timeout 600
+  # The end-to-end absurd-value walk is labelled slow for the Release suite; here it is the point.
+  ctest --test-dir "$ASAN_DIR" --output-on-failure -L slow -R '^AbsurdScenario\.' --timeout 1200
+}
+
+step_fuzz() {
+  install_clang
+  echo "== ci_hardening: fuzzers (clang, ASan+UBSan, libFuzzer) in $FUZZ_DIR"
+  if [ ! -f "$FUZZ_DIR/CMakeCache.txt" ]; then
+    CC=clang CXX=clang++ cmake -S . -B "$FUZZ_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DADT_SANITIZE=ON -DADT_BUILD_FUZZERS=ON -DADT_BUILD_TESTS=OFF -DADT_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link"
+  fi
+  cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${FUZZERS[@]}"
+  local failed=()
+  for f in "${FUZZERS[@]}"; do
+    local name=${f%_fuzzer}
+    local work="$FUZZ_DIR/corpus-work/$name" findings="$FUZZ_DIR/findings/$f"
+    mkdir -p "$work" "$findings"
+    # New inputs go to the work corpus; the committed seeds and regressions are read only.
+    local seeds=("fuzz/corpus/$name")
+    [ -d "fuzz/regressions/$name" ] && seeds+=("fuzz/regressions/$name")
+    echo "-- $f for ${FUZZ_SECONDS}s"
+    if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+          -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$(realpath "$findings")/" \
+          "$(realpath "$work")" "${seeds[@]/#/$(pwd)/}") > "$findings/log.txt" 2>&1; then
+      failed+=("$f")
+      tail -n 40 "$findings/log.txt"
+    else
+      grep -E '^(stat::number_of_executed_units|stat::new_units_added|#[0-9]+ *DONE)' "$findings/log.txt" || true
+    fi
+  done
+  if [ ${#failed[@]} -gt 0 ]; then
+    echo "ci_hardening: fuzzer findings in ${failed[*]} (inputs in $FUZZ_DIR/findings/)" >&2
+    return 1
+  fi
+}
+
+case "${1:-all}" in
+  asan) step_asan ;;
+  fuzz) step_fuzz ;;
+  all) step_asan; step_fuzz ;;
+  *) echo "usage: tools/ci_hardening.sh [all|asan|fuzz]" >&2; exit 2 ;;
+esac
+echo "ci_hardening: ok"
