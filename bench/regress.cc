@@ -48,31 +48,8 @@ struct Verdict {
   std::string message;
 };
 
-void CheckKeys(const YamlSource& src, const YAML::Node& map, const std::string& path,
-               const std::vector<std::string>& known) {
-  if (!map.IsMap()) ThrowAt(src, map, path, "expected a map of keys");
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    bool ok = false;
-    for (const auto& k : known) ok = ok || k == it->first.Scalar();
-    if (!ok) ThrowUnknownKey(src, it->first, path, it->first.Scalar(), known);
-  }
-}
-
-void FlattenSet(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
-    if (it->second.IsMap()) {
-      FlattenSet(it->second, key, out);
-    } else {
-      YAML::Emitter e;
-      e << YAML::Flow << it->second;
-      out->push_back(key + "=" + e.c_str());
-    }
-  }
-}
-
 Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const std::string& path, bool expectation) {
-  CheckKeys(src, node, path, {"metric", "golden", "max", "min", "what"});
+  CheckMapKeys(src, node, path, {"metric", "golden", "max", "min", "what"});
   Criterion c;
   c.metric = ParseString(src, node["metric"], path + ".metric");
   const int kinds = (node["golden"] ? 1 : 0) + (node["max"] ? 1 : 0) + (node["min"] ? 1 : 0);
@@ -81,7 +58,7 @@ Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const st
     if (expectation) ThrowAt(src, g, path + ".golden", "an expected outcome needs max or min, not golden");
     c.kind = Criterion::kGolden;
     if (g.IsMap()) {
-      CheckKeys(src, g, path + ".golden", {"rel_tol", "abs_tol"});
+      CheckMapKeys(src, g, path + ".golden", {"rel_tol", "abs_tol"});
       if (g["rel_tol"]) c.rel_tol = ParseDouble(src, g["rel_tol"], path + ".golden.rel_tol");
       if (g["abs_tol"]) c.abs_tol = ParseDouble(src, g["abs_tol"], path + ".golden.abs_tol");
       if (c.rel_tol < 0 || c.abs_tol < 0) ThrowAt(src, g, path + ".golden", "tolerances must be >= 0");
@@ -102,7 +79,7 @@ Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const st
 std::vector<Case> LoadSuite(const std::string& path, std::string* name, std::string* golden_path) {
   const YamlSource src{path};
   const YAML::Node root = ParseYamlFile(path);
-  CheckKeys(src, root, "(document)", {"name", "golden", "cases"});
+  CheckMapKeys(src, root, "", {"name", "golden", "cases"});
   *name = root["name"] ? ParseString(src, root["name"], "name") : fs::path(path).stem().string();
   const fs::path dir = fs::path(path).parent_path();
   *golden_path = root["golden"] ? (dir / ParseString(src, root["golden"], "golden")).lexically_normal().string()
@@ -112,7 +89,7 @@ std::vector<Case> LoadSuite(const std::string& path, std::string* name, std::str
   std::vector<Case> out;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string p = JoinIndex("cases", i);
-    CheckKeys(src, cases[i], p, {"name", "scenario", "set", "checks", "expect"});
+    CheckMapKeys(src, cases[i], p, {"name", "scenario", "set", "checks", "expect"});
     Case c;
     c.name = ParseString(src, cases[i]["name"], p + ".name");
     for (const auto& other : out) {
@@ -121,7 +98,7 @@ std::vector<Case> LoadSuite(const std::string& path, std::string* name, std::str
     c.scenario_path = (dir / ParseString(src, cases[i]["scenario"], p + ".scenario")).lexically_normal().string();
     if (const YAML::Node set = cases[i]["set"]) {
       if (!set.IsMap()) ThrowAt(src, set, p + ".set", "expected a map of scenario keys");
-      FlattenSet(set, "", &c.overrides);
+      FlattenOverrides(set, "", &c.overrides);
     }
     for (const char* section : {"checks", "expect"}) {
       const YAML::Node list = cases[i][section];

@@ -58,24 +58,6 @@ std::string ReadText(const std::string& path) {
   return ss.str();
 }
 
-// A YAML scalar or flow value as text that ParseYamlText reads back to the same node.
-std::string NodeText(const YAML::Node& node) {
-  YAML::Emitter e;
-  e << YAML::Flow << node;
-  return e.c_str();
-}
-
-void CheckKeys(const YamlSource& src, const YAML::Node& map, const std::string& path,
-               const std::vector<std::string>& known) {
-  if (!map.IsMap()) ThrowAt(src, map, path.empty() ? "(document)" : path, "expected a map of keys");
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    bool ok = false;
-    for (const auto& k : known) ok = ok || k == key;
-    if (!ok) ThrowUnknownKey(src, it->first, path, key, known);
-  }
-}
-
 std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node& node, const std::string& path,
                                          const std::string& key) {
   std::vector<std::string> values;
@@ -83,9 +65,9 @@ std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node
   if (kinds != 1) ThrowAt(src, node, path, "give exactly one of values, range or draw");
   if (const YAML::Node list = node["values"]) {
     if (!list.IsSequence() || list.size() == 0) ThrowAt(src, list, path + ".values", "expected a non-empty list");
-    for (const auto& v : list) values.push_back(NodeText(v));
+    for (const auto& v : list) values.push_back(FlowText(v));
   } else if (const YAML::Node range = node["range"]) {
-    CheckKeys(src, range, path + ".range", {"start", "stop", "step"});
+    CheckMapKeys(src, range, path + ".range", {"start", "stop", "step"});
     const double start = ParseDouble(src, range["start"], path + ".range.start");
     const double stop = ParseDouble(src, range["stop"], path + ".range.stop");
     const double step = ParseDouble(src, range["step"], path + ".range.step");
@@ -95,7 +77,7 @@ std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node
     for (int i = 0; i < static_cast<int>(n); ++i) values.push_back(FormatDouble(start + i * step));
   } else {
     const YAML::Node draw = node["draw"];
-    CheckKeys(src, draw, path + ".draw", {"distribution", "min", "max", "mean", "std", "count", "seed"});
+    CheckMapKeys(src, draw, path + ".draw", {"distribution", "min", "max", "mean", "std", "count", "seed"});
     const std::string dist = ParseString(src, draw["distribution"], path + ".draw.distribution");
     const std::int64_t count = ParseInt(src, draw["count"], path + ".draw.count");
     if (count < 1 || count > 100000) ThrowAt(src, draw["count"], path + ".draw.count", "must be in [1, 100000]");
@@ -123,18 +105,6 @@ std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node
     }
   }
   return values;
-}
-
-// Flattens a nested `set:` map into "a.b=value" overrides.
-void FlattenSet(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const std::string key = prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
-    if (it->second.IsMap()) {
-      FlattenSet(it->second, key, out);
-    } else {
-      out->push_back(key + "=" + NodeText(it->second));
-    }
-  }
 }
 
 std::string ManifestYaml(const Sweep& sweep) {
@@ -196,7 +166,7 @@ std::string RunDirName(std::size_t index) {
 Sweep LoadSweepFile(const std::string& path) {
   const YamlSource src{path};
   const YAML::Node root = ParseYamlFile(path);
-  CheckKeys(src, root, "", {"name", "base", "seed", "repetitions", "set", "parameters", "metrics"});
+  CheckMapKeys(src, root, "", {"name", "base", "seed", "repetitions", "set", "parameters", "metrics"});
   Sweep sweep;
   sweep.file = path;
   sweep.name = root["name"] ? ParseString(src, root["name"], "name") : fs::path(path).stem().string();
@@ -211,13 +181,13 @@ Sweep LoadSweepFile(const std::string& path) {
   }
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) ThrowAt(src, set, "set", "expected a map of scenario keys");
-    FlattenSet(set, "", &sweep.fixed);
+    FlattenOverrides(set, "", &sweep.fixed);
   }
   if (const YAML::Node params = root["parameters"]) {
     if (!params.IsSequence()) ThrowAt(src, params, "parameters", "expected a list");
     for (std::size_t i = 0; i < params.size(); ++i) {
       const std::string p = JoinIndex("parameters", i);
-      CheckKeys(src, params[i], p, {"key", "values", "range", "draw"});
+      CheckMapKeys(src, params[i], p, {"key", "values", "range", "draw"});
       SweepParameter param;
       param.key = ParseString(src, params[i]["key"], p + ".key");
       param.values = ExpandParameter(src, params[i], p, param.key);

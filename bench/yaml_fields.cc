@@ -125,6 +125,34 @@ std::string QuoteYamlString(std::string_view s) {
   return out + "\"";
 }
 
+void CheckMapKeys(const YamlSource& src, const YAML::Node& map, const std::string& path,
+                  const std::vector<std::string>& known) {
+  if (!map.IsMap()) ThrowAt(src, map, path.empty() ? "(document)" : path, "expected a map of keys");
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    bool ok = false;
+    for (const auto& k : known) ok = ok || k == key;
+    if (!ok) ThrowUnknownKey(src, it->first, path, key, known);
+  }
+}
+
+std::string FlowText(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+void FlattenOverrides(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
+    if (it->second.IsMap()) {
+      FlattenOverrides(it->second, key, out);
+    } else {
+      out->push_back(key + "=" + FlowText(it->second));
+    }
+  }
+}
+
 YAML::Node ParseYamlText(const std::string& text, const YamlSource& src) {
   try {
     return YAML::Load(text);

@@ -53,6 +53,14 @@ void CheckRange(const YamlSource& src, const YAML::Node& node, std::string_view 
                                   const std::string& key, const std::vector<std::string>& known);
 std::string QuoteYamlString(std::string_view s);
 
+// For hand-parsed files (sweeps, suites): throws unless `map` is a map whose keys are all in `known`.
+void CheckMapKeys(const YamlSource& src, const YAML::Node& map, const std::string& path,
+                  const std::vector<std::string>& known);
+// A YAML value as flow text that ParseYamlText reads back to the same node.
+std::string FlowText(const YAML::Node& node);
+// Flattens a nested map of scenario keys ({a: {b: 1}, c.d: 2}) into "a.b=1", "c.d=2" overrides.
+void FlattenOverrides(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out);
+
 // Parses a YAML document; syntax errors become InputError naming file, line and column.
 YAML::Node ParseYamlText(const std::string& text, const YamlSource& src);
 YAML::Node ParseYamlFile(const std::string& path);
