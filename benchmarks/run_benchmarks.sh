@@ -61,21 +61,22 @@ run_one() {
   [ "$plots" = no ] && flags+=(--no-plots)
   /usr/bin/time -v "$BIN" run scenarios/figure8.yaml --set duration_sec=$((min * 60)) --out "$dir" "${flags[@]}" \
     > "$log.stdout" 2> "$log"
-  local line wall rss
+  local line cpu rss
   line=$(grep '^epochs ' "$log.stdout")
-  wall=$(grep 'Elapsed (wall clock)' "$log" | awk '{print $NF}')
+  # user + system CPU seconds: unlike wall time, robust against other load on the machine.
+  cpu=$(awk -F': ' '/User time|System time/{s += $2} END {print s}' "$log")
   rss=$(grep 'Maximum resident set size' "$log" | awk '{print $NF}')
   # "epochs N, wall T s (Fx real time: simulate a s, gnss b s, estimate c s, write d s, plots e s)"
-  echo "$line" | sed -E 's/[(),:]/ /g' | awk -v m="$min" -v p="$plots" -v rss="$rss" -v w="$wall" '{
-    printf "| %d min | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %.1f |\n",
-      m, p, $2, $4, $6, $10, $13, $16, $19, $22, rss / 1024 }'
+  echo "$line" | sed -E 's/[(),:]/ /g' | awk -v m="$min" -v p="$plots" -v rss="$rss" -v cpu="$cpu" '{
+    printf "| %d min | %s | %s | %.1f | %.1f | %.2f | %.0f | %s | %s | %s | %s | %s | %.1f |\n",
+      m, p, $2, $4, $6, cpu, m * 60 / cpu, $10, $13, $16, $19, $22, rss / 1024 }'
 }
 
 if has pipeline; then
   echo "## Pipeline: adtbench run scenarios/figure8.yaml --set duration_sec=<60 x min> [--no-plots]"
   echo
-  echo "| run | plots | epochs | wall s | x real time | simulate s | gnss s | estimate s | write s | plots s | peak RSS MB |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| run | plots | epochs | wall s | x real time (wall) | CPU s | x real time (CPU) | simulate s | gnss s | estimate s | write s | plots s | peak RSS MB |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for m in $MINUTES; do run_one "$m" no; done
   for m in $MINUTES; do run_one "$m" yes; done
   echo
@@ -93,6 +94,8 @@ if has sweep; then
     "$BIN" sweep scenarios/sweeps/smoke.yaml --jobs $j -q --out "$OUT/sweep-j$j"
     wall[$j]=$(echo "$(date +%s.%N) - $local_start" | bc -l)
     printf "| %d | %.2f |\n" "$j" "${wall[$j]}"
+    # The speed-up needs two free cores; record how busy the machine was.
+    echo "(load average after --jobs $j: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
   done
   printf "\nspeed-up 1 -> 2 jobs: %.2fx\n" "$(echo "${wall[1]} / ${wall[2]}" | bc -l)"
 fi

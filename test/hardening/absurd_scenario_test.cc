@@ -154,8 +154,8 @@ TEST(AbsurdScenario, EveryNumericKeyAtItsExtremesEndsCleanly) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
     if (Skipped(c.key)) continue;
-    if (verbose) std::fprintf(stderr, "case %s=%s\n", c.key.c_str(), c.value.c_str());
     const int outcome = RunCaseInChild(c, root / std::to_string(i));
+    if (verbose) std::fprintf(stderr, "case %s=%s -> %d\n", c.key.c_str(), c.value.c_str(), outcome);
     if (outcome >= 0 && outcome <= kRunError) {
       ++counts[outcome];
     } else {
