@@ -22,6 +22,13 @@ FUZZERS=(scenario_fuzzer override_fuzzer sweep_fuzzer gnss_csv_fuzzer)
 # halt_on_error + abort: a report is a failure, never a warning in a log nobody reads.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Process-lifetime caches of system libraries (fontconfig's pattern cache behind cairo's font
+# lookup, OSMesa's per-context state) are reported as leaks at exit; they are not ours and bounded
+# (< 2 kB per process). Everything else still fails.
+LSAN_SUPP=$(mktemp /tmp/adt-lsan-XXXXXX.supp)
+trap 'rm -f "$LSAN_SUPP"' EXIT
+printf 'leak:libfontconfig.so\nleak:libOSMesa.so\n' > "$LSAN_SUPP"
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$LSAN_SUPP:print_suppressions=0}
 
 install_clang() {
   local missing=()
