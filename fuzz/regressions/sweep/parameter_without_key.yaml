@@ -1,0 +1,3 @@
+base: base.yaml
+parameters:
+  - {values: [1]}

@@ -1,0 +1,3 @@
+base: base.yaml
+parameters:
+  - {key: gnss.noise_scale, range: {start: 0, stop: 1}}
