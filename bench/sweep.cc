@@ -207,6 +207,7 @@ Sweep LoadSweepFile(const std::string& path) {
     if (combinations > 1000000) ThrowAt(src, root["parameters"], "parameters", "expands to more than 1e6 runs");
   }
   const std::size_t total = combinations * static_cast<std::size_t>(sweep.repetitions);
+  if (total > 1000000) ThrowAt(src, root, "repetitions", "parameters x repetitions expand to more than 1e6 runs");
   for (std::size_t i = 0; i < total; ++i) {
     SweepRun run;
     run.index = i;

@@ -31,6 +31,7 @@ void ThrowAt(const YamlSource& src, const YAML::Node& node, std::string_view key
 namespace {
 const std::string& ScalarOrThrow(const YamlSource& src, const YAML::Node& node, std::string_view key_path,
                                  std::string_view what) {
+  if (!node.IsDefined()) ThrowAt(src, node, key_path, "missing: expected " + std::string(what));
   if (!node.IsScalar()) ThrowAt(src, node, key_path, "expected " + std::string(what));
   return node.Scalar();
 }

@@ -101,7 +101,8 @@ BaselineCheck CheckBaselines(const BaselineCandidates& c, const adt::AntennaLayo
       auto in_triangle = [](int m, int t) {
         const auto [a, b, d] = kTriangles[t];
         const int pa = kPairs[m].base, pb = kPairs[m].rover;
-        auto has = [&](int i) { return i == a || i == b || i == d; };
+        // Explicit copies: capturing structured bindings needs clang >= 16 (the fuzzers use clang 14).
+        auto has = [a = a, b = b, d = d](int i) { return i == a || i == b || i == d; };
         return has(pa) && has(pb);
       };
       std::vector<int> explains;  // in every failing triangle, in no passing one

@@ -129,11 +129,16 @@ bool RouteOptions::IsValid(std::string* why) const {
   if (!CheckRanges(*this, why)) return false;
   if (kind == RouteKind::kWaypoints) {
     if (waypoints.size() < 2) return Fail(why, "waypoints: kind waypoints needs at least 2 waypoints");
+    double length_m = 0.0;
     for (std::size_t i = 1; i < waypoints.size(); ++i) {
-      if (std::hypot(waypoints[i].x_m - waypoints[i - 1].x_m, waypoints[i].y_m - waypoints[i - 1].y_m) < 0.1) {
+      const double d = std::hypot(waypoints[i].x_m - waypoints[i - 1].x_m, waypoints[i].y_m - waypoints[i - 1].y_m);
+      if (d < 0.1) {
         return Fail(why, "waypoints[" + std::to_string(i) + "]: closer than 0.1 m to the previous waypoint");
       }
+      length_m += d;
     }
+    // The path is sampled every 0.1 m: bound its memory like the generated routes'.
+    if (length_m > 100000.0) return Fail(why, "waypoints: the route is longer than 100 km");
   }
   return true;
 }

@@ -272,9 +272,9 @@ struct RouteOptions {
     v("start_x_m", start_x_m, Field("m", "route start, east"));
     v("start_y_m", start_y_m, Field("m", "route start, north"));
     v("heading_deg", heading_deg, Field("deg", "initial heading of generated routes, CCW from east"));
-    v("figure8_lobe_radius_m", figure8_lobe_radius_m, Field("m", "figure-8 lobe radius").Min(5.0));
-    v("circle_radius_m", circle_radius_m, Field("m", "circle radius").Min(5.0));
-    v("straight_length_m", straight_length_m, Field("m", "straight route length").Positive());
+    v("figure8_lobe_radius_m", figure8_lobe_radius_m, Field("m", "figure-8 lobe radius").Range(5.0, 1000.0));
+    v("circle_radius_m", circle_radius_m, Field("m", "circle radius").Range(5.0, 1000.0));
+    v("straight_length_m", straight_length_m, Field("m", "straight route length (the path is sampled every 0.1 m)").Positive().Max(100000.0));
     v("waypoints", waypoints, Field("", "waypoint list (kind waypoints)"));
     v("lookahead_m", lookahead_m, Field("m", "pure-pursuit lookahead").Range(1.0, 50.0));
     v("stop_decel_mps2", stop_decel_mps2, Field("m/s^2", "deceleration when stopping at the end").Positive());

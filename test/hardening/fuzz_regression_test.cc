@@ -54,18 +54,16 @@ TEST(FuzzRegression, ScenarioInputs) {
 }
 
 // Sweep inputs whose required keys are missing (draw without max, range without step, a parameter
-// without key): today YAML::InvalidNode escapes instead of InputError (sweep_fuzzer finding).
+// without key): YAML::InvalidNode once escaped instead of InputError (sweep_fuzzer finding).
 TEST(FuzzRegression, SweepInputs) {
   ForEachInput("sweep", [](const fs::path& p) {
-    if (p.filename() == "expansion_1e10_runs.yaml") return;  // see the DISABLED test below
     (void)bench::LoadSweepFile(p.string());
   });
 }
 
-// DISABLED until bench/sweep.cc bounds combinations x repetitions (today
-// fuzz/regressions/sweep/expansion_1e10_runs.yaml allocates 1e10 SweepRuns: bad_alloc or the OOM
-// killer, which would take the whole suite down). Run with --gtest_also_run_disabled_tests.
-TEST(FuzzRegression, DISABLED_SweepExpansionIsBounded) {
+// fuzz/regressions/sweep/expansion_1e10_runs.yaml once allocated 1e10 SweepRuns (bad_alloc or the
+// OOM killer); the expansion is now bounded at 1e6 runs.
+TEST(FuzzRegression, SweepExpansionIsBounded) {
   EXPECT_THROW(bench::LoadSweepFile((kRegressions / "sweep" / "expansion_1e10_runs.yaml").string()), InputError);
 }
 
