@@ -144,6 +144,11 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   // Epoch k is at t = k / rate (integer count, so no drift over long runs).
   const double rate_hz = scenario.gnss.rate_hz;
   const std::size_t epochs = static_cast<std::size_t>(std::floor(scenario.duration_sec * rate_hz + 1e-9)) + 1;
+  // Figures of long runs keep every k-th epoch (memory stays bounded; metrics use every epoch).
+  const std::size_t plot_stride =
+      out.plot_max_epochs > 0 ? (epochs + static_cast<std::size_t>(out.plot_max_epochs) - 1) /
+                                    static_cast<std::size_t>(out.plot_max_epochs)
+                              : 1;
   Progress progress(scenario.name, config.progress && Progress::StderrIsTerminal(), out.progress_interval_sec);
   GnssEpoch epoch;
   GnssErrorTruth errors;
@@ -178,7 +183,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
         for (std::size_t m = 0; m < estimators.size(); ++m) estimates_csv->Write(methods[m], estimates[m]);
       }
     }
-    if (plots) {
+    if (plots && k % plot_stride == 0) {
       run.truth.push_back(truth);
       run.gnss.push_back(epoch);
       run.gnss_errors.push_back(errors);

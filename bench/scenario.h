@@ -36,6 +36,9 @@ struct OutputOptions {
   bool plots = true;               // plots/*.png
   TableKind table = TableKind::kAuto;  // auto: static route -> Table 1 (std), else Table 2 (RMS)
   double progress_interval_sec = 0.5;  // terminal progress refresh (wall time)
+  // The figures of longer runs use every k-th epoch so that at most this many are kept in memory
+  // (a 60-minute run would otherwise hold ~500 MB for its figures). 0 keeps every epoch.
+  int plot_max_epochs = 6001;
   // Figure layout. SVG is opt-in here: a 10-minute run's scatter makes multi-MB SVG files.
   render::FigureOptions figures = [] {
     render::FigureOptions f;
@@ -52,6 +55,8 @@ struct OutputOptions {
     v("plots", plots, Field("", "render plots/*.png (off-screen)"));
     v("table", table, Field("", "paper table layout of the report: auto picks static for the static route"));
     v("progress_interval_sec", progress_interval_sec, Field("s", "terminal progress refresh interval").Positive());
+    v("plot_max_epochs", plot_max_epochs,
+      Field("-", "figures of longer runs use every k-th epoch to keep at most this many in memory; 0 = all").Min(0));
     v("figures", figures, Field("", "figure size, fonts, 3-D view instants (joint_height_m is taken from the truck)"));
   }
 };
