@@ -74,10 +74,13 @@ struct Json {
   double number = 0.0;
   std::string text;
   std::vector<Json> items;
-  std::vector<std::pair<std::string, Json>> members;  // in file order
+  // Object members in file order, as parallel lists: a std::pair of an incomplete Json is
+  // rejected by clang with libstdc++.
+  std::vector<std::string> member_keys;
+  std::vector<Json> member_values;
   const Json& operator[](const std::string& key) const {
-    for (const auto& [k, v] : members) {
-      if (k == key) return v;
+    for (std::size_t i = 0; i < member_keys.size(); ++i) {
+      if (member_keys[i] == key) return member_values[i];
     }
     ADD_FAILURE() << "no key " << key;
     static const Json kNone;
@@ -130,7 +133,8 @@ class JsonParser {
         Space();
         std::string key = String();
         EXPECT_TRUE(Eat(':'));
-        j.members.emplace_back(key, Value());
+        j.member_keys.push_back(key);
+        j.member_values.push_back(Value());
       } while (Eat(','));
       EXPECT_TRUE(Eat('}')) << "at " << pos_;
     } else if (c == '[') {
@@ -317,7 +321,7 @@ TEST(Report, MetricsJsonParsesBackWithExactNumbersAndStableKeys) {
   EXPECT_EQ(j["inputs"]["moving_base"][4]["pair"].text, "2-4");
   EXPECT_EQ(j["inputs"]["moving_base"][4]["float_pct"].number, 12.26);
   std::vector<std::string> keys;
-  for (const auto& [k, v] : proposed.members) keys.push_back(k);
+  for (const auto& k : proposed.member_keys) keys.push_back(k);
   const std::vector<std::string> expected = {"method", "reference", "heading_deg", "articulation_deg", "east_m",
                                              "north_m", "up_m", "horizontal_m", "position_3d_m", "heading_nees",
                                              "articulation_nees", "control_point_nees"};
