@@ -3,18 +3,20 @@
 # Sanitizer in its own tree, then every libFuzzer target (clang) for a bounded time on the
 # committed seed corpus. Fails on any test failure, sanitizer report or fuzzer finding.
 #
-#   tools/ci_hardening.sh            both steps (ADT_FUZZ_SECONDS=60 per target)
+#   tools/ci_hardening.sh            both steps in ONE clang tree (what .ci/run calls)
 #   tools/ci_hardening.sh asan       only the sanitizer test run
 #   tools/ci_hardening.sh fuzz       only the fuzzers
-# Environment: ADT_ASAN_DIR (build-asan), ADT_FUZZ_DIR (build-fuzz), ADT_FUZZ_SECONDS (60),
-# ADT_JOBS (nproc). Idempotent: installs clang only when missing, builds incrementally.
+# One clang tree serves both (ASan+UBSan everywhere, -fsanitize=fuzzer-no-link for coverage; the
+# tests link gtest_main, the fuzzers libFuzzer): a second full build would not fit CI's budget.
+# Environment: ADT_HARDENING_DIR (build-hardening), ADT_FUZZ_SECONDS (60), ADT_JOBS (nproc).
+# Idempotent: installs clang only when missing, builds incrementally.
 # A finding leaves its input in <fuzz dir>/findings/<target>/crash-*: replay it with
 #   <fuzz dir>/fuzz/<target> <that file>
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-ASAN_DIR=${ADT_ASAN_DIR:-build-asan}
-FUZZ_DIR=${ADT_FUZZ_DIR:-build-fuzz}
+ASAN_DIR=${ADT_HARDENING_DIR:-build-hardening}
+FUZZ_DIR=$ASAN_DIR
 FUZZ_SECONDS=${ADT_FUZZ_SECONDS:-60}
 JOBS=${ADT_JOBS:-$(nproc)}
 FUZZERS=(scenario_fuzzer override_fuzzer sweep_fuzzer gnss_csv_fuzzer)
@@ -45,12 +47,18 @@ install_clang() {
   fi
 }
 
-step_asan() {
-  echo "== ci_hardening: ASan+UBSan build in $ASAN_DIR"
+configure() {
+  install_clang
   if [ ! -f "$ASAN_DIR/CMakeCache.txt" ]; then
-    cmake -S . -B "$ASAN_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADT_SANITIZE=ON \
-      -DADT_BUILD_BENCHMARKS=OFF
+    CC=clang CXX=clang++ cmake -S . -B "$ASAN_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DADT_SANITIZE=ON -DADT_BUILD_FUZZERS=ON -DADT_BUILD_BENCHMARKS=OFF \
+      -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link"
   fi
+}
+
+step_asan() {
+  configure
+  echo "== ci_hardening: ASan+UBSan build in $ASAN_DIR"
   cmake --build "$ASAN_DIR" -j "$JOBS"
   echo "== ci_hardening: ctest under ASan+UBSan"
   ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -LE slow --timeout 600
@@ -59,26 +67,24 @@ step_asan() {
 }
 
 step_fuzz() {
-  install_clang
+  configure
   echo "== ci_hardening: fuzzers (clang, ASan+UBSan, libFuzzer) in $FUZZ_DIR"
-  if [ ! -f "$FUZZ_DIR/CMakeCache.txt" ]; then
-    CC=clang CXX=clang++ cmake -S . -B "$FUZZ_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DADT_SANITIZE=ON -DADT_BUILD_FUZZERS=ON -DADT_BUILD_TESTS=OFF -DADT_BUILD_BENCHMARKS=OFF \
-      -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link"
-  fi
   cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${FUZZERS[@]}"
   local failed=()
   for f in "${FUZZERS[@]}"; do
     local name=${f%_fuzzer}
-    local work="$FUZZ_DIR/corpus-work/$name" findings="$FUZZ_DIR/findings/$f"
+    # Absolute paths: the fuzzer runs inside the build directory.
+    local root
+    root=$(pwd)
+    local work="$root/$FUZZ_DIR/corpus-work/$name" findings="$root/$FUZZ_DIR/findings/$f"
     mkdir -p "$work" "$findings"
     # New inputs go to the work corpus; the committed seeds and regressions are read only.
     local seeds=("fuzz/corpus/$name")
     [ -d "fuzz/regressions/$name" ] && seeds+=("fuzz/regressions/$name")
     echo "-- $f for ${FUZZ_SECONDS}s"
     if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
-          -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$(realpath "$findings")/" \
-          "$(realpath "$work")" "${seeds[@]/#/$(pwd)/}") > "$findings/log.txt" 2>&1; then
+          -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$findings/" \
+          "$work" "${seeds[@]/#/$root/}") > "$findings/log.txt" 2>&1; then
       failed+=("$f")
       tail -n 40 "$findings/log.txt"
     else
