@@ -11,6 +11,7 @@
 #include "bench/eval/run_files.h"
 #include "core/angles.h"
 #include "core/error.h"
+#include "test/support/test_files.h"
 
 namespace adt::bench {
 namespace {
@@ -32,12 +33,7 @@ class PipelineTest : public ::testing::Test {
   static Scenario Load(const std::string& name, std::vector<std::string> overrides) {
     return LoadScenarioFile(std::string(ADT_SOURCE_DIR) + "/scenarios/" + name + ".yaml", overrides);
   }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  static std::string Read(const fs::path& p) { return test::ReadFileText(p.string()); }
   fs::path dir_;
 };
 

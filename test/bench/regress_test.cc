@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "test/support/test_files.h"
 
 namespace adt::bench {
 namespace {
@@ -28,12 +29,7 @@ class RegressTest : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return (dir_ / name).string();
   }
-  std::string Read(const std::string& name) {
-    std::ifstream in(dir_ / name);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  std::string Read(const std::string& name) { return test::ReadFileText((dir_ / name).string()); }
   RegressArgs Args(const std::string& suite) {
     RegressArgs a;
     a.suite_file = (dir_ / suite).string();

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "test/support/test_files.h"
 
 namespace adt::bench {
 namespace {
@@ -29,12 +30,7 @@ class SweepTest : public ::testing::Test {
     std::ofstream(p) << text;
     return p.string();
   }
-  std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  std::string Read(const fs::path& p) { return test::ReadFileText(p.string()); }
   fs::path dir_;
 };
 

@@ -10,26 +10,15 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "test/support/test_files.h"
 #include "core/rng.h"
 
 namespace adt {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("adt_core_csv_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using adt::test::FreshTempDir;
+using adt::test::ReadFileText;
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -73,14 +62,14 @@ TEST(Csv, SubnormalsRoundTrip) {
 }
 
 TEST(Csv, WriterAndTableRoundTrip) {
-  const std::string path = TempDir("roundtrip") + "/t.csv";
+  const std::string path = FreshTempDir("adt_core_csv_roundtrip") + "/t.csv";
   {
     CsvWriter w(path, {"t_sec", "status", "x_m"});
     w.TextRow({FormatDouble(0.05), "fix", FormatDouble(-1.0 / 7.0)});
     w.Row({0.1, 2.0, 1e-17});
     w.Commit();
   }
-  EXPECT_EQ(Slurp(path), "t_sec,status,x_m\n0.05,fix,-0.14285714285714285\n0.1,2,1e-17\n");
+  EXPECT_EQ(ReadFileText(path), "t_sec,status,x_m\n0.05,fix,-0.14285714285714285\n0.1,2,1e-17\n");
   const CsvTable t = CsvTable::Read(path);
   EXPECT_EQ(t.rows(), 2u);
   EXPECT_EQ(t.Text(0, t.Column("status")), "fix");
@@ -90,7 +79,7 @@ TEST(Csv, WriterAndTableRoundTrip) {
 }
 
 TEST(Csv, AtomicFileLeavesNothingWithoutCommit) {
-  const std::string dir = TempDir("atomic");
+  const std::string dir = FreshTempDir("adt_core_csv_atomic");
   {
     AtomicFile f(dir + "/out.txt");
     f.Write("half a run");
@@ -103,16 +92,16 @@ TEST(Csv, AtomicFileLeavesNothingWithoutCommit) {
     f.Write("whole");
     f.Commit();
   }
-  EXPECT_EQ(Slurp(dir + "/out.txt"), "whole");
+  EXPECT_EQ(ReadFileText(dir + "/out.txt"), "whole");
   EXPECT_FALSE(fs::exists(dir + "/out.txt.tmp"));
   // A committed file is replaced only by a later commit.
   {
     AtomicFile f(dir + "/out.txt");
     f.Write("interrupted");
   }
-  EXPECT_EQ(Slurp(dir + "/out.txt"), "whole");
+  EXPECT_EQ(ReadFileText(dir + "/out.txt"), "whole");
   WriteFileAtomic(dir + "/other.txt", "abc");
-  EXPECT_EQ(Slurp(dir + "/other.txt"), "abc");
+  EXPECT_EQ(ReadFileText(dir + "/other.txt"), "abc");
   EXPECT_THROW(AtomicFile(dir + "/no/such/dir/x"), RunError);
 }
 
@@ -154,7 +143,7 @@ TEST(Csv, TableErrorsNameFileLineAndColumn) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "f.csv: missing column 'c'");
   }
-  EXPECT_THROW(CsvTable::Read(TempDir("missing") + "/absent.csv"), InputError);
+  EXPECT_THROW(CsvTable::Read(FreshTempDir("adt_core_csv_missing") + "/absent.csv"), InputError);
 }
 
 }  // namespace

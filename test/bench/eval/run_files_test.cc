@@ -7,29 +7,18 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "test/support/test_files.h"
 #include "core/rng.h"
 
 namespace adt::eval {
 namespace {
 
 namespace fs = std::filesystem;
+using adt::test::FreshTempDir;
+using adt::test::ReadFileText;
 
-std::string TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("adt_eval_run_files_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// core/types.h leaves std::array<Eigen::Vector3d> members uninitialised (Eigen's default
-// constructor does not zero), so samples are zeroed explicitly before use.
+// Samples with every array member explicitly zero (core/types.h zeroes them too since the bug
+// this file's first version found; kept explicit so the tests do not depend on it).
 TruthSample ZeroTruth(double t_sec = 0.0) {
   TruthSample s;
   s.t_sec = t_sec;
@@ -139,7 +128,7 @@ void ExpectSameEstimate(const StateEstimate& a, const StateEstimate& b) {
 }
 
 TEST(TruthCsv, RoundTripIsBitExactAndByteIdentical) {
-  const std::string dir = TempDir("truth");
+  const std::string dir = FreshTempDir("adt_eval_run_files_truth");
   RandomStream rng(7, "truth");
   std::vector<TruthSample> samples;
   for (int k = 0; k < 200; ++k) samples.push_back(RandomTruth(rng, 0.05 * k + 1e-13 * k));
@@ -148,7 +137,7 @@ TEST(TruthCsv, RoundTripIsBitExactAndByteIdentical) {
     for (const auto& s : samples) w.Write(s);
     w.Commit();
   }
-  EXPECT_EQ(Slurp(dir + "/a.csv"), Slurp(dir + "/b.csv"));
+  EXPECT_EQ(ReadFileText(dir + "/a.csv"), ReadFileText(dir + "/b.csv"));
   const std::vector<TruthSample> back = ReadTruthCsv(dir + "/a.csv");
   ASSERT_EQ(back.size(), samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) ExpectSameTruth(samples[k], back[k]);
@@ -159,7 +148,7 @@ TEST(TruthCsv, YawPitchRollColumnsDescribeThePose) {
   s.X_WF.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitY()) *
                      Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();
-  const std::string path = TempDir("ypr") + "/truth.csv";
+  const std::string path = FreshTempDir("adt_eval_run_files_ypr") + "/truth.csv";
   TruthCsvWriter w(path);
   w.Write(s);
   w.Commit();
@@ -171,7 +160,7 @@ TEST(TruthCsv, YawPitchRollColumnsDescribeThePose) {
 }
 
 TEST(EstimatesCsv, RoundTripIsBitExactWithInterleavedMethods) {
-  const std::string path = TempDir("estimates") + "/estimates.csv";
+  const std::string path = FreshTempDir("adt_eval_run_files_estimates") + "/estimates.csv";
   RandomStream rng(7, "estimates");
   const std::vector<std::string> methods = {"clas_only", "proposed", "rtk_reference"};
   std::vector<std::vector<StateEstimate>> written(3);
@@ -195,11 +184,11 @@ TEST(EstimatesCsv, RoundTripIsBitExactWithInterleavedMethods) {
       EXPECT_EQ(back.estimates[m][k].report.solve_time_us, 0.0);
     }
   }
-  EXPECT_EQ(Slurp(path).find("solve_time"), std::string::npos);
+  EXPECT_EQ(ReadFileText(path).find("solve_time"), std::string::npos);
 }
 
 TEST(RunFiles, NoFileWithoutCommit) {
-  const std::string dir = TempDir("uncommitted");
+  const std::string dir = FreshTempDir("adt_eval_run_files_uncommitted");
   {
     TruthCsvWriter t(dir + "/truth.csv");
     t.Write(ZeroTruth());
@@ -211,11 +200,11 @@ TEST(RunFiles, NoFileWithoutCommit) {
 
 // One valid estimates file with a single row, as text, for the error tests below.
 std::string OneRowEstimates() {
-  const std::string path = TempDir("one_row") + "/estimates.csv";
+  const std::string path = FreshTempDir("adt_eval_run_files_one_row") + "/estimates.csv";
   EstimatesCsvWriter w(path);
   w.Write("proposed", ZeroEstimate());
   w.Commit();
-  return Slurp(path);
+  return ReadFileText(path);
 }
 
 std::string ReplaceCell(const std::string& text, const std::string& column, const std::string& value) {
@@ -255,14 +244,14 @@ TEST(EstimatesCsv, ErrorsNameFileLineAndColumn) {
 }
 
 TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
-  const std::string dir = TempDir("truth_errors");
+  const std::string dir = FreshTempDir("adt_eval_run_files_truth_errors");
   {
     TruthCsvWriter w(dir + "/truth.csv");
     w.Write(ZeroTruth());
     w.Write(ZeroTruth());
     w.Commit();
   }
-  std::string text = Slurp(dir + "/truth.csv");
+  std::string text = ReadFileText(dir + "/truth.csv");
   const std::size_t third_line = text.find('\n', text.find('\n') + 1) + 1;
   text[third_line] = 'x';  // t_sec of the second data row ("0" -> "x")
   try {
@@ -274,7 +263,7 @@ TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
 }
 
 TEST(RunFiles, ReadRunFilesChecksAlignment) {
-  const std::string dir = TempDir("run");
+  const std::string dir = FreshTempDir("adt_eval_run_files_run");
   {
     TruthCsvWriter t(dir + "/truth.csv");
     EstimatesCsvWriter e(dir + "/estimates.csv");
