@@ -138,21 +138,8 @@ void Canvas::DrawImage(const Image& image, double x, double y) {
 Image Canvas::ToImage() {
   if (kind_ != CanvasKind::kImage) throw RunError("Canvas::ToImage on a vector canvas");
   cairo_surface_flush(surface_);
-  const unsigned char* data = cairo_image_surface_get_data(surface_);
-  const int stride = cairo_image_surface_get_stride(surface_);
-  Image image(width_px_, height_px_);
-  for (int y = 0; y < height_px_; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < width_px_; ++x) {
-      const std::uint32_t v = row[x];
-      const std::uint32_t a = v >> 24;
-      auto un = [a](std::uint32_t c) {
-        return static_cast<std::uint8_t>(a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
-      };
-      image.at(x, y) = Rgba8{un((v >> 16) & 0xff), un((v >> 8) & 0xff), un(v & 0xff), static_cast<std::uint8_t>(a)};
-    }
-  }
-  return image;
+  return ImageFromArgb32(cairo_image_surface_get_data(surface_), cairo_image_surface_get_stride(surface_), width_px_,
+                         height_px_);
 }
 
 void Canvas::WriteAtomic(const std::string& path) {

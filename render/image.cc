@@ -81,6 +81,22 @@ void WritePngAtomic(const Image& image, const std::string& path) {
   WriteFileAtomic(path, bytes);
 }
 
+Image ImageFromArgb32(const unsigned char* data, int stride, int width_px, int height_px) {
+  Image image(width_px, height_px);
+  for (int y = 0; y < height_px; ++y) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < width_px; ++x) {
+      const std::uint32_t v = row[x];
+      const std::uint32_t a = v >> 24;
+      auto un = [a](std::uint32_t c) {
+        return static_cast<std::uint8_t>(a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
+      };
+      image.at(x, y) = Rgba8{un((v >> 16) & 0xff), un((v >> 8) & 0xff), un(v & 0xff), static_cast<std::uint8_t>(a)};
+    }
+  }
+  return image;
+}
+
 Image ReadPng(const std::string& path) {
   SurfacePtr surface(cairo_image_surface_create_from_png(path.c_str()));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
@@ -97,21 +113,7 @@ Image ReadPng(const std::string& path) {
   cairo_paint(cr);
   cairo_destroy(cr);
   cairo_surface_flush(argb.get());
-  Image image(w, h);
-  const unsigned char* data = cairo_image_surface_get_data(argb.get());
-  const int stride = cairo_image_surface_get_stride(argb.get());
-  for (int y = 0; y < h; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < w; ++x) {
-      const std::uint32_t v = row[x];
-      const std::uint32_t a = v >> 24;
-      auto un = [a](std::uint32_t c) {
-        return static_cast<std::uint8_t>(a == 0 ? 0 : std::min<std::uint32_t>(255, (c * 255 + a / 2) / a));
-      };
-      image.at(x, y) = Rgba8{un((v >> 16) & 0xff), un((v >> 8) & 0xff), un(v & 0xff), static_cast<std::uint8_t>(a)};
-    }
-  }
-  return image;
+  return ImageFromArgb32(cairo_image_surface_get_data(argb.get()), cairo_image_surface_get_stride(argb.get()), w, h);
 }
 
 }  // namespace adt::render

@@ -52,5 +52,8 @@ void WritePngAtomic(const Image& image, const std::string& path);
 std::string EncodePng(const Image& image);
 // Reads a PNG; throws InputError naming the path if it cannot be read.
 Image ReadPng(const std::string& path);
+// An Image from a cairo ARGB32 buffer (premultiplied alpha, native-endian 32-bit pixels, rows of
+// `stride` bytes), un-premultiplied to straight alpha. Shared by Canvas::ToImage and ReadPng.
+Image ImageFromArgb32(const unsigned char* data, int stride, int width_px, int height_px);
 
 }  // namespace adt::render
