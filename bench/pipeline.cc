@@ -211,7 +211,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     eval::WriteMetricsJson(path("metrics.json"), result.metrics);
     WriteFileAtomic(path("faults.json"), eval::FaultMetricsJson(result.faults));
     // Every number as key,value: what sweeps, regression suites and scripts read.
-    CsvWriter flat(path("metrics.csv"), {"key", "value"});
+    CsvWriter flat(path(kFlatMetricsFile), {"key", "value"});
     for (const auto& [k, v] : FlattenMetrics(result.metrics, &result.faults)) flat.TextRow({k, FormatDouble(v)});
     flat.Commit();
     eval::WriteSummaryMarkdown(path("summary.md"), result.metrics, table, scenario.name);

@@ -52,6 +52,8 @@ struct RunResult {
 // Names of the files a run writes, relative to its directory (the plots directory excluded).
 const std::vector<std::string>& RunOutputFiles();
 inline constexpr const char* kRunMarkerFile = "run.json";
+// Every flat metric of a run (FlattenMetrics) as key,value rows: what sweeps and scripts read.
+inline constexpr const char* kFlatMetricsFile = "metrics.csv";
 
 // Runs the scenario. Throws RunError (blow-up, cancelled, unwritable directory — checked before any
 // work) and InputError (options the modules reject).

@@ -134,19 +134,12 @@ std::string Num(double x) {
   return buf;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Files whose bytes must be identical when a run is repeated on the same build.
 bool SameOutputs(const fs::path& a, const fs::path& b, std::string* difference) {
   for (const auto& name : RunOutputFiles()) {
     const bool ea = fs::exists(a / name);
     const bool eb = fs::exists(b / name);
-    if (ea != eb || (ea && ReadText((a / name).string()) != ReadText((b / name).string()))) {
+    if (ea != eb || (ea && ReadTextFile((a / name).string()) != ReadTextFile((b / name).string()))) {
       *difference = name;
       return false;
     }

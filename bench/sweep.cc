@@ -35,7 +35,6 @@ namespace {
 
 constexpr const char* kManifestFile = "sweep_manifest.yaml";
 constexpr const char* kErrorFile = "error.txt";
-constexpr const char* kFlatMetricsFile = "metrics.csv";
 
 const std::vector<std::string>& DefaultSummaryMetrics() {
   static const std::vector<std::string> kKeys = [] {
@@ -49,13 +48,6 @@ const std::vector<std::string>& DefaultSummaryMetrics() {
     return keys;
   }();
   return kKeys;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node& node, const std::string& path,
@@ -131,7 +123,7 @@ std::string ManifestYaml(const Sweep& sweep) {
 bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash) {
   const fs::path marker = run_dir / kRunMarkerFile;
   if (!fs::exists(marker)) return false;
-  return ReadText(marker.string()).find("\"scenario_hash\": \"" + scenario_hash + "\"") != std::string::npos;
+  return ReadTextFile(marker.string()).find("\"scenario_hash\": \"" + scenario_hash + "\"") != std::string::npos;
 }
 
 // Executes one run in this (child) process. Returns the exit status for _exit.
@@ -571,7 +563,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   for (const auto& d : dirs) {
     const fs::path m = fs::path(d) / kManifestFile;
     if (!fs::exists(m)) throw InputError("merge: '" + d + "' has no " + kManifestFile + " (not a sweep output)");
-    const std::string text = ReadText(m.string());
+    const std::string text = ReadTextFile(m.string());
     if (manifest_text.empty()) {
       manifest_text = text;
     } else if (text != manifest_text) {
@@ -597,7 +589,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
       }
       if (fs::exists(run_dir / kErrorFile)) {
         merged[i].status = "failed";
-        merged[i].error = ReadText((run_dir / kErrorFile).string());
+        merged[i].error = ReadTextFile((run_dir / kErrorFile).string());
         while (!merged[i].error.empty() && merged[i].error.back() == '\n') merged[i].error.pop_back();
       }
     }

@@ -164,12 +164,6 @@ YAML::Node ParseYamlText(const std::string& text, const YamlSource& src) {
   }
 }
 
-YAML::Node ParseYamlFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseYamlText(ss.str(), YamlSource{path});
-}
+YAML::Node ParseYamlFile(const std::string& path) { return ParseYamlText(ReadTextFile(path), YamlSource{path}); }
 
 }  // namespace adt::bench

@@ -111,13 +111,15 @@ std::vector<std::string> SplitCells(std::string_view line) {
 }
 }  // namespace
 
-CsvTable CsvTable::Read(const std::string& path) {
+std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
   std::ostringstream ss;
   ss << in.rdbuf();
-  return Parse(ss.str(), path);
+  return ss.str();
 }
+
+CsvTable CsvTable::Read(const std::string& path) { return Parse(ReadTextFile(path), path); }
 
 CsvTable CsvTable::Parse(std::string_view text, std::string source_name) {
   CsvTable t;

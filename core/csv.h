@@ -34,6 +34,9 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
 };
 
+// The whole file as bytes; throws InputError "cannot read '<path>': <reason>".
+std::string ReadTextFile(const std::string& path);
+
 // Writes `text` to `path` atomically.
 void WriteFileAtomic(const std::string& path, std::string_view text);
 
