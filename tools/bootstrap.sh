@@ -3,6 +3,7 @@
 #   tools/bootstrap.sh run    install what is missing, build, run the main job (scenarios/figure8.yaml)
 #   tools/bootstrap.sh test   install what is missing, build, run the whole test suite (ctest)
 #   tools/bootstrap.sh setup  only install and build
+#   tools/bootstrap.sh install PKG...  install these Debian packages if missing (used by other tools)
 # Idempotent: packages already installed are not reinstalled, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,9 +13,12 @@ PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libode-dev
 BUILD_DIR=${ADT_BUILD_DIR:-build}
 JOBS=${ADT_JOBS:-$(nproc)}
 
+# install_missing [PACKAGE...]: apt-get install those not yet installed (default: PACKAGES).
 install_missing() {
+  local wanted=("$@")
+  [ ${#wanted[@]} -eq 0 ] && wanted=("${PACKAGES[@]}")
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then
@@ -36,7 +40,8 @@ build() {
 
 case "${1:-}" in
   setup) install_missing; build ;;
+  install) install_missing "${@:2}" ;;
   run) install_missing; build; "$BUILD_DIR/apps/adtbench" run scenarios/figure8.yaml "${@:2}" ;;
   test) install_missing; build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE slow "${@:2}" ;;
-  *) echo "usage: tools/bootstrap.sh run|test|setup [extra args]" >&2; exit 2 ;;
+  *) echo "usage: tools/bootstrap.sh run|test|setup [extra args] | install PKG..." >&2; exit 2 ;;
 esac

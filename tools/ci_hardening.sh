@@ -32,20 +32,7 @@ trap 'rm -f "$LSAN_SUPP"' EXIT
 printf 'leak:libfontconfig.so\nleak:libOSMesa.so\n' > "$LSAN_SUPP"
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$LSAN_SUPP:print_suppressions=0}
 
-install_clang() {
-  local missing=()
-  for p in clang libclang-rt-14-dev; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  if [ ${#missing[@]} -gt 0 ]; then
-    echo "ci_hardening: installing ${missing[*]}"
-    local sudo=""
-    [ "$(id -u)" -ne 0 ] && sudo="sudo"
-    $sudo apt-get update -q -o DPkg::Lock::Timeout=600
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends \
-      -o DPkg::Lock::Timeout=600 "${missing[@]}"
-  fi
-}
+install_clang() { tools/bootstrap.sh install clang libclang-rt-14-dev; }
 
 configure() {
   install_clang
