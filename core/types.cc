@@ -1,5 +1,7 @@
 #include "core/types.h"
 
+#include <utility>
+
 namespace adt {
 
 int PairIndex(int a, int b) {
@@ -31,6 +33,39 @@ bool ParseFixStatus(std::string_view text, FixStatus* status) {
   for (FixStatus s : {FixStatus::kNone, FixStatus::kSingle, FixStatus::kFloat, FixStatus::kFix}) {
     if (text == ToString(s)) {
       *status = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+constexpr std::array<std::pair<FaultKind, std::string_view>, 11> kFaultKindNames = {{
+    {FaultKind::kNone, "none"},
+    {FaultKind::kClasWrongFix, "clas_wrong_fix"},
+    {FaultKind::kPairWrongFix, "pair_wrong_fix"},
+    {FaultKind::kAntennaWrongFix, "antenna_wrong_fix"},
+    {FaultKind::kAntennaSlip, "antenna_slip"},
+    {FaultKind::kStaleBase, "stale_base"},
+    {FaultKind::kClasJumpCommon, "clas_jump_common"},
+    {FaultKind::kClasRefixBias, "clas_refix_bias"},
+    {FaultKind::kDropout, "dropout"},
+    {FaultKind::kStuck, "stuck"},
+    {FaultKind::kLatency, "latency"},
+}};
+}  // namespace
+
+std::string_view ToString(FaultKind kind) {
+  for (const auto& [k, name] : kFaultKindNames) {
+    if (k == kind) return name;
+  }
+  return "none";
+}
+
+bool ParseFaultKind(std::string_view text, FaultKind* kind) {
+  for (const auto& [k, name] : kFaultKindNames) {
+    if (text == name) {
+      *kind = k;
       return true;
     }
   }

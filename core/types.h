@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 
 namespace adt {
@@ -61,6 +62,7 @@ struct PositionSolution {
   Eigen::Matrix3d cov_W = Eigen::Matrix3d::Identity();  // as reported by the receiver, m^2
   FixStatus status = FixStatus::kNone;
   double age_sec = 0.0;  // age of the solution / corrections (latency, stuck outputs)
+  int num_satellites = -1;  // satellites used (RTKLIB 'ns', NMEA GGA); -1 = not reported
 };
 
 // One moving-base RTK baseline.
@@ -69,6 +71,10 @@ struct BaselineSolution {
   Eigen::Matrix3d cov_W = Eigen::Matrix3d::Identity();
   FixStatus status = FixStatus::kNone;  // none, float or fix
   double ratio = 0.0;                   // ambiguity ratio test value as reported
+  int num_satellites = -1;              // satellites used (RTKLIB 'ns'); -1 = not reported
+  // Age of the base observations the solution used (RTKLIB 'age', rover time - base time), s.
+  // NaN = not reported. A fix with age > 0 on a moving base is a stale-base candidate.
+  double age_sec = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Everything a set of four receivers reports at one epoch.
@@ -79,6 +85,27 @@ struct GnssEpoch {
   std::array<PositionSolution, kNumAntennas> rtk{};       // reference-station RTK
 };
 
+// The kind of an injected or emergent fault, stamped on the measurements it affects so that
+// evaluation reads fault spans instead of inferring them. File names via ToString /
+// ParseFaultKind. Observation-level runs stamp what the wrong-fix oracle finds with the same
+// kinds (an integer failure of one pair is kPairWrongFix; an old base epoch is kStaleBase).
+enum class FaultKind : std::uint8_t {
+  kNone = 0,
+  kClasWrongFix,     // one CLAS antenna reports fix with a wrong solution
+  kPairWrongFix,     // one moving-base pair fixed to wrong integers
+  kAntennaWrongFix,  // one antenna's carrier error: the same offset on all its baselines
+  kAntennaSlip,      // one antenna's cycle slip / half cycle, all its baselines
+  kStaleBase,        // fix computed against an old base epoch: offset = base velocity x age
+  kClasJumpCommon,   // every CLAS antenna jumps by one offset (a correction jump)
+  kClasRefixBias,    // a fresh CLAS bias after a re-fix
+  kDropout,          // no output (antenna, pair or all)
+  kStuck,            // output repeats its last value
+  kLatency,          // output is old
+};
+std::string_view ToString(FaultKind kind);
+// Parses the names ToString gives ("none", "pair_wrong_fix", ...); false on anything else.
+bool ParseFaultKind(std::string_view text, FaultKind* kind);
+
 // What the emulator injected into one measurement (3-vector). Only evaluation reads it.
 struct InjectedError {
   Eigen::Vector3d true_value = Eigen::Vector3d::Zero();
@@ -87,6 +114,10 @@ struct InjectedError {
   Eigen::Vector3d white = Eigen::Vector3d::Zero();
   Eigen::Vector3d fault = Eigen::Vector3d::Zero();        // wrong fix, jump, datum offset
   bool is_wrong_fix = false;
+  // The fault this measurement is under, if any: id unique within a run (0 = none) and kind.
+  // Every epoch of one fault carries the same id, so a span is the epochs with that id.
+  std::uint32_t fault_id = 0;
+  FaultKind fault_kind = FaultKind::kNone;
   // Total error = measurement - true_value (includes status-dependent float/single error).
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
 };

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
+
 #include <cstring>
 #include <new>
 
@@ -38,6 +41,30 @@ TEST(Types, FixStatusNamesRoundTrip) {
   EXPECT_LT(FixStatus::kFloat, FixStatus::kFix);
   EXPECT_EQ(ToString(FactorVerdict::kDownWeighted), "down-weighted");
   EXPECT_EQ(ToString(SolveTermination::kMaxIterations), "max_iterations");
+}
+
+TEST(Types, FaultKindNamesRoundTripAndAreDistinct) {
+  std::set<std::string_view> names;
+  for (int k = 0; k <= static_cast<int>(FaultKind::kLatency); ++k) {
+    const auto kind = static_cast<FaultKind>(k);
+    FaultKind back = FaultKind::kNone;
+    ASSERT_TRUE(ParseFaultKind(ToString(kind), &back)) << k;
+    EXPECT_EQ(back, kind);
+    names.insert(ToString(kind));
+  }
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(FaultKind::kLatency) + 1);
+  EXPECT_EQ(ToString(FaultKind::kStaleBase), "stale_base");
+  FaultKind kind = FaultKind::kStuck;
+  EXPECT_FALSE(ParseFaultKind("stale-base", &kind));
+  EXPECT_EQ(kind, FaultKind::kStuck);
+}
+
+TEST(Types, UnreportedFieldsDefaultToUnknown) {
+  const BaselineSolution b;
+  EXPECT_TRUE(std::isnan(b.age_sec));
+  EXPECT_EQ(b.num_satellites, -1);
+  EXPECT_EQ(PositionSolution{}.num_satellites, -1);
+  EXPECT_EQ(InjectedError{}.fault_id, 0u);
 }
 
 // Files written from a default-initialised sample (`StateEstimate e;`) must not depend on stale
