@@ -21,6 +21,18 @@ extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
 
 }  // namespace
 
+// The page a person opens, written after a merge, study or suite whatever its verdict (a failed
+// suite is when it is read most). A command that stopped before writing anything has no page.
+int WithReport(int code, const std::string& dir) {
+  if (code != 0 && code != 1) return code;
+  try {
+    adt::bench::CommandReport(dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adtbench: no report.html: %s\n", e.what());
+  }
+  return code;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "adtbench: simulation and test bench for GNSS state estimation of articulated dump trucks\n"
@@ -37,6 +49,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_args.overrides,
                   "Override a scenario key: --set gnss.clas.shared_fraction=0 (repeatable)");
   run->add_flag("--no-plots", run_args.no_plots, "Skip the figures");
+  run->add_flag("--no-report", run_args.no_report, "Skip report.html (the page with every table and figure)");
   run->add_flag("-q,--quiet", run_args.quiet, "Print nothing but errors");
 
   std::string validate_path;
@@ -60,6 +73,12 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "Redraw a run's figures from its CSV files, without rerunning.");
   plot->add_option("results_dir", plot_dir, "A run's results directory")->required();
+
+  std::string report_dir;
+  CLI::App* report = app.add_subcommand(
+      "report", "Write DIR/report.html: one self-contained page (tables, figures, inputs) of a run, merged sweep, "
+                "study or regression directory.");
+  report->add_option("dir", report_dir, "A results directory")->required();
 
   adt::bench::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario sweep (all of it, a shard, or single runs).");
@@ -119,9 +138,13 @@ int main(int argc, char** argv) {
     if (*estimate) return adt::bench::CommandEstimate(estimate_args);
     if (*plot) return adt::bench::CommandPlot(plot_dir);
     if (*sweep) return adt::bench::CommandSweep(sweep_args, &g_interrupted);
-    if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
-    if (*regress) return adt::bench::CommandRegress(regress_args, &g_interrupted);
-    if (*study) return adt::bench::CommandStudy(study_args, &g_interrupted);
+    if (*report) return adt::bench::CommandReport(report_dir);
+    if (*merge) {
+      const std::string out = merge_out.empty() ? merge_dirs.front() : merge_out;
+      return WithReport(adt::bench::CommandMerge(merge_dirs, out), out);
+    }
+    if (*regress) return WithReport(adt::bench::CommandRegress(regress_args, &g_interrupted), regress_args.out_dir);
+    if (*study) return WithReport(adt::bench::CommandStudy(study_args, &g_interrupted), study_args.out_dir);
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bench/eval/html_report.h"
 #include "bench/eval/run_files.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
@@ -24,6 +25,7 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.out_dir = args.out_dir.empty() ? (fs::path(scenario.output.dir) / scenario.name).string() : args.out_dir;
   config.progress = !args.quiet;
   config.allow_plots = !args.no_plots;
+  config.html_report = !args.no_report;
   config.cancel = cancel;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
@@ -78,6 +80,11 @@ int CommandPlot(const std::string& results_dir) {
   run.reference_path_W = ReferencePathOf(scenario);
   render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
   std::cout << "figures in " << (dir / "plots").string() << "\n";
+  return 0;
+}
+
+int CommandReport(const std::string& dir) {
+  std::cout << eval::WriteHtmlReport(dir).BriefReport() << "\n";
   return 0;
 }
 

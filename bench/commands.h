@@ -16,6 +16,7 @@ struct RunArgs {
   bool seed_given = false;
   std::vector<std::string> overrides;  // key.path=value
   bool no_plots = false;
+  bool no_report = false;
   bool quiet = false;
 };
 int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
@@ -31,5 +32,8 @@ struct EstimateArgs {
 int CommandEstimate(const EstimateArgs& args);
 
 int CommandPlot(const std::string& results_dir);
+
+// Writes <dir>/report.html from what a run, sweep merge, study or regression directory holds.
+int CommandReport(const std::string& dir);
 
 }  // namespace adt::bench

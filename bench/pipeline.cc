@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "bench/eval/html_report.h"
 #include "bench/eval/report.h"
 #include "bench/eval/run_files.h"
 #include "bench/metric_keys.h"
@@ -78,7 +79,7 @@ std::string RunJson(const Scenario& scenario, const RunResult& r) {
 const std::vector<std::string>& RunOutputFiles() {
   static const std::vector<std::string> kFiles = {"resolved_scenario.yaml", "truth.csv",   "gnss.csv",
                                                   "gnss_errors.csv",        "estimates.csv", "metrics.json",
-                                                  "faults.json", "metrics.csv", "summary.md"};
+                                                  "faults.json", "metrics.csv", "summary.md", "report.html"};
   return kFiles;
 }
 
@@ -219,6 +220,13 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   if (plots) {
     ScopedTimer timer(&timing.plot_sec);
     render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
+  }
+  if (config.html_report) {
+    ScopedTimer timer(&timing.write_sec);
+    eval::HtmlReportOptions report;
+    report.title = "Run " + scenario.name;
+    report.run_finishing = true;
+    eval::WriteHtmlReport(config.out_dir, report);
   }
   WriteFileAtomic(path(kRunMarkerFile), RunJson(scenario, result));
   timing.total_sec = Seconds(Clock::now() - t_start);

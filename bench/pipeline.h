@@ -26,6 +26,7 @@ struct RunConfig {
   std::string out_dir;                        // the run's own directory (created if missing)
   bool progress = false;                      // terminal progress on stderr
   bool allow_plots = true;                    // false disables plots whatever the scenario says
+  bool html_report = false;                   // write report.html (interactive runs; not sweep runs)
   const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
 };
 
