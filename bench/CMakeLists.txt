@@ -3,7 +3,7 @@ add_subdirectory(eval)
 
 adt_add_library(yaml_fields
   SOURCES yaml_fields.cc
-  PUBLIC_DEPS adt::core yaml-cpp)
+  PUBLIC_DEPS adt::core yaml-cpp::yaml-cpp)
 
 # The composing library needs every module; while one is still being built it is skipped.
 if(TARGET adt::truck AND TARGET adt::gnss AND TARGET adt::io AND TARGET adt::estimator AND TARGET adt::render)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "core/angles.h"
 #include "core/error.h"
 #include "render/figure.h"
+#include "render/gl_context.h"
 
 namespace adt::render {
 namespace {
@@ -652,7 +654,7 @@ Image RenderCdfFigure(const RunData& run, const FigureOptions& o) { return Rende
 std::vector<std::string> FigureFileNames(const FigureOptions& options) {
   std::vector<std::string> names;
   for (const auto& fig : kFigures2d) names.push_back(std::string(fig.stem) + ".png");
-  names.push_back(std::string(kSceneStem) + ".png");
+  if (GlContext::Available()) names.push_back(std::string(kSceneStem) + ".png");
   if (options.write_svg) {
     for (const auto& fig : kFigures2d) names.push_back(std::string(fig.stem) + ".svg");
   }
@@ -676,8 +678,12 @@ std::vector<std::string> RenderAllFigures(const RunData& run, const std::string&
     WritePngAtomic(canvas.ToImage(), path_of(fig.stem, ".png"));
     written.push_back(path_of(fig.stem, ".png"));
   }
-  WritePngAtomic(RenderSceneFigure(run, o), path_of(kSceneStem, ".png"));
-  written.push_back(path_of(kSceneStem, ".png"));
+  if (GlContext::Available()) {
+    WritePngAtomic(RenderSceneFigure(run, o), path_of(kSceneStem, ".png"));
+    written.push_back(path_of(kSceneStem, ".png"));
+  } else {
+    std::fprintf(stderr, "adtbench: 3-D figure skipped: this build has no off-screen GL (ADT_GL=off)\n");
+  }
   if (o.write_svg) {
     for (const auto& fig : kFigures2d) {
       Canvas canvas(CanvasKind::kSvg, o.width_px, o.height_px);

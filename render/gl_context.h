@@ -1,7 +1,12 @@
 // An off-screen OpenGL context behind one small interface, so figures render without a display
-// (CI, ssh) and the backend can change: OSMesa today (Debian 12, Mesa 22.3, llvmpipe), EGL
-// surfaceless later (upstream Mesa removed OSMesa in 25.1; see FACTS.md "Rendering"). Only this
-// file's implementation knows the backend; scene code issues plain GL calls.
+// (CI, ssh) and the backend can change. The backend is chosen when the project is configured
+// (`-DADT_GL=osmesa|egl|off`, default: OSMesa where it is found, else EGL, else off):
+//   osmesa  OSMesa (Debian 12, Mesa 22.3, llvmpipe) rendering into client memory;
+//   egl     EGL surfaceless (EGL_MESA_platform_surfaceless) + an FBO; what remains once a
+//           distribution drops OSMesa (upstream Mesa removed it in 25.1);
+//   off     no GL at all: Create() throws and the 3-D figure is skipped.
+// Only gl_context_<backend>.cc knows the backend; scene code issues plain GL calls into the
+// bound framebuffer (never framebuffer 0, which an EGL surfaceless context does not have).
 //
 // Usage:
 //   std::unique_ptr<GlContext> gl = GlContext::Create(640, 480);   // throws RunError on failure
@@ -10,8 +15,8 @@
 //   ... legacy fixed-function or modern GL ...
 //   Image img = gl->ReadPixels();  // rows top-to-bottom (GL's are bottom-to-top)
 //
-// Link note: the render library links libOSMesa only, never libGL (FACTS.md: -lGL before it makes
-// glGetString return NULL and renders nothing).
+// Link note: an OSMesa build links libOSMesa only, never libGL (FACTS.md: -lGL before it makes
+// glGetString return NULL and renders nothing); an EGL build links libEGL + libOpenGL only.
 #pragma once
 
 #include <memory>
@@ -22,8 +27,9 @@
 namespace adt::render {
 
 enum class GlBackend {
-  kDefault,  // the best available: OSMesa on this platform
+  kDefault,  // the one this build was configured with
   kOsMesa,
+  kEgl,
 };
 
 class GlContext {
@@ -32,6 +38,10 @@ class GlContext {
   // (pixels, > 0). Throws RunError if the backend is unavailable or the size is unsupported.
   static std::unique_ptr<GlContext> Create(int width_px, int height_px,
                                            GlBackend backend = GlBackend::kDefault);
+  // Whether this build has an off-screen GL backend at all (false with ADT_GL=off).
+  static bool Available();
+  // "osmesa", "egl" or "off": the backend this build was configured with.
+  static const char* BuiltBackend();
 
   virtual ~GlContext() = default;
   GlContext(const GlContext&) = delete;

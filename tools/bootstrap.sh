@@ -4,13 +4,14 @@
 #   tools/bootstrap.sh test   install what is missing, build, run the whole test suite (ctest)
 #   tools/bootstrap.sh setup  only install and build
 #   tools/bootstrap.sh install PKG...  install these Debian packages if missing (used by other tools)
+#   tools/bootstrap.sh configure DIR [CMAKE ARGS...]  configure another tree (e.g. -DADT_GL=egl)
 # Idempotent: packages already installed are not reinstalled, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libode-dev libosmesa6-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev libcairo2-dev fonts-dejavu-core libbenchmark-dev
-  rtklib nlohmann-json3-dev libgeographiclib-dev chromium)
+  rtklib nlohmann-json3-dev libgeographiclib-dev chromium ccache)
 BUILD_DIR=${ADT_BUILD_DIR:-build}
 JOBS=${ADT_JOBS:-$(nproc)}
 
@@ -32,17 +33,29 @@ install_missing() {
   fi
 }
 
-build() {
-  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+# configure DIR [CMAKE ARGS...]: a Ninja Release tree, compiled through ccache when it is there
+# (trees of one checkout share objects: CCACHE_BASEDIR makes their paths relative).
+configure() {
+  local dir=$1
+  shift
+  if [ ! -f "$dir/CMakeCache.txt" ]; then
+    local launcher=()
+    command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+    cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@"
   fi
+}
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+
+build() {
+  configure "$BUILD_DIR"
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
 case "${1:-}" in
   setup) install_missing; build ;;
   install) install_missing "${@:2}" ;;
+  configure) configure "${@:2}" ;;
   run) install_missing; build; "$BUILD_DIR/apps/adtbench" run scenarios/figure8.yaml "${@:2}" ;;
   test) install_missing; build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE slow "${@:2}" ;;
-  *) echo "usage: tools/bootstrap.sh run|test|setup [extra args] | install PKG..." >&2; exit 2 ;;
+  *) echo "usage: tools/bootstrap.sh run|test|setup [extra args] | install PKG... | configure DIR [ARGS...]" >&2; exit 2 ;;
 esac

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "render/image.h"
@@ -68,7 +70,8 @@ class HtmlReportBrowser : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ASSERT_TRUE(fs::exists(ChromiumPath())) << ChromiumPath() << " is missing: tools/bootstrap.sh install chromium";
-    dir_ = new fs::path(test::FreshTempDir("html_report_browser"));
+    // One directory per test process: ctest runs these in parallel processes.
+    dir_ = new fs::path(test::FreshTempDir("html_report_browser_" + std::to_string(::getpid())));
     const Scenario s =
         LoadScenarioFile(std::string(ADT_SOURCE_DIR) + "/scenarios/figure8.yaml", {"duration_sec=10", "gnss.rate_hz=10"});
     RunConfig config;
@@ -76,7 +79,11 @@ class HtmlReportBrowser : public ::testing::Test {
     config.html_report = true;
     RunScenario(s, config);
   }
-  static void TearDownTestSuite() { delete dir_; }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*dir_, ec);
+    delete dir_;
+  }
   static fs::path* dir_;
 };
 fs::path* HtmlReportBrowser::dir_ = nullptr;

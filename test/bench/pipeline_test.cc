@@ -84,7 +84,8 @@ TEST_F(PipelineTest, SameScenarioGivesByteIdenticalFiles) {
   const Scenario s = Load("figure8", {"duration_sec=20"});
   RunConfig a;
   a.out_dir = (dir_ / "a").string();
-  RunConfig b;
+  a.html_report = true;  // the page is an output like the others: byte-identical too
+  RunConfig b = a;
   b.out_dir = (dir_ / "b").string();
   RunScenario(s, a);
   RunScenario(s, b);

@@ -67,6 +67,7 @@ TEST(RunFiles, CancelledRunLeavesNothingThatLooksComplete) {
   // First a complete short run, so the directory holds a finished-looking result.
   RunConfig config;
   config.out_dir = dir.string();
+  config.html_report = true;  // every file a run can write
   RunScenario(ShortScenario(2.0, false), config);
   ASSERT_TRUE(fs::exists(dir / kRunMarkerFile));
   for (const auto& name : RunOutputFiles()) ASSERT_TRUE(fs::exists(dir / name)) << name;

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "render/gl_context.h"
 #include "render/synthetic_run.h"
 
 namespace adt::render {
@@ -30,10 +31,13 @@ FigureOptions SmallOptions() {
 
 using RenderFn = Image (*)(const RunData&, const FigureOptions&);
 const std::vector<std::pair<const char*, RenderFn>>& AllFigures() {
-  static const std::vector<std::pair<const char*, RenderFn>> figures = {
-      {"trajectory", &RenderTrajectoryFigure}, {"errors", &RenderErrorsFigure},
-      {"static", &RenderStaticFigure},         {"status", &RenderStatusFigure},
-      {"scene", &RenderSceneFigure},           {"cdf", &RenderCdfFigure}};
+  static const std::vector<std::pair<const char*, RenderFn>> figures = [] {
+    std::vector<std::pair<const char*, RenderFn>> f = {
+        {"trajectory", &RenderTrajectoryFigure}, {"errors", &RenderErrorsFigure}, {"static", &RenderStaticFigure},
+        {"status", &RenderStatusFigure},         {"cdf", &RenderCdfFigure}};
+    if (GlContext::Available()) f.emplace_back("scene", &RenderSceneFigure);  // not in ADT_GL=off builds
+    return f;
+  }();
   return figures;
 }
 
