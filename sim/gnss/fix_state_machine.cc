@@ -56,6 +56,7 @@ void FixStateMachine::FixEvent(double t_sec) {
                             : wrong_params_.probability;
   if (timing_scale_ > 0.0 && p > 0.0 && stream_.Bernoulli(p)) {
     wrong_ = true;
+    ++wrong_events_;
     wrong_offset_W_ = RandomWrongFixOffset(wrong_params_.wavelengths_m, &stream_);
     wrong_until_sec_ = t_sec + stream_.Exponential(wrong_params_.mean_duration_sec);
   }

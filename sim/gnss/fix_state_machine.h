@@ -44,6 +44,10 @@ class FixStateMachine {
   FixStatus Update(double t_sec, bool sky_visible);
   bool wrong_fix() const { return wrong_; }
   const Eigen::Vector3d& wrong_fix_offset_W() const { return wrong_offset_W_; }
+  // Number of wrong-fix events so far (a new value = a new wrong fix, for the fault id).
+  int wrong_fix_events() const { return wrong_events_; }
+  // Replaces the offset of the current wrong fix (e.g. by one from the sky geometry).
+  void set_wrong_fix_offset_W(const Eigen::Vector3d& offset_W) { wrong_offset_W_ = offset_W; }
 
  private:
   enum class Mode { kAcquire, kConverge, kFixed, kEpisode, kBlocked };
@@ -67,6 +71,7 @@ class FixStateMachine {
   bool wrong_ = false;
   double wrong_until_sec_ = 0.0;
   Eigen::Vector3d wrong_offset_W_ = Eigen::Vector3d::Zero();
+  int wrong_events_ = 0;
 };
 
 }  // namespace adt::gnss

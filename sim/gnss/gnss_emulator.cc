@@ -38,6 +38,25 @@ WrongFixParams WrongParams(const FaultOptions& f, double probability) {
   return p;
 }
 
+// A covariance as a receiver prints it: sigmas and signed square roots of the cross terms
+// (RTKLIB sdne, sdeu, sdun) rounded to `decimals` in metres. May become singular (0.0000).
+void QuantiseCov(int decimals, Eigen::Matrix3d* cov) {
+  if (!cov->allFinite()) return;
+  const double scale = std::pow(10.0, decimals);
+  auto q = [&](double v) {
+    const double root = std::copysign(std::sqrt(std::abs(v)), v);
+    const double printed = std::round(root * scale) / scale;
+    return std::copysign(printed * printed, printed);
+  };
+  for (int r = 0; r < 3; ++r) {
+    for (int c = r; c < 3; ++c) {
+      const double v = q((*cov)(r, c));
+      (*cov)(r, c) = v;
+      (*cov)(c, r) = v;
+    }
+  }
+}
+
 void SetNone(PositionSolution* s) {
   s->p_W.setConstant(kNaN);
   s->cov_W.setConstant(kNaN);
@@ -50,6 +69,9 @@ GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
     : options_(options),
       timing_scale_(options.noise_scale > 0.0 ? 1.0 : 0.0),
       environment_(ResolveEnvironment(options.clas)),
+      sky_(options.sky, seed),
+      geometry_(&sky_, options_.faults),
+      ids_(static_cast<std::uint32_t>(options.faults.scheduled.size()) + 1),
       clas_common_(HV(options.clas.common_tau_h_sec, options.clas.common_tau_v_sec),
                    RandomStream(seed, "gnss/clas/common")),
       rtk_common_(Eigen::Vector3d::Constant(options.rtk.common_tau_sec), RandomStream(seed, "gnss/rtk/common")),
@@ -73,8 +95,7 @@ GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
         GaussMarkov3(Eigen::Vector3d::Constant(c.float_tau_sec), RandomStream(seed, "gnss/clas/antenna" + a + "/float")),
         GaussMarkov3(Eigen::Vector3d::Constant(c.single_tau_sec), RandomStream(seed, "gnss/clas/antenna" + a + "/single")),
         FixStateMachine(clas_status, timing_scale_, true, WrongParams(f, f.clas_wrong_fix_probability),
-                        RandomStream(seed, "gnss/clas/state/antenna" + a)),
-        {}});
+                        RandomStream(seed, "gnss/clas/state/antenna" + a))});
     rtk_.push_back(RtkAntenna{
         GaussMarkov3(Eigen::Vector3d::Constant(r.tau_sec), RandomStream(seed, "gnss/rtk/antenna" + a)),
         GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/rtk/antenna" + a + "/white")),
@@ -91,43 +112,12 @@ GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
         GaussMarkov3(Eigen::Vector3d::Constant(mb.float_tau_sec), RandomStream(seed, "gnss/mb/pair" + p + "/float")),
         FixStateMachine(mb.status, timing_scale_, false, WrongParams(f, f.mb_wrong_fix_probability),
                         RandomStream(seed, "gnss/mb/pair" + p + "/state")),
-        RandomStream(seed, "gnss/mb/pair" + p + "/ratio")});
+        RandomStream(seed, "gnss/mb/pair" + p + "/ratio"),
+        GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/mb/pair" + p + "/noise")),
+        RandomStream(seed, "gnss/mb/pair" + p + "/wrong")});
   }
-  for (std::size_t k = 0; k < f.scheduled.size(); ++k) {
-    const ScheduledFault& fault = f.scheduled[k];
-    int index = -1;
-    if (fault.kind == FaultKind::kWrongFixBaseline || fault.kind == FaultKind::kDropoutPair) {
-      index = ParsePairTarget(fault.target);
-    } else if (fault.kind != FaultKind::kClasJumpCommon && fault.kind != FaultKind::kDropoutAll) {
-      index = ParseAntennaTarget(fault.target);
-    }
-    fault_index_.push_back(index);
-    Eigen::Vector3d offset = ToVector(fault.offset_W_m);
-    if (fault.kind == FaultKind::kWrongFixClas || fault.kind == FaultKind::kWrongFixBaseline) {
-      Eigen::Vector3d direction = ToVector(fault.direction_W);
-      if (direction.norm() == 0.0) {
-        RandomStream stream(seed, "gnss/faults/scheduled" + std::to_string(k));
-        direction = RandomLineOfSight(&stream);
-      }
-      offset = fault.cycles * fault.wavelength_m * direction.normalized();
-    }
-    fault_offset_W_.push_back(offset);
-  }
+  faults_ = MakeFaultModels(options_, seed, &ids_);
   (void)ns;
-}
-
-bool GnssEmulator::FaultActive(const ScheduledFault& fault, double t_sec) const {
-  return t_sec >= fault.start_sec && t_sec < fault.start_sec + fault.duration_sec;
-}
-
-bool GnssEmulator::AntennaDropped(int antenna, double t_sec) const {
-  const auto& scheduled = options_.faults.scheduled;
-  for (std::size_t k = 0; k < scheduled.size(); ++k) {
-    if (!FaultActive(scheduled[k], t_sec)) continue;
-    if (scheduled[k].kind == FaultKind::kDropoutAll) return true;
-    if (scheduled[k].kind == FaultKind::kDropoutAntenna && fault_index_[k] == antenna) return true;
-  }
-  return false;
 }
 
 void GnssEmulator::UpdateBlockage(double t_sec) {
@@ -183,7 +173,10 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
       a.correlated.Step(dt);
       a.white.Step(dt);
     }
-    for (auto& p : mb_pair_) p.float_error.Step(dt);
+    for (auto& p : mb_pair_) {
+      p.float_error.Step(dt);
+      p.noise.Step(dt);
+    }
   }
   UpdateBlockage(t);
   started_ = true;
@@ -197,16 +190,17 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   const ClasOptions& c = options_.clas;
   const MovingBaseOptions& mbo = options_.moving_base;
   const RtkOptions& r = options_.rtk;
-  const auto& scheduled = options_.faults.scheduled;
+  const FaultOptions& fo = options_.faults;
   const double ns = options_.noise_scale;
   const double floor_m = options_.reported_sigma_floor_m;
+  FaultContext ctx;
+  ctx.t_sec = t;
+  ctx.truth = &truth;
+  ctx.ratio_threshold = mbo.ratio_threshold;
+  ctx.geometry = &geometry_;
 
   std::array<bool, kNumAntennas> sky{};
-  std::array<bool, kNumAntennas> dropped{};
-  for (int i = 0; i < kNumAntennas; ++i) {
-    sky[i] = SkyVisible(i, truth, t);
-    dropped[i] = AntennaDropped(i, t);
-  }
+  for (int i = 0; i < kNumAntennas; ++i) sky[i] = SkyVisible(i, truth, t);
 
   // ---- CLAS ------------------------------------------------------------------------------
   const double speed_mps = truth.v_WF_W.norm();
@@ -218,35 +212,31 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   const Eigen::Vector3d sigma_common = ns * k_common * std::sqrt(f) * sigma_corr;
   const Eigen::Vector3d sigma_white = ns * k_antenna * HV(c.white_sigma_h_m, c.white_sigma_v_m);
   const Eigen::Vector3d common_W = clas_common_.Scaled(sigma_common);
-  Eigen::Vector3d jump_W = ToVector(c.datum_offset_W_m);
-  for (std::size_t k = 0; k < scheduled.size(); ++k) {
-    if (scheduled[k].kind == FaultKind::kClasJumpCommon && FaultActive(scheduled[k], t)) jump_W += fault_offset_W_[k];
-  }
+  const Eigen::Vector3d datum_W = ToVector(c.datum_offset_W_m);
   for (int i = 0; i < kNumAntennas; ++i) {
     ClasAntenna& a = clas_[i];
     InjectedError& e = err.clas[i];
     PositionSolution& out = epoch->clas[i];
     const Eigen::Vector3d sigma_ind = ns * k_antenna * std::sqrt(1.0 - f) * c.multipath_scale[i] * sigma_corr;
-    FixStatus status = a.state.Update(t, sky[i]);
+    const FixStatus status = a.state.Update(t, sky[i]);
     e = InjectedError{};
     e.true_value = truth.p_WA_W[i];
     e.common = common_W;
     e.independent = a.independent.Scaled(sigma_ind);
     e.white = a.white.Scaled(sigma_white);
-    e.fault = jump_W;
+    e.fault = datum_W;
     if (status == FixStatus::kFix && a.state.wrong_fix()) {
+      if (a.state.wrong_fix_events() != a.wrong_events_seen) {
+        a.wrong_events_seen = a.state.wrong_fix_events();
+        a.wrong_fix_id = ids_.Next();
+      }
       e.fault += a.state.wrong_fix_offset_W();
       e.is_wrong_fix = true;
+      Stamp(&e, a.wrong_fix_id, FaultKind::kClasWrongFix);
     }
-    for (std::size_t k = 0; k < scheduled.size(); ++k) {
-      if (scheduled[k].kind == FaultKind::kWrongFixClas && fault_index_[k] == i && status != FixStatus::kNone &&
-          FaultActive(scheduled[k], t)) {
-        status = FixStatus::kFix;
-        e.fault += fault_offset_W_[k];
-        e.is_wrong_fix = true;
-      }
-    }
-    Eigen::Vector3d variance = sigma_common.cwiseAbs2() + sigma_ind.cwiseAbs2() + sigma_white.cwiseAbs2();
+    const Eigen::Vector3d variance_fix = sigma_common.cwiseAbs2() + sigma_ind.cwiseAbs2() + sigma_white.cwiseAbs2();
+    ctx.clas_fix_cov_W[i] = ReportedCov(variance_fix, c.reported_cov_scale_fix, floor_m);
+    Eigen::Vector3d variance = variance_fix;
     Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
     double scale = c.reported_cov_scale_fix;
     if (status == FixStatus::kFloat) {
@@ -260,118 +250,91 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
       variance += s.cwiseAbs2();
       scale = c.reported_cov_scale_single;
     }
-    PositionSolution fresh;
-    fresh.status = status;
-    fresh.age_sec = 0.0;
+    out = PositionSolution{};
+    out.status = status;
+    out.age_sec = 0.0;
     if (status == FixStatus::kNone) {
-      SetNone(&fresh);
-    } else {
-      fresh.p_W = e.true_value + e.common + e.independent + e.white + status_error + e.fault;
-      fresh.cov_W = ReportedCov(variance, scale, floor_m);
-    }
-    // Output-side faults: dropout, stuck, latency act on what the receiver emits.
-    a.history.push_back({t, fresh});
-    while (a.history.size() > 1 && a.history.front().t_sec < t - 10.0) a.history.pop_front();
-    out = fresh;
-    bool stuck_now = false;
-    for (std::size_t k = 0; k < scheduled.size(); ++k) {
-      if (fault_index_[k] != i || !FaultActive(scheduled[k], t)) continue;
-      if (scheduled[k].kind == FaultKind::kLatency) {
-        const double wanted = t - scheduled[k].latency_sec;
-        const Held* best = nullptr;
-        for (const Held& h : a.history) {
-          if (h.t_sec <= wanted) best = &h;
-        }
-        if (best != nullptr) {
-          out = best->solution;
-          out.age_sec = t - best->t_sec;
-        }
-      } else if (scheduled[k].kind == FaultKind::kStuck) {
-        stuck_now = true;
-      }
-    }
-    if (stuck_now) {
-      if (!a.stuck_active) {
-        a.stuck_active = true;
-        const std::size_t n = a.history.size();
-        a.stuck = n >= 2 ? a.history[n - 2] : a.history.back();
-      }
-      out = a.stuck.solution;
-      out.age_sec = t - a.stuck.t_sec;
-    } else {
-      a.stuck_active = false;
-    }
-    if (dropped[i]) SetNone(&out);
-    if (out.status == FixStatus::kNone) {
+      SetNone(&out);
       e.total.setConstant(kNaN);
       e.is_wrong_fix = false;
     } else {
+      out.p_W = e.true_value + e.common + e.independent + e.white + status_error + e.fault;
+      out.cov_W = ReportedCov(variance, scale, floor_m);
       e.total = out.p_W - e.true_value;
-      if (out.age_sec > 0.0) {
-        // A delayed or repeated output: attribute the difference to the fault part.
-        e.fault = e.total - e.common - e.independent - e.white - status_error;
-      }
     }
   }
 
   // ---- Moving base -------------------------------------------------------------------------
+  // Per-axis total sigma of a fixed baseline; the per-pair white part is taken out of it and the
+  // rest split over the two antennas.
   const double w = mbo.white_variance_fraction;
-  const Eigen::Vector3d sigma_mb = ns * HV(mbo.fixed_sigma_h_m, mbo.fixed_sigma_v_m);
+  const double r_ne = mbo.fixed_north_east_ratio;
+  const double sigma_e = mbo.fixed_sigma_h_m * std::sqrt(2.0 / (1.0 + r_ne * r_ne));
+  const Eigen::Vector3d sigma_mb = ns * Eigen::Vector3d(sigma_e, r_ne * sigma_e, mbo.fixed_sigma_v_m);
+  const Eigen::Vector3d sigma_pair = Eigen::Vector3d::Constant(ns * mbo.pair_sigma_m);
+  const Eigen::Vector3d sigma_ant = (sigma_mb.cwiseAbs2() - sigma_pair.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
   std::array<Eigen::Vector3d, kNumAntennas> mb_corr_W, mb_white_W;
   for (int i = 0; i < kNumAntennas; ++i) {
-    mb_corr_W[i] = mb_antenna_[i].correlated.Scaled(sigma_mb * std::sqrt((1.0 - w) / 2.0));
-    mb_white_W[i] = mb_antenna_[i].white.Scaled(sigma_mb * std::sqrt(w / 2.0));
+    mb_corr_W[i] = mb_antenna_[i].correlated.Scaled(sigma_ant * std::sqrt((1.0 - w) / 2.0));
+    mb_white_W[i] = mb_antenna_[i].white.Scaled(sigma_ant * std::sqrt(w / 2.0));
   }
+  const double fresh_age_sec = fo.mb_reports_age ? 0.0 : kNaN;
   for (int m = 0; m < kNumPairs; ++m) {
     MbPair& p = mb_pair_[m];
     const int base = kPairs[m].base;
     const int rover = kPairs[m].rover;
     InjectedError& e = err.moving_base[m];
     BaselineSolution& out = epoch->moving_base[m];
-    FixStatus status = p.state.Update(t, sky[base] && sky[rover]);
+    const FixStatus status = p.state.Update(t, sky[base] && sky[rover]);
     const double u_ratio = p.ratio_stream.Uniform();
     e = InjectedError{};
     e.true_value = truth.p_WA_W[rover] - truth.p_WA_W[base];
     e.independent = mb_corr_W[rover] - mb_corr_W[base];
-    e.white = mb_white_W[rover] - mb_white_W[base];
-    if (status == FixStatus::kFix && p.state.wrong_fix()) {
-      e.fault = p.state.wrong_fix_offset_W();
-      e.is_wrong_fix = true;
-    }
-    bool pair_dropped = dropped[base] || dropped[rover];
-    for (std::size_t k = 0; k < scheduled.size(); ++k) {
-      if (fault_index_[k] != m || !FaultActive(scheduled[k], t)) continue;
-      if (scheduled[k].kind == FaultKind::kDropoutPair) pair_dropped = true;
-      if (scheduled[k].kind == FaultKind::kWrongFixBaseline && status != FixStatus::kNone) {
-        status = FixStatus::kFix;
-        e.fault += fault_offset_W_[k];
-        e.is_wrong_fix = true;
-      }
-    }
-    if (pair_dropped) status = FixStatus::kNone;
-    Eigen::Vector3d variance = sigma_mb.cwiseAbs2();
-    Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
+    e.white = mb_white_W[rover] - mb_white_W[base] + p.noise.Scaled(sigma_pair);
+    const Eigen::Vector3d variance = sigma_mb.cwiseAbs2();
+    ctx.mb_fix_cov_W[m] = ReportedCov(variance, mbo.reported_cov_scale_fix, floor_m);
+    out = BaselineSolution{};
     out.status = status;
+    out.age_sec = fresh_age_sec;
     if (status == FixStatus::kNone) {
       out.b_W.setConstant(kNaN);
       out.cov_W.setConstant(kNaN);
       out.ratio = 0.0;
       e.total.setConstant(kNaN);
-      e.is_wrong_fix = false;
       continue;
     }
     double scale = mbo.reported_cov_scale_fix;
+    Eigen::Vector3d status_error = Eigen::Vector3d::Zero();
+    Eigen::Vector3d reported_variance = variance;
     if (status == FixStatus::kFloat) {
       const Eigen::Vector3d s = ns * HV(mbo.float_sigma_h_m, mbo.float_sigma_v_m);
       status_error = p.float_error.Scaled(s);
-      variance += s.cwiseAbs2();
+      reported_variance += s.cwiseAbs2();
       scale = mbo.reported_cov_scale_float;
       out.ratio = 1.0 + (mbo.ratio_threshold - 1.0) * u_ratio;
     } else {
       out.ratio = mbo.ratio_threshold - mbo.fix_ratio_mean_extra * std::log1p(-u_ratio);
     }
+    if (status == FixStatus::kFix && p.state.wrong_fix()) {
+      if (p.state.wrong_fix_events() != p.wrong_events_seen) {
+        p.wrong_events_seen = p.state.wrong_fix_events();
+        p.wrong_fix_id = ids_.Next();
+        if (fo.geometry_offsets && !fo.wrong_fix_wavelengths_m.empty()) {
+          const double lambda = fo.wrong_fix_wavelengths_m[p.wrong_stream.UniformInt(fo.wrong_fix_wavelengths_m.size())];
+          const int skip = static_cast<int>(p.wrong_stream.UniformInt(static_cast<std::uint64_t>(fo.geometry_candidates)));
+          const double sign = p.wrong_stream.Bernoulli(0.5) ? 1.0 : -1.0;
+          const Eigen::Vector3d offset = geometry_.WrongFixOffset(t, lambda, skip);
+          if (offset.norm() > 0.0) p.state.set_wrong_fix_offset_W(sign * offset);
+        }
+        p.wrong_ratio = WrongFixRatio(mbo.ratio_threshold, fo.wrong_fix_ratio_mean_extra, &p.wrong_stream);
+      }
+      e.fault = p.state.wrong_fix_offset_W();
+      e.is_wrong_fix = true;
+      out.ratio = p.wrong_ratio;
+      Stamp(&e, p.wrong_fix_id, FaultKind::kPairWrongFix);
+    }
     out.b_W = e.true_value + e.independent + e.white + status_error + e.fault;
-    out.cov_W = ReportedCov(variance, scale, floor_m);
+    out.cov_W = ReportedCov(reported_variance, scale, floor_m);
     e.total = out.b_W - e.true_value;
   }
 
@@ -406,9 +369,10 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
       status_error = a.single_error.Scaled(s);
       variance += s.cwiseAbs2();
     }
+    out = PositionSolution{};
     out.status = status;
     out.age_sec = 0.0;
-    if (status == FixStatus::kNone || dropped[i]) {
+    if (status == FixStatus::kNone) {
       SetNone(&out);
       e.total.setConstant(kNaN);
       continue;
@@ -416,6 +380,15 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
     out.p_W = e.true_value + e.common + e.independent + e.white + status_error;
     out.cov_W = ReportedCov(variance, r.reported_cov_scale, floor_m);
     e.total = out.p_W - e.true_value;
+  }
+
+  // ---- Faults, then what the receivers print ---------------------------------------------
+  for (auto& model : faults_) model->Apply(ctx, epoch, &err);
+  if (options_.reported_sd_decimals > 0) {
+    const int d = options_.reported_sd_decimals;
+    for (auto& s : epoch->clas) QuantiseCov(d, &s.cov_W);
+    for (auto& s : epoch->rtk) QuantiseCov(d, &s.cov_W);
+    for (auto& b : epoch->moving_base) QuantiseCov(d, &b.cov_W);
   }
 }
 

@@ -16,6 +16,9 @@
 //   "gnss/rtk/antenna4", "gnss/sky/common", ...) seeded from scenario_seed, and draws a fixed
 //   number of values per epoch for noise, so one antenna's options or faults never change
 //   another antenna's noise.
+// - Faults: one FaultModel per kind (sim/gnss/fault_model.h) acts on the nominal epoch; every
+//   faulty measurement carries its fault id and kind in the side stream (scheduled fault k has id
+//   k + 1; random faults, including the status machines' random wrong fixes, get fresh ids).
 //
 // Usage:
 //   adt::gnss::GnssEmulator gnss(options, scenario_seed);
@@ -29,14 +32,15 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <vector>
 
 #include "core/types.h"
+#include "sim/gnss/fault_model.h"
 #include "sim/gnss/fix_state_machine.h"
 #include "sim/gnss/gauss_markov.h"
 #include "sim/gnss/gnss_options.h"
+#include "sim/gnss/sky_model.h"
 
 namespace adt::gnss {
 
@@ -51,16 +55,11 @@ class GnssEmulator {
   const GnssOptions& options() const { return options_; }
 
  private:
-  struct Held {
-    double t_sec;
-    PositionSolution solution;
-  };
   struct ClasAntenna {
     GaussMarkov3 independent, white, float_error, single_error;
     FixStateMachine state;
-    std::deque<Held> history;  // recent outputs, for the latency fault
-    bool stuck_active = false;
-    Held stuck{0.0, {}};
+    int wrong_events_seen = 0;
+    std::uint32_t wrong_fix_id = 0;
   };
   struct RtkAntenna {
     GaussMarkov3 independent, white, float_error, single_error;
@@ -73,18 +72,23 @@ class GnssEmulator {
     GaussMarkov3 float_error;
     FixStateMachine state;
     RandomStream ratio_stream;
+    GaussMarkov3 noise;           // per-pair white noise
+    RandomStream wrong_stream;  // geometry offset and ratio of random wrong fixes
+    int wrong_events_seen = 0;
+    std::uint32_t wrong_fix_id = 0;
+    double wrong_ratio = 0.0;
   };
 
   bool SkyVisible(int antenna, const TruthSample& truth, double t_sec) const;
-  bool FaultActive(const ScheduledFault& fault, double t_sec) const;
-  bool AntennaDropped(int antenna, double t_sec) const;
   void UpdateBlockage(double t_sec);
 
   GnssOptions options_;
   double timing_scale_;
   EnvironmentParams environment_;
-  std::vector<int> fault_index_;                 // parsed target per scheduled fault
-  std::vector<Eigen::Vector3d> fault_offset_W_;  // offset per scheduled fault (wrong fix, jump)
+  SimpleSkyModel sky_;
+  GeometrySource geometry_;
+  FaultIds ids_;
+  std::vector<std::unique_ptr<FaultModel>> faults_;
   GaussMarkov3 clas_common_;
   GaussMarkov3 rtk_common_;
   std::vector<ClasAntenna> clas_;

@@ -1,10 +1,30 @@
 #include "sim/gnss/gnss_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <type_traits>
 
 #include "core/types.h"
+
+namespace adt {
+
+std::span<const EnumName<FaultKind>> EnumNames(FaultKind) {
+  // Canonical names come from core (one table); the aliases keep older scenario files readable.
+  constexpr int kCount = static_cast<int>(FaultKind::kLatency) + 1;
+  static const auto names = [] {
+    std::array<EnumName<FaultKind>, kCount + 4> n{};
+    for (int k = 0; k < kCount; ++k) n[k] = {static_cast<FaultKind>(k), ToString(static_cast<FaultKind>(k))};
+    n[kCount + 0] = {FaultKind::kClasWrongFix, "wrong_fix_clas"};
+    n[kCount + 1] = {FaultKind::kPairWrongFix, "wrong_fix_baseline"};
+    n[kCount + 2] = {FaultKind::kDropout, "dropout_antenna"};
+    n[kCount + 3] = {FaultKind::kDropout, "dropout_pair"};
+    return n;
+  }();
+  return names;
+}
+
+}  // namespace adt
 
 namespace adt::gnss {
 
@@ -15,17 +35,6 @@ constexpr std::array<EnumName<Environment>, 4> kEnvironmentNames = {{
     {Environment::kSuburban, "suburban"},
     {Environment::kMountain, "mountain"},
 }};
-constexpr std::array<EnumName<FaultKind>, 8> kFaultNames = {{
-    {FaultKind::kWrongFixClas, "wrong_fix_clas"},
-    {FaultKind::kWrongFixBaseline, "wrong_fix_baseline"},
-    {FaultKind::kClasJumpCommon, "clas_jump_common"},
-    {FaultKind::kDropoutAntenna, "dropout_antenna"},
-    {FaultKind::kDropoutAll, "dropout_all"},
-    {FaultKind::kDropoutPair, "dropout_pair"},
-    {FaultKind::kStuck, "stuck"},
-    {FaultKind::kLatency, "latency"},
-}};
-
 bool Fail(std::string* why, std::string text) {
   if (why != nullptr) *why = std::move(text);
   return false;
@@ -67,7 +76,6 @@ struct RangeCheck {
 }  // namespace
 
 std::span<const EnumName<Environment>> EnumNames(Environment) { return kEnvironmentNames; }
-std::span<const EnumName<FaultKind>> EnumNames(FaultKind) { return kFaultNames; }
 
 EnvironmentParams ResolveEnvironment(const ClasOptions& clas) {
   // Long-run CLAS fix rates with these (measured, gnss_calibration_test): open sky 97%,
@@ -89,6 +97,11 @@ EnvironmentParams ResolveEnvironment(const ClasOptions& clas) {
 int ParseAntennaTarget(const std::string& target) {
   if (target.size() == 1 && target[0] >= '1' && target[0] <= '4') return target[0] - '1';
   return -1;
+}
+
+bool IsSchedulableKind(FaultKind kind) {
+  return kind != FaultKind::kNone && kind != FaultKind::kClasRefixBias &&
+         static_cast<int>(kind) <= static_cast<int>(FaultKind::kLatency);
 }
 
 int ParsePairTarget(const std::string& target) {
@@ -117,29 +130,59 @@ bool GnssOptions::IsValid(std::string* why) const {
        faults.burst_wrong_fix_probability > 0)) {
     return Fail(why, "gnss.faults.wrong_fix_wavelengths_m: needs at least one wavelength for random wrong fixes");
   }
+  const double e_over_h = std::sqrt(2.0 / (1.0 + moving_base.fixed_north_east_ratio * moving_base.fixed_north_east_ratio));
+  const double smallest_fixed_sigma_m =
+      std::min({moving_base.fixed_sigma_h_m * e_over_h,
+                moving_base.fixed_sigma_h_m * e_over_h * moving_base.fixed_north_east_ratio, moving_base.fixed_sigma_v_m});
+  if (moving_base.pair_sigma_m > smallest_fixed_sigma_m) {
+    return Fail(why, "gnss.moving_base.pair_sigma_m: must not exceed the smallest per-axis fixed sigma (" +
+                         std::to_string(smallest_fixed_sigma_m) + " m), it is a part of it");
+  }
+  if (faults.stale_base_age_max_sec < faults.stale_base_age_min_sec) {
+    return Fail(why, "gnss.faults.stale_base_age_max_sec: must be >= stale_base_age_min_sec");
+  }
+  if (faults.geometry_offset_max_m < faults.geometry_offset_min_m) {
+    return Fail(why, "gnss.faults.geometry_offset_max_m: must be >= geometry_offset_min_m");
+  }
   for (std::size_t k = 0; k < faults.scheduled.size(); ++k) {
     const ScheduledFault& f = faults.scheduled[k];
     const std::string key = "gnss.faults.scheduled[" + std::to_string(k) + "]";
+    if (!IsSchedulableKind(f.kind)) {
+      return Fail(why, key + ".kind: '" + std::string(ToString(f.kind)) + "' cannot be scheduled");
+    }
     switch (f.kind) {
-      case FaultKind::kWrongFixClas:
-      case FaultKind::kDropoutAntenna:
+      case FaultKind::kClasWrongFix:
+      case FaultKind::kAntennaWrongFix:
+      case FaultKind::kAntennaSlip:
       case FaultKind::kStuck:
       case FaultKind::kLatency:
         if (ParseAntennaTarget(f.target) < 0) {
           return Fail(why, key + ".target: expected an antenna \"1\"..\"4\", got \"" + f.target + "\"");
         }
         break;
-      case FaultKind::kWrongFixBaseline:
-      case FaultKind::kDropoutPair:
+      case FaultKind::kStaleBase:
+        if (ParseAntennaTarget(f.target) < 0 || ParseAntennaTarget(f.target) == kNumAntennas - 1) {
+          return Fail(why, key + ".target: expected a base antenna \"1\"..\"3\" (antenna 4 is no pair's base), got \"" +
+                               f.target + "\"");
+        }
+        break;
+      case FaultKind::kPairWrongFix:
         if (ParsePairTarget(f.target) < 0) {
           return Fail(why, key + ".target: expected a pair like \"1-2\", got \"" + f.target + "\"");
         }
         break;
-      case FaultKind::kClasJumpCommon:
-      case FaultKind::kDropoutAll:
+      case FaultKind::kDropout:
+        if (f.target != "all" && ParseAntennaTarget(f.target) < 0 && ParsePairTarget(f.target) < 0) {
+          return Fail(why, key + ".target: expected an antenna \"1\"..\"4\", a pair like \"1-2\" or \"all\", got \"" +
+                               f.target + "\"");
+        }
+        break;
+      default:
         break;
     }
-    if ((f.kind == FaultKind::kWrongFixClas || f.kind == FaultKind::kWrongFixBaseline) && f.cycles == 0) {
+    const bool integer = f.kind == FaultKind::kClasWrongFix || f.kind == FaultKind::kPairWrongFix ||
+                         f.kind == FaultKind::kAntennaWrongFix || f.kind == FaultKind::kAntennaSlip;
+    if (integer && f.cycles == 0) {
       return Fail(why, key + ".cycles: a wrong fix needs a non-zero whole number of cycles");
     }
   }

@@ -8,8 +8,9 @@
 //                             + status error (float / single GM_i) + faults + datum offset,
 //   with var(common) = shared_fraction * correlated_sigma^2 and
 //        var(independent) = (1 - shared_fraction) * correlated_sigma^2 * multipath_scale[i]^2.
-//   Moving-base baseline error of pair (a, b) = e_b - e_a (one error per antenna, so the six
-//   baselines close their triangles) + per-pair float error while float + wrong-fix offset.
+//   Moving-base baseline error of pair (a, b) = e_b - e_a (one error per antenna, so those parts
+//   close the triangles) + per-pair white noise (so correct baselines do not close exactly)
+//   + per-pair float error while float + fault offsets (see sim/gnss/fault_model.h).
 //   Reference RTK error = common GM (shared part + ppm of the distance to the base)
 //                         + per-antenna GM + white.
 // Gauss-Markov (GM) processes use the exact discretisation, so statistics do not depend on the
@@ -18,7 +19,7 @@
 // Usage:
 //   adt::gnss::GnssOptions gnss;                    // calibrated defaults, open sky
 //   gnss.clas.environment = adt::gnss::Environment::kSuburban;
-//   gnss.faults.scheduled.push_back({.kind = adt::gnss::FaultKind::kWrongFixBaseline,
+//   gnss.faults.scheduled.push_back({.kind = adt::FaultKind::kPairWrongFix,
 //                                    .target = "1-2", .start_sec = 100, .duration_sec = 20});
 //   std::string why;
 //   if (!gnss.IsValid(&why)) throw adt::InputError(why);
@@ -31,6 +32,14 @@
 #include <vector>
 
 #include "core/fields.h"
+#include "core/types.h"
+
+namespace adt {
+// YAML names of the core fault kinds (core ToString names, then the older scheduled-fault names
+// as aliases: wrong_fix_clas, wrong_fix_baseline, dropout_antenna, dropout_pair). Found by ADL
+// from the field reflection of ScheduledFault::kind.
+std::span<const EnumName<FaultKind>> EnumNames(FaultKind);
+}  // namespace adt
 
 namespace adt::gnss {
 
@@ -169,10 +178,14 @@ struct ClasOptions {
 };
 
 struct MovingBaseOptions {
-  // Per-axis 1-sigma of a fixed baseline (FACTS.md: ~5 mm H / 1 cm V). Each antenna carries
-  // sigma / sqrt(2) so a baseline, the difference of two antennas, has sigma.
-  double fixed_sigma_h_m = 0.005;
-  double fixed_sigma_v_m = 0.010;
+  // Per-axis 1-sigma of a fixed baseline after RTKLIB moving base on open sky (FACTS.md wave 2:
+  // 1.9 / 3.0 / 6.9 mm E/N/U): h is the RMS of E and N, split by fixed_north_east_ratio. Of that,
+  // pair_sigma_m is per-pair white noise; each antenna carries the rest / sqrt(2) so the
+  // difference of two antennas has it.
+  double fixed_sigma_h_m = 0.00251;
+  double fixed_sigma_v_m = 0.0069;
+  double fixed_north_east_ratio = 1.58;
+  double pair_sigma_m = 0.0015;
   double fixed_tau_sec = 5.0;
   double white_variance_fraction = 0.2;
   double float_sigma_h_m = 0.10;
@@ -194,8 +207,15 @@ struct MovingBaseOptions {
 
   template <class V>
   void VisitFields(V& v) {
-    v("fixed_sigma_h_m", fixed_sigma_h_m, Field("m", "fixed baseline 1-sigma per horizontal axis (FACTS.md ~5 mm)").NonNegative());
-    v("fixed_sigma_v_m", fixed_sigma_v_m, Field("m", "fixed baseline 1-sigma vertical (FACTS.md ~1 cm)").NonNegative());
+    v("fixed_sigma_h_m", fixed_sigma_h_m,
+      Field("m", "fixed baseline 1-sigma, RMS of E and N (RTKLIB open sky 1.9 / 3.0 mm E/N, FACTS.md wave 2)").NonNegative());
+    v("fixed_sigma_v_m", fixed_sigma_v_m, Field("m", "fixed baseline 1-sigma vertical (RTKLIB open sky 6.9 mm)").NonNegative());
+    v("fixed_north_east_ratio", fixed_north_east_ratio,
+      Field("-", "north / east sigma of a fixed baseline (RTKLIB open sky 3.0 / 1.9 mm); 1 = equal").Positive());
+    v("pair_sigma_m", pair_sigma_m,
+      Field("m", "per-pair white noise per axis, part of the fixed sigma, so correct baselines do not close triangles "
+                 "exactly (1-2 mm, assumption)")
+          .NonNegative());
     v("fixed_tau_sec", fixed_tau_sec, Field("s", "correlation time of the per-antenna carrier multipath (assumption)").Positive());
     v("white_variance_fraction", white_variance_fraction, Field("-", "white part of the fixed baseline variance").Fraction());
     v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra per-pair error per horizontal axis while float (decimetre)").NonNegative());
@@ -264,20 +284,24 @@ struct RtkOptions {
   }
 };
 
-enum class FaultKind : std::uint8_t {
-  kWrongFixClas = 0,      // target antenna "1".."4": whole-wavelength offset, reported as fix
-  kWrongFixBaseline = 1,  // target pair "1-2".."3-4": whole-wavelength offset, reported as fix
-  kClasJumpCommon = 2,    // all CLAS antennas jump by offset_W_m (a correction jump)
-  kDropoutAntenna = 3,    // target antenna: its receiver outputs nothing (CLAS, RTK, its pairs)
-  kDropoutAll = 4,        // no output at all
-  kDropoutPair = 5,       // target pair: no baseline output
-  kStuck = 6,             // target antenna: CLAS repeats its last solution (age grows)
-  kLatency = 7,           // target antenna: CLAS output is latency_sec old
-};
-std::span<const EnumName<FaultKind>> EnumNames(FaultKind);
-
+// A fault at a fixed time window [start_sec, start_sec + duration_sec), one per list entry; its
+// fault id in the side stream is its 1-based position in `scheduled`. Kinds (adt::FaultKind names):
+//   clas_wrong_fix     target antenna: CLAS reports fix with an offset
+//   pair_wrong_fix     target pair: the baseline reports fix with an offset
+//   antenna_wrong_fix  target antenna: one antenna's carrier error, the same offset on all three of
+//                      its baselines (+ as rover, - as base), reported as fix
+//   antenna_slip       target antenna: like antenna_wrong_fix on the pairs already fixed, default
+//                      offset one satellite's cycle (geometry) instead of an integer vector
+//   stale_base         target antenna as base: every pair with that base reports fix with the base
+//                      observations age_sec old, offset = base displacement over the age (~ v x age)
+//   clas_jump_common   every CLAS antenna jumps by offset_W_m
+//   dropout            target antenna (its CLAS, RTK and pairs), pair, or "all": no output
+//   stuck              target antenna: CLAS repeats its last solution (age grows)
+//   latency            target antenna: CLAS output is latency_sec old
+// Offsets of the wrong-fix kinds: offset_W_m if non-zero; else from the sky geometry if
+// `geometry`; else cycles * wavelength_m along direction_W (zero = a random line of sight).
 struct ScheduledFault {
-  FaultKind kind = FaultKind::kWrongFixClas;
+  FaultKind kind = FaultKind::kClasWrongFix;
   std::string target = "1";
   double start_sec = 0.0;
   double duration_sec = 10.0;
@@ -286,19 +310,26 @@ struct ScheduledFault {
   std::array<double, 3> direction_W = {0.0, 0.0, 0.0};
   std::array<double, 3> offset_W_m = {0.0, 0.0, 0.0};
   double latency_sec = 0.5;
+  bool geometry = false;
+  double age_sec = 0.0;
 
   template <class V>
   void VisitFields(V& v) {
-    v("kind", kind, Field("", "wrong_fix_clas | wrong_fix_baseline | clas_jump_common | dropout_antenna | "
-                              "dropout_all | dropout_pair | stuck | latency"));
-    v("target", target, Field("", "antenna \"1\"..\"4\" or pair \"1-2\"..\"3-4\" (ignored by *_all / *_common)"));
+    v("kind", kind, Field("", "clas_wrong_fix | pair_wrong_fix | antenna_wrong_fix | antenna_slip | stale_base | "
+                              "clas_jump_common | dropout | stuck | latency (older names wrong_fix_clas, "
+                              "wrong_fix_baseline, dropout_antenna, dropout_pair still read)"));
+    v("target", target, Field("", "antenna \"1\"..\"4\", pair \"1-2\"..\"3-4\" or \"all\" (dropout); ignored by clas_jump_common"));
     v("start_sec", start_sec, Field("s", "fault start time"));
-    v("duration_sec", duration_sec, Field("s", "fault duration").Positive());
-    v("wavelength_m", wavelength_m, Field("m", "wrong fix: L1 0.1903, L2 0.2442, wide-lane 0.8619").Positive());
-    v("cycles", cycles, Field("-", "wrong fix: whole cycles (non-zero integer)"));
+    v("duration_sec", duration_sec, Field("s", "fault duration (hold time)").Positive());
+    v("wavelength_m", wavelength_m, Field("m", "wrong fix / slip: L1 0.1903, L2 0.2442, wide-lane 0.8619").Positive());
+    v("cycles", cycles, Field("-", "wrong fix / slip: whole cycles (non-zero integer)"));
     v("direction_W", direction_W, Field("-", "wrong fix: direction in W (normalised); zero = random line of sight"));
-    v("offset_W_m", offset_W_m, Field("m", "clas_jump_common: offset E N U"));
+    v("offset_W_m", offset_W_m, Field("m", "clas_jump_common: offset E N U; wrong fix / slip: explicit offset if non-zero"));
     v("latency_sec", latency_sec, Field("s", "latency: age of the output").Positive());
+    v("geometry", geometry,
+      Field("", "wrong fix / slip: offset from the sky model's geometry at the fault start ((G'WG)^-1 G'W lambda dn)"));
+    v("age_sec", age_sec,
+      Field("s", "stale_base: base age; 0 = drawn uniform in [faults.stale_base_age_min_sec, max]").NonNegative());
   }
 };
 
@@ -330,6 +361,21 @@ struct FaultOptions {
   double burst_wrong_fix_probability = 0.0;
   double wrong_fix_mean_duration_sec = 60.0;
   std::vector<double> wrong_fix_wavelengths_m = {0.1903, 0.2442};
+  // Random per-antenna faults and stale bases (Poisson arrivals, exponential hold). Off by default.
+  double antenna_wrong_fix_rate_per_hour = 0.0;
+  double antenna_slip_rate_per_hour = 0.0;
+  double antenna_fault_mean_duration_sec = 60.0;
+  double stale_base_rate_per_hour = 0.0;
+  double stale_base_mean_duration_sec = 2.0;
+  double stale_base_age_min_sec = 0.1;
+  double stale_base_age_max_sec = 1.0;
+  bool mb_reports_age = true;
+  // Wrong-fix offsets from the sky geometry (random wrong fixes of pairs and antennas).
+  bool geometry_offsets = false;
+  double geometry_offset_min_m = 0.02;
+  double geometry_offset_max_m = 10.0;
+  int geometry_candidates = 3;
+  double wrong_fix_ratio_mean_extra = 1.0;
   std::vector<ScheduledFault> scheduled;
   std::vector<Outage> outages;
 
@@ -342,8 +388,51 @@ struct FaultOptions {
     v("wrong_fix_mean_duration_sec", wrong_fix_mean_duration_sec,
       Field("s", "mean time until the receiver resets a random wrong fix (or the next loss of lock)").Positive());
     v("wrong_fix_wavelengths_m", wrong_fix_wavelengths_m, Field("m", "wavelengths a random wrong fix picks from (L1, L2)"));
+    v("antenna_wrong_fix_rate_per_hour", antenna_wrong_fix_rate_per_hour,
+      Field("1/h", "random antenna_wrong_fix per antenna (one antenna's carrier error on all its baselines)").NonNegative());
+    v("antenna_slip_rate_per_hour", antenna_slip_rate_per_hour,
+      Field("1/h", "random undetected cycle slips per antenna, on its fixed baselines").NonNegative());
+    v("antenna_fault_mean_duration_sec", antenna_fault_mean_duration_sec,
+      Field("s", "mean hold time of a random antenna fault (fix-and-hold can keep one for minutes)").Positive());
+    v("stale_base_rate_per_hour", stale_base_rate_per_hour,
+      Field("1/h", "random stale-base fixes per base antenna (1, 2, 3)").NonNegative());
+    v("stale_base_mean_duration_sec", stale_base_mean_duration_sec,
+      Field("s", "mean duration of a random stale-base episode (assumption)").Positive());
+    v("stale_base_age_min_sec", stale_base_age_min_sec,
+      Field("s", "stale base: smallest drawn age (RTKLIB degraded runs 0.1-1.0 s, FACTS.md wave 2)").Positive());
+    v("stale_base_age_max_sec", stale_base_age_max_sec, Field("s", "stale base: largest drawn age").Positive());
+    v("mb_reports_age", mb_reports_age,
+      Field("", "moving base reports the base age (RTKLIB 'age'); false = age_sec not reported (NaN), also when stale"));
+    v("geometry_offsets", geometry_offsets,
+      Field("", "random wrong fixes of pairs and antennas take their offset from the sky geometry instead of one "
+                "wavelength along a line of sight"));
+    v("geometry_offset_min_m", geometry_offset_min_m,
+      Field("m", "geometry offsets: smallest offset norm accepted (real wrong fixes 2 cm to metres)").NonNegative());
+    v("geometry_offset_max_m", geometry_offset_max_m, Field("m", "geometry offsets: largest offset norm accepted").Positive());
+    v("geometry_candidates", geometry_candidates,
+      Field("-", "geometry offsets: a random wrong fix picks uniformly among this many best-ranked candidates").Min(1.0));
+    v("wrong_fix_ratio_mean_extra", wrong_fix_ratio_mean_extra,
+      Field("-", "ratio reported by a wrong fix = threshold + Exponential(mean) (wrong fixes sit barely above 3, "
+                 "FACTS.md)")
+          .Positive());
     v("scheduled", scheduled, Field("", "scheduled faults"));
     v("outages", outages, Field("", "scheduled losses of sky (time windows or zones)"));
+  }
+};
+
+// The simple deterministic sky of sim/gnss/sky_model.h (geometry of wrong fixes).
+struct SkyOptions {
+  int num_satellites = 32;
+  double elevation_mask_deg = 15.0;
+  double period_sec = 43082.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("num_satellites", num_satellites,
+      Field("-", "satellites on the sky sphere; about (1 - sin(mask)) / 2 of them are above the mask (32 at 15 deg: ~12)")
+          .Range(1.0, 200.0));
+    v("elevation_mask_deg", elevation_mask_deg, Field("deg", "elevation mask (RTKLIB default 15)").Range(0.0, 90.0, true));
+    v("period_sec", period_sec, Field("s", "orbital period (GPS 11 h 58 min)").Positive());
   }
 };
 
@@ -351,6 +440,8 @@ struct GnssOptions {
   double rate_hz = 20.0;
   double noise_scale = 1.0;
   double reported_sigma_floor_m = 0.001;
+  int reported_sd_decimals = 0;
+  SkyOptions sky;
   ClasOptions clas;
   MovingBaseOptions moving_base;
   RtkOptions rtk;
@@ -363,6 +454,11 @@ struct GnssOptions {
       Field("-", "scales every random error; 0 = exact truth: no TTFF, no random episodes or wrong fixes, instant re-fix (scheduled faults, outages and datum offset still apply)")
           .NonNegative());
     v("reported_sigma_floor_m", reported_sigma_floor_m, Field("m", "lower bound of every reported sigma (keeps covariances invertible)").Positive());
+    v("reported_sd_decimals", reported_sd_decimals,
+      Field("-", "round reported sigmas (and signed square roots of covariances) to this many decimals in metres as a "
+                 "receiver prints them (RTKLIB .pos: 4, giving 0.0000 on some fixes); 0 = off")
+          .Range(0.0, 9.0));
+    v("sky", sky, Field("", "simple sky model for wrong-fix geometry"));
     v("clas", clas, Field("", "QZSS CLAS per antenna"));
     v("moving_base", moving_base, Field("", "moving-base RTK for the six antenna pairs"));
     v("rtk", rtk, Field("", "reference-station RTK per antenna (comparison)"));
@@ -384,5 +480,7 @@ EnvironmentParams ResolveEnvironment(const ClasOptions& clas);
 int ParseAntennaTarget(const std::string& target);
 // Parses "1-2".."3-4" (either order) into a pair index in kPairs; -1 if not a pair.
 int ParsePairTarget(const std::string& target);
+// The scheduled kinds (every core kind but none and the emergent clas_refix_bias).
+bool IsSchedulableKind(FaultKind kind);
 
 }  // namespace adt::gnss

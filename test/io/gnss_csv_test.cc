@@ -50,11 +50,11 @@ void Simulate(std::vector<GnssEpoch>* epochs, std::vector<GnssErrorTruth>* error
   gnss::GnssOptions o;
   o.clas.environment = gnss::Environment::kSuburban;
   gnss::ScheduledFault f;
-  f.kind = gnss::FaultKind::kWrongFixBaseline;
+  f.kind = FaultKind::kPairWrongFix;
   f.target = "1-3";
   f.start_sec = 1030.0;
   o.faults.scheduled.push_back(f);
-  f.kind = gnss::FaultKind::kLatency;
+  f.kind = FaultKind::kLatency;
   f.target = "2";
   o.faults.scheduled.push_back(f);
   o.faults.outages.push_back({1050.0, 5.0, 0, 0, 0});

@@ -58,6 +58,12 @@ TEST(GnssEmulatorTest, EachErrorProcessHasItsSigmaAndTauAt5And20Hz) {
   const double f = o.clas.shared_fraction;
   const double w_mb = o.moving_base.white_variance_fraction;
   const double w_rtk = o.rtk.white_variance_fraction;
+  // Moving base: the antenna part is the per-axis total without the per-pair white term.
+  const double r_ne = o.moving_base.fixed_north_east_ratio;
+  const double mb_e = o.moving_base.fixed_sigma_h_m * std::sqrt(2.0 / (1.0 + r_ne * r_ne));
+  const double pair = o.moving_base.pair_sigma_m;
+  const double mb_ant_e = std::sqrt(mb_e * mb_e - pair * pair);
+  const double mb_ant_u = std::sqrt(o.moving_base.fixed_sigma_v_m * o.moving_base.fixed_sigma_v_m - pair * pair);
   const std::vector<ProcessCase> cases = {
       {"clas common E", std::sqrt(f) * o.clas.correlated_sigma_h_m, 8.0,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.clas[0].common.x(); }},
@@ -67,9 +73,9 @@ TEST(GnssEmulatorTest, EachErrorProcessHasItsSigmaAndTauAt5And20Hz) {
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.clas[1].independent.y(); }},
       {"clas white U", o.clas.white_sigma_v_m, 0.0,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.clas[3].white.z(); }},
-      {"mb 1-2 correlated E", o.moving_base.fixed_sigma_h_m * std::sqrt(1 - w_mb), o.moving_base.fixed_tau_sec,
+      {"mb 1-2 correlated E", mb_ant_e * std::sqrt(1 - w_mb), o.moving_base.fixed_tau_sec,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.moving_base[0].independent.x(); }},
-      {"mb 3-4 correlated U", o.moving_base.fixed_sigma_v_m * std::sqrt(1 - w_mb), o.moving_base.fixed_tau_sec,
+      {"mb 3-4 correlated U", mb_ant_u * std::sqrt(1 - w_mb), o.moving_base.fixed_tau_sec,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.moving_base[5].independent.z(); }},
       {"rtk antenna E", o.rtk.sigma_h_m * std::sqrt((1 - o.rtk.shared_fraction) * (1 - w_rtk)), o.rtk.tau_sec,
        [](const GnssEpoch&, const GnssErrorTruth& e) { return e.rtk[0].independent.x(); }},
@@ -118,11 +124,13 @@ TEST(GnssEmulatorTest, SharedFractionIsTheInterAntennaCorrelation) {
   }
 }
 
-// Epochs where every pair is fixed: the four triangles close to rounding unless a pair is wrong.
+// Epochs where every pair is fixed: without the per-pair noise term the four triangles close to
+// rounding unless a pair is wrong.
 TEST(GnssEmulatorTest, SixBaselinesCloseTrianglesExceptThroughAWrongPair) {
   GnssOptions o;
+  o.moving_base.pair_sigma_m = 0.0;
   ScheduledFault fault;
-  fault.kind = FaultKind::kWrongFixBaseline;
+  fault.kind = adt::FaultKind::kPairWrongFix;
   fault.target = "2-3";
   fault.start_sec = 100.0;
   fault.duration_sec = 30.0;
@@ -173,27 +181,36 @@ TEST(GnssEmulatorTest, FixedBaselineStatisticsAndReportedCovariance) {
   GnssOptions o;
   o.moving_base.status.float_episode_rate_per_hour = 0.0;
   GnssEmulator emulator(o, 11);
-  std::vector<double> e12, u12, e34;
+  std::vector<double> e12, n12, u12, e34;
   GnssEpoch epoch;
   GnssErrorTruth errors;
   for (int k = 0; k < 40000; ++k) {
     emulator.Measure(StraightTruth(k * 1.0, 0.0), &epoch, &errors);
     if (epoch.moving_base[0].status != FixStatus::kFix || epoch.moving_base[5].status != FixStatus::kFix) continue;
     e12.push_back(errors.moving_base[0].total.x());
+    n12.push_back(errors.moving_base[0].total.y());
     u12.push_back(errors.moving_base[0].total.z());
     e34.push_back(errors.moving_base[5].total.x());
   }
-  const double sh = o.moving_base.fixed_sigma_h_m, sv = o.moving_base.fixed_sigma_v_m;
+  // Per axis after RTKLIB open sky: 1.9 / 3.0 / 6.9 mm E/N/U, the per-pair term included.
+  const double r_ne = o.moving_base.fixed_north_east_ratio;
+  const double se = o.moving_base.fixed_sigma_h_m * std::sqrt(2.0 / (1.0 + r_ne * r_ne));
+  const double sn = r_ne * se, sv = o.moving_base.fixed_sigma_v_m;
+  EXPECT_NEAR(se, 0.0019, 0.00005);
+  EXPECT_NEAR(sn, 0.0030, 0.00005);
+  EXPECT_NEAR(sv, 0.0069, 1e-12);
   // Conservative: the AR(1) standard error of the correlated part at 1 Hz, tau 5 s.
   const double phi = std::exp(-1.0 / o.moving_base.fixed_tau_sec);
-  std::printf("[measured] fixed baseline 1-2 sigma E %.5f m, U %.5f m; 3-4 E %.5f m (n=%zu)\n", StdDev(e12),
-              StdDev(u12), StdDev(e34), e12.size());
-  EXPECT_NEAR(StdDev(e12), sh, 4.0 * SigmaStdErrorAr1(sh, phi, e12.size()));
+  std::printf("[measured] fixed baseline 1-2 sigma E %.5f N %.5f U %.5f m; 3-4 E %.5f m (n=%zu)\n", StdDev(e12),
+              StdDev(n12), StdDev(u12), StdDev(e34), e12.size());
+  EXPECT_NEAR(StdDev(e12), se, 4.0 * SigmaStdErrorAr1(se, phi, e12.size()));
+  EXPECT_NEAR(StdDev(n12), sn, 4.0 * SigmaStdErrorAr1(sn, phi, n12.size()));
   EXPECT_NEAR(StdDev(u12), sv, 4.0 * SigmaStdErrorAr1(sv, phi, u12.size()));
-  EXPECT_NEAR(StdDev(e34), sh, 4.0 * SigmaStdErrorAr1(sh, phi, e34.size()));
+  EXPECT_NEAR(StdDev(e34), se, 4.0 * SigmaStdErrorAr1(se, phi, e34.size()));
   // Pairs 1-2 and 3-4 share no antenna: uncorrelated.
   EXPECT_NEAR(Correlation(e12, e34), 0.0, 4.0 * std::sqrt((1 + phi * phi) / ((1 - phi * phi) * e12.size())));
-  EXPECT_NEAR(epoch.moving_base[0].cov_W(0, 0), sh * sh, 1e-15);
+  EXPECT_NEAR(epoch.moving_base[0].cov_W(0, 0), se * se, 1e-15);
+  EXPECT_NEAR(epoch.moving_base[0].cov_W(1, 1), sn * sn, 1e-15);
   EXPECT_NEAR(epoch.moving_base[0].cov_W(2, 2), sv * sv, 1e-15);
   EXPECT_GE(epoch.moving_base[0].ratio, o.moving_base.ratio_threshold);
 }
@@ -323,12 +340,12 @@ TEST(GnssEmulatorTest, DeterministicAndStreamsIndependent) {
   GnssOptions changed = base;
   changed.clas.multipath_scale[2] = 3.0;  // antenna 3 only
   ScheduledFault fault;
-  fault.kind = FaultKind::kDropoutAntenna;
+  fault.kind = adt::FaultKind::kDropout;
   fault.target = "3";
   fault.start_sec = 50.0;
   fault.duration_sec = 20.0;
   changed.faults.scheduled.push_back(fault);
-  fault.kind = FaultKind::kWrongFixClas;
+  fault.kind = adt::FaultKind::kClasWrongFix;
   fault.start_sec = 100.0;
   changed.faults.scheduled.push_back(fault);
 
@@ -377,11 +394,11 @@ TEST(GnssEmulatorTest, OutputFaultsDropoutStuckLatency) {
     f.latency_sec = 0.5;
     faulty.faults.scheduled.push_back(f);
   };
-  add(FaultKind::kDropoutAntenna, "2", 80.0, 5.0);
-  add(FaultKind::kStuck, "3", 90.0, 5.0);
-  add(FaultKind::kLatency, "4", 100.0, 5.0);
-  add(FaultKind::kDropoutPair, "1-3", 110.0, 5.0);
-  add(FaultKind::kDropoutAll, "", 120.0, 2.0);
+  add(adt::FaultKind::kDropout, "2", 80.0, 5.0);
+  add(adt::FaultKind::kStuck, "3", 90.0, 5.0);
+  add(adt::FaultKind::kLatency, "4", 100.0, 5.0);
+  add(adt::FaultKind::kDropout, "1-3", 110.0, 5.0);
+  add(adt::FaultKind::kDropout, "all", 120.0, 2.0);
   GnssEmulator clean(base, 13), emulator(faulty, 13);
   std::vector<GnssEpoch> history;
   for (int k = 0; k < 20 * 130; ++k) {
@@ -449,7 +466,7 @@ TEST(GnssOptionsTest, IsValidNamesTheBadKey) {
   std::string why;
   EXPECT_TRUE(o.IsValid(&why));
   ScheduledFault f;
-  f.kind = FaultKind::kWrongFixBaseline;
+  f.kind = adt::FaultKind::kPairWrongFix;
   f.target = "2";
   o.faults.scheduled.push_back(f);
   EXPECT_FALSE(o.IsValid(&why));
@@ -475,7 +492,7 @@ TEST(GnssOptionsTest, IsValidNamesTheBadKey) {
   Environment env;
   EXPECT_TRUE(EnumFromString("suburban", &env));
   EXPECT_EQ(env, Environment::kSuburban);
-  EXPECT_EQ(EnumToString(FaultKind::kDropoutPair), "dropout_pair");
+  EXPECT_EQ(EnumToString(adt::FaultKind::kDropout), "dropout");
 }
 
 }  // namespace
