@@ -14,28 +14,67 @@ namespace {
 
 bool Flagged(FactorVerdict v) { return v == FactorVerdict::kRejected || v == FactorVerdict::kDownWeighted; }
 
-std::string Label(FaultTarget target, int index) {
-  switch (target) {
-    case FaultTarget::kClas: return "clas_" + std::to_string(index + 1);
-    case FaultTarget::kMovingBase: return "pair_" + std::string(PairLabel(index));
-    case FaultTarget::kClasCommon: return "clas_common";
-  }
-  return "?";
-}
+std::string AntennaName(int i) { return std::to_string(i + 1); }
 
-// The verdicts a span is judged by: the faulty factor, or any CLAS factor for the common jump.
-void SpanVerdict(const FaultSpan& span, const StateEstimate& e, bool* flagged, bool* rejected) {
-  *flagged = *rejected = false;
-  auto take = [&](FactorVerdict v) {
-    *flagged = *flagged || Flagged(v);
-    *rejected = *rejected || v == FactorVerdict::kRejected;
-  };
-  switch (span.target) {
-    case FaultTarget::kClas: take(e.clas_verdict[span.index]); break;
-    case FaultTarget::kMovingBase: take(e.moving_base_verdict[span.index]); break;
-    case FaultTarget::kClasCommon:
-      for (FactorVerdict v : e.clas_verdict) take(v);
-      break;
+// Target, index and label of a span from its kind and the measurements that carried it.
+void Name(FaultSpan* s) {
+  int first_clas = -1, first_pair = -1;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (s->clas[i] && first_clas < 0) first_clas = i;
+  }
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (s->pairs[m] && first_pair < 0) first_pair = m;
+  }
+  // The antenna shared by every pair of the span (the base first, for a stale base).
+  int shared = -1;
+  for (int a = 0; a < kNumAntennas && shared < 0; ++a) {
+    bool all = first_pair >= 0;
+    for (int m = 0; m < kNumPairs; ++m) {
+      if (s->pairs[m] && kPairs[m].base != a && (s->kind == FaultKind::kStaleBase || kPairs[m].rover != a)) all = false;
+    }
+    if (all) shared = a;
+  }
+  if (shared < 0 && first_pair >= 0) shared = kPairs[first_pair].base;
+  switch (s->kind) {
+    case FaultKind::kClasWrongFix:
+    case FaultKind::kStuck:
+    case FaultKind::kLatency:
+    case FaultKind::kClasRefixBias: {
+      s->target = FaultTarget::kClas;
+      s->index = std::max(first_clas, 0);
+      const char* prefix = s->kind == FaultKind::kClasWrongFix ? "clas_"
+                           : s->kind == FaultKind::kStuck      ? "stuck_"
+                           : s->kind == FaultKind::kLatency    ? "latency_"
+                                                               : "clas_refix_";
+      s->label = prefix + AntennaName(s->index);
+      return;
+    }
+    case FaultKind::kPairWrongFix:
+      s->target = FaultTarget::kMovingBase;
+      s->index = std::max(first_pair, 0);
+      s->label = "pair_" + std::string(PairLabel(s->index));
+      return;
+    case FaultKind::kClasJumpCommon:
+      s->target = FaultTarget::kClasCommon;
+      s->index = 0;
+      s->label = "clas_common";
+      return;
+    case FaultKind::kAntennaWrongFix:
+    case FaultKind::kAntennaSlip:
+    case FaultKind::kStaleBase: {
+      s->target = FaultTarget::kAntenna;
+      s->index = std::max(shared, 0);
+      const char* prefix = s->kind == FaultKind::kAntennaWrongFix ? "antenna_"
+                           : s->kind == FaultKind::kAntennaSlip   ? "slip_"
+                                                                  : "stale_base_";
+      s->label = prefix + AntennaName(s->index);
+      return;
+    }
+    default:
+      s->target = first_pair >= 0 ? FaultTarget::kMovingBase : FaultTarget::kClas;
+      s->index = std::max(first_pair >= 0 ? first_pair : first_clas, 0);
+      s->label = std::string(ToString(s->kind)) + "_" + std::to_string(s->fault_id);
+      return;
   }
 }
 
@@ -61,29 +100,6 @@ FaultMetricsAccumulator::FaultMetricsAccumulator(std::vector<std::string> method
   pooled_.resize(methods_.size());
 }
 
-void FaultMetricsAccumulator::Track(FaultTarget target, int index, bool faulty, double size_m, double t_sec,
-                                    Open* open) {
-  if (!faulty) {
-    open->active = false;
-    return;
-  }
-  if (!open->active) {
-    FaultSpan s;
-    s.target = target;
-    s.index = index;
-    s.label = Label(target, index);
-    s.start_sec = t_sec;
-    s.size_m = size_m;
-    open->active = true;
-    open->span = spans_.size();
-    spans_.push_back(s);
-    responses_.emplace_back(methods_.size());
-  }
-  FaultSpan& s = spans_[open->span];
-  s.end_sec = t_sec;
-  ++s.epochs;
-}
-
 void FaultMetricsAccumulator::Add(const TruthSample& truth, const GnssEpoch& gnss, const GnssErrorTruth& errors,
                                   const std::vector<StateEstimate>& per_method) {
   ADT_CHECK(per_method.size() == methods_.size());
@@ -93,27 +109,45 @@ void FaultMetricsAccumulator::Add(const TruthSample& truth, const GnssEpoch& gns
   last_t_sec_ = t;
   ++epochs_;
 
-  for (int i = 0; i < kNumAntennas; ++i) {
-    Track(FaultTarget::kClas, i, errors.clas[i].is_wrong_fix, errors.clas[i].fault.norm(), t, &clas_open_[i]);
-  }
-  for (int m = 0; m < kNumPairs; ++m) {
-    Track(FaultTarget::kMovingBase, m, errors.moving_base[m].is_wrong_fix, errors.moving_base[m].fault.norm(), t,
-          &mb_open_[m]);
-  }
-  bool common = errors.clas[0].fault.norm() > 0.0;
-  for (int i = 0; i < kNumAntennas && common; ++i) {
-    common = !errors.clas[i].is_wrong_fix && (errors.clas[i].fault - errors.clas[0].fault).norm() < 1e-9;
-  }
-  Track(FaultTarget::kClasCommon, 0, common, errors.clas[0].fault.norm(), t, &common_open_);
-
-  std::vector<std::size_t> active;
-  for (const Open& o : clas_open_) {
-    if (o.active) active.push_back(o.span);
-  }
-  for (const Open& o : mb_open_) {
-    if (o.active) active.push_back(o.span);
-  }
-  if (common_open_.active) active.push_back(common_open_.span);
+  // The spans active at this epoch, with the measurements that carry each (CLAS i, pair m).
+  struct Here {
+    std::size_t span;
+    std::array<bool, kNumAntennas> clas{};
+    std::array<bool, kNumPairs> pairs{};
+  };
+  std::vector<Here> active;
+  bool clean = true;
+  auto note = [&](const InjectedError& e, int clas, int pair) {
+    if (e.is_wrong_fix) clean = false;
+    if (e.fault_id == 0) return;
+    clean = false;
+    if (e.fault_kind == FaultKind::kDropout || (clas < 0 && pair < 0)) return;  // nothing to detect
+    auto it = span_of_id_.find(e.fault_id);
+    if (it == span_of_id_.end()) {
+      FaultSpan s;
+      s.fault_id = e.fault_id;
+      s.kind = e.fault_kind;
+      s.start_sec = t;
+      s.size_m = e.fault.norm();
+      it = span_of_id_.emplace(e.fault_id, spans_.size()).first;
+      spans_.push_back(s);
+      responses_.emplace_back(methods_.size());
+    }
+    auto here = std::find_if(active.begin(), active.end(), [&](const Here& h) { return h.span == it->second; });
+    if (here == active.end()) {
+      active.push_back({it->second});
+      here = active.end() - 1;
+      FaultSpan& s = spans_[it->second];
+      s.end_sec = t;
+      ++s.epochs;
+    }
+    FaultSpan& s = spans_[it->second];
+    if (clas >= 0) here->clas[clas] = s.clas[clas] = true;
+    if (pair >= 0) here->pairs[pair] = s.pairs[pair] = true;
+  };
+  for (int i = 0; i < kNumAntennas; ++i) note(errors.clas[i], i, -1);
+  for (int m = 0; m < kNumPairs; ++m) note(errors.moving_base[m], -1, m);
+  for (int i = 0; i < kNumAntennas; ++i) note(errors.rtk[i], -1, -1);
 
   for (std::size_t k = 0; k < methods_.size(); ++k) {
     const StateEstimate& e = per_method[k];
@@ -121,7 +155,7 @@ void FaultMetricsAccumulator::Add(const TruthSample& truth, const GnssEpoch& gns
     const double articulation_deg =
         e.articulation_valid ? RadToDeg(WrapToPi(e.articulation_rad - truth.articulation_rad)) : std::nan("");
     const double horizontal_m = e.control_point_valid ? (e.p_WC_W - truth.p_WC_W).head<2>().norm() : std::nan("");
-    if (active.empty()) {
+    if (clean) {
       Clean& c = clean_[k];
       ++c.epochs;
       auto count = [&](FactorVerdict v) {
@@ -138,17 +172,27 @@ void FaultMetricsAccumulator::Add(const TruthSample& truth, const GnssEpoch& gns
       c.horizontal.Add(horizontal_m);
       continue;
     }
+    if (active.empty()) continue;  // faulty but nothing detectable (a dropout)
     Response& pooled = pooled_[k];
     pooled.heading.Add(heading_deg);
     pooled.articulation.Add(articulation_deg);
     pooled.horizontal.Add(horizontal_m);
-    for (std::size_t s : active) {
-      Response& r = responses_[s][k];
+    for (const Here& h : active) {
+      Response& r = responses_[h.span][k];
       bool flagged = false, rejected = false;
-      SpanVerdict(spans_[s], e, &flagged, &rejected);
+      for (int i = 0; i < kNumAntennas; ++i) {
+        if (!h.clas[i]) continue;
+        flagged = flagged || Flagged(e.clas_verdict[i]);
+        rejected = rejected || e.clas_verdict[i] == FactorVerdict::kRejected;
+      }
+      for (int m = 0; m < kNumPairs; ++m) {
+        if (!h.pairs[m]) continue;
+        flagged = flagged || Flagged(e.moving_base_verdict[m]);
+        rejected = rejected || e.moving_base_verdict[m] == FactorVerdict::kRejected;
+      }
       if (flagged && !r.r.detected) {
         r.r.detected = true;
-        r.r.time_to_detection_sec = t - spans_[s].start_sec;
+        r.r.time_to_detection_sec = t - spans_[h.span].start_sec;
       }
       r.r.flagged_epochs += flagged;
       r.r.rejected_epochs += rejected;
@@ -166,6 +210,7 @@ FaultMetrics FaultMetricsAccumulator::Finish() const {
   f.methods = methods_;
   f.epoch_interval_sec = interval_sec_;
   f.spans = spans_;
+  for (FaultSpan& s : f.spans) Name(&s);
   for (const auto& per_span : responses_) {
     std::vector<FaultResponse> row;
     for (const Response& r : per_span) {

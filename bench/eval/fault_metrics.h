@@ -1,20 +1,24 @@
-// Fault metrics of a run (issue 7): for every injected fault, did each method notice it, how fast,
-// for how long did it keep the factor out, and how wrong were heading, articulation and the
-// control point while the fault lasted; on clean epochs, how often each method rejects or
-// down-weights a good factor and how accurate it is.
+// Fault metrics of a run: for every injected fault, did each method notice it, how fast, for how
+// long did it keep the factor out, and how wrong were heading, articulation and the control point
+// while the fault lasted; on clean epochs, how often each method rejects or down-weights a good
+// factor and how accurate it is.
 //
-// Faults come from the GnssErrorTruth side stream (evaluation only):
-//   - a span of a CLAS antenna or a moving-base pair: contiguous epochs with is_wrong_fix
-//     (scheduled wrong_fix_clas / wrong_fix_baseline and random wrong fixes alike);
-//   - a span of the common CLAS jump: contiguous epochs where all four CLAS errors carry the
-//     same non-zero `fault` without a wrong fix (clas_jump_common; a constant datum offset
-//     would count too, so studies keep it at 0).
-// A method detects a span if its verdict for the faulty factor (for the common jump: any CLAS
-// factor) is kRejected or kDownWeighted at one or more epochs of the span. Time to detection =
-// first such epoch - span start (0 = caught at the first faulty epoch). A clean epoch has no
-// fault of any kind; the false-flag rate counts rejected or down-weighted verdicts among the
-// factors present (verdict not kAbsent), the false-reject rate kRejected only (a robust kernel
-// down-weighting ~5% of clean inliers at 2.8 sigma is by design, a rejection is not).
+// Faults are read from the GnssErrorTruth side stream (evaluation only), never inferred: every
+// faulty measurement carries the fault id and kind the emulator stamped on it, and a span is the
+// set of epochs and measurements carrying one id (a wrong fix at one antenna is one span over its
+// three baselines; a common CLAS jump one span over the four CLAS antennas). Span labels:
+//   clas_<i> (clas_wrong_fix), pair_<a>-<b> (pair_wrong_fix), clas_common (clas_jump_common),
+//   antenna_<a> (antenna_wrong_fix), slip_<a> (antenna_slip), stale_base_<a> (stale_base, a =
+//   the base), stuck_<i>, latency_<i>, clas_refix_<i>; <kind>_<id> otherwise.
+// Dropouts make no span (there is nothing to detect: the factor is absent) but their epochs are
+// not clean. A clean epoch has no stamped fault of any kind on any measurement (and no
+// is_wrong_fix flag, for side streams written without fault ids).
+// A method detects a span if its verdict for a factor carrying the span's id is kRejected or
+// kDownWeighted at one or more epochs of the span. Time to detection = first such epoch - span
+// start (0 = caught at the first faulty epoch). The false-flag rate counts rejected or
+// down-weighted verdicts among the factors present (verdict not kAbsent) on clean epochs, the
+// false-reject rate kRejected only (a robust kernel down-weighting ~5% of clean inliers at 2.8
+// sigma is by design, a rejection is not).
 //
 // Usage:
 //   eval::FaultMetricsAccumulator acc({"proposed", "proposed_robust"});
@@ -25,6 +29,8 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,12 +39,16 @@
 
 namespace adt::eval {
 
-enum class FaultTarget { kClas, kMovingBase, kClasCommon };
+enum class FaultTarget { kClas, kMovingBase, kClasCommon, kAntenna };
 
 struct FaultSpan {
   FaultTarget target = FaultTarget::kClas;
-  int index = 0;          // antenna 0..3 (kClas), pair 0..5 (kMovingBase), 0 (kClasCommon)
-  std::string label;      // "clas_3", "pair_1-3", "clas_common" (metric-key safe)
+  int index = 0;          // antenna 0..3 (kClas, kAntenna), pair 0..5 (kMovingBase), 0 (kClasCommon)
+  std::string label;      // "clas_3", "pair_1-3", "antenna_2", ... (metric-key safe)
+  std::uint32_t fault_id = 0;
+  FaultKind kind = FaultKind::kNone;
+  std::array<bool, kNumAntennas> clas{};  // measurements that carried the id at some epoch
+  std::array<bool, kNumPairs> pairs{};
   double start_sec = 0.0;
   double end_sec = 0.0;   // time of the last faulty epoch
   std::size_t epochs = 0;
@@ -105,10 +115,6 @@ class FaultMetricsAccumulator {
   FaultMetrics Finish() const;
 
  private:
-  struct Open {
-    bool active = false;
-    std::size_t span = 0;
-  };
   struct PeakSum {
     std::size_t count = 0;
     double max_abs = 0.0;
@@ -124,16 +130,13 @@ class FaultMetricsAccumulator {
     std::size_t epochs = 0, factors = 0, flagged = 0, rejected = 0;
     PeakSum heading, articulation, horizontal;
   };
-  void Track(FaultTarget target, int index, bool faulty, double size_m, double t_sec, Open* open);
 
   std::vector<std::string> methods_;
   std::vector<FaultSpan> spans_;
   std::vector<std::vector<Response>> responses_;
   std::vector<Clean> clean_;
   std::vector<Response> pooled_;
-  std::array<Open, kNumAntennas> clas_open_{};
-  std::array<Open, kNumPairs> mb_open_{};
-  Open common_open_{};
+  std::map<std::uint32_t, std::size_t> span_of_id_;
   double last_t_sec_ = 0.0;
   double interval_sec_ = 0.0;
   std::size_t epochs_ = 0;
