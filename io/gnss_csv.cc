@@ -1,5 +1,6 @@
 #include "io/gnss_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -39,12 +40,16 @@ std::vector<std::string> PositionColumns(const std::string& p) {
   c.push_back(p + "_age_sec");
   return c;
 }
+// Optional columns of a group (absent = not reported): satellites used.
+std::vector<std::string> PositionOptionalColumns(const std::string& p) { return {p + "_ns"}; }
 
 std::vector<std::string> BaselineColumns(const std::string& p) {
   auto c = VectorAndCovColumns(p);
   c.push_back(p + "_ratio");
   return c;
 }
+// Optional: satellites used and the base age (RTKLIB 'ns' and 'age').
+std::vector<std::string> BaselineOptionalColumns(const std::string& p) { return {p + "_ns", p + "_age_sec"}; }
 
 std::vector<std::string> ErrorColumns(const std::string& p) {
   std::vector<std::string> c;
@@ -53,6 +58,14 @@ std::vector<std::string> ErrorColumns(const std::string& p) {
   }
   c.push_back(p + "_wrong_fix");
   return c;
+}
+// Optional in files written before faults were stamped: absent = no fault id.
+std::vector<std::string> ErrorOptionalColumns(const std::string& p) { return {p + "_fault_id", p + "_fault_kind"}; }
+
+template <class F>
+std::vector<std::string> Concat(std::vector<std::string> a, F more) {
+  for (auto& n : more) a.push_back(n);
+  return a;
 }
 
 void AppendVector(const Eigen::Vector3d& v, std::vector<std::string>* cells) {
@@ -68,6 +81,7 @@ void AppendPosition(const PositionSolution& s, std::vector<std::string>* cells) 
   AppendCov(s.cov_W, cells);
   cells->emplace_back(ToString(s.status));
   cells->push_back(FormatDouble(s.age_sec));
+  cells->push_back(std::to_string(s.num_satellites));
 }
 
 void AppendError(const InjectedError& e, std::vector<std::string>* cells) {
@@ -75,6 +89,8 @@ void AppendError(const InjectedError& e, std::vector<std::string>* cells) {
     AppendVector(*v, cells);
   }
   cells->push_back(e.is_wrong_fix ? "1" : "0");
+  cells->push_back(std::to_string(e.fault_id));
+  cells->emplace_back(ToString(e.fault_kind));
 }
 
 // A table plus the header's line number, for errors about the header itself.
@@ -169,18 +185,43 @@ std::vector<double> Times(const Loaded& f) {
   return times;
 }
 
+// Every header column must be one the format knows: a misspelt optional column would otherwise
+// read as "not reported" without a word.
+void RejectUnknownColumns(const Loaded& f, const std::vector<std::string>& known) {
+  for (const std::string& name : f.table.header()) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      throw InputError(f.table.source() + ":" + std::to_string(f.header_line) + ": unknown column '" + name + "'");
+    }
+  }
+}
+
+// Index of an optional column, or -1.
+long Optional(const CsvTable& t, const std::string& name) {
+  return t.HasColumn(name) ? static_cast<long>(t.Column(name)) : -1;
+}
+
+// An integer cell (ns, fault id) >= lo.
+long Integer(const CsvTable& t, std::size_t row, std::size_t col, long lo) {
+  const double x = t.Number(row, col);
+  if (!(x >= static_cast<double>(lo)) || x != std::floor(x) || x > 4294967295.0) {
+    throw InputError(Where(t, row, t.header()[col]) + ": '" + t.Text(row, col) + "' is not a whole number >= " +
+                     std::to_string(lo));
+  }
+  return static_cast<long>(x);
+}
+
 }  // namespace
 
 std::vector<std::string> GnssCsvColumns() {
   std::vector<std::string> c = {"t_sec"};
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (auto& n : PositionColumns(ClasPrefix(i))) c.push_back(n);
+    for (auto& n : Concat(PositionColumns(ClasPrefix(i)), PositionOptionalColumns(ClasPrefix(i)))) c.push_back(n);
   }
   for (int m = 0; m < kNumPairs; ++m) {
-    for (auto& n : BaselineColumns(PairPrefix(m))) c.push_back(n);
+    for (auto& n : Concat(BaselineColumns(PairPrefix(m)), BaselineOptionalColumns(PairPrefix(m)))) c.push_back(n);
   }
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (auto& n : PositionColumns(RtkPrefix(i))) c.push_back(n);
+    for (auto& n : Concat(PositionColumns(RtkPrefix(i)), PositionOptionalColumns(RtkPrefix(i)))) c.push_back(n);
   }
   return c;
 }
@@ -188,13 +229,13 @@ std::vector<std::string> GnssCsvColumns() {
 std::vector<std::string> GnssErrorCsvColumns() {
   std::vector<std::string> c = {"t_sec"};
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (auto& n : ErrorColumns(ClasPrefix(i))) c.push_back(n);
+    for (auto& n : Concat(ErrorColumns(ClasPrefix(i)), ErrorOptionalColumns(ClasPrefix(i)))) c.push_back(n);
   }
   for (int m = 0; m < kNumPairs; ++m) {
-    for (auto& n : ErrorColumns(PairPrefix(m))) c.push_back(n);
+    for (auto& n : Concat(ErrorColumns(PairPrefix(m)), ErrorOptionalColumns(PairPrefix(m)))) c.push_back(n);
   }
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (auto& n : ErrorColumns(RtkPrefix(i))) c.push_back(n);
+    for (auto& n : Concat(ErrorColumns(RtkPrefix(i)), ErrorOptionalColumns(RtkPrefix(i)))) c.push_back(n);
   }
   return c;
 }
@@ -210,6 +251,8 @@ void GnssCsvWriter::Write(const GnssEpoch& epoch) {
     AppendCov(b.cov_W, &cells_);
     cells_.emplace_back(ToString(b.status));
     cells_.push_back(FormatDouble(b.ratio));
+    cells_.push_back(std::to_string(b.num_satellites));
+    cells_.push_back(FormatDouble(b.age_sec));
   }
   for (const auto& s : epoch.rtk) AppendPosition(s, &cells_);
   csv_.TextRow(cells_);
@@ -229,11 +272,17 @@ void GnssErrorCsvWriter::Write(const GnssErrorTruth& errors) {
 std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
   const Loaded f = Load(path);
   const CsvTable& t = f.table;
+  RejectUnknownColumns(f, GnssCsvColumns());
   const std::vector<double> times = Times(f);
   std::vector<GnssEpoch> out(t.rows());
   auto read_positions = [&](auto prefix, auto member) {
     for (int i = 0; i < kNumAntennas; ++i) {
       const auto cols = GroupColumns(f, PositionColumns(prefix(i)));
+      const long ns_col = Optional(t, prefix(i) + "_ns");
+      if (!cols && ns_col >= 0) {
+        throw InputError(t.source() + ":" + std::to_string(f.header_line) + ": column '" + prefix(i) +
+                         "_ns' without the rest of its group (e.g. '" + prefix(i) + "_e_m')");
+      }
       for (std::size_t r = 0; r < t.rows(); ++r) {
         PositionSolution& s = (out[r].*member)[i];
         if (!cols) {
@@ -243,6 +292,7 @@ std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
         ReadVectorCov(t, r, *cols, &s.p_W, &s.cov_W);
         s.status = Status(t, r, (*cols)[9], false);
         s.age_sec = t.Number(r, (*cols)[10]);
+        s.num_satellites = ns_col >= 0 ? static_cast<int>(Integer(t, r, ns_col, -1)) : -1;
       }
     }
   };
@@ -251,6 +301,12 @@ std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
   read_positions(RtkPrefix, &GnssEpoch::rtk);
   for (int m = 0; m < kNumPairs; ++m) {
     const auto cols = GroupColumns(f, BaselineColumns(PairPrefix(m)));
+    const long ns_col = Optional(t, PairPrefix(m) + "_ns");
+    const long age_col = Optional(t, PairPrefix(m) + "_age_sec");
+    if (!cols && (ns_col >= 0 || age_col >= 0)) {
+      throw InputError(t.source() + ":" + std::to_string(f.header_line) + ": columns of '" + PairPrefix(m) +
+                       "_' without the rest of its group (e.g. '" + PairPrefix(m) + "_e_m')");
+    }
     for (std::size_t r = 0; r < t.rows(); ++r) {
       BaselineSolution& b = out[r].moving_base[m];
       if (!cols) {
@@ -263,6 +319,8 @@ std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
       ReadVectorCov(t, r, *cols, &b.b_W, &b.cov_W);
       b.status = Status(t, r, (*cols)[9], true);
       b.ratio = t.Number(r, (*cols)[10]);
+      b.num_satellites = ns_col >= 0 ? static_cast<int>(Integer(t, r, ns_col, -1)) : -1;
+      b.age_sec = age_col >= 0 ? t.Number(r, age_col) : std::numeric_limits<double>::quiet_NaN();
     }
   }
   return out;
@@ -271,6 +329,7 @@ std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {
 std::vector<GnssErrorTruth> ReadGnssErrorCsv(const std::string& path) {
   const Loaded f = Load(path);
   const CsvTable& t = f.table;
+  RejectUnknownColumns(f, GnssErrorCsvColumns());
   const std::vector<double> times = Times(f);
   std::vector<GnssErrorTruth> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) out[r].t_sec = times[r];
@@ -283,6 +342,12 @@ std::vector<GnssErrorTruth> ReadGnssErrorCsv(const std::string& path) {
       }
       cols.push_back(t.Column(n));
     }
+    const long id_col = Optional(t, prefix + "_fault_id");
+    const long kind_col = Optional(t, prefix + "_fault_kind");
+    if ((id_col >= 0) != (kind_col >= 0)) {
+      throw InputError(t.source() + ":" + std::to_string(f.header_line) + ": missing column '" + prefix +
+                       (id_col >= 0 ? "_fault_kind'" : "_fault_id'") + " (fault id and kind come together)");
+    }
     for (std::size_t r = 0; r < t.rows(); ++r) {
       InjectedError& e = get(out[r]);
       Eigen::Vector3d* parts[6] = {&e.true_value, &e.common, &e.independent, &e.white, &e.fault, &e.total};
@@ -294,6 +359,17 @@ std::vector<GnssErrorTruth> ReadGnssErrorCsv(const std::string& path) {
         throw InputError(Where(t, r, t.header()[cols[18]]) + ": '" + flag + "' is not 0 or 1");
       }
       e.is_wrong_fix = flag == "1";
+      if (id_col >= 0) {
+        e.fault_id = static_cast<std::uint32_t>(Integer(t, r, id_col, 0));
+        const std::string& kind = t.Text(r, kind_col);
+        if (!ParseFaultKind(kind, &e.fault_kind)) {
+          throw InputError(Where(t, r, t.header()[kind_col]) + ": '" + kind + "' is not a fault kind");
+        }
+        if ((e.fault_id == 0) != (e.fault_kind == FaultKind::kNone)) {
+          throw InputError(Where(t, r, t.header()[kind_col]) + ": fault kind '" + kind + "' with fault id " +
+                           std::to_string(e.fault_id) + " (id 0 goes with none and only with none)");
+        }
+      }
     }
   };
   for (int i = 0; i < kNumAntennas; ++i) {

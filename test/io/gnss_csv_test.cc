@@ -57,6 +57,10 @@ void Simulate(std::vector<GnssEpoch>* epochs, std::vector<GnssErrorTruth>* error
   f.kind = FaultKind::kLatency;
   f.target = "2";
   o.faults.scheduled.push_back(f);
+  f.kind = FaultKind::kStaleBase;
+  f.target = "2";
+  f.start_sec = 1070.0;
+  o.faults.scheduled.push_back(f);
   o.faults.outages.push_back({1050.0, 5.0, 0, 0, 0});
   gnss::GnssEmulator emulator(o, 99);
   for (int k = 0; k < 20 * 120; ++k) {
@@ -67,6 +71,12 @@ void Simulate(std::vector<GnssEpoch>* epochs, std::vector<GnssErrorTruth>* error
     GnssEpoch e;
     GnssErrorTruth r;
     emulator.Measure(t, &e, &r);
+    // Satellite counts and unreported ages as a receiver log would carry them.
+    for (int i = 0; i < kNumAntennas; ++i) e.clas[i].num_satellites = (k + i) % 15 - 1;
+    for (int m = 0; m < kNumPairs; ++m) {
+      e.moving_base[m].num_satellites = (k + m) % 12;
+      if (k % 7 == 0) e.moving_base[m].age_sec = std::nan("");
+    }
     epochs->push_back(e);
     errors->push_back(r);
   }
@@ -91,7 +101,7 @@ TEST_F(GnssCsvTest, RoundTripIsBitExact) {
   ASSERT_EQ(back.size(), epochs.size());
   ASSERT_EQ(back_errors.size(), errors.size());
   std::array<int, 4> statuses{};
-  int wrong = 0;
+  int wrong = 0, stale = 0, stamped = 0;
   for (std::size_t k = 0; k < epochs.size(); ++k) {
     ASSERT_TRUE(SameBits(back[k].t_sec, epochs[k].t_sec));
     for (int i = 0; i < kNumAntennas; ++i) {
@@ -102,6 +112,7 @@ TEST_F(GnssCsvTest, RoundTripIsBitExact) {
         ASSERT_TRUE(SameBits(a.cov_W, b.cov_W)) << k;
         ASSERT_EQ(a.status, b.status);
         ASSERT_TRUE(SameBits(a.age_sec, b.age_sec));
+        ASSERT_EQ(a.num_satellites, b.num_satellites);
         ++statuses[static_cast<int>(a.status)];
       }
     }
@@ -112,11 +123,15 @@ TEST_F(GnssCsvTest, RoundTripIsBitExact) {
       ASSERT_TRUE(SameBits(a.cov_W, b.cov_W));
       ASSERT_EQ(a.status, b.status);
       ASSERT_TRUE(SameBits(a.ratio, b.ratio));
+      ASSERT_EQ(a.num_satellites, b.num_satellites);
+      ASSERT_TRUE(SameBits(a.age_sec, b.age_sec));
+      stale += a.age_sec > 0.0;
     }
     auto same_error = [](const InjectedError& a, const InjectedError& b) {
       return SameBits(a.true_value, b.true_value) && SameBits(a.common, b.common) &&
              SameBits(a.independent, b.independent) && SameBits(a.white, b.white) && SameBits(a.fault, b.fault) &&
-             SameBits(a.total, b.total) && a.is_wrong_fix == b.is_wrong_fix;
+             SameBits(a.total, b.total) && a.is_wrong_fix == b.is_wrong_fix && a.fault_id == b.fault_id &&
+             a.fault_kind == b.fault_kind;
     };
     for (int i = 0; i < kNumAntennas; ++i) {
       ASSERT_TRUE(same_error(errors[k].clas[i], back_errors[k].clas[i]));
@@ -125,8 +140,11 @@ TEST_F(GnssCsvTest, RoundTripIsBitExact) {
     for (int m = 0; m < kNumPairs; ++m) {
       ASSERT_TRUE(same_error(errors[k].moving_base[m], back_errors[k].moving_base[m]));
       wrong += errors[k].moving_base[m].is_wrong_fix;
+      stamped += errors[k].moving_base[m].fault_id != 0;
     }
   }
+  EXPECT_GT(stale, 0);
+  EXPECT_GT(stamped, 0);
   // The sample exercised every status and a wrong fix (otherwise the test proves less).
   for (int s = 0; s < 4; ++s) EXPECT_GT(statuses[s], 0) << s;
   EXPECT_GT(wrong, 0);
@@ -148,6 +166,8 @@ std::vector<std::string> CleanRow(double t) {
       row.push_back(FormatDouble(t));
     } else if (c.ends_with("_status")) {
       row.push_back("fix");
+    } else if (c.ends_with("_ns")) {
+      row.push_back("12");
     } else {
       row.push_back("0.5");
     }
@@ -238,7 +258,11 @@ TEST_F(GnssCsvTest, ReaderErrorsNameFileLineAndColumn) {
   }
   {  // Errors file: bad wrong_fix flag.
     std::vector<std::string> row;
-    for (const auto& c : GnssErrorCsvColumns()) row.push_back(c.ends_with("_wrong_fix") ? "0" : "0.25");
+    for (const auto& c : GnssErrorCsvColumns()) {
+      row.push_back(c.ends_with("_wrong_fix") || c.ends_with("_fault_id") ? "0"
+                    : c.ends_with("_fault_kind")                          ? "none"
+                                                                          : "0.25");
+    }
     row[0] = "3";
     const auto eh = GnssErrorCsvColumns();
     row[static_cast<std::size_t>(std::find(eh.begin(), eh.end(), "mb34_wrong_fix") - eh.begin())] = "yes";
@@ -246,7 +270,76 @@ TEST_F(GnssCsvTest, ReaderErrorsNameFileLineAndColumn) {
     const std::string m = Message([&] { ReadGnssErrorCsv(Path("g.csv")); });
     EXPECT_NE(m.find(Path("g.csv") + ":2: column 'mb34_wrong_fix'"), std::string::npos) << m;
   }
+  {  // Errors file: a fault kind that does not exist, and an id without its kind.
+    const auto eh = GnssErrorCsvColumns();
+    std::vector<std::string> row;
+    for (const auto& c : eh) {
+      row.push_back(c.ends_with("_wrong_fix") || c.ends_with("_fault_id") ? "0"
+                    : c.ends_with("_fault_kind")                          ? "none"
+                                                                          : "0.25");
+    }
+    row[0] = "3";
+    auto at = [&](const std::string& n) { return static_cast<std::size_t>(std::find(eh.begin(), eh.end(), n) - eh.begin()); };
+    auto bad = row;
+    bad[at("mb13_fault_id")] = "4";
+    bad[at("mb13_fault_kind")] = "stale";
+    WriteText("h.csv", OneEpochText(eh, bad));
+    std::string m = Message([&] { ReadGnssErrorCsv(Path("h.csv")); });
+    EXPECT_NE(m.find(Path("h.csv") + ":2: column 'mb13_fault_kind': 'stale' is not a fault kind"), std::string::npos) << m;
+    bad[at("mb13_fault_kind")] = "none";
+    WriteText("h2.csv", OneEpochText(eh, bad));
+    m = Message([&] { ReadGnssErrorCsv(Path("h2.csv")); });
+    EXPECT_NE(m.find(":2: column 'mb13_fault_kind'"), std::string::npos) << m;
+    bad[at("mb13_fault_kind")] = "stale_base";
+    WriteText("h3.csv", OneEpochText(eh, bad));
+    EXPECT_EQ(ReadGnssErrorCsv(Path("h3.csv"))[0].moving_base[1].fault_kind, FaultKind::kStaleBase);
+  }
   EXPECT_NE(Message([&] { ReadGnssCsv(Path("does_not_exist.csv")); }).find("does_not_exist.csv"), std::string::npos);
+}
+
+// Files written before the satellite-count, base-age and fault-id columns existed still read:
+// absent optional columns read as not reported (ns -1, base age NaN, fault id 0 / none). A column
+// the format does not know is an error, so a misspelt optional column is never silently ignored.
+TEST_F(GnssCsvTest, AbsentOptionalColumnsReadAsUnknownAndUnknownColumnsAreErrors) {
+  auto drop_optional = [](const std::vector<std::string>& names, const std::vector<std::string>& full,
+                          std::vector<std::string>* h, std::vector<std::string>* row) {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::string& c = names[k];
+      if (c.ends_with("_ns") || (c.rfind("mb", 0) == 0 && c.ends_with("_age_sec")) || c.ends_with("_fault_id") ||
+          c.ends_with("_fault_kind")) {
+        continue;
+      }
+      h->push_back(c);
+      row->push_back(full[k]);
+    }
+  };
+  std::vector<std::string> h, row;
+  drop_optional(GnssCsvColumns(), CleanRow(1.0), &h, &row);
+  WriteText("old.csv", OneEpochText(h, row));
+  const auto epochs = ReadGnssCsv(Path("old.csv"));
+  ASSERT_EQ(epochs.size(), 1u);
+  EXPECT_EQ(epochs[0].clas[1].num_satellites, -1);
+  EXPECT_EQ(epochs[0].moving_base[2].num_satellites, -1);
+  EXPECT_TRUE(std::isnan(epochs[0].moving_base[2].age_sec));
+  EXPECT_EQ(epochs[0].moving_base[2].status, FixStatus::kFix);
+
+  const auto eh = GnssErrorCsvColumns();
+  std::vector<std::string> full;
+  for (const auto& c : eh) full.push_back(c.ends_with("_wrong_fix") ? "1" : "0.25");
+  full[0] = "2";
+  std::vector<std::string> eh_old, erow;
+  drop_optional(eh, full, &eh_old, &erow);
+  WriteText("old_errors.csv", OneEpochText(eh_old, erow));
+  const auto errors = ReadGnssErrorCsv(Path("old_errors.csv"));
+  EXPECT_EQ(errors[0].moving_base[0].fault_id, 0u);
+  EXPECT_EQ(errors[0].moving_base[0].fault_kind, FaultKind::kNone);
+  EXPECT_TRUE(errors[0].moving_base[0].is_wrong_fix);
+
+  h.push_back("mb12_nss");
+  row.push_back("9");
+  WriteText("typo.csv", OneEpochText(h, row));
+  const std::string m = Message([&] { ReadGnssCsv(Path("typo.csv")); });
+  EXPECT_NE(m.find(Path("typo.csv") + ":1: unknown column 'mb12_nss'"), std::string::npos) << m;
 }
 
 // io/GNSS_CSV.md documents every column (indices written as <i> and <ab>).
@@ -271,6 +364,8 @@ TEST(GnssCsvDocTest, EveryColumnIsDocumented) {
     EXPECT_NE(doc.find(std::string("`<p>_") + part + "_e_m`"), std::string::npos) << part;
   }
   EXPECT_NE(doc.find("`<p>_wrong_fix`"), std::string::npos);
+  EXPECT_NE(doc.find("`<p>_fault_id`"), std::string::npos);
+  EXPECT_NE(doc.find("`<p>_fault_kind`"), std::string::npos);
 }
 
 }  // namespace
