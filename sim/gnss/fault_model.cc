@@ -138,9 +138,10 @@ Eigen::Vector3d ScheduledOffset(const ScheduledFault& f, const FaultContext& ctx
   const Eigen::Vector3d explicit_W = ToVector(f.offset_W_m);
   if (explicit_W.norm() > 0.0) return explicit_W;
   if (f.geometry && ctx.geometry != nullptr) {
-    if (slip) return ctx.geometry->SlipOffset(ctx.t_sec, f.wavelength_m, f.cycles);
     const double sign = f.cycles < 0 ? -1.0 : 1.0;
-    return sign * ctx.geometry->WrongFixOffset(ctx.t_sec, f.wavelength_m, 0);
+    const Eigen::Vector3d g = slip ? ctx.geometry->SlipOffset(ctx.t_sec, f.wavelength_m, f.cycles)
+                                   : sign * ctx.geometry->WrongFixOffset(ctx.t_sec, f.wavelength_m, 0);
+    if (g.norm() > 0.0) return g;  // fewer than 5 satellites: no geometry, fall back to a line of sight
   }
   Eigen::Vector3d direction = ToVector(f.direction_W);
   if (direction.norm() == 0.0) direction = RandomLineOfSight(stream);
@@ -155,6 +156,22 @@ std::vector<std::unique_ptr<FaultModel>> MakeFaultModels(const GnssOptions& opti
                                                          FaultIds* ids) {
   const FaultOptions& f = options.faults;
   std::vector<std::unique_ptr<FaultModel>> models;
+  // Re-fix biases first: they belong to the nominal solution the other faults then act on.
+  const Eigen::Vector3d refix_sigma_W(options.clas.refix_bias_sigma_h_m, options.clas.refix_bias_sigma_h_m,
+                                      options.clas.refix_bias_sigma_v_m);
+  if (options.noise_scale > 0.0 && refix_sigma_W.norm() > 0.0) {
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const std::string a = "antenna" + std::to_string(i + 1);
+      FaultSpec spec{.target = i,
+                     .scheduled = nullptr,
+                     .window = FaultWindow(),
+                     .stream = RandomStream(seed, "gnss/clas/" + a + "/refix_bias"),
+                     .faults = &f,
+                     .target_is_pair = false,
+                     .ids = ids};
+      models.push_back(MakeClasRefixBias(spec, options.noise_scale * refix_sigma_W));
+    }
+  }
   for (std::size_t k = 0; k < f.scheduled.size(); ++k) {
     const ScheduledFault& s = f.scheduled[k];
     FaultSpec spec{.target = -1,

@@ -124,6 +124,7 @@ struct FaultSpec {
   RandomStream stream;
   const FaultOptions* faults = nullptr;
   bool target_is_pair = false;  // dropout only
+  FaultIds* ids = nullptr;      // for kinds whose occurrences the model finds itself (re-fix bias)
 };
 
 // Factories, one per kind (each defined in its own file).
@@ -136,6 +137,8 @@ std::unique_ptr<FaultModel> MakeClasJumpCommon(FaultSpec spec);
 std::unique_ptr<FaultModel> MakeDropout(FaultSpec spec);
 std::unique_ptr<FaultModel> MakeStuck(FaultSpec spec);
 std::unique_ptr<FaultModel> MakeLatency(FaultSpec spec);
+// clas_refix_bias: spec.target antenna, sigma per axis (E, N, U) of the fresh bias.
+std::unique_ptr<FaultModel> MakeClasRefixBias(FaultSpec spec, const Eigen::Vector3d& sigma_W_m);
 
 // Every model of the options: scheduled faults in list order, then the random ones; stable-sorted
 // by phase.

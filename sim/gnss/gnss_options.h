@@ -120,6 +120,9 @@ struct ClasOptions {
   double reported_cov_scale_float = 1.5;
   double reported_cov_scale_single = 1.5;
   std::array<double, 3> datum_offset_W_m = {0.0, 0.0, 0.0};
+  // A fresh per-receiver bias drawn at every re-fix (not the first fix), held while fixed. Off.
+  double refix_bias_sigma_h_m = 0.0;
+  double refix_bias_sigma_v_m = 0.0;
   Environment environment = Environment::kOpenSky;
   double blockage_rate_per_hour = 0.0;
   double blockage_mean_sec = 3.0;
@@ -168,6 +171,11 @@ struct ClasOptions {
     v("reported_cov_scale_single", reported_cov_scale_single, Field("-", "reported sigma / model sigma when single").Positive());
     v("datum_offset_W_m", datum_offset_W_m,
       Field("m", "CLAS datum offset against the reference frame, E N U (FACTS.md: 0.5-0.6 m possible; default 0)"));
+    v("refix_bias_sigma_h_m", refix_bias_sigma_h_m,
+      Field("m", "per-axis sigma of a fresh bias after each re-fix, stamped clas_refix_bias (field evaluations: the "
+                 "bias differs after re-initialisation); 0 = off")
+          .NonNegative());
+    v("refix_bias_sigma_v_m", refix_bias_sigma_v_m, Field("m", "vertical sigma of the re-fix bias; 0 = off").NonNegative());
     v("environment", environment,
       Field("", "open_sky | suburban | mountain (blockages and float episodes; FACTS.md fix rates) | custom"));
     v("blockage_rate_per_hour", blockage_rate_per_hour,

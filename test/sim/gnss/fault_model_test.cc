@@ -359,5 +359,34 @@ TEST(FaultModelTest, ReportedSdQuantisedToFourDecimals) {
   (void)zero;
 }
 
+// Every re-fix after a loss of sky brings a new bias (new id); the first fix has none.
+TEST(FaultModelTest, ClasRefixBiasIsFreshAfterEveryRefixAndAbsentBeforeIt) {
+  GnssOptions o;
+  o.clas.refix_bias_sigma_h_m = 0.05;
+  o.clas.refix_bias_sigma_v_m = 0.10;
+  for (double start : {100.0, 200.0, 300.0}) o.faults.outages.push_back({start, 3.0, 0, 0, 0});
+  GnssEmulator emulator(o, 31);
+  std::map<std::uint32_t, Eigen::Vector3d> bias_of_id;
+  double first_stamp_sec = -1.0;
+  for (int k = 0; k < 10 * 400; ++k) {
+    const double t = k * 0.1;
+    GnssEpoch e;
+    GnssErrorTruth err;
+    emulator.Measure(StraightTruth(t, 0.0), &e, &err);
+    const InjectedError& c = err.clas[2];
+    if (c.fault_id == 0) continue;
+    EXPECT_EQ(c.fault_kind, FaultKind::kClasRefixBias);
+    EXPECT_EQ(e.clas[2].status, FixStatus::kFix);
+    if (first_stamp_sec < 0) first_stamp_sec = t;
+    auto [it, inserted] = bias_of_id.emplace(c.fault_id, c.fault);
+    EXPECT_LT((it->second - c.fault).norm(), 1e-12) << "held while fixed";
+  }
+  EXPECT_GT(first_stamp_sec, 100.0);  // nothing before the first re-fix
+  ASSERT_GE(bias_of_id.size(), 3u);
+  std::set<double> distinct;
+  for (const auto& [id, b] : bias_of_id) distinct.insert(b.x());
+  EXPECT_EQ(distinct.size(), bias_of_id.size());
+}
+
 }  // namespace
 }  // namespace adt::gnss
