@@ -65,13 +65,17 @@ void SetNone(PositionSolution* s) {
 
 }  // namespace
 
+GnssEmulator::FaultState::FaultState(const GnssOptions& o, std::uint64_t seed)
+    : options(o),
+      sky(o.sky, seed),
+      geometry(&sky, options.faults),
+      ids(static_cast<std::uint32_t>(o.faults.scheduled.size()) + 1) {}
+
 GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
     : options_(options),
       timing_scale_(options.noise_scale > 0.0 ? 1.0 : 0.0),
       environment_(ResolveEnvironment(options.clas)),
-      sky_(options.sky, seed),
-      geometry_(&sky_, options_.faults),
-      ids_(static_cast<std::uint32_t>(options.faults.scheduled.size()) + 1),
+      faults_(std::make_unique<FaultState>(options, seed)),
       clas_common_(HV(options.clas.common_tau_h_sec, options.clas.common_tau_v_sec),
                    RandomStream(seed, "gnss/clas/common")),
       rtk_common_(Eigen::Vector3d::Constant(options.rtk.common_tau_sec), RandomStream(seed, "gnss/rtk/common")),
@@ -116,7 +120,7 @@ GnssEmulator::GnssEmulator(const GnssOptions& options, std::uint64_t seed)
         GaussMarkov3(Eigen::Vector3d::Zero(), RandomStream(seed, "gnss/mb/pair" + p + "/noise")),
         RandomStream(seed, "gnss/mb/pair" + p + "/wrong")});
   }
-  faults_ = MakeFaultModels(options_, seed, &ids_);
+  faults_->models = MakeFaultModels(faults_->options, seed, &faults_->ids);
   (void)ns;
 }
 
@@ -197,7 +201,7 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   ctx.t_sec = t;
   ctx.truth = &truth;
   ctx.ratio_threshold = mbo.ratio_threshold;
-  ctx.geometry = &geometry_;
+  ctx.geometry = &faults_->geometry;
 
   std::array<bool, kNumAntennas> sky{};
   for (int i = 0; i < kNumAntennas; ++i) sky[i] = SkyVisible(i, truth, t);
@@ -228,7 +232,7 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
     if (status == FixStatus::kFix && a.state.wrong_fix()) {
       if (a.state.wrong_fix_events() != a.wrong_events_seen) {
         a.wrong_events_seen = a.state.wrong_fix_events();
-        a.wrong_fix_id = ids_.Next();
+        a.wrong_fix_id = faults_->ids.Next();
       }
       e.fault += a.state.wrong_fix_offset_W();
       e.is_wrong_fix = true;
@@ -318,12 +322,12 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
     if (status == FixStatus::kFix && p.state.wrong_fix()) {
       if (p.state.wrong_fix_events() != p.wrong_events_seen) {
         p.wrong_events_seen = p.state.wrong_fix_events();
-        p.wrong_fix_id = ids_.Next();
+        p.wrong_fix_id = faults_->ids.Next();
         if (fo.geometry_offsets && !fo.wrong_fix_wavelengths_m.empty()) {
           const double lambda = fo.wrong_fix_wavelengths_m[p.wrong_stream.UniformInt(fo.wrong_fix_wavelengths_m.size())];
           const int skip = static_cast<int>(p.wrong_stream.UniformInt(static_cast<std::uint64_t>(fo.geometry_candidates)));
           const double sign = p.wrong_stream.Bernoulli(0.5) ? 1.0 : -1.0;
-          const Eigen::Vector3d offset = geometry_.WrongFixOffset(t, lambda, skip);
+          const Eigen::Vector3d offset = faults_->geometry.WrongFixOffset(t, lambda, skip);
           if (offset.norm() > 0.0) p.state.set_wrong_fix_offset_W(sign * offset);
         }
         p.wrong_ratio = WrongFixRatio(mbo.ratio_threshold, fo.wrong_fix_ratio_mean_extra, &p.wrong_stream);
@@ -383,7 +387,7 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   }
 
   // ---- Faults, then what the receivers print ---------------------------------------------
-  for (auto& model : faults_) model->Apply(ctx, epoch, &err);
+  for (auto& model : faults_->models) model->Apply(ctx, epoch, &err);
   if (options_.reported_sd_decimals > 0) {
     const int d = options_.reported_sd_decimals;
     for (auto& s : epoch->clas) QuantiseCov(d, &s.cov_W);

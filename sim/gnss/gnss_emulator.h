@@ -85,10 +85,17 @@ class GnssEmulator {
   GnssOptions options_;
   double timing_scale_;
   EnvironmentParams environment_;
-  SimpleSkyModel sky_;
-  GeometrySource geometry_;
-  FaultIds ids_;
-  std::vector<std::unique_ptr<FaultModel>> faults_;
+  // The fault models point at the options, the sky and the id source: all on the heap, so the
+  // emulator can be moved (the addresses stay).
+  struct FaultState {
+    FaultState(const GnssOptions& options, std::uint64_t seed);
+    GnssOptions options;
+    SimpleSkyModel sky;
+    GeometrySource geometry;
+    FaultIds ids;
+    std::vector<std::unique_ptr<FaultModel>> models;
+  };
+  std::unique_ptr<FaultState> faults_;
   GaussMarkov3 clas_common_;
   GaussMarkov3 rtk_common_;
   std::vector<ClasAntenna> clas_;

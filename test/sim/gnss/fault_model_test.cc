@@ -160,7 +160,9 @@ TEST(FaultModelTest, StaleBaseOffsetIsBaseVelocityTimesAgeOnEveryPairWithThatBas
         } else {
           EXPECT_LT(err.moving_base[m].total.norm(), 1e-9);
           EXPECT_EQ(err.moving_base[m].fault_id, 0u);
-          if (reported) EXPECT_EQ(b.age_sec, 0.0);
+          if (reported) {
+            EXPECT_EQ(b.age_sec, 0.0);
+          }
         }
       }
     }
