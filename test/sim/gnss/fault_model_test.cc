@@ -361,6 +361,34 @@ TEST(FaultModelTest, ReportedSdQuantisedToFourDecimals) {
   (void)zero;
 }
 
+// One definition of the fault kinds: the scheduled kind is core's FaultKind, with core's names
+// and the older scheduled-fault names as aliases; targets are checked per kind.
+TEST(FaultModelTest, ScheduledKindsAreCoreKindsWithTheirTargetsChecked) {
+  FaultKind kind = FaultKind::kNone;
+  EXPECT_TRUE(EnumFromString("stale_base", &kind));
+  EXPECT_EQ(kind, FaultKind::kStaleBase);
+  EXPECT_TRUE(EnumFromString("wrong_fix_baseline", &kind));
+  EXPECT_EQ(kind, FaultKind::kPairWrongFix);
+  EXPECT_TRUE(EnumFromString("dropout_antenna", &kind));
+  EXPECT_EQ(kind, FaultKind::kDropout);
+  EXPECT_FALSE(EnumFromString("dropout_all", &kind));  // "all" is a target now, not a kind
+  EXPECT_EQ(EnumToString(FaultKind::kPairWrongFix), ToString(FaultKind::kPairWrongFix));
+  std::string why;
+  GnssOptions o;
+  o.faults.scheduled = {Fault(FaultKind::kStaleBase, "4", 1.0, 1.0)};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("gnss.faults.scheduled[0].target"), std::string::npos) << why;
+  o.faults.scheduled = {Fault(FaultKind::kClasRefixBias, "1", 1.0, 1.0)};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("cannot be scheduled"), std::string::npos) << why;
+  o.faults.scheduled = {Fault(FaultKind::kDropout, "all", 1.0, 1.0), Fault(FaultKind::kDropout, "2-4", 1.0, 1.0),
+                        Fault(FaultKind::kAntennaSlip, "4", 1.0, 1.0)};
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.moving_base.pair_sigma_m = 0.01;  // larger than the 1.9 mm east total it is part of
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("gnss.moving_base.pair_sigma_m"), std::string::npos) << why;
+}
+
 // Every re-fix after a loss of sky brings a new bias (new id); the first fix has none.
 TEST(FaultModelTest, ClasRefixBiasIsFreshAfterEveryRefixAndAbsentBeforeIt) {
   GnssOptions o;

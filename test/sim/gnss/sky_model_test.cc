@@ -55,7 +55,9 @@ TEST(SkyModelTest, SatellitesMoveSlowlyAndDeterministically) {
   const double max_rad = 2.0 * kPi / o.period_sec * 1.0 + 1e-12;
   for (const auto& l : la) {
     for (const auto& m : later) {
-      if (m.id == l.id) EXPECT_LE(std::acos(std::min(1.0, l.los_W().dot(m.los_W()))), max_rad);
+      if (m.id == l.id) {
+        EXPECT_LE(std::acos(std::min(1.0, l.los_W().dot(m.los_W()))), max_rad);
+      }
     }
   }
 }

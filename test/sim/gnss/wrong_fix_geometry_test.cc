@@ -40,7 +40,9 @@ TEST(WrongFixGeometryTest, CandidatesAreRankedByWeightedResidual) {
     const Eigen::VectorXd y = lambda * ranked[k].dn.cast<double>();
     const Eigen::VectorXd r = y - g.G * ranked[k].offset_W;
     EXPECT_NEAR(ranked[k].weighted_residual, r.dot(g.w.asDiagonal() * r), 1e-12);
-    if (k > 0) EXPECT_LE(ranked[k - 1].weighted_residual, ranked[k].weighted_residual);
+    if (k > 0) {
+      EXPECT_LE(ranked[k - 1].weighted_residual, ranked[k].weighted_residual);
+    }
     // The WLS residual is orthogonal (in W) to the columns of G.
     EXPECT_LT((g.G.transpose() * g.w.asDiagonal() * r).norm(), 1e-12);
   }
