@@ -1,6 +1,8 @@
 #include "core/antenna_layout.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
 
 namespace adt {
 
@@ -10,14 +12,31 @@ Eigen::Vector3d AntennaLayout::p_JA(int i) const {
 }
 
 bool AntennaLayout::IsValid(std::string* why) const {
-  auto horizontal = [](const Eigen::Vector3d& d) { return d.head<2>().norm(); };
-  if (horizontal(p_JA(1) - p_JA(0)) < 0.3) {
-    *why = "antennas 1 and 2 must be at least 0.3 m apart horizontally";
-    return false;
-  }
-  if (horizontal(p_JA(3) - p_JA(2)) < 0.3) {
-    *why = "antennas 3 and 4 must be at least 0.3 m apart horizontally";
-    return false;
+  struct Section {
+    int a, b;
+    const char* key;    // the second antenna's key: the one a user most likely mistyped
+    const char* frame;
+    const char* quantity;
+  };
+  static constexpr Section kSections[2] = {{0, 1, "p_JA2_F_m", "front", "front heading"},
+                                           {2, 3, "p_JA4_R_m", "rear", "rear heading (and the articulation)"}};
+  for (const Section& s : kSections) {
+    const Eigen::Vector3d delta = p_JA(s.b) - p_JA(s.a);
+    if (!delta.allFinite()) {
+      *why = std::string(s.key) + ": must be finite";
+      return false;
+    }
+    const double horizontal_m = delta.head<2>().norm();
+    if (horizontal_m < kMinPairSeparationM) {
+      std::ostringstream os;
+      os << s.key << ": antennas " << s.a + 1 << " and " << s.b + 1 << " are " << horizontal_m
+         << " m apart horizontally in the " << s.frame << " frame"
+         << (delta.norm() < kMinPairSeparationM ? " (they nearly coincide)" : " (one above the other)")
+         << "; the " << s.quantity << " is the azimuth of that separation and needs at least "
+         << kMinPairSeparationM << " m";
+      *why = os.str();
+      return false;
+    }
   }
   return true;
 }

@@ -33,13 +33,19 @@ struct AntennaLayout {
 
   template <class V>
   void VisitFields(V& v) {
-    v("p_JA1_F_m", p_JA1_F_m, Field("m", "antenna 1 relative to the joint, front frame (x fwd, y left, z up)"));
-    v("p_JA2_F_m", p_JA2_F_m, Field("m", "antenna 2 relative to the joint, front frame"));
-    v("p_JA3_R_m", p_JA3_R_m, Field("m", "antenna 3 relative to the joint, rear frame"));
-    v("p_JA4_R_m", p_JA4_R_m, Field("m", "antenna 4 relative to the joint, rear frame"));
+    // 30 m bounds a truck (~11 m long) with room to spare; a lever arm typed in mm fails here.
+    v("p_JA1_F_m", p_JA1_F_m,
+      Field("m", "antenna 1 relative to the joint, front frame (x fwd, y left, z up)").Range(-30, 30));
+    v("p_JA2_F_m", p_JA2_F_m, Field("m", "antenna 2 relative to the joint, front frame").Range(-30, 30));
+    v("p_JA3_R_m", p_JA3_R_m, Field("m", "antenna 3 relative to the joint, rear frame").Range(-30, 30));
+    v("p_JA4_R_m", p_JA4_R_m, Field("m", "antenna 4 relative to the joint, rear frame").Range(-30, 30));
   }
-  // Antennas of one section must not coincide (heading needs a baseline of at least 0.3 m).
+  // The two antennas of each section must be at least kMinPairSeparationM apart horizontally in
+  // the section frame: the section heading is the azimuth of that separation (heading sigma is
+  // about sigma_perp / separation), so coincident or stacked antennas leave it undefined.
+  // *why names the key (p_JA2_F_m, p_JA4_R_m) and the reason.
   bool IsValid(std::string* why) const;
+  static constexpr double kMinPairSeparationM = 0.3;
 };
 
 }  // namespace adt

@@ -5,9 +5,11 @@
 // Frames: W = local ENU at the scenario origin (x east, y north, z up), F = front frame,
 // R = rear frame, J = articulation joint (the control point), Ai = antenna i.
 // Antennas are indexed 0..3 in code and named 1..4 in files and reports (as in the paper).
-// Angles: heading is counter-clockwise from east (atan2(dN, dE), the paper's Psi = theta_12);
-// articulation = heading_front - heading_rear wrapped to (-pi, pi], positive when the front
-// section is turned left (counter-clockwise) of the rear.
+// Angles: heading is the yaw of a section's x axis, counter-clockwise from east; articulation =
+// heading_front - heading_rear wrapped to (-pi, pi], positive when the front section is turned
+// left (counter-clockwise) of the rear. Both are defined from the antenna positions through the
+// layout's lever arms in core/truck_state.h (for antennas on the centreline, the paper's theta_12
+// and theta_12 - theta_34).
 #pragma once
 
 #include <Eigen/Core>
@@ -46,14 +48,18 @@ struct TruthSample {
   double t_sec = 0.0;
   Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();  // front frame pose
   Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();  // rear frame pose
-  double articulation_rad = 0.0;  // hinge angle, heading_front - heading_rear
-  double heading_rad = 0.0;       // front section heading: angle of antenna 1 -> 2
-  double heading_rear_rad = 0.0;  // rear section heading: angle of antenna 3 -> 4
+  double articulation_rad = 0.0;  // heading_rad - heading_rear_rad (core/truck_state.h)
+  double heading_rad = 0.0;       // yaw of the front section's x axis (core/truck_state.h)
+  double heading_rear_rad = 0.0;  // yaw of the rear section's x axis
   std::array<Eigen::Vector3d, kNumAntennas> p_WA_W = {  // Eigen vectors are not zeroed by {}
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // antenna phase centres
   Eigen::Vector3d p_WC_W = Eigen::Vector3d::Zero();    // control point (articulation joint)
   Eigen::Vector3d v_WF_W = Eigen::Vector3d::Zero();    // front frame origin velocity
   double speed_mps = 0.0;                              // signed forward speed of the front frame
+  // The paper's raw antenna angles: theta12 (azimuth of antenna 1 -> 2) and theta12 - theta34.
+  // Equal to heading_rad and articulation_rad only for pairs along the sections' x axes.
+  double antenna_azimuth_12_rad = 0.0;
+  double antenna_azimuth_diff_rad = 0.0;
 };
 
 // One absolute position solution (CLAS or reference-station RTK) of one antenna.
@@ -170,6 +176,10 @@ struct StateEstimate {
   std::array<FactorVerdict, kNumPairs> moving_base_verdict{};
   std::array<FactorVerdict, 2> length_verdict{};  // pairs 1-2 and 3-4
   std::array<FactorVerdict, kNumAntennas> rtk_verdict{};
+  // The paper's raw antenna angles from the estimated positions (valid with heading_valid and
+  // articulation_valid); see TruthSample.
+  double antenna_azimuth_12_rad = std::numeric_limits<double>::quiet_NaN();
+  double antenna_azimuth_diff_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace adt

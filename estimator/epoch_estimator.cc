@@ -6,37 +6,18 @@
 #include <limits>
 
 #include "core/angles.h"
+#include "core/truck_state.h"
 #include "estimator/factors.h"
 
 namespace adt::est {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Below this horizontal antenna separation (m) a section's heading is not defined.
-constexpr double kMinHorizontalBaselineM = 1e-3;
 
 bool Usable(FixStatus s) { return s == FixStatus::kFloat || s == FixStatus::kFix; }
 
 bool FiniteAndBounded(const Eigen::Vector3d& v, double bound) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
-}
-
-// Elevation of d above the horizontal and its gradient with respect to d.
-double Elevation(const Eigen::Vector3d& d, Eigen::Vector3d* grad) {
-  const double h = d.head<2>().norm();
-  const double n2 = d.squaredNorm();
-  if (grad != nullptr) {
-    *grad = h > 0.0 ? Eigen::Vector3d(-d.z() * d.x() / (h * n2), -d.z() * d.y() / (h * n2), h / n2)
-                    : Eigen::Vector3d::Zero();
-  }
-  return std::atan2(d.z(), h);
-}
-
-// Angle of the horizontal projection of d and its gradient with respect to d.
-double Azimuth(const Eigen::Vector3d& d, Eigen::Vector3d* grad) {
-  const double h2 = d.x() * d.x() + d.y() * d.y();
-  if (grad != nullptr) *grad = h2 > 0.0 ? Eigen::Vector3d(-d.y() / h2, d.x() / h2, 0.0) : Eigen::Vector3d::Zero();
-  return std::atan2(d.y(), d.x());
 }
 
 }  // namespace
@@ -225,63 +206,35 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
     est->p_WA_W[i] = est->antenna_valid[i] ? Eigen::Vector3d(x.segment<3>(3 * i) + p.origin_W)
                                            : Eigen::Vector3d::Constant(kNaN);
   }
+  // The output quantities by their one definition (core/truck_state.h), from the positions
+  // relative to the origin (the control point is shifted back below).
   const bool front = est->antenna_valid[0] && est->antenna_valid[1];
   const bool rear = est->antenna_valid[2] && est->antenna_valid[3];
-  Eigen::Vector3d g12, g34;
-  const Eigen::Vector3d d12 = x.segment<3>(3) - x.segment<3>(0);
-  const Eigen::Vector3d d34 = x.segment<3>(9) - x.segment<3>(6);
-  const double theta12 = Azimuth(d12, &g12);
-  const double theta34 = Azimuth(d34, &g34);
-  const bool front_ok = front && d12.head<2>().norm() > kMinHorizontalBaselineM;
-  const bool rear_ok = rear && d34.head<2>().norm() > kMinHorizontalBaselineM;
-  // Gradients of theta12 and theta34 with respect to the 12-vector.
-  Eigen::Matrix<double, 1, 12> j12 = Eigen::Matrix<double, 1, 12>::Zero();
-  Eigen::Matrix<double, 1, 12> j34 = Eigen::Matrix<double, 1, 12>::Zero();
-  j12.segment<3>(0) = -g12.transpose();
-  j12.segment<3>(3) = g12.transpose();
-  j34.segment<3>(6) = -g34.transpose();
-  j34.segment<3>(9) = g34.transpose();
+  std::array<Eigen::Vector3d, kNumAntennas> p_A;
+  for (int i = 0; i < kNumAntennas; ++i) p_A[i] = x.segment<3>(3 * i);
+  const adt::ControlPointRotation rotation = options_.control_point_model == ControlPointModel::kYawPitch
+                                                 ? adt::ControlPointRotation::kYawTilt
+                                                 : adt::ControlPointRotation::kYaw;
+  adt::TruckStateJacobian jac;
+  const adt::TruckState state = adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac);
+  const bool front_ok = front && state.front_valid;
+  const bool rear_ok = rear && state.rear_valid;
 
   est->heading_valid = front_ok;
-  est->heading_rad = front_ok ? theta12 : kNaN;
-  est->heading_var_rad2 = front_ok ? (j12 * cov * j12.transpose())(0, 0) : kNaN;
+  est->heading_rad = front_ok ? state.heading_rad : kNaN;
+  est->heading_var_rad2 = front_ok ? (jac.heading * cov * jac.heading.transpose())(0, 0) : kNaN;
+  est->antenna_azimuth_12_rad = front_ok ? state.antenna_azimuth_12_rad : kNaN;
 
   est->articulation_valid = front_ok && rear_ok;
-  const Eigen::Matrix<double, 1, 12> ja = j12 - j34;
-  est->articulation_rad = est->articulation_valid ? WrapToPi(theta12 - theta34 - (alpha12_rad_ - alpha34_rad_)) : kNaN;
-  est->articulation_var_rad2 = est->articulation_valid ? (ja * cov * ja.transpose())(0, 0) : kNaN;
+  est->articulation_rad = est->articulation_valid ? state.articulation_rad : kNaN;
+  est->articulation_var_rad2 =
+      est->articulation_valid ? (jac.articulation * cov * jac.articulation.transpose())(0, 0) : kNaN;
+  est->antenna_azimuth_diff_rad = est->articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
 
   est->control_point_valid = est->articulation_valid;
   if (est->control_point_valid) {
-    const double psi[2] = {theta12 - alpha12_rad_, theta34 - alpha34_rad_};
-    const bool with_pitch = options_.control_point_model == ControlPointModel::kYawPitch;
-    Eigen::Vector3d ge12 = Eigen::Vector3d::Zero(), ge34 = Eigen::Vector3d::Zero();
-    const double phi[2] = {with_pitch ? Elevation(d12, &ge12) - epsilon12_rad_ : 0.0,
-                           with_pitch ? Elevation(d34, &ge34) - epsilon34_rad_ : 0.0};
-    Eigen::Matrix<double, 1, 12> jp[2];  // gradients of the section pitches
-    for (auto& j : jp) j.setZero();
-    jp[0].segment<3>(0) = -ge12.transpose();
-    jp[0].segment<3>(3) = ge12.transpose();
-    jp[1].segment<3>(6) = -ge34.transpose();
-    jp[1].segment<3>(9) = ge34.transpose();
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    Eigen::Matrix<double, 3, 12> jc = Eigen::Matrix<double, 3, 12>::Zero();
-    for (int i = 0; i < kNumAntennas; ++i) {
-      const int s = i < 2 ? 0 : 1;
-      const Eigen::Matrix3d rz = Eigen::AngleAxisd(psi[s], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Matrix3d ry = Eigen::AngleAxisd(-phi[s], Eigen::Vector3d::UnitY()).toRotationMatrix();
-      Eigen::Matrix3d drz, dry;  // derivatives with respect to psi and phi
-      drz << -rz(1, 0), -rz(1, 1), 0, rz(0, 0), rz(0, 1), 0, 0, 0, 0;
-      dry << ry(0, 2), 0, -ry(0, 0), 0, 0, 0, ry(0, 0), 0, ry(0, 2);
-      const Eigen::Vector3d& b = p_AJ_S_[i];
-      c += x.segment<3>(3 * i) + rz * (ry * b);
-      jc.block<3, 3>(0, 3 * i) += Eigen::Matrix3d::Identity();
-      jc += (drz * (ry * b)) * (s == 0 ? j12 : j34);
-      if (with_pitch) jc += (rz * (dry * b)) * jp[s];
-    }
-    est->p_WC_W = 0.25 * c + p.origin_W;
-    jc *= 0.25;
-    est->cov_WC_W = jc * cov * jc.transpose();
+    est->p_WC_W = state.p_WC_W + p.origin_W;
+    est->cov_WC_W = jac.control_point * cov * jac.control_point.transpose();
   } else {
     est->p_WC_W = Eigen::Vector3d::Constant(kNaN);
     est->cov_WC_W = Eigen::Matrix3d::Constant(kNaN);

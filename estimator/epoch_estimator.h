@@ -5,11 +5,9 @@
 //     whitened by the reported covariance, robust kernel in sigmas (default Huber 2.8);
 //   - moving-base baseline x_rover - x_base - b_m per pair, status fix only;
 //   - baseline length |x2 - x1| = L12, |x4 - x3| = L34 from the AntennaLayout, sigma from options.
-// From the solution: heading = theta12 = atan2(y2 - y1, x2 - x1); articulation =
-// wrap(theta12 - theta34 - (alpha12 - alpha34)) where alpha are the layout's in-section angles of
-// 1->2 and 3->4 (zero for antennas on the centreline, then exactly the paper's formula); control
-// point = mean over i of (x_i + Rz(psi_section) B_i), B_i = -p_JA(i), psi_section = theta -
-// alpha (the paper's averaging formula, yaw only: exact on level ground). Covariances are
+// From the solution: heading, articulation and control point by their one definition in
+// core/truck_state.h (the yaw of each section's x axis through the layout's lever arms; for
+// antennas on the centreline exactly the paper's theta12 and theta12 - theta34). Covariances are
 // propagated to first order from the solution covariance (rho'-weighted Gauss-Newton information).
 //
 // Bad data never crashes and never passes silently: a measurement with a non-finite value, a

@@ -51,6 +51,8 @@ void VisitTruth(TruthSample& s, F& f) {
   VisitVector("c", "m", s.p_WC_W, f);
   VisitVector("v_wf", "mps", s.v_WF_W, f);
   f(std::string("speed_mps"), s.speed_mps);
+  f(std::string("antenna_azimuth_12_rad"), s.antenna_azimuth_12_rad);
+  f(std::string("antenna_azimuth_diff_rad"), s.antenna_azimuth_diff_rad);
 }
 
 constexpr std::array<std::string_view, 6> kYprColumns = {"f_yaw_rad", "f_pitch_rad", "f_roll_rad",
@@ -92,6 +94,8 @@ void VisitEstimate(StateEstimate& e, F& f) {
   f(std::string("len12_verdict"), e.length_verdict[0]);
   f(std::string("len34_verdict"), e.length_verdict[1]);
   for (int i = 0; i < kNumAntennas; ++i) f("rtk" + std::to_string(i + 1) + "_verdict", e.rtk_verdict[i]);
+  f(std::string("antenna_azimuth_12_rad"), e.antenna_azimuth_12_rad);
+  f(std::string("antenna_azimuth_diff_rad"), e.antenna_azimuth_diff_rad);
 }
 
 struct NameCollector {

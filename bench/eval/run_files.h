@@ -17,6 +17,9 @@
 //    solve time is deliberately not written (files must be byte-identical across runs); it reads
 //    back as 0. The covariance of the control point is written as all nine entries so a matrix
 //    that is not bit-symmetric also round-trips.
+//  - heading_rad / articulation_rad are the truck's (core/truck_state.h); the columns
+//    antenna_azimuth_12_rad (theta12) and antenna_azimuth_diff_rad (theta12 - theta34) keep the
+//    paper's raw antenna angles in both files, equal to them only for pairs along the x axes.
 //
 // Usage:
 //   eval::TruthCsvWriter truth_out(dir + "/truth.csv");

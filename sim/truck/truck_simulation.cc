@@ -10,6 +10,7 @@
 
 #include "core/angles.h"
 #include "core/error.h"
+#include "core/truck_state.h"
 #include "sim/truck/ode_handles.h"
 #include "sim/truck/route.h"
 #include "sim/truck/terrain.h"
@@ -495,11 +496,14 @@ TruthSample TruckSimulation::Truth() const {
   for (int i = 0; i < kNumAntennas; ++i) {
     truth.p_WA_W[i] = (AntennaLayout::OnFront(i) ? truth.X_WF : truth.X_WR) * s.opt.antennas.p_JA(i);
   }
-  const Eigen::Vector3d b12 = truth.p_WA_W[1] - truth.p_WA_W[0];
-  const Eigen::Vector3d b34 = truth.p_WA_W[3] - truth.p_WA_W[2];
-  truth.heading_rad = std::atan2(b12.y(), b12.x());
-  truth.heading_rear_rad = std::atan2(b34.y(), b34.x());
-  truth.articulation_rad = WrapToPi(truth.heading_rad - truth.heading_rear_rad);
+  // Heading and articulation by the one definition the estimator uses (core/truck_state.h), so
+  // they are the truck's for any layout; the control point is the joint itself.
+  const TruckState state = TruckStateFromAntennas(truth.p_WA_W, s.opt.antennas, ControlPointRotation::kYaw);
+  truth.heading_rad = state.heading_rad;
+  truth.heading_rear_rad = state.heading_rear_rad;
+  truth.articulation_rad = state.articulation_rad;
+  truth.antenna_azimuth_12_rad = state.antenna_azimuth_12_rad;
+  truth.antenna_azimuth_diff_rad = state.antenna_azimuth_diff_rad;
   truth.p_WC_W = truth.X_WF.translation();
   dVector3 v;
   const Eigen::Vector3d& j = truth.p_WC_W;
