@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -58,6 +59,8 @@ TruthSample RandomTruth(RandomStream& rng, double t_sec) {
   s.p_WC_W = RandomVector(rng, 50.0);
   s.v_WF_W = RandomVector(rng, 3.0);
   s.speed_mps = rng.Normal(0, 3.0);
+  s.antenna_azimuth_12_rad = rng.Uniform(-3.2, 3.2);
+  s.antenna_azimuth_diff_rad = rng.Uniform(-3.2, 3.2);
   return s;
 }
 
@@ -86,6 +89,8 @@ StateEstimate RandomEstimate(RandomStream& rng, double t_sec) {
   for (auto& v : e.moving_base_verdict) v = static_cast<FactorVerdict>(rng.UniformInt(4));
   for (auto& v : e.length_verdict) v = static_cast<FactorVerdict>(rng.UniformInt(4));
   for (auto& v : e.rtk_verdict) v = static_cast<FactorVerdict>(rng.UniformInt(4));
+  e.antenna_azimuth_12_rad = rng.Uniform(-3.2, 3.2);
+  e.antenna_azimuth_diff_rad = rng.Bernoulli(0.5) ? rng.Uniform(-3.2, 3.2) : std::nan("");
   return e;
 }
 
@@ -100,6 +105,8 @@ void ExpectSameTruth(const TruthSample& a, const TruthSample& b) {
   EXPECT_TRUE(a.p_WC_W == b.p_WC_W);
   EXPECT_TRUE(a.v_WF_W == b.v_WF_W);
   EXPECT_EQ(a.speed_mps, b.speed_mps);
+  EXPECT_EQ(a.antenna_azimuth_12_rad, b.antenna_azimuth_12_rad);
+  EXPECT_EQ(a.antenna_azimuth_diff_rad, b.antenna_azimuth_diff_rad);
 }
 
 void ExpectSameEstimate(const StateEstimate& a, const StateEstimate& b) {
@@ -125,6 +132,9 @@ void ExpectSameEstimate(const StateEstimate& a, const StateEstimate& b) {
   EXPECT_EQ(a.moving_base_verdict, b.moving_base_verdict);
   EXPECT_EQ(a.length_verdict, b.length_verdict);
   EXPECT_EQ(a.rtk_verdict, b.rtk_verdict);
+  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };  // NaN: not computed
+  EXPECT_TRUE(same(a.antenna_azimuth_12_rad, b.antenna_azimuth_12_rad));
+  EXPECT_TRUE(same(a.antenna_azimuth_diff_rad, b.antenna_azimuth_diff_rad));
 }
 
 TEST(TruthCsv, RoundTripIsBitExactAndByteIdentical) {
