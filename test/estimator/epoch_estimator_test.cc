@@ -31,8 +31,8 @@ void ExpectRecovers(const StateEstimate& e, const AntennaLayout& layout, const S
     EXPECT_LT((e.p_WA_W[i] - p[i]).norm(), 1e-4) << what << " antenna " << i + 1;
   }
   ASSERT_TRUE(e.heading_valid && e.articulation_valid && e.control_point_valid) << what;
-  const Eigen::Vector3d d12 = p[1] - p[0];
-  EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.heading_rad - std::atan2(d12.y(), d12.x())))), 1e-3) << what;
+  // The truck's heading (yaw of the front x axis), not the antenna pair's azimuth.
+  EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))), 1e-3) << what;
   EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.articulation_rad - pose.articulation_rad))), 1e-3) << what;
   EXPECT_LT((e.p_WC_W - ControlPoint(pose)).norm(), 1e-4) << what;
   EXPECT_EQ(e.report.termination, SolveTermination::kConverged) << what;
