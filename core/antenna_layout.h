@@ -3,6 +3,10 @@
 // phase centre relative to the articulation joint J (the control point), in the frame of the
 // section that carries it: antennas 1, 2 on the front frame F, 3, 4 on the rear frame R.
 // Section frames: x forward, y left, z up, origin at J when the articulation is zero.
+// Any layout is allowed (lateral offsets, different heights, pairs not along the x axis, antenna
+// 3 ahead of 4): the truck's heading, articulation and control point are formed through these
+// lever arms in core/truck_state.h. What to measure on a real truck: scenarios/README.md,
+// "Output quantities and what to measure on the truck".
 #pragma once
 
 #include <Eigen/Core>
