@@ -102,22 +102,33 @@ struct TyreOptions {
 };
 
 struct DriveOptions {
-  // All six wheels driven through open differentials: equal torque per wheel, limited by the
-  // traction of the wheel with least grip (what an open differential does).
+  // All six wheels driven: the drive force is split equally over the wheels in contact and a
+  // wheel's share beyond its traction (mu N) passes to the wheels with grip to spare (what the
+  // differential locks of an ADT do), so the total is limited by torque and by the grip of all
+  // six wheels together. The speed controller is a PI on acceleration plus a feed-forward of the
+  // grade and rolling resistance from the sections' own pitch; braking is friction along the
+  // rolling direction (service brake and retarder lumped), limited by the tyre's grip.
   double max_drive_torque_nm = 150000.0;   // total at the wheels
   double brake_friction_coefficient = 0.6; // extra friction along the rolling direction at full brake
   double speed_kp_per_sec = 1.0;           // speed PI: commanded acceleration per m/s of error
   double speed_ki_per_sec2 = 0.3;
-  double max_accel_mps2 = 1.0;             // PI output limit, both directions
-
+  double max_accel_mps2 = 1.0;             // PI output limit, both directions (grade feed-forward is extra)
+  double stall_detect_sec = 5.0;           // drive or brake saturated this long off the command: RunError
   template <class V>
   void VisitFields(V& v) {
     v("max_drive_torque_nm", max_drive_torque_nm, Field("N m", "total drive torque limit at the wheels").Positive());
     v("brake_friction_coefficient", brake_friction_coefficient,
-      Field("-", "braking friction along the rolling direction at full brake").Range(0.0, 2.0));
+      Field("-", "braking friction along the rolling direction at full brake (service brake and retarder; "
+                 "the sum with rolling resistance is capped at the tyre friction)").Range(0.0, 2.0));
     v("speed_kp_per_sec", speed_kp_per_sec, Field("1/s", "speed controller proportional gain").NonNegative());
     v("speed_ki_per_sec2", speed_ki_per_sec2, Field("1/s^2", "speed controller integral gain").NonNegative());
-    v("max_accel_mps2", max_accel_mps2, Field("m/s^2", "speed controller acceleration limit").Positive());
+    v("max_accel_mps2", max_accel_mps2,
+      Field("m/s^2", "speed controller acceleration limit (the grade and rolling-resistance feed-forward comes on top)")
+          .Positive());
+    v("stall_detect_sec", stall_detect_sec,
+      Field("s", "a climb (descent) the drive (brakes) cannot hold, saturated this long with the speed off the "
+                 "command, stops the run with an error naming time and grade; rolling backwards with drive "
+                 "applied stops it at once").Positive());
   }
 };
 

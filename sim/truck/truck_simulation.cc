@@ -50,10 +50,17 @@ struct Wheel {
 struct TruckSimulation::Impl {
   Impl(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route);
 
-  void Step();
-  void UpdateControls();
-  void AddContactsAndDrive();
+  void Step(double h_sec);
+  void UpdateControls(double h_sec);
+  void UpdateSpeedControl(double speed_cmd_mps, double speed_mps, double h_sec);
+  void AddContactsAndDrive(double h_sec);
   void CheckState() const;
+  // Brake friction at full brake: the option, capped so brakes plus rolling resistance stay
+  // within the tyre's grip (a locked wheel slides at mu).
+  double MaxBrakeCoefficient() const {
+    return std::clamp(opt.tyre.friction_coefficient - opt.tyre.rolling_resistance, 0.0,
+                      opt.drive.brake_friction_coefficient);
+  }
   Eigen::Vector3d JointPosition(int section) const;
   double MeasuredArticulation() const;
 
@@ -68,6 +75,7 @@ struct TruckSimulation::Impl {
   dJointID joint = nullptr;  // hinge, or universal when oscillation is enabled
   std::array<Wheel, kNumWheels> wheels;
   Eigen::Vector3d p_Jcm_local[2];  // body COM relative to J in the section frame
+  double section_mass_kg[2] = {0.0, 0.0};
   double total_mass_kg = 0.0;
   double nominal_wheel_load_n = 0.0;  // mean static load of one wheel
 
@@ -78,11 +86,16 @@ struct TruckSimulation::Impl {
   double speed_integral = 0.0;
   int nearest_index = 0;
   double articulation_cmd_rad = 0.0;
-  double drive_force_per_wheel_n = 0.0;
-  double brake_fraction = 1.0;
+  double drive_force_n = 0.0;  // total demand, split over the wheels by AddContactsAndDrive
+  double brake_coefficient = 0.0;  // friction added along the rolling direction by the brakes
   bool settling = true;
+  // How long the drive (brakes) has been saturated with the speed below (above) the command.
+  double drive_saturated_sec = 0.0;
+  double brake_saturated_sec = 0.0;
 
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;        // whole physics steps on the grid k * step_sec since t = 0
+  std::uint64_t all_steps = 0;    // including the shorter steps that land on off-grid sample times
+  bool on_grid = true;            // time_sec == steps * step_sec
   double time_sec = 0.0;
   bool inject_nan = false;
 };
@@ -116,6 +129,8 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
     dMassTranslate(&mass_rear, -rear_com.x(), -rear_com.y(), -rear_com.z());
   }
   p_Jcm_local[kRear] = rear_com;
+  section_mass_kg[kFront] = mass_front.mass;
+  section_mass_kg[kRear] = mass_rear.mass;
   total_mass_kg = mass_front.mass + mass_rear.mass;
   nominal_wheel_load_n = total_mass_kg * opt.physics.gravity_mps2 / kNumWheels;
 
@@ -185,13 +200,14 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   // Settle with brakes on and the articulation held at zero, then start the clock at rest.
   const auto settle_steps = static_cast<std::uint64_t>(std::llround(opt.physics.settle_sec / opt.physics.step_sec));
   settling = true;
-  for (std::uint64_t i = 0; i < settle_steps; ++i) Step();
+  for (std::uint64_t i = 0; i < settle_steps; ++i) Step(opt.physics.step_sec);
   for (int s = 0; s < 2; ++s) {
     dBodySetLinearVel(body[s], 0, 0, 0);
     dBodySetAngularVel(body[s], 0, 0, 0);
   }
   settling = false;
   steps = 0;
+  all_steps = 0;
   time_sec = 0.0;
   speed_integral = 0.0;
 }
@@ -207,7 +223,7 @@ double TruckSimulation::Impl::MeasuredArticulation() const {
   return opt.oscillation.enabled ? dJointGetUniversalAngle1(joint) : dJointGetHingeAngle(joint);
 }
 
-void TruckSimulation::Impl::UpdateControls() {
+void TruckSimulation::Impl::UpdateControls(double h_sec) {
   const Eigen::Matrix3d R_f = BodyRotation(body[kFront]);
   const double heading = Yaw(R_f);
   const Eigen::Vector3d p_F = JointPosition(kFront) + R_f * Eigen::Vector3d(opt.geometry.l_f_m, 0, 0);
@@ -304,38 +320,100 @@ void TruckSimulation::Impl::UpdateControls() {
     dJointSetHingeParam(joint, dParamVel, rate_cmd);
   }
 
-  // Speed: PI on the commanded acceleration plus a rolling-resistance feed-forward; negative
-  // force demands become brake friction. Standing still with a zero command parks the truck.
+  UpdateSpeedControl(speed_cmd, speed, h_sec);
+}
+
+// Speed: a PI on acceleration plus a feed-forward of what the grade and rolling resistance take,
+// from the sections' own pitch, so the integral only trims model errors. The force demand is
+// limited by the drive torque and the grip of all wheels (drive) or the brake friction capped at
+// the grip (brakes); the integral stops while a limit holds it (anti-windup). Standing still with
+// a zero command parks the truck. A limit that keeps the speed off the command for
+// drive.stall_detect_sec, or rolling backwards with drive applied, is a RunError: physics cannot
+// hold the command there and a silent crawl backwards or runaway would corrupt the truth.
+void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, double h_sec) {
   const double g = opt.physics.gravity_mps2;
   if (settling || (speed_cmd <= 0.0 && std::abs(speed) < 0.1)) {
     speed_integral = 0.0;
-    drive_force_per_wheel_n = 0.0;
-    brake_fraction = 1.0;
+    drive_force_n = 0.0;
+    brake_coefficient = MaxBrakeCoefficient();
+    drive_saturated_sec = 0.0;
+    brake_saturated_sec = 0.0;
     return;
   }
+  // Mass-weighted sine of the pitch (nose up > 0): gravity pulls back with m g sin(pitch).
+  const double sin_pitch = (section_mass_kg[kFront] * BodyRotation(body[kFront])(2, 0) +
+                            section_mass_kg[kRear] * BodyRotation(body[kRear])(2, 0)) /
+                           total_mass_kg;
+  const double cos_pitch = std::sqrt(std::max(0.0, 1.0 - sin_pitch * sin_pitch));
+  const double normal_n = total_mass_kg * g * cos_pitch;
   const double error = speed_cmd - speed;
-  const double dt = opt.physics.step_sec;
   const DriveOptions& d = opt.drive;
-  double accel = d.speed_kp_per_sec * error + d.speed_ki_per_sec2 * speed_integral;
-  if (std::abs(accel) < d.max_accel_mps2 || accel * error < 0.0) speed_integral += error * dt;  // anti-windup
-  accel = std::clamp(accel, -d.max_accel_mps2, d.max_accel_mps2);
-  const double force = total_mass_kg * (accel + opt.tyre.rolling_resistance * g);
+  const double accel_raw = d.speed_kp_per_sec * error + d.speed_ki_per_sec2 * speed_integral;
+  const double accel = std::clamp(accel_raw, -d.max_accel_mps2, d.max_accel_mps2);
+  const double force = total_mass_kg * (accel + g * sin_pitch + opt.tyre.rolling_resistance * g * cos_pitch);
+  const double max_drive_n =
+      std::min(d.max_drive_torque_nm / opt.geometry.wheel_radius_m, opt.tyre.friction_coefficient * normal_n);
+  const double max_brake_coefficient = MaxBrakeCoefficient();
+  const double max_brake_n = max_brake_coefficient * normal_n;
+  const bool drive_limited = accel_raw >= d.max_accel_mps2 || force >= max_drive_n;
+  const bool brake_limited = accel_raw <= -d.max_accel_mps2 || force <= -max_brake_n;
+  if ((!drive_limited && !brake_limited) || (drive_limited && error < 0.0) || (brake_limited && error > 0.0)) {
+    speed_integral += error * h_sec;  // anti-windup: hold the integral while a limit holds the output
+  }
   if (force >= 0.0) {
-    const double max_force = d.max_drive_torque_nm / opt.geometry.wheel_radius_m;
-    drive_force_per_wheel_n = std::min(force, max_force) / kNumWheels;
-    brake_fraction = 0.0;
+    drive_force_n = std::min(force, max_drive_n);
+    brake_coefficient = 0.0;
   } else {
-    drive_force_per_wheel_n = 0.0;
-    brake_fraction = d.brake_friction_coefficient > 0.0
-                         ? std::min(1.0, -force / (d.brake_friction_coefficient * total_mass_kg * g))
-                         : 0.0;
+    drive_force_n = 0.0;
+    brake_coefficient = std::min(-force / normal_n, max_brake_coefficient);
+  }
+
+  // Outcomes physics forbids: name the time and the terrain's grade along the heading under the
+  // joint (what the scenario set; the sections' pitch adds the tyres' deflection).
+  const Eigen::Vector3d p_J = JointPosition(kFront);
+  const Eigen::Vector3d n_J = TerrainNormal(terrain, p_J.x(), p_J.y());
+  const Eigen::Matrix3d R_f = BodyRotation(body[kFront]);
+  const Eigen::Vector2d u = R_f.col(0).head<2>().normalized();
+  const double grade_pct = -100.0 * (n_J.x() * u.x() + n_J.y() * u.y()) / n_J.z();
+  auto fail = [&](const std::string& what) {
+    std::ostringstream os;
+    os << "truck cannot hold the commanded " << speed_cmd << " m/s at t = " << time_sec << " s on a "
+       << (grade_pct >= 0 ? "+" : "") << grade_pct << " % grade: " << what;
+    throw RunError(os.str());
+  };
+  if (force > 0.0 && speed < -0.1) {
+    std::ostringstream os;
+    os << "rolls backwards at " << speed << " m/s with drive applied (drive limit " << max_drive_n / 1000.0
+       << " kN from truck.drive.max_drive_torque_nm and tyre grip, needed " << force / 1000.0 << " kN)";
+    fail(os.str());
+  }
+  const bool drive_saturated = force >= max_drive_n && speed < 0.9 * speed_cmd;
+  drive_saturated_sec = drive_saturated ? drive_saturated_sec + h_sec : 0.0;
+  if (drive_saturated_sec > d.stall_detect_sec) {
+    std::ostringstream os;
+    os << "stalled at " << speed << " m/s, drive saturated for " << drive_saturated_sec << " s (limit "
+       << max_drive_n / 1000.0 << " kN from truck.drive.max_drive_torque_nm and tyre grip, needed "
+       << force / 1000.0 << " kN)";
+    fail(os.str());
+  }
+  const bool brake_saturated = force <= -max_brake_n && speed > 1.1 * speed_cmd + 0.1;
+  brake_saturated_sec = brake_saturated ? brake_saturated_sec + h_sec : 0.0;
+  if (brake_saturated_sec > d.stall_detect_sec) {
+    std::ostringstream os;
+    os << "slides at " << speed << " m/s, brakes saturated for " << brake_saturated_sec << " s (limit "
+       << max_brake_n / 1000.0 << " kN from truck.drive.brake_friction_coefficient and tyre grip, needed "
+       << -force / 1000.0 << " kN)";
+    fail(os.str());
   }
 }
 
-void TruckSimulation::Impl::AddContactsAndDrive() {
+void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
   contact_group.Empty();
   const TyreOptions& t = opt.tyre;
-  const double h = opt.physics.step_sec;
+  const double h = h_sec;
+  std::array<Eigen::Vector3d, kNumWheels> drive_at;   // contact point
+  std::array<Eigen::Vector3d, kNumWheels> drive_dir;  // rolling direction
+  std::array<double, kNumWheels> traction{};          // mu N from the last step, 0 = no contact
   const double r = opt.geometry.wheel_radius_m;
   const double soft_erp = h * t.vertical_stiffness_n_per_m / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
   const double soft_cfm = 1.0 / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
@@ -353,6 +431,8 @@ void TruckSimulation::Impl::AddContactsAndDrive() {
     const double depth = (TerrainHeight(terrain, p.x(), p.y()) - p.z()) * n.z();
     wheel.normal_force_n = wheel.in_contact ? ToEigen(wheel.feedback.f1).dot(n) : 0.0;
     wheel.in_contact = depth > 0.0;
+    const int w = static_cast<int>(&wheel - wheels.data());
+    traction[w] = 0.0;
     if (!wheel.in_contact) continue;
 
     const Eigen::Vector3d fdir1 = axle.cross(n).normalized();  // rolling direction (forward)
@@ -364,7 +444,7 @@ void TruckSimulation::Impl::AddContactsAndDrive() {
     dContact contact{};
     contact.surface.mode =
         dContactFDir1 | dContactMu2 | dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
-    contact.surface.mu = t.rolling_resistance + brake_fraction * opt.drive.brake_friction_coefficient;
+    contact.surface.mu = t.rolling_resistance + brake_coefficient;
     contact.surface.mu2 = t.friction_coefficient;
     // Load from the previous step, floored so a wheel touching down is not frictionless.
     const double load_n = std::max(wheel.normal_force_n, 0.2 * nominal_wheel_load_n);
@@ -384,21 +464,56 @@ void TruckSimulation::Impl::AddContactsAndDrive() {
     dJointAttach(cj, b, nullptr);
     dJointSetFeedback(cj, &wheel.feedback);
 
-    // Drive force at the contact, limited by the traction this wheel had last step.
-    const double traction = t.friction_coefficient * std::max(wheel.normal_force_n, 0.0);
-    const double f = std::min(drive_force_per_wheel_n, traction);
-    if (f > 0.0) dBodyAddForceAtPos(b, f * fdir1.x(), f * fdir1.y(), f * fdir1.z(), p.x(), p.y(), p.z());
+    traction[w] = t.friction_coefficient * std::max(wheel.normal_force_n, 0.0);
+    drive_at[w] = p;
+    drive_dir[w] = fdir1;
+  }
+
+  // Drive: equal shares over the wheels in contact; a share beyond a wheel's traction goes to the
+  // others (differential locks), so only the total grip limits the drive.
+  std::array<double, kNumWheels> share{};
+  std::array<bool, kNumWheels> open{};
+  int num_open = 0;
+  for (int w = 0; w < kNumWheels; ++w) {
+    open[w] = wheels[w].in_contact;
+    num_open += open[w] ? 1 : 0;
+  }
+  double remaining = drive_force_n;
+  while (num_open > 0 && remaining > 0.0) {
+    const double equal = remaining / num_open;
+    bool capped = false;
+    for (int w = 0; w < kNumWheels; ++w) {
+      if (open[w] && traction[w] < equal) {
+        share[w] = traction[w];
+        remaining -= traction[w];
+        open[w] = false;
+        --num_open;
+        capped = true;
+      }
+    }
+    if (capped) continue;
+    for (int w = 0; w < kNumWheels; ++w) {
+      if (open[w]) share[w] = equal;
+    }
+    break;
+  }
+  for (int w = 0; w < kNumWheels; ++w) {
+    const double f = share[w];
+    if (f <= 0.0) continue;
+    const Eigen::Vector3d& p = drive_at[w];
+    const Eigen::Vector3d& u = drive_dir[w];
+    dBodyAddForceAtPos(body[wheels[w].section], f * u.x(), f * u.y(), f * u.z(), p.x(), p.y(), p.z());
   }
 }
 
-void TruckSimulation::Impl::Step() {
-  UpdateControls();
-  AddContactsAndDrive();
+void TruckSimulation::Impl::Step(double h_sec) {
+  UpdateControls(h_sec);
+  AddContactsAndDrive(h_sec);
   if (opt.physics.stepper == Stepper::kQuickStep) {
     dRandSetSeed(0);  // QuickStep shuffles constraints with ODE's global generator
-    dWorldQuickStep(world.get(), opt.physics.step_sec);
+    dWorldQuickStep(world.get(), h_sec);
   } else {
-    dWorldStep(world.get(), opt.physics.step_sec);
+    dWorldStep(world.get(), h_sec);
   }
 }
 
@@ -464,8 +579,11 @@ TruckSimulation::~TruckSimulation() = default;
 void TruckSimulation::AdvanceTo(double t_sec) {
   Impl& s = *impl_;
   const double dt = s.opt.physics.step_sec;
+  // Whole steps on the grid k * dt, then (if t is off the grid) one shorter step that lands on t
+  // exactly; the next call first completes the interrupted grid step. On-grid times (the usual
+  // case) take exactly the steps they always did.
   const auto target_steps = static_cast<std::uint64_t>(std::max(0.0, std::floor(t_sec / dt + 1e-9)));
-  while (s.steps < target_steps) {
+  auto step = [&](double h) {
     if (s.inject_nan) {
       dBodySetLinearVel(s.body[kFront], std::numeric_limits<double>::quiet_NaN(), 0, 0);
       s.inject_nan = false;
@@ -473,9 +591,22 @@ void TruckSimulation::AdvanceTo(double t_sec) {
       // stepping; genuine blow-ups of the step itself are caught after it.
       s.CheckState();
     }
-    s.Step();
+    s.Step(h);
+    ++s.all_steps;
+  };
+  while (s.steps < target_steps) {
+    const double next_grid = static_cast<double>(s.steps + 1) * dt;
+    step(s.on_grid ? dt : next_grid - s.time_sec);
     ++s.steps;
+    s.on_grid = true;
     s.time_sec = static_cast<double>(s.steps) * dt;
+    s.CheckState();
+  }
+  // Off the grid by more than a negligible sliver (1e-9 steps): step to t itself.
+  if (t_sec - s.time_sec > 1e-9 * dt) {
+    step(t_sec - s.time_sec);
+    s.on_grid = false;
+    s.time_sec = t_sec;
     s.CheckState();
   }
 }
@@ -510,7 +641,7 @@ TruthSample TruckSimulation::Truth() const {
 }
 
 double TruckSimulation::time_sec() const { return impl_->time_sec; }
-std::uint64_t TruckSimulation::physics_steps() const { return impl_->steps; }
+std::uint64_t TruckSimulation::physics_steps() const { return impl_->all_steps; }
 std::vector<Eigen::Vector2d> TruckSimulation::ReferencePath() const { return impl_->path.points_W; }
 
 void TruckSimulation::SetManualCommand(double speed_mps, double articulation_rad) {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "core/angles.h"
 #include "core/error.h"
@@ -265,6 +267,159 @@ TEST(TruckSimulationTest, HoldsStillOnASlopeAndTiltsWithIt) {
   EXPECT_LT((t1.p_WC_W - t0.p_WC_W).norm(), 0.01);
   // Pitch of the front frame equals the grade: x axis rises by atan(0.1).
   EXPECT_NEAR(std::asin(t1.X_WF.linear()(2, 0)), std::atan(0.1), DegToRad(0.3));
+}
+
+// A straight up (grade > 0) or down (grade < 0) a uniform slope at the paper's 10 km/h.
+struct GradeRun {
+  double min_speed_mps = 1e9;     // over the settled window
+  double max_speed_mps = -1e9;    // over the settled window
+  double min_any_speed_mps = 1e9; // over the whole run
+  double max_any_speed_mps = -1e9;
+  std::string error;              // RunError text, empty if the run finished
+};
+
+GradeRun DriveGrade(double grade_pct, TruckOptions truck = TruckOptions{}, double speed_mps = 2.78) {
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kSlope;
+  terrain.slope_grade_pct = grade_pct;
+  terrain.slope_direction_deg = 0.0;  // rises to the east, the way the straight drives
+  RouteOptions route = Straight(400.0);
+  route.speed_mps = speed_mps;
+  GradeRun r;
+  try {
+    TruckSimulation sim(truck, terrain, route);
+    for (int k = 1; k <= 120; ++k) {  // 60 s, settled after 20 s
+      sim.AdvanceTo(0.5 * k);
+      const double v = sim.Truth().speed_mps;
+      r.min_any_speed_mps = std::min(r.min_any_speed_mps, v);
+      r.max_any_speed_mps = std::max(r.max_any_speed_mps, v);
+      if (0.5 * k >= 20.0) {
+        r.min_speed_mps = std::min(r.min_speed_mps, v);
+        r.max_speed_mps = std::max(r.max_speed_mps, v);
+      }
+    }
+  } catch (const RunError& e) {
+    r.error = e.what();
+  }
+  return r;
+}
+
+class GradeTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(GradeTest, HoldsTheCommandedSpeedWithinTenPercentAfterSettling) {
+  const double grade_pct = GetParam();
+  const GradeRun r = DriveGrade(grade_pct);
+  ASSERT_TRUE(r.error.empty()) << grade_pct << " %: " << r.error;
+  EXPECT_GT(r.min_speed_mps, 0.9 * 2.78) << grade_pct << " %";
+  EXPECT_LT(r.max_speed_mps, 1.1 * 2.78) << grade_pct << " %";
+  // Never backwards, never an overshoot beyond 10% even while starting or settling.
+  EXPECT_GT(r.min_any_speed_mps, -0.05) << grade_pct << " %";
+  EXPECT_LT(r.max_any_speed_mps, 1.1 * 2.78) << grade_pct << " %";
+}
+
+INSTANTIATE_TEST_SUITE_P(UpAndDown, GradeTest, ::testing::Values(-15.0, -10.0, 10.0, 12.5, 15.0),
+                         [](const auto& info) {
+                           const int pct = static_cast<int>(std::lround(10 * info.param));
+                           return (pct < 0 ? "down" : "up") + std::to_string(std::abs(pct)) + "permille";
+                         });
+
+TEST(TruckSimulationTest, SteepGradesAreHeldOrStopWithAnErrorNamingTimeAndGrade) {
+  for (const double grade_pct : {25.0, -25.0}) {
+    const GradeRun r = DriveGrade(grade_pct);
+    if (r.error.empty()) {
+      EXPECT_GT(r.min_speed_mps, 0.9 * 2.78) << grade_pct << " %";
+      EXPECT_LT(r.max_speed_mps, 1.1 * 2.78) << grade_pct << " %";
+      EXPECT_GT(r.min_any_speed_mps, -0.05) << grade_pct << " %";
+      EXPECT_LT(r.max_any_speed_mps, 1.2 * 2.78) << grade_pct << " %";
+    } else {
+      EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
+      EXPECT_NE(r.error.find("grade"), std::string::npos) << r.error;
+    }
+  }
+}
+
+TEST(TruckSimulationTest, AClimbBeyondTheDriveLimitIsARunErrorNotACrawlBackwards) {
+  // Laden (70 t) up 25%: m g (sin + rr cos) = 180 kN > 150 kN m / 0.87 m = 172 kN.
+  TruckOptions truck;
+  truck.mass.payload_kg = 40000.0;
+  const GradeRun r = DriveGrade(25.0, truck);
+  ASSERT_FALSE(r.error.empty()) << "no error; speeds " << r.min_any_speed_mps << " .. " << r.max_any_speed_mps;
+  EXPECT_NE(r.error.find("+25"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("max_drive_torque_nm"), std::string::npos) << r.error;
+  EXPECT_GT(r.min_any_speed_mps, -0.3) << "reported only after rolling back at " << r.min_any_speed_mps;
+}
+
+TEST(TruckSimulationTest, ADescentBeyondTheBrakesIsARunErrorNotARunaway) {
+  // Brakes of 0.1 cannot hold -25% (needs 0.23 of the weight beyond rolling resistance).
+  TruckOptions truck;
+  truck.drive.brake_friction_coefficient = 0.1;
+  const GradeRun r = DriveGrade(-25.0, truck);
+  ASSERT_FALSE(r.error.empty()) << "no error; speeds " << r.min_any_speed_mps << " .. " << r.max_any_speed_mps;
+  EXPECT_NE(r.error.find("-25"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("brake_friction_coefficient"), std::string::npos) << r.error;
+}
+
+TEST(TruckSimulationTest, LeavesTheStartAndHoldsSpeedOnARoughHeightfield) {
+  // 0.5 m amplitude, 15 m wavelength, from the origin heading east: the wheels at y = +-1.35 m
+  // ride on +-0.27 sin(2 pi x / 15) m, twisting the truck (grades up to +-11% per side).
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kHeightfield;
+  terrain.heightfield_amplitude_m = 0.5;
+  terrain.heightfield_wavelength_m = 15.0;
+  RouteOptions route = Straight(400.0);
+  TruckSimulation sim(TruckOptions{}, terrain, route);
+  sim.AdvanceTo(20.0);
+  const double x20 = sim.FrontAxleCentre().x();
+  double min_speed = 1e9, max_speed = -1e9;
+  for (int k = 1; k <= 80; ++k) {
+    sim.AdvanceTo(20.0 + 0.5 * k);
+    min_speed = std::min(min_speed, sim.Truth().speed_mps);
+    max_speed = std::max(max_speed, sim.Truth().speed_mps);
+  }
+  const double mean_speed = (sim.FrontAxleCentre().x() - x20) / 40.0;
+  EXPECT_NEAR(mean_speed, route.speed_mps, 0.1 * route.speed_mps);
+  // The 7 m truck bounces over 15 m waves (measured 2.2 .. 3.5 m/s); it must neither stall nor
+  // run away.
+  EXPECT_GT(min_speed, 0.5 * route.speed_mps);
+  EXPECT_LT(max_speed, 1.5 * route.speed_mps);
+}
+
+TEST(TruckSimulationTest, TruthIsSampledExactlyAtOffGridEpochTimes) {
+  // 3 Hz with a 5 ms step: 1/3 s is not a whole number of steps. At a steady 15 m/s successive
+  // samples must be 5 m apart (truth taken at the step before the epoch was 4.97 / 5.05 m).
+  RouteOptions route = Straight(2000.0);
+  route.speed_mps = 15.0;
+  TruckSimulation sim(TruckOptions{}, TerrainOptions{}, route);
+  std::vector<double> x;
+  for (int k = 0; k <= 3 * 50; ++k) {
+    const double t = k / 3.0;
+    sim.AdvanceTo(t);
+    const TruthSample truth = sim.Truth();
+    EXPECT_EQ(truth.t_sec, t) << k;
+    EXPECT_EQ(sim.time_sec(), t) << k;
+    if (t >= 30.0) x.push_back(truth.p_WC_W.x());
+  }
+  double min_d = 1e9, max_d = -1e9;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    min_d = std::min(min_d, x[i] - x[i - 1]);
+    max_d = std::max(max_d, x[i] - x[i - 1]);
+  }
+  EXPECT_LT(max_d - min_d, 0.005) << min_d << " .. " << max_d;
+  EXPECT_NEAR(0.5 * (min_d + max_d), 5.0, 0.1);
+}
+
+TEST(TruckSimulationTest, OffGridSamplingDoesNotChangeTheOnGridTrajectory) {
+  // Sampling at 3 Hz between the grid steps lands on the same grid states within the contact
+  // model's step-size sensitivity: compare the joint position at t = 10 s with 20 Hz sampling.
+  RouteOptions route;  // figure8
+  TruckSimulation a(TruckOptions{}, TerrainOptions{}, route);
+  TruckSimulation b(TruckOptions{}, TerrainOptions{}, route);
+  for (int k = 0; k <= 200; ++k) a.AdvanceTo(k * 0.05);
+  for (int k = 0; k <= 30; ++k) b.AdvanceTo(k / 3.0);
+  EXPECT_EQ(a.time_sec(), 10.0);
+  EXPECT_EQ(b.time_sec(), 10.0);
+  EXPECT_LT((a.Truth().p_WC_W - b.Truth().p_WC_W).norm(), 0.01);
 }
 
 }  // namespace
