@@ -74,6 +74,8 @@ int CommandPlot(const std::string& results_dir) {
   if (run.gnss.size() != run.truth.size() || run.gnss_errors.size() != run.truth.size()) {
     throw InputError(results_dir + ": gnss.csv, gnss_errors.csv and truth.csv have different numbers of epochs");
   }
+  // The same epochs as the run's own figures (output.plot_max_epochs).
+  render::DecimateRun(&run, render::PlotStride(run.truth.size(), scenario.output.plot_max_epochs));
   // The reference path is not stored; rebuild it from the scenario (no physics is stepped).
   run.reference_path_W = ReferencePathOf(scenario);
   render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));

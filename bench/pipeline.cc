@@ -145,10 +145,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   const double rate_hz = scenario.gnss.rate_hz;
   const std::size_t epochs = static_cast<std::size_t>(std::floor(scenario.duration_sec * rate_hz + 1e-9)) + 1;
   // Figures of long runs keep every k-th epoch (memory stays bounded; metrics use every epoch).
-  const std::size_t plot_stride =
-      out.plot_max_epochs > 0 ? (epochs + static_cast<std::size_t>(out.plot_max_epochs) - 1) /
-                                    static_cast<std::size_t>(out.plot_max_epochs)
-                              : 1;
+  const std::size_t plot_stride = render::PlotStride(epochs, out.plot_max_epochs);
   Progress progress(scenario.name, config.progress && Progress::StderrIsTerminal(), out.progress_interval_sec);
   GnssEpoch epoch;
   GnssErrorTruth errors;

@@ -1,6 +1,7 @@
 #include "bench/truck_shape.h"
 
 #include "sim/truck/route.h"
+#include "sim/truck/terrain.h"
 
 namespace adt::bench {
 
@@ -21,6 +22,9 @@ TruckShape TruckShapeOf(const sim::TruckOptions& truck) {
 render::FigureOptions FigureOptionsOf(const Scenario& scenario) {
   render::FigureOptions f = scenario.output.figures;
   f.joint_height_m = scenario.truck.geometry.joint_height_m;
+  f.terrain_height_m = [terrain = scenario.terrain](double e_m, double n_m) {
+    return sim::TerrainHeight(terrain, e_m, n_m);
+  };
   return f;
 }
 

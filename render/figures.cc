@@ -372,24 +372,12 @@ void DrawStatic(const RunData& run, const FigureOptions& o, Canvas& canvas) {
   const std::array<Series, 2> series = {{{"(a) heading", "heading [deg]", true},
                                          {"(b) articulation", "articulation [deg]", false}}};
   for (int p = 0; p < 2; ++p) {
-    std::vector<double> truth(t.size());
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      truth[k] = RadToDeg(series[p].heading ? run.truth[k].heading_rad : run.truth[k].articulation_rad);
-    }
-    std::vector<std::vector<double>> values;
+    const AngleSeriesDeg series_deg = AngleSeriesForPlot(run, series[p].heading);
+    const std::vector<double>& truth = series_deg.truth_deg;
+    const std::vector<std::vector<double>>& values = series_deg.estimates_deg;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     FiniteRange(truth, &lo, &hi);
-    for (std::size_t m = 0; m < run.methods.size(); ++m) {
-      std::vector<double> v(t.size(), kNaN);
-      for (std::size_t k = 0; k < t.size(); ++k) {
-        const StateEstimate& e = run.estimates[m][k];
-        if (series[p].heading ? e.heading_valid : e.articulation_valid) {
-          v[k] = RadToDeg(series[p].heading ? e.heading_rad : e.articulation_rad);
-        }
-      }
-      FiniteRange(v, &lo, &hi);
-      values.push_back(std::move(v));
-    }
+    for (const auto& v : values) FiniteRange(v, &lo, &hi);
     Axes ax(canvas, {right_x, top + p * h / 2, right_w, h / 2}, {t.front(), t.back(), "time [s]", false, 10, false},
             {lo, hi, series[p].label});
     ax.DrawFrame();
@@ -645,6 +633,51 @@ void ValidateRunData(const RunData& run) {
 
 Image RenderTrajectoryFigure(const RunData& run, const FigureOptions& o) { return RenderWith(&DrawTrajectory, run, o); }
 Image RenderErrorsFigure(const RunData& run, const FigureOptions& o) { return RenderWith(&DrawErrors, run, o); }
+std::size_t PlotStride(std::size_t epochs, int plot_max_epochs) {
+  if (plot_max_epochs <= 0) return 1;
+  const auto max_epochs = static_cast<std::size_t>(plot_max_epochs);
+  return std::max<std::size_t>(1, (epochs + max_epochs - 1) / max_epochs);
+}
+
+void DecimateRun(RunData* run, std::size_t stride) {
+  if (stride <= 1) return;
+  auto keep = [stride](auto& v) {
+    std::size_t j = 0;
+    for (std::size_t k = 0; k < v.size(); k += stride) v[j++] = v[k];
+    v.resize(j);
+  };
+  keep(run->truth);
+  keep(run->gnss);
+  keep(run->gnss_errors);
+  for (auto& e : run->estimates) keep(e);
+}
+
+AngleSeriesDeg AngleSeriesForPlot(const RunData& run, bool heading) {
+  // Truth unwrapped along time, each estimate within +-180 deg of its truth: a heading near
+  // +-180 deg must not span the whole circle (which hides the noise).
+  const std::size_t n = run.truth.size();
+  std::vector<double> truth_rad(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = heading ? run.truth[k].heading_rad : run.truth[k].articulation_rad;
+    truth_rad[k] = k == 0 ? WrapToPi(a) : truth_rad[k - 1] + WrapToPi(a - truth_rad[k - 1]);
+  }
+  AngleSeriesDeg out;
+  out.truth_deg.resize(n);
+  for (std::size_t k = 0; k < n; ++k) out.truth_deg[k] = RadToDeg(truth_rad[k]);
+  for (std::size_t m = 0; m < run.estimates.size(); ++m) {
+    std::vector<double> v(n, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < n && k < run.estimates[m].size(); ++k) {
+      const StateEstimate& e = run.estimates[m][k];
+      if (heading ? e.heading_valid : e.articulation_valid) {
+        const double a = heading ? e.heading_rad : e.articulation_rad;
+        v[k] = RadToDeg(truth_rad[k] + WrapToPi(a - truth_rad[k]));
+      }
+    }
+    out.estimates_deg.push_back(std::move(v));
+  }
+  return out;
+}
+
 Image RenderStaticFigure(const RunData& run, const FigureOptions& o) { return RenderWith(&DrawStatic, run, o); }
 Image RenderStatusFigure(const RunData& run, const FigureOptions& o) { return RenderWith(&DrawStatus, run, o); }
 Image RenderCdfFigure(const RunData& run, const FigureOptions& o) { return RenderWith(&DrawCdf, run, o); }

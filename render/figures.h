@@ -26,6 +26,8 @@
 // RunError if a file cannot be written.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,7 +48,11 @@ struct FigureOptions {
   // Instants of the 3-D views; empty: start, largest |articulation|, and the end of the run.
   std::vector<double> scene_times_sec;
   int scene_supersample = 2;         // GL renders at this multiple and is box-filtered down
-  double joint_height_m = 0.87;      // control point (hinge) above the ground, for the terrain
+  // Not scenario keys (the bench fills them from the truck and terrain options): the hinge height
+  // above the ground (where the wheels sit in the section frames) and the terrain height
+  // z(E, N). Without a terrain function the 3-D scene interpolates the ground under the hinge.
+  double joint_height_m = 0.87;
+  std::function<double(double e_m, double n_m)> terrain_height_m;
 
   template <class V>
   void VisitFields(V& v) {
@@ -59,7 +65,6 @@ struct FigureOptions {
     v("max_outlines", max_outlines, Field("-", "at most this many truck outlines").Min(0));
     v("scene_times_sec", scene_times_sec, Field("s", "instants of the 3-D views (empty: automatic)"));
     v("scene_supersample", scene_supersample, Field("-", "GL supersampling factor").Range(1, 4));
-    v("joint_height_m", joint_height_m, Field("m", "hinge height above ground").NonNegative());
   }
   bool IsValid(std::string* why) const;
 };
@@ -68,6 +73,33 @@ struct FigureOptions {
 // long as truth, methods/estimates counts differing, an estimate series of the wrong length or
 // with times that do not match truth, non-increasing truth times.
 void ValidateRunData(const RunData& run);
+
+// Heading (or articulation) series of the static figure, degrees: truth unwrapped along time and
+// each estimate within +-180 deg of its truth (NaN where not valid), so the axis spans the
+// variation, not the circle.
+struct AngleSeriesDeg {
+  std::vector<double> truth_deg;
+  std::vector<std::vector<double>> estimates_deg;  // [method][epoch]
+};
+AngleSeriesDeg AngleSeriesForPlot(const RunData& run, bool heading);
+
+// Every k-th epoch a run keeps for its figures so at most plot_max_epochs are drawn (0 = all):
+// `run` decimates while it runs and `plot` the same way after reading the CSVs.
+std::size_t PlotStride(std::size_t epochs, int plot_max_epochs);
+// Keeps epochs 0, stride, 2 stride, ... of every series of `run`.
+void DecimateRun(RunData* run, std::size_t stride);
+
+// The ground the 3-D scene draws: heights z[j * nx + i] at (e0 + i step, n0 + j step).
+struct SceneGround {
+  double e0 = 0, n0 = 0, step = 1;
+  int nx = 0, ny = 0;
+  std::vector<double> z;
+  double At(int i, int j) const { return z[static_cast<std::size_t>(j) * nx + i]; }
+};
+SceneGround BuildSceneGround(const RunData& run, const FigureOptions& options);
+// Epochs of the 3-D views: the given scene_times_sec, else four distinct ones (start, both extreme
+// articulations, middle; quarter points where these coincide).
+std::vector<std::size_t> SceneViewEpochs(const RunData& run, const FigureOptions& options);
 
 Image RenderTrajectoryFigure(const RunData& run, const FigureOptions& options);
 Image RenderErrorsFigure(const RunData& run, const FigureOptions& options);

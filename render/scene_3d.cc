@@ -91,20 +91,17 @@ void LoadPose(const Eigen::Matrix3d& R_W, const Vector3d& p_W) {
   glMultMatrixd(M.data());
 }
 
-// Ground height field from the truth track: inverse-distance weighting of ground points under the
-// hinge, on a regular grid covering the track with a margin.
-struct Terrain {
-  double e0 = 0, n0 = 0, step = 1;
-  int nx = 0, ny = 0;
-  std::vector<double> z;
-  double At(int i, int j) const { return z[static_cast<std::size_t>(j) * nx + i]; }
-};
+using Terrain = SceneGround;
 
-Terrain BuildTerrain(const RunData& run, double joint_height_m) {
+}  // namespace
+
+// On a regular grid covering the track with a margin: the terrain model where the bench gives
+// it, else inverse-distance weighting of ground points under the hinge.
+SceneGround BuildSceneGround(const RunData& run, const FigureOptions& o) {
   std::vector<Vector3d> ground;
   const std::size_t stride = std::max<std::size_t>(1, run.truth.size() / 500);
   for (std::size_t k = 0; k < run.truth.size(); k += stride) {
-    ground.push_back(run.truth[k].p_WC_W - Vector3d(0, 0, joint_height_m));
+    ground.push_back(run.truth[k].p_WC_W - Vector3d(0, 0, o.joint_height_m));
   }
   double e_lo = 1e300, e_hi = -1e300, n_lo = 1e300, n_hi = -1e300;
   for (const auto& g : ground) {
@@ -115,13 +112,18 @@ Terrain BuildTerrain(const RunData& run, double joint_height_m) {
   Terrain t;
   t.e0 = e_lo - margin;
   t.n0 = n_lo - margin;
-  t.step = std::max({2.0, (e_hi - e_lo + 2 * margin) / 90.0, (n_hi - n_lo + 2 * margin) / 90.0});
+  const double cells = o.terrain_height_m ? 200.0 : 90.0;
+  t.step = std::max({o.terrain_height_m ? 0.5 : 2.0, (e_hi - e_lo + 2 * margin) / cells, (n_hi - n_lo + 2 * margin) / cells});
   t.nx = static_cast<int>(std::ceil((e_hi - e_lo + 2 * margin) / t.step)) + 1;
   t.ny = static_cast<int>(std::ceil((n_hi - n_lo + 2 * margin) / t.step)) + 1;
   t.z.resize(static_cast<std::size_t>(t.nx) * t.ny);
   for (int j = 0; j < t.ny; ++j) {
     for (int i = 0; i < t.nx; ++i) {
       const double e = t.e0 + i * t.step, n = t.n0 + j * t.step;
+      if (o.terrain_height_m) {  // the terrain model itself (a crossfall is not under the hinge track)
+        t.z[static_cast<std::size_t>(j) * t.nx + i] = o.terrain_height_m(e, n);
+        continue;
+      }
       double wsum = 0, zsum = 0;
       for (const auto& g : ground) {
         const double d2 = (g.x() - e) * (g.x() - e) + (g.y() - n) * (g.y() - n);
@@ -134,6 +136,8 @@ Terrain BuildTerrain(const RunData& run, double joint_height_m) {
   }
   return t;
 }
+
+namespace {
 
 void DrawTerrain(const Terrain& t) {
   const Colour a = FromRgb(196, 178, 140), b = FromRgb(184, 166, 128);
@@ -242,7 +246,9 @@ Image Downsample(const Image& big, int factor) {
   return out;
 }
 
-std::vector<std::size_t> SceneEpochs(const RunData& run, const FigureOptions& o) {
+}  // namespace
+
+std::vector<std::size_t> SceneViewEpochs(const RunData& run, const FigureOptions& o) {
   std::vector<std::size_t> idx;
   auto nearest = [&](double t) {
     auto it = std::lower_bound(run.truth.begin(), run.truth.end(), t,
@@ -264,20 +270,23 @@ std::vector<std::size_t> SceneEpochs(const RunData& run, const FigureOptions& o)
   for (std::size_t k = 0; k < run.truth.size(); ++k) {
     if (run.truth[k].articulation_rad < run.truth[k_min].articulation_rad) k_min = k;
   }
-  // Start, both extreme articulations, and the middle of the run.
-  idx = {0, k_max, k_min, run.truth.size() / 2};
+  // Start, both extreme articulations, and the middle of the run; where these coincide (a circle
+  // has one articulation) quarter points fill in, so the 2 x 2 grid has no empty panel.
+  const std::size_t n = run.truth.size();
+  auto add = [&](std::size_t k) {
+    if (idx.size() < 4 && std::find(idx.begin(), idx.end(), k) == idx.end()) idx.push_back(k);
+  };
+  for (std::size_t k : {std::size_t{0}, k_max, k_min, n / 2, n - 1, n / 4, (3 * n) / 4}) add(k);
+  for (std::size_t k = 0; k < n && idx.size() < 4; ++k) add(k);
   std::sort(idx.begin(), idx.end());
-  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
   return idx;
 }
-
-}  // namespace
 
 Image RenderSceneFigure(const RunData& run, const FigureOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("figure options: " + why);
   ValidateRunData(run);
-  const std::vector<std::size_t> epochs = SceneEpochs(run, o);
+  const std::vector<std::size_t> epochs = SceneViewEpochs(run, o);
   Canvas canvas(o.width_px, o.height_px);
   canvas.set_font_px(o.font_px);
   canvas.set_draw_text(o.draw_text);
@@ -286,7 +295,8 @@ Image RenderSceneFigure(const RunData& run, const FigureOptions& o) {
                   (run.name.empty() ? std::string() : "  —  " + run.name),
               0.9 * f, 0.6 * f, HAlign::kLeft, VAlign::kTop, 1.25, true);
   const int count = static_cast<int>(epochs.size());
-  const int cols = count <= 1 ? 1 : 2, rows_n = (count + cols - 1) / cols;
+  // One row up to three views, else two rows: never a whole empty panel below three.
+  const int cols = count <= 3 ? std::max(count, 1) : (count + 1) / 2, rows_n = (count + cols - 1) / cols;
   const double top = 2.6 * f, caption_h = 2.0 * f;
   const int view_w = static_cast<int>((o.width_px - (cols + 1) * 0.5 * f) / cols);
   const int view_h = static_cast<int>((o.height_px - top) / rows_n - caption_h - 0.5 * f);
@@ -294,7 +304,7 @@ Image RenderSceneFigure(const RunData& run, const FigureOptions& o) {
   const int ss = o.scene_supersample;
   std::unique_ptr<GlContext> gl = GlContext::Create(view_w * ss, view_h * ss);
   gl->MakeCurrent();
-  const Terrain terrain = BuildTerrain(run, o.joint_height_m);
+  const Terrain terrain = BuildSceneGround(run, o);
   // The static geometry goes into a display list once and is replayed per view.
   const GLuint world = glGenLists(1);
   glNewList(world, GL_COMPILE);

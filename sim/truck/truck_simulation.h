@@ -13,7 +13,7 @@
 // split equally over the six wheels (differentials) and applied as force T / r at each contact,
 // each wheel limited to the traction mu N it has. A route follower (pure pursuit on the front
 // axle centre, inverted through the articulated kinematics of route.h) and a PI speed
-// controller drive it.
+// controller with a grade feed-forward from the sections' pitch drive it.
 //
 // Before t = 0 the truck settles on the route start (front axle centre on the first path point,
 // aligned with the path, brakes on) so truth has no start-up transient.
@@ -21,10 +21,11 @@
 // Usage:
 //   adt::sim::TruckSimulation sim(truck_options, terrain_options, route_options);
 //   for (int k = 0; k <= 1200; ++k) {
-//     sim.AdvanceTo(k * 0.05);            // whole physics steps up to t
-//     adt::TruthSample truth = sim.Truth();
+//     sim.AdvanceTo(k / 3.0);             // physics steps up to exactly t
+//     adt::TruthSample truth = sim.Truth();  // truth.t_sec == k / 3.0
 //   }
-// Choose physics.step_sec to divide the sampling interval so truth falls on the epoch times.
+// Sample times off the physics grid cost one shorter step each (the grid k * step_sec is kept);
+// times on it take exactly the whole steps.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,15 +47,17 @@ class TruckSimulation {
   TruckSimulation(const TruckSimulation&) = delete;
   TruckSimulation& operator=(const TruckSimulation&) = delete;
 
-  // Runs whole physics steps until the next step would pass t_sec (never goes back). Throws
-  // adt::RunError on a blow-up (non-finite state, runaway speed, a flipped section), naming the
-  // time and the quantity.
+  // Steps the physics to exactly t_sec (never goes back): whole steps on the grid, then one
+  // shorter step if t_sec is off it. Throws adt::RunError on a blow-up (non-finite state, runaway
+  // speed, a flipped section), naming the time and the quantity, and when the truck cannot hold
+  // the commanded speed (a stall or a slide beyond drive.stall_detect_sec, rolling backwards with
+  // drive applied), naming the time and the grade.
   void AdvanceTo(double t_sec);
 
   // Truth at the current physics time (no side effects).
   TruthSample Truth() const;
   double time_sec() const;
-  std::uint64_t physics_steps() const;  // steps since t = 0 (settling excluded)
+  std::uint64_t physics_steps() const;  // steps since t = 0, short ones included (settling excluded)
   // The front axle centre's reference path (E, N), densely sampled.
   std::vector<Eigen::Vector2d> ReferencePath() const;
 

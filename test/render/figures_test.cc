@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <string>
+#include <vector>
 #include <filesystem>
 
+#include "core/angles.h"
 #include "core/error.h"
 #include "render/synthetic_run.h"
 
@@ -157,6 +162,73 @@ TEST(RenderAllFigures, WritesStableNamesAtomically) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(AngleSeriesForPlot, HeadingNearTheWrapStaysNearTruth) {
+  // Parked at heading 180 deg: truth and estimates flip between +180 and -180 deg. The plotted
+  // series must span the noise (about +-0.5 deg), not the circle.
+  SyntheticRunOptions o;
+  o.duration_sec = 60.0;
+  o.rate_hz = 5.0;
+  o.is_static = true;
+  RunData run = MakeSyntheticRun(o);
+  const double kPi = 3.14159265358979323846;
+  for (std::size_t k = 0; k < run.truth.size(); ++k) {
+    const double wobble = (k % 2 == 0 ? 1.0 : -1.0) * 1e-3;  // crosses +-180 deg every epoch
+    run.truth[k].heading_rad = WrapToPi(kPi + wobble);
+    for (auto& series : run.estimates) {
+      series[k].heading_rad = WrapToPi(kPi - wobble + 0.004 * std::sin(0.3 * static_cast<double>(k)));
+    }
+  }
+  const AngleSeriesDeg a = AngleSeriesForPlot(run, true);
+  double lo = 1e9, hi = -1e9;
+  auto span = [&](const std::vector<double>& v) {
+    for (double x : v) {
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+  };
+  span(a.truth_deg);
+  for (const auto& v : a.estimates_deg) span(v);
+  EXPECT_LT(hi - lo, 1.0) << lo << " .. " << hi;
+  EXPECT_NEAR(std::abs(a.truth_deg.front()), 180.0, 0.1);
+  // Invalid estimates stay NaN.
+  run.estimates[0][3].heading_valid = false;
+  EXPECT_TRUE(std::isnan(AngleSeriesForPlot(run, true).estimates_deg[0][3]));
+}
+
+TEST(PlotStride, KeepsAtMostTheMaximumAndEveryEpochWhenUnlimited) {
+  EXPECT_EQ(PlotStride(12001, 0), 1u);
+  EXPECT_EQ(PlotStride(100, 200), 1u);
+  EXPECT_EQ(PlotStride(12001, 5000), 3u);  // 4001 kept
+  EXPECT_LE((12001 + PlotStride(12001, 5000) - 1) / PlotStride(12001, 5000), 5000u);
+  RunData run = SmallRun();  // 301 epochs
+  const std::size_t n = run.truth.size();
+  DecimateRun(&run, 4);
+  const std::size_t kept = (n + 3) / 4;
+  EXPECT_EQ(run.truth.size(), kept);
+  EXPECT_EQ(run.gnss.size(), kept);
+  EXPECT_EQ(run.gnss_errors.size(), kept);
+  for (const auto& e : run.estimates) EXPECT_EQ(e.size(), kept);
+  EXPECT_DOUBLE_EQ(run.truth[1].t_sec, 4 * 0.2);
+  EXPECT_NO_THROW(ValidateRunData(run));
+}
+
+struct FigureKeys {
+  std::vector<std::string> names;
+  template <class T>
+  void operator()(std::string_view key, T&, const FieldInfo&) {
+    names.emplace_back(key);
+  }
+};
+
+TEST(FigureOptions, EveryKeyIsHonouredNoneSilentlyOverwritten) {
+  // The hinge height is the truck's (the bench sets it from truck.geometry); a figure key of that
+  // name was accepted and then overwritten, so it must not be a key at all.
+  FigureKeys keys;
+  FigureOptions o;
+  o.VisitFields(keys);
+  EXPECT_EQ(std::find(keys.names.begin(), keys.names.end(), "joint_height_m"), keys.names.end());
+  EXPECT_NE(std::find(keys.names.begin(), keys.names.end(), "scene_times_sec"), keys.names.end());
 }
 
 }  // namespace
