@@ -75,7 +75,9 @@ struct TruckSimulation::Impl {
   dJointID joint = nullptr;  // hinge, or universal when oscillation is enabled
   std::array<Wheel, kNumWheels> wheels;
   Eigen::Vector3d p_Jcm_local[2];  // body COM relative to J in the section frame
-  double section_mass_kg[2] = {0.0, 0.0};
+  // Ground contacts (on the terrain) of the front axle and the rear bogie from the last step.
+  Eigen::Vector3d contact_front_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d contact_rear_W = Eigen::Vector3d::Zero();
   double total_mass_kg = 0.0;
   double nominal_wheel_load_n = 0.0;  // mean static load of one wheel
 
@@ -129,8 +131,6 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
     dMassTranslate(&mass_rear, -rear_com.x(), -rear_com.y(), -rear_com.z());
   }
   p_Jcm_local[kRear] = rear_com;
-  section_mass_kg[kFront] = mass_front.mass;
-  section_mass_kg[kRear] = mass_rear.mass;
   total_mass_kg = mass_front.mass + mass_rear.mass;
   nominal_wheel_load_n = total_mass_kg * opt.physics.gravity_mps2 / kNumWheels;
 
@@ -340,10 +340,12 @@ void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, d
     brake_saturated_sec = 0.0;
     return;
   }
-  // Mass-weighted sine of the pitch (nose up > 0): gravity pulls back with m g sin(pitch).
-  const double sin_pitch = (section_mass_kg[kFront] * BodyRotation(body[kFront])(2, 0) +
-                            section_mass_kg[kRear] * BodyRotation(body[kRear])(2, 0)) /
-                           total_mass_kg;
+  // The truck's pitch over its wheelbase (nose up > 0): the chord from the bogie's ground
+  // contacts to the front axle's, on the terrain. The sections' own frames would add the tyres'
+  // static deflection (~0.2 deg nose down), which no grade is.
+  const Eigen::Vector3d chord = contact_front_W - contact_rear_W;
+  const double chord_m = chord.norm();
+  const double sin_pitch = chord_m > 1e-6 ? chord.z() / chord_m : 0.0;
   const double cos_pitch = std::sqrt(std::max(0.0, 1.0 - sin_pitch * sin_pitch));
   const double normal_n = total_mass_kg * g * cos_pitch;
   const double error = speed_cmd - speed;
@@ -365,7 +367,10 @@ void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, d
     brake_coefficient = 0.0;
   } else {
     drive_force_n = 0.0;
-    brake_coefficient = std::min(-force / normal_n, max_brake_coefficient);
+    const double fraction =
+        max_brake_coefficient > 0.0 ? std::min(1.0, -force / (max_brake_coefficient * total_mass_kg * g * cos_pitch))
+                                    : 0.0;
+    brake_coefficient = fraction * max_brake_coefficient;
   }
 
   // Outcomes physics forbids: name the time and the terrain's grade along the heading under the
@@ -414,6 +419,7 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
   std::array<Eigen::Vector3d, kNumWheels> drive_at;   // contact point
   std::array<Eigen::Vector3d, kNumWheels> drive_dir;  // rolling direction
   std::array<double, kNumWheels> traction{};          // mu N from the last step, 0 = no contact
+  std::array<Eigen::Vector3d, kNumWheels> ground_W;   // terrain under each wheel
   const double r = opt.geometry.wheel_radius_m;
   const double soft_erp = h * t.vertical_stiffness_n_per_m / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
   const double soft_cfm = 1.0 / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
@@ -428,7 +434,9 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     // Lowest point of the wheel disc towards the ground.
     const Eigen::Vector3d down = -(n - n.dot(axle) * axle).normalized();
     const Eigen::Vector3d p = c + r * down;
-    const double depth = (TerrainHeight(terrain, p.x(), p.y()) - p.z()) * n.z();
+    const double ground_z = TerrainHeight(terrain, p.x(), p.y());
+    const double depth = (ground_z - p.z()) * n.z();
+    ground_W[static_cast<std::size_t>(&wheel - wheels.data())] = Eigen::Vector3d(p.x(), p.y(), ground_z);
     wheel.normal_force_n = wheel.in_contact ? ToEigen(wheel.feedback.f1).dot(n) : 0.0;
     wheel.in_contact = depth > 0.0;
     const int w = static_cast<int>(&wheel - wheels.data());
@@ -468,6 +476,9 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     drive_at[w] = p;
     drive_dir[w] = fdir1;
   }
+
+  contact_front_W = 0.5 * (ground_W[0] + ground_W[1]);
+  contact_rear_W = 0.25 * (ground_W[2] + ground_W[3] + ground_W[4] + ground_W[5]);
 
   // Drive: equal shares over the wheels in contact; a share beyond a wheel's traction goes to the
   // others (differential locks), so only the total grip limits the drive.
