@@ -75,9 +75,9 @@ struct TruckSimulation::Impl {
   dJointID joint = nullptr;  // hinge, or universal when oscillation is enabled
   std::array<Wheel, kNumWheels> wheels;
   Eigen::Vector3d p_Jcm_local[2];  // body COM relative to J in the section frame
-  // Ground contacts (on the terrain) of the front axle and the rear bogie from the last step.
-  Eigen::Vector3d contact_front_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d contact_rear_W = Eigen::Vector3d::Zero();
+  // Sine of the grade under the wheels along their rolling direction, weighted by the wheel
+  // loads of the last step (0 before the first contact).
+  double load_weighted_sin_grade = 0.0;
   double total_mass_kg = 0.0;
   double nominal_wheel_load_n = 0.0;  // mean static load of one wheel
 
@@ -112,6 +112,10 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   dWorldID w = world.get();
   dWorldSetGravity(w, 0, 0, -opt.physics.gravity_mps2);
   dWorldSetQuickStepNumIterations(w, opt.physics.quick_step_iterations);
+  // The hinge's drift correction (stops and joint rows; contacts set their own ERP): ODE's 0.2
+  // left the two sections' joints 2e-5 m apart on a circle at the articulation limit, 0.8 keeps
+  // that at 5e-6 m.
+  dWorldSetERP(w, 0.8);
   dWorldSetAutoDisableFlag(w, 0);
 
   // Masses: boxes about each section's COM; the payload is merged into the rear body.
@@ -340,12 +344,11 @@ void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, d
     brake_saturated_sec = 0.0;
     return;
   }
-  // The truck's pitch over its wheelbase (nose up > 0): the chord from the bogie's ground
-  // contacts to the front axle's, on the terrain. The sections' own frames would add the tyres'
-  // static deflection (~0.2 deg nose down), which no grade is.
-  const Eigen::Vector3d chord = contact_front_W - contact_rear_W;
-  const double chord_m = chord.norm();
-  const double sin_pitch = chord_m > 1e-6 ? chord.z() / chord_m : 0.0;
+  // The grade the truck stands on (uphill > 0): the rise of each wheel's rolling direction on the
+  // terrain, weighted by the wheel's load, so that m g sin is the gravity the drive must carry
+  // even where the wheels stand on different grades (a heightfield). The sections' own frames
+  // would add the tyres' static deflection (~0.2 deg nose down), which no grade is.
+  const double sin_pitch = load_weighted_sin_grade;
   const double cos_pitch = std::sqrt(std::max(0.0, 1.0 - sin_pitch * sin_pitch));
   const double normal_n = total_mass_kg * g * cos_pitch;
   const double error = speed_cmd - speed;
@@ -419,7 +422,6 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
   std::array<Eigen::Vector3d, kNumWheels> drive_at;   // contact point
   std::array<Eigen::Vector3d, kNumWheels> drive_dir;  // rolling direction
   std::array<double, kNumWheels> traction{};          // mu N from the last step, 0 = no contact
-  std::array<Eigen::Vector3d, kNumWheels> ground_W;   // terrain under each wheel
   const double r = opt.geometry.wheel_radius_m;
   const double soft_erp = h * t.vertical_stiffness_n_per_m / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
   const double soft_cfm = 1.0 / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
@@ -434,9 +436,7 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     // Lowest point of the wheel disc towards the ground.
     const Eigen::Vector3d down = -(n - n.dot(axle) * axle).normalized();
     const Eigen::Vector3d p = c + r * down;
-    const double ground_z = TerrainHeight(terrain, p.x(), p.y());
-    const double depth = (ground_z - p.z()) * n.z();
-    ground_W[static_cast<std::size_t>(&wheel - wheels.data())] = Eigen::Vector3d(p.x(), p.y(), ground_z);
+    const double depth = (TerrainHeight(terrain, p.x(), p.y()) - p.z()) * n.z();
     wheel.normal_force_n = wheel.in_contact ? ToEigen(wheel.feedback.f1).dot(n) : 0.0;
     wheel.in_contact = depth > 0.0;
     const int w = static_cast<int>(&wheel - wheels.data());
@@ -477,8 +477,14 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     drive_dir[w] = fdir1;
   }
 
-  contact_front_W = 0.5 * (ground_W[0] + ground_W[1]);
-  contact_rear_W = 0.25 * (ground_W[2] + ground_W[3] + ground_W[4] + ground_W[5]);
+  double load_sum = 0.0, weighted_sin = 0.0;
+  for (int w = 0; w < kNumWheels; ++w) {
+    if (!wheels[w].in_contact) continue;
+    const double load = std::max(wheels[w].normal_force_n, 0.0);
+    load_sum += load;
+    weighted_sin += load * drive_dir[w].z();
+  }
+  load_weighted_sin_grade = load_sum > 0.0 ? weighted_sin / load_sum : 0.0;
 
   // Drive: equal shares over the wheels in contact; a share beyond a wheel's traction goes to the
   // others (differential locks), so only the total grip limits the drive.
