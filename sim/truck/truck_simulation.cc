@@ -205,6 +205,17 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   const auto settle_steps = static_cast<std::uint64_t>(std::llround(opt.physics.settle_sec / opt.physics.step_sec));
   settling = true;
   for (std::uint64_t i = 0; i < settle_steps; ++i) Step(opt.physics.step_sec);
+  // A truck twisted on rough ground takes longer: settle on (at most 10 s more) until both
+  // sections are still, so the parked truth does not creep after t = 0.
+  auto moving = [&] {
+    for (int s = 0; s < 2; ++s) {
+      const double v = ToEigen(dBodyGetLinearVel(body[s])).norm() + 3.0 * ToEigen(dBodyGetAngularVel(body[s])).norm();
+      if (v > 1e-3) return true;
+    }
+    return false;
+  };
+  const auto max_extra = static_cast<std::uint64_t>(std::llround(10.0 / opt.physics.step_sec));
+  for (std::uint64_t i = 0; i < max_extra && moving(); ++i) Step(opt.physics.step_sec);
   for (int s = 0; s < 2; ++s) {
     dBodySetLinearVel(body[s], 0, 0, 0);
     dBodySetAngularVel(body[s], 0, 0, 0);
@@ -237,7 +248,9 @@ void TruckSimulation::Impl::UpdateControls(double h_sec) {
   const double limit_rad = DegToRad(opt.articulation.limit_deg);
 
   double speed_cmd = 0.0;
-  if (settling) {
+  if (settling || (!manual && route.kind == RouteKind::kStatic)) {
+    // Parked: the hinge is held straight (steering towards the static route's stub would swing
+    // the sections of a truck twisted on rough ground).
     articulation_cmd_rad = 0.0;
   } else if (manual) {
     speed_cmd = manual_speed_mps;
