@@ -106,8 +106,8 @@ struct DriveOptions {
   // wheel's share beyond its traction (mu N) passes to the wheels with grip to spare (what the
   // differential locks of an ADT do), so the total is limited by torque and by the grip of all
   // six wheels together. The speed controller is a PI on acceleration plus a feed-forward of the
-  // grade and rolling resistance from the sections' own pitch; braking is friction along the
-  // rolling direction (service brake and retarder lumped), limited by the tyre's grip.
+  // grade (under the wheels, weighted by their loads) and rolling resistance; braking is friction
+  // along the rolling direction (service brake and retarder lumped), limited by the tyre's grip.
   double max_drive_torque_nm = 150000.0;   // total at the wheels
   double brake_friction_coefficient = 0.6; // extra friction along the rolling direction at full brake
   double speed_kp_per_sec = 1.0;           // speed PI: commanded acceleration per m/s of error

@@ -341,7 +341,7 @@ void TruckSimulation::Impl::UpdateControls(double h_sec) {
 }
 
 // Speed: a PI on acceleration plus a feed-forward of what the grade and rolling resistance take,
-// from the sections' own pitch, so the integral only trims model errors. The force demand is
+// from the grade the truck's wheels stand on, so the integral only trims model errors. The force demand is
 // limited by the drive torque and the grip of all wheels (drive) or the brake friction capped at
 // the grip (brakes); the integral stops while a limit holds it (anti-windup). Standing still with
 // a zero command parks the truck. A limit that keeps the speed off the command for
@@ -391,12 +391,11 @@ void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, d
 
   // Outcomes physics forbids: name the time and the terrain's grade along the heading under the
   // joint (what the scenario set; the sections' pitch adds the tyres' deflection).
-  const Eigen::Vector3d p_J = JointPosition(kFront);
-  const Eigen::Vector3d n_J = TerrainNormal(terrain, p_J.x(), p_J.y());
-  const Eigen::Matrix3d R_f = BodyRotation(body[kFront]);
-  const Eigen::Vector2d u = R_f.col(0).head<2>().normalized();
-  const double grade_pct = -100.0 * (n_J.x() * u.x() + n_J.y() * u.y()) / n_J.z();
   auto fail = [&](const std::string& what) {
+    const Eigen::Vector3d p_J = JointPosition(kFront);
+    const Eigen::Vector3d n_J = TerrainNormal(terrain, p_J.x(), p_J.y());
+    const Eigen::Vector2d u = BodyRotation(body[kFront]).col(0).head<2>().normalized();
+    const double grade_pct = -100.0 * (n_J.x() * u.x() + n_J.y() * u.y()) / n_J.z();
     std::ostringstream os;
     os << "truck cannot hold the commanded " << speed_cmd << " m/s at t = " << time_sec << " s on a "
        << (grade_pct >= 0 ? "+" : "") << grade_pct << " % grade: " << what;

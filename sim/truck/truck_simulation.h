@@ -13,7 +13,7 @@
 // split equally over the six wheels (differentials) and applied as force T / r at each contact,
 // each wheel limited to the traction mu N it has. A route follower (pure pursuit on the front
 // axle centre, inverted through the articulated kinematics of route.h) and a PI speed
-// controller with a grade feed-forward from the sections' pitch drive it.
+// controller with a feed-forward of the grade under the wheels drive it.
 //
 // Before t = 0 the truck settles on the route start (front axle centre on the first path point,
 // aligned with the path, brakes on) so truth has no start-up transient.
