@@ -82,6 +82,35 @@ std::string_view ToString(FactorVerdict verdict) {
   return "absent";
 }
 
+std::string_view ToString(FactorReason reason) {
+  switch (reason) {
+    case FactorReason::kNone: return "none";
+    case FactorReason::kCaller: return "caller";
+    case FactorReason::kBadData: return "bad_data";
+    case FactorReason::kLength: return "length";
+    case FactorReason::kLoopClosure: return "loop_closure";
+    case FactorReason::kHinge: return "hinge";
+    case FactorReason::kTemporal: return "temporal";
+    case FactorReason::kGate: return "gate";
+    case FactorReason::kSigmaFloor: return "sigma_floor";
+    case FactorReason::kKernel: return "kernel";
+    case FactorReason::kHypothesis: return "hypothesis";
+    case FactorReason::kBaseAge: return "base_age";
+  }
+  return "none";
+}
+
+bool ParseFactorReason(std::string_view text, FactorReason* reason) {
+  for (int k = 0; k < kNumFactorReasons; ++k) {
+    const auto candidate = static_cast<FactorReason>(k);
+    if (text == ToString(candidate)) {
+      *reason = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string_view ToString(SolveTermination termination) {
   switch (termination) {
     case SolveTermination::kConverged: return "converged";

@@ -138,6 +138,27 @@ enum class FactorVerdict : std::uint8_t {
 };
 std::string_view ToString(FactorVerdict verdict);
 
+// Why the estimator excluded, down-weighted or altered one factor at one epoch. Written as words
+// in estimates.csv (`*_reason`) and counted per reason in metrics.json.
+enum class FactorReason : std::uint8_t {
+  kNone = 0,
+  kCaller = 1,       // excluded by the caller (a mask passed to the estimator)
+  kBadData = 2,      // non-finite value, or a covariance that is not one (refused)
+  kLength = 3,       // baseline-length check
+  kLoopClosure = 4,  // triangle-closure check
+  kHinge = 5,        // hinge-radius check
+  kTemporal = 6,     // jump against the last accepted value
+  kGate = 7,         // chi-square gate after a solve
+  kSigmaFloor = 8,   // used, with its reported sd raised to the floor (e.g. printed 0.0000)
+  kKernel = 9,       // used, down-weighted by the robust kernel
+  kHypothesis = 10,  // excluded by the fault-hypothesis search
+  kBaseAge = 11,     // excluded: fix against an old base epoch (stale base) the search blamed
+};
+inline constexpr int kNumFactorReasons = 12;
+std::string_view ToString(FactorReason reason);
+// Parses the names ToString gives; false on anything else.
+bool ParseFactorReason(std::string_view text, FactorReason* reason);
+
 enum class SolveTermination : std::uint8_t { kConverged = 0, kMaxIterations = 1, kFailed = 2, kNotRun = 3 };
 std::string_view ToString(SolveTermination termination);
 
@@ -170,6 +191,15 @@ struct StateEstimate {
   std::array<FactorVerdict, kNumPairs> moving_base_verdict{};
   std::array<FactorVerdict, 2> length_verdict{};  // pairs 1-2 and 3-4
   std::array<FactorVerdict, kNumAntennas> rtk_verdict{};
+  // Why each factor was excluded, down-weighted or altered (FactorReason below; kNone if used
+  // as reported), same slots as the verdicts.
+  std::array<FactorReason, kNumAntennas> clas_reason{};
+  std::array<FactorReason, kNumPairs> moving_base_reason{};
+  std::array<FactorReason, 2> length_reason{};
+  std::array<FactorReason, kNumAntennas> rtk_reason{};
+  // The method could not keep a consistent set of baselines: the angles come from its
+  // CLAS-only fallback (valid wherever clas_only is).
+  bool degraded = false;
 };
 
 }  // namespace adt

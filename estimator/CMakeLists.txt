@@ -1,7 +1,7 @@
 # estimator: the paper's per-epoch factor graph. Links core and Ceres only, so it cannot see
 # truth (sim/). The synthetic-epoch helper is a separate library for tests and the benchmark.
 adt_add_library(estimator
-  SOURCES estimator_options.cc robust_kernel.cc factors.cc epoch_problem.cc consistency.cc epoch_estimator.cc
+  SOURCES estimator_options.cc robust_kernel.cc factors.cc epoch_problem.cc consistency.cc covariance.cc fault_search.cc epoch_estimator.cc
   PUBLIC_DEPS adt::core Ceres::ceres)
 
 adt_add_library(estimator_synthetic

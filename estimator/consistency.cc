@@ -47,18 +47,50 @@ double ChiSquareUpperQuantile(int dof, double false_alarm) {
   return 0.5 * (lo + hi);
 }
 
-std::string_view ToString(RejectReason reason) {
-  switch (reason) {
-    case RejectReason::kNone: return "none";
-    case RejectReason::kCaller: return "caller";
-    case RejectReason::kBadData: return "bad_data";
-    case RejectReason::kLength: return "length";
-    case RejectReason::kLoopClosure: return "loop_closure";
-    case RejectReason::kHinge: return "hinge";
-    case RejectReason::kTemporal: return "temporal";
-    case RejectReason::kGate: return "gate";
+double ChiSquareUpperTailAnyDof(int dof, double s) {
+  if (!(s > 0.0)) return 1.0;
+  const double y = 0.5 * s;
+  if (dof % 2 == 0) {  // Q(k/2, y) = e^-y sum_{j < k/2} y^j / j!
+    double term = 1.0, sum = 1.0;
+    for (int j = 1; j < dof / 2; ++j) {
+      term *= y / j;
+      sum += term;
+    }
+    return std::exp(-y) * sum;
   }
-  return "?";
+  // Odd: Q(k/2, y) = erfc(sqrt y) + e^-y sum_{j=1}^{(k-1)/2} y^(j-1/2) / Gamma(j + 1/2).
+  double sum = 0.0;
+  double term = std::sqrt(y) / std::tgamma(1.5);
+  for (int j = 1; j <= (dof - 1) / 2; ++j) {
+    sum += term;
+    term *= y / (j + 0.5);  // Gamma(j + 3/2) = (j + 1/2) Gamma(j + 1/2)
+  }
+  return std::erfc(std::sqrt(y)) + std::exp(-y) * sum;
+}
+
+double ChiSquareUpperQuantileAnyDof(int dof, double false_alarm) {
+  double lo = 0.0, hi = 1.0;
+  while (ChiSquareUpperTailAnyDof(dof, hi) > false_alarm) hi *= 2.0;
+  for (int k = 0; k < 200 && hi - lo > 1e-12 * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (ChiSquareUpperTailAnyDof(dof, mid) > false_alarm ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+ChiSquareTable::ChiSquareTable(double false_alarm) {
+  q[0] = 0.0;
+  for (int d = 1; d <= kMaxDof; ++d) q[d] = ChiSquareUpperQuantileAnyDof(d, false_alarm);
+}
+
+double ChiSquareTable::Quantile(int dof) const {
+  if (dof <= 0) return 0.0;
+  if (dof <= kMaxDof) return q[dof];
+  // Beyond the table: Wilson-Hilferty from the largest entry's normal deviate (conservative).
+  const double k = kMaxDof;
+  const double z = (std::cbrt(q[kMaxDof] / k) - (1.0 - 2.0 / (9.0 * k))) / std::sqrt(2.0 / (9.0 * k));
+  const double c = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - c + z * std::sqrt(c), 3);
 }
 
 BaselineCheck CheckBaselines(const BaselineCandidates& c, const adt::AntennaLayout& layout,

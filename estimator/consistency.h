@@ -33,19 +33,21 @@ namespace adt::est {
 double ChiSquareUpperQuantile(int dof, double false_alarm);
 // P(X > s) for X ~ chi2(dof), dof 1 or 3.
 double ChiSquareUpperTail(int dof, double s);
+// The same for any dof >= 1 (closed-form regularised upper incomplete gamma of half-integer
+// order) and its inverse by bisection (~200 evaluations: tabulate it, ChiSquareTable).
+double ChiSquareUpperTailAnyDof(int dof, double s);
+double ChiSquareUpperQuantileAnyDof(int dof, double false_alarm);
 
-// Why a factor was excluded (beyond the verdict kRejected in StateEstimate).
-enum class RejectReason : std::uint8_t {
-  kNone = 0,
-  kCaller = 1,       // excluded through the FactorMask argument of Solve
-  kBadData = 2,      // non-finite value or unusable covariance
-  kLength = 3,       // check_baseline_length
-  kLoopClosure = 4,  // check_loop_closure
-  kHinge = 5,        // check_hinge_radius
-  kTemporal = 6,     // check_temporal
-  kGate = 7,         // chi2_gate
+// Upper quantiles for dof 0 .. kMaxDof at one false-alarm probability (dof <= 0: 0).
+struct ChiSquareTable {
+  static constexpr int kMaxDof = 64;
+  explicit ChiSquareTable(double false_alarm = 1e-4);
+  double Quantile(int dof) const;
+  std::array<double, kMaxDof + 1> q{};
 };
-std::string_view ToString(RejectReason reason);
+
+// Why a factor was excluded: the one reason list of core/types.h (estimates.csv, metrics.json).
+using RejectReason = adt::FactorReason;
 
 struct BaselineCandidates {
   BaselineCandidates() {

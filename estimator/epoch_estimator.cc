@@ -6,7 +6,9 @@
 #include <limits>
 
 #include "core/angles.h"
+#include "estimator/covariance.h"
 #include "estimator/factors.h"
+#include "estimator/fault_search.h"
 
 namespace adt::est {
 namespace {
@@ -43,7 +45,7 @@ double Azimuth(const Eigen::Vector3d& d, Eigen::Vector3d* grad) {
 
 EpochEstimator::EpochEstimator(const MethodOptions& method, const EstimatorOptions& options,
                                const adt::AntennaLayout& layout)
-    : method_(method), options_(options), layout_(layout) {
+    : method_(method), options_(options), layout_(layout), search_chi2_(method.search_false_alarm) {
   for (int i = 0; i < kNumAntennas; ++i) p_AJ_S_[i] = -layout_.p_JA(i);
   const Eigen::Vector3d d12 = layout_.p_JA(1) - layout_.p_JA(0);
   const Eigen::Vector3d d34 = layout_.p_JA(3) - layout_.p_JA(2);
@@ -62,29 +64,46 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   est->rtk_verdict.fill(FactorVerdict::kAbsent);
   est->moving_base_verdict.fill(FactorVerdict::kAbsent);
   est->length_verdict.fill(FactorVerdict::kAbsent);
+  est->clas_reason.fill(FactorReason::kNone);
+  est->rtk_reason.fill(FactorReason::kNone);
+  est->moving_base_reason.fill(FactorReason::kNone);
+  est->length_reason.fill(FactorReason::kNone);
   const double bound = options_.max_abs_coordinate_m;
 
   std::array<bool, kNumAntennas> absolute{};
   std::array<bool, kNumAntennas> guessed{};
   std::array<Eigen::Vector3d, kNumAntennas> guess{};
-  auto add_absolute = [&](PositionSource which, const std::array<PositionSolution, kNumAntennas>& source,
-                          std::array<FactorVerdict, kNumAntennas>& verdicts, RobustLoss loss, double k) {
-    const auto& masked = which == PositionSource::kClas ? mask.clas : mask.rtk;
+  // Refused (bad data) or excluded by the caller's mask: rejected, with the reason if known here.
+  auto refuse = [&](FactorId id, bool masked) {
+    VerdictOf(est, id) = FactorVerdict::kRejected;
+    if (!masked) ReasonOf(est, id) = FactorReason::kBadData;
+  };
+  auto accept = [&](FactorId id, CovarianceCheck check) {
+    VerdictOf(est, id) = FactorVerdict::kUsed;
+    if (check == CovarianceCheck::kFloored) ReasonOf(est, id) = FactorReason::kSigmaFloor;
+  };
+  auto add_absolute = [&](FactorKind kind, const std::array<PositionSolution, kNumAntennas>& source, RobustLoss loss,
+                          double k) {
     for (int i = 0; i < kNumAntennas; ++i) {
       const PositionSolution& s = source[i];
       if (!Usable(s.status)) continue;
+      const FactorId id{kind, i};
       Eigen::Matrix3d w;
-      if (masked[i] || !FiniteAndBounded(s.p_W, bound) || SqrtInformation(s.cov_W, options_, &w) != CovarianceCheck::kOk) {
-        verdicts[i] = FactorVerdict::kRejected;
+      CovarianceCheck check = CovarianceCheck::kNotFinite;
+      if (mask.Has(id) || !FiniteAndBounded(s.p_W, bound) || !Usable(check = SqrtInformation(s.cov_W, options_, &w))) {
+        refuse(id, mask.Has(id));
         continue;
       }
-      PositionBlock& b = p->position[p->num_position++];
-      b.source = which;
-      b.antenna = i;
-      b.z = s.p_W;
-      b.sqrt_info = w;
-      b.kernel = RobustKernel{loss, k};
-      verdicts[i] = FactorVerdict::kUsed;
+      // Float adds a per-antenna error that swamps the shared part: modelled as not shared.
+      const bool fix = s.status == FixStatus::kFix;
+      const double shared = !fix ? 0.0 : kind == FactorKind::kClas ? ClasSharedFraction() : options_.rtk_shared_fraction;
+      // The fault search weights a fixed CLAS by its independent part (its chi-square is then
+      // honest); the common part is a translation every CLAS shares.
+      const double search_shared = method_.fault_search && fix && kind == FactorKind::kClas ? SearchSharedFraction() : 0.0;
+      const double scale = 1.0 / std::sqrt(1.0 - search_shared);
+      Factor& f = p->Add(PositionFactor(kind, i, s.p_W, scale == 1.0 ? w : Eigen::Matrix3d(scale * w), RobustKernel{loss, k}));
+      SetPositionErrorModel(kind == FactorKind::kClas ? kSourceClasCommon : kSourceRtkCommon, shared, &f, scale);
+      accept(id, check);
       absolute[i] = true;
       if (!guessed[i]) {
         guess[i] = s.p_W;
@@ -92,8 +111,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       }
     }
   };
-  if (method_.use_clas) add_absolute(PositionSource::kClas, epoch.clas, est->clas_verdict, method_.clas_loss, method_.clas_loss_sigmas);
-  if (method_.use_rtk) add_absolute(PositionSource::kRtk, epoch.rtk, est->rtk_verdict, method_.rtk_loss, method_.rtk_loss_sigmas);
+  if (method_.use_clas) add_absolute(FactorKind::kClas, epoch.clas, method_.clas_loss, method_.clas_loss_sigmas);
+  if (method_.use_rtk) add_absolute(FactorKind::kRtk, epoch.rtk, method_.rtk_loss, method_.rtk_loss_sigmas);
 
   // Moving-base candidates and the components they join.
   std::array<int, kNumAntennas> component = {0, 1, 2, 3};
@@ -103,12 +122,15 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   };
   std::array<bool, kNumPairs> candidate{};
   std::array<Eigen::Matrix3d, kNumPairs> mb_w{};
+  std::array<CovarianceCheck, kNumPairs> mb_check{};
   if (method_.use_moving_base) {
     for (int m = 0; m < kNumPairs; ++m) {
       const BaselineSolution& s = epoch.moving_base[m];
       if (s.status != FixStatus::kFix) continue;
-      if (mask.moving_base[m] || !FiniteAndBounded(s.b_W, bound) || SqrtInformation(s.cov_W, options_, &mb_w[m]) != CovarianceCheck::kOk) {
-        est->moving_base_verdict[m] = FactorVerdict::kRejected;
+      const FactorId id{FactorKind::kMovingBase, m};
+      if (mask.Has(id) || !FiniteAndBounded(s.b_W, bound) ||
+          !Usable(mb_check[m] = SqrtInformation(s.cov_W, options_, &mb_w[m]))) {
+        refuse(id, mask.Has(id));
         continue;
       }
       candidate[m] = true;
@@ -123,32 +145,25 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   // Baselines inside an undetermined component have nothing to anchor them: left out (absent).
   for (int m = 0; m < kNumPairs; ++m) {
     if (!candidate[m] || !p->active[kPairs[m].base]) continue;
-    BaselineBlock& b = p->baseline[p->num_baseline++];
-    b.pair = m;
-    b.base = kPairs[m].base;
-    b.rover = kPairs[m].rover;
-    b.b = epoch.moving_base[m].b_W;
-    b.sqrt_info = mb_w[m];
-    b.kernel = RobustKernel{method_.moving_base_loss, method_.moving_base_loss_sigmas};
-    est->moving_base_verdict[m] = FactorVerdict::kUsed;
+    Factor& f = p->Add(MovingBaseFactor(m, epoch.moving_base[m].b_W, mb_w[m],
+                                        RobustKernel{method_.moving_base_loss, method_.moving_base_loss_sigmas}));
+    SetBaselineErrorModel(options_.moving_base_antenna_fraction, &f);
+    accept(FactorId{FactorKind::kMovingBase, m}, mb_check[m]);
   }
   if (method_.use_baseline_length) {
     const double lengths[2] = {layout_.length_12_m(), layout_.length_34_m()};
     for (int k = 0; k < 2; ++k) {
       const int a = 2 * k;
       if (!p->active[a] || !p->active[a + 1]) continue;
-      if (mask.length[k]) {
-        est->length_verdict[k] = FactorVerdict::kRejected;
+      const FactorId id{FactorKind::kLength, k};
+      if (mask.Has(id)) {
+        refuse(id, true);
         continue;
       }
-      LengthBlock& l = p->length[p->num_length++];
-      l.index = k;
-      l.a = a;
-      l.b = a + 1;
-      l.length_m = lengths[k];
-      l.inv_sigma = 1.0 / options_.baseline_length_sigma_m;
-      l.kernel = RobustKernel{method_.baseline_length_loss, method_.baseline_length_loss_sigmas};
-      est->length_verdict[k] = FactorVerdict::kUsed;
+      Factor& f = p->Add(LengthFactor(k, a, a + 1, lengths[k], options_.baseline_length_sigma_m,
+                                      RobustKernel{method_.baseline_length_loss, method_.baseline_length_loss_sigmas}));
+      SetExactPrior(&f);
+      accept(id, CovarianceCheck::kOk);
     }
   }
 
@@ -156,14 +171,16 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   bool changed = true;
   while (changed) {
     changed = false;
-    for (int k = 0; k < p->num_baseline; ++k) {
-      const BaselineBlock& b = p->baseline[k];
-      if (guessed[b.base] && !guessed[b.rover]) {
-        guess[b.rover] = guess[b.base] + b.b;
-        guessed[b.rover] = changed = true;
-      } else if (guessed[b.rover] && !guessed[b.base]) {
-        guess[b.base] = guess[b.rover] - b.b;
-        guessed[b.base] = changed = true;
+    for (int k = 0; k < p->num_factors; ++k) {
+      const Factor& f = p->factors[k];
+      if (f.id.kind != FactorKind::kMovingBase) continue;
+      const int base = f.variables[0], rover = f.variables[1];
+      if (guessed[base] && !guessed[rover]) {
+        guess[rover] = guess[base] + f.z;
+        guessed[rover] = changed = true;
+      } else if (guessed[rover] && !guessed[base]) {
+        guess[base] = guess[rover] - f.z;
+        guessed[base] = changed = true;
       }
     }
   }
@@ -187,38 +204,26 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   for (int i = 0; i < kNumAntennas; ++i) {
     if (p->active[i] && guessed[i]) x0->segment<3>(3 * i) = guess[i] - origin;
   }
-  for (int k = 0; k < p->num_position; ++k) p->position[k].z -= origin;
+  for (int k = 0; k < p->num_factors; ++k) {
+    Factor& f = p->factors[k];
+    if (f.id.kind == FactorKind::kClas || f.id.kind == FactorKind::kRtk) f.z -= origin;
+  }
   return true;
 }
 
 void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::StateEstimate* est) const {
   // Verdicts at the solution: down-weighted when beyond the kernel's threshold.
-  const BlockNorms n = SquaredNorms(p, x);
-  for (int k = 0; k < p.num_position; ++k) {
-    const PositionBlock& b = p.position[k];
-    auto& verdicts = b.source == PositionSource::kRtk ? est->rtk_verdict : est->clas_verdict;
-    if (b.kernel.IsDownWeighting(n.position[k])) verdicts[b.antenna] = FactorVerdict::kDownWeighted;
-  }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    if (p.baseline[k].kernel.IsDownWeighting(n.baseline[k])) {
-      est->moving_base_verdict[p.baseline[k].pair] = FactorVerdict::kDownWeighted;
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    if (f.kernel.IsDownWeighting(f.SquaredNorm(x))) {
+      VerdictOf(est, f.id) = FactorVerdict::kDownWeighted;
+      ReasonOf(est, f.id) = FactorReason::kKernel;
     }
   }
-  for (int k = 0; k < p.num_length; ++k) {
-    if (p.length[k].kernel.IsDownWeighting(n.length[k])) est->length_verdict[p.length[k].index] = FactorVerdict::kDownWeighted;
-  }
 
-  // Solution covariance from the weighted information.
-  StateVector g;
-  StateMatrix h;
-  Linearize(p, x, &g, nullptr, &h);
-  Eigen::LLT<StateMatrix> llt(h);
+  // Solution covariance under the error model (covariance.h).
   StateMatrix cov = StateMatrix::Identity();
-  bool cov_ok = llt.info() == Eigen::Success;
-  if (cov_ok) {
-    cov = llt.solve(StateMatrix::Identity());
-    cov_ok = cov.allFinite();
-  }
+  const bool cov_ok = EstimateCovariance(p, x, &cov);
 
   for (int i = 0; i < kNumAntennas; ++i) {
     est->antenna_valid[i] = p.active[i] && cov_ok;
@@ -305,9 +310,7 @@ bool EpochEstimator::SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& 
         redescending = true;
       }
     };
-    for (int k = 0; k < convex.num_position; ++k) soften(convex.position[k].kernel);
-    for (int k = 0; k < convex.num_baseline; ++k) soften(convex.baseline[k].kernel);
-    for (int k = 0; k < convex.num_length; ++k) soften(convex.length[k].kernel);
+    for (int k = 0; k < convex.num_factors; ++k) soften(convex.factors[k].kernel);
     if (redescending) SolveWith(options_.solver, convex, options_, x);
     const SolveOutcome out = SolveWith(options_.solver, *problem, options_, x);
     est->report.iterations = out.iterations;
@@ -327,6 +330,36 @@ bool EpochEstimator::SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& 
   return false;
 }
 
+bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem,
+                                 StateVector* x, adt::StateEstimate* est) {
+  *est = adt::StateEstimate();
+  est->t_sec = epoch.t_sec;
+  EpochProblem full;
+  StateVector x0;
+  if (!BuildProblem(epoch, &full, &x0, est, &mask)) return SolveMasked(epoch, mask, problem, x, est);
+  const FaultSearchResult r = SearchFaults(full, x0, MakeFaultPriors(epoch, method_), search_chi2_, method_.search_cost_per_dim,
+                                              options_, problem, x);
+  last_search_ = r;
+  est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
+  est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
+  est->report.initial_cost = 0.5 * r.statistic;
+  est->report.final_cost = Cost(*problem, *x);
+  if (!x->allFinite()) return SolveMasked(epoch, mask, problem, x, est);
+  Evaluate(*problem, *x, est);
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
+    const bool dropped = r.excluded[slot] || (VerdictOf(est, id) == FactorVerdict::kUsed && problem->Find(id) < 0 &&
+                                              full.Find(id) >= 0);
+    if (!dropped) continue;
+    VerdictOf(est, id) = FactorVerdict::kRejected;
+    const bool stale = id.kind == FactorKind::kMovingBase && std::isfinite(epoch.moving_base[id.index].age_sec) &&
+                       epoch.moving_base[id.index].age_sec > 0.0;
+    ReasonOf(est, id) = stale ? FactorReason::kBaseAge : FactorReason::kHypothesis;
+  }
+  est->degraded = r.degraded;
+  return true;
+}
+
 void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask) {
   BaselineCandidates c;
   for (int m = 0; m < kNumPairs; ++m) {
@@ -334,7 +367,7 @@ void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMas
     Eigen::Matrix3d w;
     c.present[m] = s.status == FixStatus::kFix && !mask->moving_base[m] &&
                    FiniteAndBounded(s.b_W, options_.max_abs_coordinate_m) &&
-                   SqrtInformation(s.cov_W, options_, &w) == CovarianceCheck::kOk;
+                   Usable(SqrtInformation(s.cov_W, options_, &w));
     if (c.present[m]) {
       c.b_W[m] = s.b_W;
       c.cov_W[m] = s.cov_W;
@@ -352,39 +385,72 @@ void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMas
 
 bool EpochEstimator::GateOnce(const EpochProblem& p, const StateVector& x, FactorMask* mask) {
   const double q3 = ChiSquareUpperQuantile(3, method_.gate_false_alarm);
-  const BlockNorms n = SquaredNorms(p, x);
+  const FactorNorms n = SquaredNorms(p, x);
+  int num_absolute = 0;
+  for (int k = 0; k < p.num_factors; ++k) {
+    const FactorKind kind = p.factors[k].id.kind;
+    num_absolute += kind == FactorKind::kClas || kind == FactorKind::kRtk;
+  }
   double worst = 1.0;
-  int kind = -1, index = -1;  // kind 0: position block, 1: baseline block
-  // A position block is gated only while another one remains (the epoch keeps an anchor).
-  for (int k = 0; p.num_position > 1 && k < p.num_position; ++k) {
-    if (n.position[k] / q3 > worst) {
-      worst = n.position[k] / q3;
-      kind = 0;
+  int index = -1;
+  // A position factor is gated only while another one remains (the epoch keeps an anchor).
+  for (int k = 0; k < p.num_factors; ++k) {
+    const FactorKind kind = p.factors[k].id.kind;
+    if (kind == FactorKind::kLength) continue;
+    if (kind != FactorKind::kMovingBase && num_absolute <= 1) continue;
+    if (n[k] / q3 > worst) {
+      worst = n[k] / q3;
       index = k;
     }
   }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    if (n.baseline[k] / q3 > worst) {
-      worst = n.baseline[k] / q3;
-      kind = 1;
-      index = k;
-    }
-  }
-  if (kind < 0) return false;
-  if (kind == 0) {
-    const PositionBlock& b = p.position[index];
-    if (b.source == PositionSource::kClas) {
-      mask->clas[b.antenna] = true;
-      defence_.clas[b.antenna] = RejectReason::kGate;
-    } else {
-      mask->rtk[b.antenna] = true;
-      defence_.rtk[b.antenna] = RejectReason::kGate;
-    }
-  } else {
-    mask->moving_base[p.baseline[index].pair] = true;
-    defence_.moving_base[p.baseline[index].pair] = RejectReason::kGate;
-  }
+  if (index < 0) return false;
+  mask->Set(p.factors[index].id);
+  defence_.Set(p.factors[index].id, RejectReason::kGate);
   return true;
+}
+
+double EpochEstimator::ClasSharedFraction() const {
+  // Unknown speed (start, gaps): static. The static fraction is the larger, so the common part
+  // that cancels in the angles is not overstated for long.
+  const double moving = std::isfinite(speed_mps_) ? std::min(speed_mps_ / options_.clas_moving_speed_mps, 1.0) : 0.0;
+  return options_.clas_shared_fraction + (options_.clas_shared_fraction_moving - options_.clas_shared_fraction) * moving;
+}
+
+double EpochEstimator::SearchSharedFraction() const {
+  // Unknown speed: the smaller fraction (weaker CLAS weights), so the test does not overstate.
+  const double f = std::isfinite(speed_mps_)
+                       ? ClasSharedFraction()
+                       : std::min(options_.clas_shared_fraction, options_.clas_shared_fraction_moving);
+  return std::min(f, 0.99);
+}
+
+void EpochEstimator::UpdateSpeed(const adt::StateEstimate& est) {
+  // Speed over at least kSpeedWindowSec of the estimator's own mean antenna position: over one
+  // epoch the per-antenna noise would look like motion. Time going backwards restarts it.
+  constexpr double kSpeedWindowSec = 1.0;
+  constexpr double kSpeedMaxGapSec = 5.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (est.antenna_valid[i]) {
+      mean += est.p_WA_W[i];
+      ++n;
+    }
+  }
+  if (n < kNumAntennas || !std::isfinite(est.t_sec)) return;
+  mean /= n;
+  const double dt = est.t_sec - speed_anchor_t_sec_;
+  if (!speed_anchor_valid_ || !(dt >= 0.0) || dt > kSpeedMaxGapSec) {
+    speed_anchor_valid_ = true;
+    speed_anchor_t_sec_ = est.t_sec;
+    speed_anchor_p_W_ = mean;
+    if (!(dt >= 0.0) || dt > kSpeedMaxGapSec) speed_mps_ = kNaN;
+    return;
+  }
+  if (dt < kSpeedWindowSec) return;
+  speed_mps_ = (mean - speed_anchor_p_W_).norm() / dt;
+  speed_anchor_t_sec_ = est.t_sec;
+  speed_anchor_p_W_ = mean;
 }
 
 adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded) {
@@ -401,27 +467,27 @@ adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const Fact
   mark_caller(mask.moving_base, defence_.moving_base);
   const bool checks = method_.use_moving_base && (method_.check_baseline_length || method_.check_loop_closure ||
                                                   method_.check_hinge_radius || method_.check_temporal);
-  if (checks) RunConsistencyChecks(epoch, &mask);
+  if (checks && !method_.fault_search) RunConsistencyChecks(epoch, &mask);
 
   adt::StateEstimate est;
   EpochProblem problem;
   StateVector x;
-  bool solved = SolveMasked(epoch, mask, &problem, &x, &est);
-  if (method_.chi2_gate) {
+  bool solved = method_.fault_search ? SolveSearch(epoch, mask, &problem, &x, &est)
+                                     : SolveMasked(epoch, mask, &problem, &x, &est);
+  if (method_.chi2_gate && !method_.fault_search) {
     for (int g = 0; solved && g < method_.gate_max_rejections && GateOnce(problem, x, &mask); ++g) {
       solved = SolveMasked(epoch, mask, &problem, &x, &est);
       ++defence_.gate_resolves;
     }
   }
-  // Rejections nobody asked for are the bad-data checks of BuildProblem.
-  auto mark_bad = [](const auto& verdicts, auto& reasons) {
-    for (std::size_t i = 0; i < verdicts.size(); ++i) {
-      if (verdicts[i] == FactorVerdict::kRejected && reasons[i] == RejectReason::kNone) reasons[i] = RejectReason::kBadData;
-    }
-  };
-  mark_bad(est.clas_verdict, defence_.clas);
-  mark_bad(est.rtk_verdict, defence_.rtk);
-  mark_bad(est.moving_base_verdict, defence_.moving_base);
+  // Every rejection carries its reason: the defence's, or bad data (BuildProblem).
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
+    if (VerdictOf(&est, id) != FactorVerdict::kRejected) continue;
+    FactorReason& reason = ReasonOf(&est, id);
+    if (reason == FactorReason::kNone) reason = id.kind == FactorKind::kLength ? FactorReason::kCaller : defence_.Get(id);
+    if (id.kind != FactorKind::kLength) defence_.Set(id, reason);
+  }
 
   for (int i = 0; i < kNumAntennas; ++i) {
     if (est.antenna_valid[i]) {
@@ -429,6 +495,7 @@ adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const Fact
       previous_valid_[i] = true;
     }
   }
+  UpdateSpeed(est);
   if (method_.check_temporal) {
     for (int m = 0; m < kNumPairs; ++m) {
       const FactorVerdict v = est.moving_base_verdict[m];

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 
 #include "core/antenna_layout.h"
@@ -41,6 +42,7 @@
 #include "estimator/consistency.h"
 #include "estimator/epoch_problem.h"
 #include "estimator/estimator_options.h"
+#include "estimator/fault_search.h"
 
 namespace adt::est {
 
@@ -51,6 +53,20 @@ struct FactorMask {
   std::array<bool, kNumAntennas> rtk{};
   std::array<bool, kNumPairs> moving_base{};
   std::array<bool, 2> length{};  // pairs 1-2 and 3-4
+
+  bool Has(FactorId id) const { return const_cast<FactorMask*>(this)->Slot(id); }
+  void Set(FactorId id, bool excluded = true) { Slot(id) = excluded; }
+
+ private:
+  bool& Slot(FactorId id) {
+    switch (id.kind) {
+      case FactorKind::kClas: return clas[id.index];
+      case FactorKind::kRtk: return rtk[id.index];
+      case FactorKind::kMovingBase: return moving_base[id.index];
+      case FactorKind::kLength: break;
+    }
+    return length[id.index];
+  }
 };
 
 // Why each factor of the last solved epoch was excluded (kNone: not excluded).
@@ -59,6 +75,21 @@ struct DefenceReport {
   std::array<RejectReason, kNumAntennas> rtk{};
   std::array<RejectReason, kNumPairs> moving_base{};
   int gate_resolves = 0;      // re-solves after a gate exclusion
+  // Reason of a CLAS, RTK or moving-base factor (length factors: kNone, only a caller masks them).
+  RejectReason Get(FactorId id) const {
+    switch (id.kind) {
+      case FactorKind::kClas: return clas[id.index];
+      case FactorKind::kRtk: return rtk[id.index];
+      case FactorKind::kMovingBase: return moving_base[id.index];
+      case FactorKind::kLength: break;
+    }
+    return RejectReason::kNone;
+  }
+  void Set(FactorId id, RejectReason reason) {
+    if (id.kind == FactorKind::kClas) clas[id.index] = reason;
+    if (id.kind == FactorKind::kRtk) rtk[id.index] = reason;
+    if (id.kind == FactorKind::kMovingBase) moving_base[id.index] = reason;
+  }
   int triangles_tested = 0;   // loop closures tested / failed before exclusions
   int triangles_failed = 0;
 };
@@ -72,6 +103,8 @@ class EpochEstimator {
   adt::StateEstimate Solve(const adt::GnssEpoch& epoch, const FactorMask* excluded = nullptr);
   const std::string& name() const { return method_.name; }
   const DefenceReport& last_defence_report() const { return defence_; }
+  // What the fault search chose at the last epoch (methods with fault_search).
+  const FaultSearchResult& last_search() const { return last_search_; }
 
   // The problem Solve would minimise for `epoch` (measurements relative to problem->origin_W)
   // and its initial guess; verdicts for refused or absent factors are written to *estimate.
@@ -87,6 +120,9 @@ class EpochEstimator {
   // One build + solve + evaluate with `mask`; false if nothing could be solved (est filled NaN).
   bool SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem, StateVector* x,
                    adt::StateEstimate* est) const;
+  // The fault-hypothesis search (method_.fault_search) in place of SolveMasked.
+  bool SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem, StateVector* x,
+                   adt::StateEstimate* est);
   // The pre-solve consistency checks; adds their exclusions to *mask and defence_.
   void RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask);
   // One gate step on the solved problem: excludes the worst factor beyond the threshold.
@@ -104,6 +140,16 @@ class EpochEstimator {
   std::array<Eigen::Vector3d, kNumAntennas> previous_p_WA_W_{};
   std::array<bool, kNumAntennas> previous_valid_{};
   TemporalReference baseline_memory_;
+  // CLAS shared fraction of the error model at the speed measured so far.
+  double ClasSharedFraction() const;
+  double SearchSharedFraction() const;
+  ChiSquareTable search_chi2_;
+  FaultSearchResult last_search_;
+  void UpdateSpeed(const adt::StateEstimate& est);
+  double speed_mps_ = std::numeric_limits<double>::quiet_NaN();
+  bool speed_anchor_valid_ = false;
+  double speed_anchor_t_sec_ = 0.0;
+  Eigen::Vector3d speed_anchor_p_W_ = Eigen::Vector3d::Zero();
   DefenceReport defence_;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "estimator/factors.h"
 
@@ -30,46 +31,26 @@ BlockWeights Weigh(const RobustKernel& kernel, double s) {
   return out;
 }
 
-double LengthNorm(const EpochProblem& p, const LengthBlock& l, const StateVector& x, Eigen::Vector3d* u) {
-  const Eigen::Vector3d d = x.segment<3>(3 * l.b) - x.segment<3>(3 * l.a);
-  const double n = d.norm();
-  if (u != nullptr) *u = n > 1e-12 ? Eigen::Vector3d(d / n) : Eigen::Vector3d::Zero();
-  return (n - l.length_m) * l.inv_sigma;
-}
-
 }  // namespace
 
-BlockNorms SquaredNorms(const EpochProblem& p, const StateVector& x) {
-  BlockNorms out;
-  for (int k = 0; k < p.num_position; ++k) {
-    const PositionBlock& b = p.position[k];
-    out.position[k] = (b.sqrt_info * (x.segment<3>(3 * b.antenna) - b.z)).squaredNorm();
+int EpochProblem::Find(FactorId id) const {
+  for (int k = 0; k < num_factors; ++k) {
+    if (factors[k].id == id) return k;
   }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    const BaselineBlock& b = p.baseline[k];
-    out.baseline[k] = (b.sqrt_info * (x.segment<3>(3 * b.rover) - x.segment<3>(3 * b.base) - b.b)).squaredNorm();
-  }
-  for (int k = 0; k < p.num_length; ++k) {
-    const double r = LengthNorm(p, p.length[k], x, nullptr);
-    out.length[k] = r * r;
-  }
+  return -1;
+}
+
+FactorNorms SquaredNorms(const EpochProblem& p, const StateVector& x) {
+  FactorNorms out{};
+  for (int k = 0; k < p.num_factors; ++k) out[k] = p.factors[k].SquaredNorm(x);
   return out;
 }
 
 double Cost(const EpochProblem& p, const StateVector& x) {
-  const BlockNorms n = SquaredNorms(p, x);
   double rho[3];
   double cost = 0.0;
-  for (int k = 0; k < p.num_position; ++k) {
-    p.position[k].kernel.Evaluate(n.position[k], rho);
-    cost += rho[0];
-  }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    p.baseline[k].kernel.Evaluate(n.baseline[k], rho);
-    cost += rho[0];
-  }
-  for (int k = 0; k < p.num_length; ++k) {
-    p.length[k].kernel.Evaluate(n.length[k], rho);
+  for (int k = 0; k < p.num_factors; ++k) {
+    p.factors[k].kernel.Evaluate(p.factors[k].SquaredNorm(x), rho);
     cost += rho[0];
   }
   return 0.5 * cost;
@@ -80,60 +61,46 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
   if (hn != nullptr) hn->setZero();
   if (hw != nullptr) hw->setZero();
   double cost = 0.0;
-  for (int k = 0; k < p.num_position; ++k) {
-    const PositionBlock& b = p.position[k];
-    const int i = 3 * b.antenna;
-    const Eigen::Vector3d r = b.sqrt_info * (x.segment<3>(i) - b.z);
-    const BlockWeights bw = Weigh(b.kernel, r.squaredNorm());
-    cost += bw.rho;
-    g->segment<3>(i) += bw.w * (b.sqrt_info.transpose() * r);
-    if (hw != nullptr) hw->block<3, 3>(i, i) += bw.w * (b.sqrt_info.transpose() * b.sqrt_info);
-    if (hn != nullptr) {
-      const Eigen::Vector3d wr = b.sqrt_info.transpose() * r;
-      hn->block<3, 3>(i, i) += bw.w * (b.sqrt_info.transpose() * b.sqrt_info) + bw.c * (wr * wr.transpose());
+  double r[kMaxFactorDim];
+  Eigen::Matrix3d j[kMaxFactorVariables];
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    f.Evaluate(x, r, j);
+    const int nv = f.num_variables;
+    if (f.dim == 3) {
+      const Eigen::Map<const Eigen::Vector3d> rv(r);
+      const BlockWeights bw = Weigh(f.kernel, rv.squaredNorm());
+      cost += bw.rho;
+      Eigen::Vector3d wr[kMaxFactorVariables];  // J_v^T r
+      for (int v = 0; v < nv; ++v) {
+        wr[v] = j[v].transpose() * rv;
+        g->segment<3>(3 * f.variables[v]) += bw.w * wr[v];
+      }
+      for (int u = 0; u < nv; ++u) {
+        for (int v = 0; v < nv; ++v) {
+          const int iu = 3 * f.variables[u], iv = 3 * f.variables[v];
+          const Eigen::Matrix3d a_w = bw.w * (j[u].transpose() * j[v]);
+          if (hw != nullptr) hw->block<3, 3>(iu, iv) += a_w;
+          if (hn != nullptr) hn->block<3, 3>(iu, iv) += a_w + bw.c * (wr[u] * wr[v].transpose());
+        }
+      }
+    } else {  // 1-D: the weight multiplies the residual first
+      const BlockWeights bw = Weigh(f.kernel, r[0] * r[0]);
+      cost += bw.rho;
+      Eigen::Vector3d jt[kMaxFactorVariables];  // J_v^T (one row)
+      for (int v = 0; v < nv; ++v) {
+        jt[v] = j[v].row(0).transpose();
+        g->segment<3>(3 * f.variables[v]) += bw.w * r[0] * jt[v];
+      }
+      for (int u = 0; u < nv; ++u) {
+        for (int v = 0; v < nv; ++v) {
+          const int iu = 3 * f.variables[u], iv = 3 * f.variables[v];
+          const Eigen::Matrix3d jj = jt[u] * jt[v].transpose();
+          if (hw != nullptr) hw->block<3, 3>(iu, iv) += bw.w * jj;
+          if (hn != nullptr) hn->block<3, 3>(iu, iv) += (bw.w + bw.c * r[0] * r[0]) * jj;
+        }
+      }
     }
-  }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    const BaselineBlock& b = p.baseline[k];
-    const int ib = 3 * b.base;
-    const int ir = 3 * b.rover;
-    const Eigen::Vector3d r = b.sqrt_info * (x.segment<3>(ir) - x.segment<3>(ib) - b.b);
-    const BlockWeights bw = Weigh(b.kernel, r.squaredNorm());
-    cost += bw.rho;
-    const Eigen::Vector3d gr = bw.w * (b.sqrt_info.transpose() * r);
-    g->segment<3>(ir) += gr;
-    g->segment<3>(ib) -= gr;
-    auto add = [&](StateMatrix* h, const Eigen::Matrix3d& a) {
-      h->block<3, 3>(ir, ir) += a;
-      h->block<3, 3>(ib, ib) += a;
-      h->block<3, 3>(ir, ib) -= a;
-      h->block<3, 3>(ib, ir) -= a;
-    };
-    const Eigen::Matrix3d a_w = bw.w * (b.sqrt_info.transpose() * b.sqrt_info);
-    if (hw != nullptr) add(hw, a_w);
-    if (hn != nullptr) {
-      const Eigen::Vector3d wr = b.sqrt_info.transpose() * r;
-      add(hn, a_w + bw.c * (wr * wr.transpose()));
-    }
-  }
-  for (int k = 0; k < p.num_length; ++k) {
-    const LengthBlock& l = p.length[k];
-    Eigen::Vector3d u;
-    const double r = LengthNorm(p, l, x, &u);
-    const BlockWeights bw = Weigh(l.kernel, r * r);
-    cost += bw.rho;
-    const Eigen::Vector3d j = u * l.inv_sigma;  // d r / d x_b; d r / d x_a = -j
-    g->segment<3>(3 * l.b) += bw.w * r * j;
-    g->segment<3>(3 * l.a) -= bw.w * r * j;
-    auto add = [&](StateMatrix* h, double m) {
-      const Eigen::Matrix3d a = m * (j * j.transpose());
-      h->block<3, 3>(3 * l.b, 3 * l.b) += a;
-      h->block<3, 3>(3 * l.a, 3 * l.a) += a;
-      h->block<3, 3>(3 * l.b, 3 * l.a) -= a;
-      h->block<3, 3>(3 * l.a, 3 * l.b) -= a;
-    };
-    if (hw != nullptr) add(hw, bw.w);
-    if (hn != nullptr) add(hn, bw.w + bw.c * r * r);
   }
   for (int a = 0; a < kNumAntennas; ++a) {
     if (p.active[a]) continue;
@@ -237,19 +204,11 @@ SolveOutcome SolveCeres(const EpochProblem& p, const EstimatorOptions& options, 
   auto loss = [](const RobustKernel& k) -> ceres::LossFunction* {
     return k.loss == RobustLoss::kNone ? nullptr : new KernelLoss(k);
   };
-  for (int k = 0; k < p.num_position; ++k) {
-    const PositionBlock& b = p.position[k];
-    problem.AddResidualBlock(PositionFactor::Create(b.z, b.sqrt_info), loss(b.kernel), xs + 3 * b.antenna);
-  }
-  for (int k = 0; k < p.num_baseline; ++k) {
-    const BaselineBlock& b = p.baseline[k];
-    problem.AddResidualBlock(MovingBaseFactor::Create(b.b, b.sqrt_info), loss(b.kernel), xs + 3 * b.base,
-                             xs + 3 * b.rover);
-  }
-  for (int k = 0; k < p.num_length; ++k) {
-    const LengthBlock& l = p.length[k];
-    problem.AddResidualBlock(BaselineLengthFactor::Create(l.length_m, 1.0 / l.inv_sigma), loss(l.kernel),
-                             xs + 3 * l.a, xs + 3 * l.b);
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    std::vector<double*> blocks;
+    for (int v = 0; v < f.num_variables; ++v) blocks.push_back(xs + 3 * f.variables[v]);
+    problem.AddResidualBlock(new FactorCost(f), loss(f.kernel), blocks);
   }
   SolveOutcome out;
   if (problem.NumResidualBlocks() == 0) return out;
@@ -300,7 +259,11 @@ struct TinyFunctor {
   enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 12 };
   const EpochProblem* p;
 
-  int NumResiduals() const { return 3 * p->num_position + 3 * p->num_baseline + p->num_length; }
+  int NumResiduals() const {
+    int m = 0;
+    for (int k = 0; k < p->num_factors; ++k) m += p->factors[k].dim;
+    return m;
+  }
 
   bool operator()(const double* xs, double* residuals, double* jacobian) const {
     const Eigen::Map<const StateVector> x(xs);
@@ -308,41 +271,24 @@ struct TinyFunctor {
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 12>> jac(jacobian, m, 12);
     if (jacobian != nullptr) jac.setZero();
     int row = 0;
-    // Writes the rescaled 3-D block with Jacobian sqrt_info on `plus` minus on `minus` (-1: none).
-    auto block3 = [&](const Eigen::Vector3d& r, const Eigen::Matrix3d& w, int plus, int minus, const RobustKernel& k) {
-      double f, fp;
-      Rescale(k, r.squaredNorm(), &f, &fp);
-      Eigen::Map<Eigen::Vector3d>(residuals + row) = f * r;
+    double r[kMaxFactorDim];
+    Eigen::Matrix3d j[kMaxFactorVariables];
+    for (int k = 0; k < p->num_factors; ++k) {
+      const Factor& f = p->factors[k];
+      const int d = f.dim;
+      f.Evaluate(x, r, jacobian != nullptr ? j : nullptr);
+      const Eigen::Map<const Eigen::VectorXd> rv(r, d);
+      double fs, fp;
+      Rescale(f.kernel, rv.squaredNorm(), &fs, &fp);
+      Eigen::Map<Eigen::VectorXd>(residuals + row, d) = fs * rv;
       if (jacobian != nullptr) {
-        const Eigen::Matrix3d jr = f * w + 2.0 * fp * r * (r.transpose() * w);
-        jac.block<3, 3>(row, 3 * plus) = jr;
-        if (minus >= 0) jac.block<3, 3>(row, 3 * minus) = -jr;
+        // d(f(s) r)/dx = f J + 2 f'(s) r r^T J
+        for (int v = 0; v < f.num_variables; ++v) {
+          const auto jv = j[v].topRows(d);
+          jac.block(row, 3 * f.variables[v], d, 3) = fs * jv + 2.0 * fp * rv * (rv.transpose() * jv);
+        }
       }
-      row += 3;
-    };
-    for (int k = 0; k < p->num_position; ++k) {
-      const PositionBlock& b = p->position[k];
-      block3(b.sqrt_info * (x.segment<3>(3 * b.antenna) - b.z), b.sqrt_info, b.antenna, -1, b.kernel);
-    }
-    for (int k = 0; k < p->num_baseline; ++k) {
-      const BaselineBlock& b = p->baseline[k];
-      block3(b.sqrt_info * (x.segment<3>(3 * b.rover) - x.segment<3>(3 * b.base) - b.b), b.sqrt_info, b.rover,
-             b.base, b.kernel);
-    }
-    for (int k = 0; k < p->num_length; ++k) {
-      const LengthBlock& l = p->length[k];
-      const Eigen::Vector3d d = x.segment<3>(3 * l.b) - x.segment<3>(3 * l.a);
-      const double n = d.norm();
-      const double r = (n - l.length_m) * l.inv_sigma;
-      double f, fp;
-      Rescale(l.kernel, r * r, &f, &fp);
-      residuals[row] = f * r;
-      if (jacobian != nullptr && n > 1e-12) {
-        const Eigen::RowVector3d j = (f + 2.0 * fp * r * r) * l.inv_sigma / n * d.transpose();
-        jac.block<1, 3>(row, 3 * l.b) = j;
-        jac.block<1, 3>(row, 3 * l.a) = -j;
-      }
-      row += 1;
+      row += d;
     }
     return true;
   }

@@ -7,10 +7,14 @@
 // `active` flag is false are not unknowns of this epoch (no factor determines them): the solvers
 // leave their entries unchanged.
 //
-// Cost = 0.5 * sum over blocks of rho(|r|^2), r the whitened residual (factors.h).
+// The problem is a list of factors (factors.h): each has an id, a dimension, the antennas it
+// depends on, one Evaluate of its whitened residual and Jacobian, and a kernel. The Newton
+// back-end, TinySolver and Ceres all consume that list; nothing else writes a residual.
+//
+// Cost = 0.5 * sum over factors of rho(|r|^2), r the whitened residual.
 //
 // Usage:
-//   EpochProblem problem = ...;             // blocks filled, measurements relative to origin_W
+//   EpochProblem problem = ...;             // factors added, measurements relative to origin_W
 //   StateVector x = initial_guess;          // relative to origin_W
 //   SolveOutcome out = SolveNewton(problem, options, &x);
 #pragma once
@@ -20,67 +24,35 @@
 
 #include "core/types.h"
 #include "estimator/estimator_options.h"
-#include "estimator/robust_kernel.h"
+#include "estimator/factors.h"
 
 namespace adt::est {
 
-using StateVector = Eigen::Matrix<double, 12, 1>;
-using StateMatrix = Eigen::Matrix<double, 12, 12>;
-
-enum class PositionSource { kClas, kRtk };
-
-struct PositionBlock {  // CLAS or RTK: r = W (x_i - z)
-  PositionSource source = PositionSource::kClas;
-  int antenna = 0;
-  Eigen::Vector3d z = Eigen::Vector3d::Zero();  // relative to origin_W
-  Eigen::Matrix3d sqrt_info = Eigen::Matrix3d::Identity();
-  RobustKernel kernel;
-};
-
-struct BaselineBlock {  // moving base: r = W (x_rover - x_base - b)
-  int pair = 0;         // index into kPairs
-  int base = 0;
-  int rover = 1;
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sqrt_info = Eigen::Matrix3d::Identity();
-  RobustKernel kernel;
-};
-
-struct LengthBlock {  // r = (|x_b - x_a| - L) / sigma
-  int index = 0;      // 0: pair 1-2, 1: pair 3-4
-  int a = 0;
-  int b = 1;
-  double length_m = 1.0;
-  double inv_sigma = 100.0;
-  RobustKernel kernel;
-};
+// At most: 4 CLAS, 4 RTK, 6 baselines, 2 lengths.
+inline constexpr int kMaxFactors = 2 * kNumAntennas + kNumPairs + 2;
 
 struct EpochProblem {
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
   std::array<bool, kNumAntennas> active{};
-  std::array<PositionBlock, kNumAntennas> position{};
-  int num_position = 0;
-  std::array<BaselineBlock, kNumPairs> baseline{};
-  int num_baseline = 0;
-  std::array<LengthBlock, 2> length{};
-  int num_length = 0;
+  std::array<Factor, kMaxFactors> factors{};
+  int num_factors = 0;
+
+  Factor& Add(const Factor& f) { return factors[num_factors++] = f; }
+  // Index of the factor with `id` in factors, -1 if absent.
+  int Find(FactorId id) const;
 };
 
-// Squared whitened norm of each block at x, in the order position, baseline, length.
-struct BlockNorms {
-  std::array<double, kNumAntennas> position{};
-  std::array<double, kNumPairs> baseline{};
-  std::array<double, 2> length{};
-};
+// Squared whitened norm |r|^2 of each factor at x, in factor order.
+using FactorNorms = std::array<double, kMaxFactors>;
 
 double Cost(const EpochProblem& problem, const StateVector& x);
-BlockNorms SquaredNorms(const EpochProblem& problem, const StateVector& x);
+FactorNorms SquaredNorms(const EpochProblem& problem, const StateVector& x);
 
 // Gradient g of the cost and two Hessians at x: h_newton with the kernel's exact curvature
 // (negative curvature of redescending kernels clamped to zero, so it stays positive
 // semi-definite; exact for Huber), and h_weighted = sum rho' J^T J (the IRLS / Gauss-Newton
-// information, also the one the covariance is taken from). Either Hessian may be null. Inactive
-// antennas get an identity block and a zero gradient. Returns the cost.
+// information). Either Hessian may be null. Inactive antennas get an identity block and a zero
+// gradient. Returns the cost.
 double Linearize(const EpochProblem& problem, const StateVector& x, StateVector* g, StateMatrix* h_newton,
                  StateMatrix* h_weighted);
 
@@ -94,7 +66,7 @@ struct SolveOutcome {
 // Newton with the exact robust Hessian and an Armijo line search; falls back to the weighted
 // (IRLS) Hessian when the exact one is singular (e.g. a lone block in Huber's linear region).
 SolveOutcome SolveNewton(const EpochProblem& problem, const EstimatorOptions& options, StateVector* x);
-// ceres::Solve with the functors of factors.h, dense normal Cholesky, tight tolerances.
+// ceres::Solve with one FactorCost (factors.h) per factor, dense normal Cholesky, tight tolerances.
 SolveOutcome SolveCeres(const EpochProblem& problem, const EstimatorOptions& options, StateVector* x);
 // ceres::TinySolver (Levenberg-Marquardt) on residuals rescaled so that |r~|^2 = rho(|r|^2).
 SolveOutcome SolveTiny(const EpochProblem& problem, const EstimatorOptions& options, StateVector* x);

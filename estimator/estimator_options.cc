@@ -94,11 +94,7 @@ MethodOptions RtkReferenceMethod() {
 MethodOptions ProposedRobustMethod() {
   MethodOptions m = ProposedMethod();
   m.name = "proposed_robust";
-  m.check_baseline_length = true;
-  m.check_loop_closure = true;
-  m.check_hinge_radius = true;
-  m.check_temporal = true;
-  m.chi2_gate = true;
+  m.fault_search = true;
   return m;
 }
 
@@ -123,8 +119,8 @@ bool EstimatorOptions::IsValid(std::string* why) const {
     *why = "step_tolerance_m and gradient_tolerance must be > 0";
     return false;
   }
-  if (!(min_sigma_m > 0.0) || !(max_sigma_m > min_sigma_m)) {
-    *why = "need 0 < min_sigma_m < max_sigma_m";
+  if (!(sigma_floor_m > 0.0) || !(max_sigma_m > sigma_floor_m)) {
+    *why = "need 0 < sigma_floor_m < max_sigma_m";
     return false;
   }
   if (!(symmetry_tolerance > 0.0) || !(max_abs_coordinate_m > 0.0)) {

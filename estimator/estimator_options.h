@@ -103,6 +103,25 @@ struct MethodOptions {
   double gate_false_alarm = 1e-4;           // per factor and epoch
   int gate_max_rejections = 2;
 
+  // Antenna-centric fault-hypothesis search (fault_search.h), the recommended defence: it
+  // replaces the checks and the gate above when on. The CLAS factors are weighted by their
+  // independent part ((1 - shared fraction) of the reported variance; the common part cancels
+  // in the relative geometry) so the chi-square test is honest; priors per fault event.
+  bool fault_search = false;
+  double search_false_alarm = 1e-4;        // chi-square test of the chosen set, per epoch
+  double search_cost_per_dim = 4.0;        // score cost of each excluded residual dimension
+  double prior_pair_fault = 1e-3;          // a fixed baseline is a wrong fix
+  double prior_antenna_fault = 1e-3;       // every baseline through one antenna (slip, stale base)
+  // A fixed CLAS solution is wrong. Below the antenna event's prior by more than its extra
+  // excluded dimensions cost, so that when one antenna's CLAS and its three baselines disagree
+  // and the geometry cannot tell which (offset across the rigid pair), the CLAS is kept.
+  double prior_clas_fault = 1e-9;
+  double prior_low_ratio = 5.0;            // ratio below this (but fixed) ...
+  double prior_low_ratio_factor = 10.0;    // ... multiplies the pair prior
+  int prior_few_satellites = 6;            // ns at most this ...
+  double prior_few_satellites_factor = 10.0;  // ... multiplies the prior (FACTS.md: >= 97 % wrong)
+  double prior_base_age_factor = 100.0;    // a fix against an old base epoch (age > 0)
+
   template <class V>
   void VisitFields(V& v) {
     v("name", name, Field("", "method name used in files and reports"));
@@ -142,6 +161,22 @@ struct MethodOptions {
     v("gate_false_alarm", gate_false_alarm,
       Field("-", "chi-square gate: false-alarm probability per factor and epoch").Range(1e-15, 0.5));
     v("gate_max_rejections", gate_max_rejections, Field("-", "chi-square gate: most factors excluded per epoch").Min(1));
+    v("fault_search", fault_search,
+      Field("", "defence: antenna-centric fault-hypothesis search (none / pair / antenna / CLAS / two of these)"));
+    v("search_false_alarm", search_false_alarm,
+      Field("-", "fault search: chi-square test of the chosen measurement set, per epoch").Range(1e-15, 0.5));
+    v("search_cost_per_dim", search_cost_per_dim,
+      Field("-", "fault search: score cost per excluded residual dimension (a correct 3-D factor is kept)").Min(0.0));
+    v("prior_pair_fault", prior_pair_fault, Field("-", "fault search: prior of a wrong fixed baseline").Range(1e-12, 0.5));
+    v("prior_antenna_fault", prior_antenna_fault,
+      Field("-", "fault search: prior of a fault on every baseline through one antenna").Range(1e-12, 0.5));
+    v("prior_clas_fault", prior_clas_fault, Field("-", "fault search: prior of a wrong CLAS fix").Range(1e-12, 0.5));
+    v("prior_low_ratio", prior_low_ratio, Field("-", "fault search: a fixed ratio below this raises the pair prior").Min(0.0));
+    v("prior_low_ratio_factor", prior_low_ratio_factor, Field("-", "fault search: that factor").Min(1.0));
+    v("prior_few_satellites", prior_few_satellites, Field("-", "fault search: ns at most this raises the prior").Min(0));
+    v("prior_few_satellites_factor", prior_few_satellites_factor, Field("-", "fault search: that factor").Min(1.0));
+    v("prior_base_age_factor", prior_base_age_factor,
+      Field("-", "fault search: a fix with reported base age > 0 multiplies the pair prior").Min(1.0));
   }
   bool IsValid(std::string* why) const;
 };
@@ -149,8 +184,7 @@ struct MethodOptions {
 MethodOptions ClasOnlyMethod();      // "clas_only": CLAS factors only
 MethodOptions ProposedMethod();      // "proposed": CLAS + moving base + baseline length
 MethodOptions RtkReferenceMethod();  // "rtk_reference": RTK + moving base + baseline length
-// "proposed_robust": proposed + the defences that won the ambiguity study (bench/study):
-// baseline-length, loop-closure, hinge-radius and temporal checks plus the chi-square gate.
+// "proposed_robust": proposed + the antenna-centric fault-hypothesis search (fault_search.h).
 MethodOptions ProposedRobustMethod();
 
 struct EstimatorOptions {
@@ -162,14 +196,28 @@ struct EstimatorOptions {
   // Converged when the largest position update is below this (m) or the gradient is negligible.
   double step_tolerance_m = 1e-10;
   double gradient_tolerance = 1e-12;   // on the whitened gradient, max norm
-  // Reported covariances outside these bounds are bad data and the factor is rejected: a sigma
-  // below the floor would let one factor dominate by numerical accident (zero covariances), one
-  // above the ceiling carries no information. Symmetry is checked relative to the largest entry.
-  double min_sigma_m = 1e-4;
+  // Reported covariances: a sigma below the floor is raised to it (RTKLIB prints sd with 4
+  // decimals, so 0.0000 arrives on good fixes; reason sigma_floor), one above the ceiling carries
+  // no information and the factor is rejected (bad_data). Symmetry is checked relative to the
+  // largest entry.
+  double sigma_floor_m = 1e-3;
   double max_sigma_m = 1e3;
   double symmetry_tolerance = 1e-6;
   // Measurements farther than this from the origin of W are rejected (a corrupted coordinate).
   double max_abs_coordinate_m = 1e7;
+  // Error model behind the output covariances (covariance.h): the estimate keeps each method's
+  // weights, its reported covariance is that of the estimator under this model. Fractions of the
+  // reported variance common to all antennas: CLAS when static and when moving (interpolated in
+  // the speed the estimator measured over its last second, up to clas_moving_speed_mps), RTK.
+  // Defaults from the emulator's calibration (sim/gnss/gnss_options.h: shared 0.98 of the
+  // correlated part, white 2 mm; moving: common x1.55, per-antenna x8).
+  double clas_shared_fraction = 0.973;
+  double clas_shared_fraction_moving = 0.579;
+  double clas_moving_speed_mps = 1.0;
+  double rtk_shared_fraction = 0.94;
+  // Fraction of a fixed baseline's variance that comes from its two antennas' carrier errors
+  // (shared by every baseline through that antenna); the rest is per pair. The emulator: 1.
+  double moving_base_antenna_fraction = 1.0;
 
   template <class V>
   void VisitFields(V& v) {
@@ -182,12 +230,24 @@ struct EstimatorOptions {
     v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
     v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
     v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());
-    v("min_sigma_m", min_sigma_m, Field("m", "smallest accepted reported sigma (else rejected)").Positive());
+    v("sigma_floor_m", sigma_floor_m,
+      Field("m", "reported sigmas below this are raised to it (reason sigma_floor), e.g. RTKLIB's printed 0.0000").Positive());
     v("max_sigma_m", max_sigma_m, Field("m", "largest accepted reported sigma (else rejected)").Positive());
     v("symmetry_tolerance", symmetry_tolerance,
       Field("-", "accepted |C - C^T| relative to max |C|").Positive());
     v("max_abs_coordinate_m", max_abs_coordinate_m,
       Field("m", "measurements farther from the origin are rejected").Positive());
+    v("clas_shared_fraction", clas_shared_fraction,
+      Field("-", "output covariance model: CLAS variance common to all antennas, static (emulator: 0.973)").Fraction());
+    v("clas_shared_fraction_moving", clas_shared_fraction_moving,
+      Field("-", "the same while moving (emulator: 0.579); interpolated in the measured speed").Fraction());
+    v("clas_moving_speed_mps", clas_moving_speed_mps,
+      Field("m/s", "speed at which the moving CLAS fraction applies (emulator: 1)").Positive());
+    v("rtk_shared_fraction", rtk_shared_fraction,
+      Field("-", "output covariance model: reference RTK variance common to all antennas (emulator: 0.94)").Fraction());
+    v("moving_base_antenna_fraction", moving_base_antenna_fraction,
+      Field("-", "output covariance model: fixed-baseline variance from the two antennas' errors, rest per pair")
+          .Fraction());
   }
   bool IsValid(std::string* why) const;
 };

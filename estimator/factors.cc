@@ -2,71 +2,196 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace adt::est {
-namespace {
-using Mat3RowMap = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
-using Vec3Map = Eigen::Map<Eigen::Vector3d>;
-}  // namespace
 
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
                                 Eigen::Matrix3d* sqrt_info) {
   if (!cov.allFinite()) return CovarianceCheck::kNotFinite;
   const double scale = cov.cwiseAbs().maxCoeff();
-  if (!(scale > 0.0)) return CovarianceCheck::kNotPositiveDefinite;
-  if ((cov - cov.transpose()).cwiseAbs().maxCoeff() > options.symmetry_tolerance * scale) {
+  const double floor2 = options.sigma_floor_m * options.sigma_floor_m;
+  if (scale > 0.0 && (cov - cov.transpose()).cwiseAbs().maxCoeff() > options.symmetry_tolerance * scale) {
     return CovarianceCheck::kNotSymmetric;
   }
-  const Eigen::Matrix3d sym = 0.5 * (cov + cov.transpose());
+  Eigen::Matrix3d sym = 0.5 * (cov + cov.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(sym, Eigen::EigenvaluesOnly);
-  const double min_ev = eig.eigenvalues()(0);
-  const double max_ev = eig.eigenvalues()(2);
-  if (!(min_ev > 0.0)) return CovarianceCheck::kNotPositiveDefinite;
-  if (min_ev < options.min_sigma_m * options.min_sigma_m || max_ev > options.max_sigma_m * options.max_sigma_m) {
-    return CovarianceCheck::kOutOfRange;
+  eig.computeDirect(sym, Eigen::ComputeEigenvectors);
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  if (ev(2) > options.max_sigma_m * options.max_sigma_m) return CovarianceCheck::kOutOfRange;
+  // Rounding of printed terms makes small negative eigenvalues (~1e-7 m^2); more than the floor
+  // plus 1 % of the largest is not rounding.
+  if (ev(0) < -(floor2 + 0.01 * std::max(ev(2), 0.0))) return CovarianceCheck::kNotPositiveDefinite;
+  CovarianceCheck result = CovarianceCheck::kOk;
+  // A reported value at the floor itself (the emulator floors at 1 mm too) is not "floored":
+  // the eigen solver may return it a few ulps low.
+  if (!(ev(0) >= floor2 * (1.0 - 1e-9))) {
+    sym = eig.eigenvectors() * ev.cwiseMax(floor2).asDiagonal() * eig.eigenvectors().transpose();
+    sym = 0.5 * (sym + sym.transpose()).eval();
+    result = CovarianceCheck::kFloored;
   }
   // cov = L L^T  =>  cov^-1 = L^-T L^-1, so W = L^-1.
   Eigen::LLT<Eigen::Matrix3d> llt(sym);
   if (llt.info() != Eigen::Success) return CovarianceCheck::kNotPositiveDefinite;
   *sqrt_info = llt.matrixL().solve(Eigen::Matrix3d::Identity());
-  return CovarianceCheck::kOk;
+  return result;
 }
 
-bool PositionFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> x(parameters[0]);
-  Eigen::Map<Eigen::Vector3d> r(residuals);
-  r = sqrt_info_ * (x - z_W_);
-  if (jacobians != nullptr && jacobians[0] != nullptr) {
-    Mat3RowMap j(jacobians[0]);
-    j = sqrt_info_;
+std::string_view ToString(FactorKind kind) {
+  switch (kind) {
+    case FactorKind::kClas: return "clas";
+    case FactorKind::kRtk: return "rtk";
+    case FactorKind::kMovingBase: return "moving_base";
+    case FactorKind::kLength: return "length";
   }
-  return true;
+  return "?";
 }
 
-bool MovingBaseFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> x_base(parameters[0]);
-  const Eigen::Map<const Eigen::Vector3d> x_rover(parameters[1]);
-  Eigen::Map<Eigen::Vector3d> r(residuals);
-  r = sqrt_info_ * (x_rover - x_base - b_W_);
-  if (jacobians != nullptr) {
-    if (jacobians[0] != nullptr) { Mat3RowMap j(jacobians[0]); j = -sqrt_info_; }
-    if (jacobians[1] != nullptr) { Mat3RowMap j(jacobians[1]); j = sqrt_info_; }
+int NumSlots(FactorKind kind) {
+  switch (kind) {
+    case FactorKind::kClas:
+    case FactorKind::kRtk: return kNumAntennas;
+    case FactorKind::kMovingBase: return kNumPairs;
+    case FactorKind::kLength: return 2;
   }
-  return true;
+  return 0;
 }
 
-bool BaselineLengthFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  const Eigen::Map<const Eigen::Vector3d> x_a(parameters[0]);
-  const Eigen::Map<const Eigen::Vector3d> x_b(parameters[1]);
-  const Eigen::Vector3d d = x_b - x_a;
-  const double n = d.norm();
-  residuals[0] = (n - length_m_) * inv_sigma_;
-  if (jacobians != nullptr) {
-    const Eigen::Vector3d u = n > 1e-12 ? Eigen::Vector3d(d * (inv_sigma_ / n)) : Eigen::Vector3d::Zero();
-    if (jacobians[0] != nullptr) { Vec3Map j(jacobians[0]); j = -u; }
-    if (jacobians[1] != nullptr) { Vec3Map j(jacobians[1]); j = u; }
+int SlotIndex(FactorId id) {
+  int slot = 0;
+  for (int k = 0; k < static_cast<int>(id.kind); ++k) slot += NumSlots(static_cast<FactorKind>(k));
+  return slot + id.index;
+}
+
+FactorId SlotId(int slot) {
+  for (int k = 0; k < kNumFactorKinds; ++k) {
+    const FactorKind kind = static_cast<FactorKind>(k);
+    if (slot < NumSlots(kind)) return FactorId{kind, slot};
+    slot -= NumSlots(kind);
+  }
+  return FactorId{};
+}
+
+FactorVerdict& VerdictOf(adt::StateEstimate* e, FactorId id) {
+  switch (id.kind) {
+    case FactorKind::kClas: return e->clas_verdict[id.index];
+    case FactorKind::kRtk: return e->rtk_verdict[id.index];
+    case FactorKind::kMovingBase: return e->moving_base_verdict[id.index];
+    case FactorKind::kLength: break;
+  }
+  return e->length_verdict[id.index];
+}
+
+adt::FactorReason& ReasonOf(adt::StateEstimate* e, FactorId id) {
+  switch (id.kind) {
+    case FactorKind::kClas: return e->clas_reason[id.index];
+    case FactorKind::kRtk: return e->rtk_reason[id.index];
+    case FactorKind::kMovingBase: return e->moving_base_reason[id.index];
+    case FactorKind::kLength: break;
+  }
+  return e->length_reason[id.index];
+}
+
+// The one definition of every residual. The arithmetic is written exactly as the Newton
+// back-end's accumulation expects (epoch_problem.cc), which keeps results bit-identical.
+void Factor::Evaluate(const StateVector& x, double* r, Eigen::Matrix3d* j) const {
+  switch (id.kind) {
+    case FactorKind::kClas:
+    case FactorKind::kRtk: {
+      Eigen::Map<Eigen::Vector3d> rv(r);
+      rv = sqrt_info * (x.segment<3>(3 * variables[0]) - z);
+      if (j != nullptr) j[0] = sqrt_info;
+      return;
+    }
+    case FactorKind::kMovingBase: {
+      Eigen::Map<Eigen::Vector3d> rv(r);
+      rv = sqrt_info * (x.segment<3>(3 * variables[1]) - x.segment<3>(3 * variables[0]) - z);
+      if (j != nullptr) {
+        j[0] = -sqrt_info;
+        j[1] = sqrt_info;
+      }
+      return;
+    }
+    case FactorKind::kLength: {
+      const Eigen::Vector3d d = x.segment<3>(3 * variables[1]) - x.segment<3>(3 * variables[0]);
+      const double n = d.norm();
+      r[0] = (n - length_m) * inv_sigma;
+      if (j != nullptr) {
+        const Eigen::Vector3d u = n > 1e-12 ? Eigen::Vector3d(d / n) : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d jb = u * inv_sigma;
+        j[0].setZero();
+        j[1].setZero();
+        j[0].row(0) = -jb.transpose();
+        j[1].row(0) = jb.transpose();
+      }
+      return;
+    }
+  }
+}
+
+double Factor::SquaredNorm(const StateVector& x) const {
+  double r[kMaxFactorDim];
+  Evaluate(x, r, nullptr);
+  return dim == 3 ? Eigen::Map<const Eigen::Vector3d>(r).squaredNorm() : r[0] * r[0];
+}
+
+Factor PositionFactor(FactorKind kind, int antenna, const Eigen::Vector3d& z_W, const Eigen::Matrix3d& sqrt_info,
+                      const RobustKernel& kernel) {
+  Factor f;
+  f.id = FactorId{kind, antenna};
+  f.dim = 3;
+  f.num_variables = 1;
+  f.variables = {antenna, antenna};
+  f.z = z_W;
+  f.sqrt_info = sqrt_info;
+  f.kernel = kernel;
+  return f;
+}
+
+Factor MovingBaseFactor(int pair, const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info,
+                        const RobustKernel& kernel) {
+  Factor f;
+  f.id = FactorId{FactorKind::kMovingBase, pair};
+  f.dim = 3;
+  f.num_variables = 2;
+  f.variables = {kPairs[pair].base, kPairs[pair].rover};
+  f.z = b_W;
+  f.sqrt_info = sqrt_info;
+  f.kernel = kernel;
+  return f;
+}
+
+Factor LengthFactor(int index, int a, int b, double length_m, double sigma_m, const RobustKernel& kernel) {
+  Factor f;
+  f.id = FactorId{FactorKind::kLength, index};
+  f.dim = 1;
+  f.num_variables = 2;
+  f.variables = {a, b};
+  f.length_m = length_m;
+  f.inv_sigma = 1.0 / sigma_m;
+  f.kernel = kernel;
+  return f;
+}
+
+FactorCost::FactorCost(const Factor& factor) : factor_(factor) {
+  set_num_residuals(factor.dim);
+  for (int v = 0; v < factor.num_variables; ++v) mutable_parameter_block_sizes()->push_back(3);
+}
+
+bool FactorCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  // The factor reads its variables from a 12-vector: scatter the blocks into one.
+  StateVector x = StateVector::Zero();
+  for (int v = 0; v < factor_.num_variables; ++v) {
+    x.segment<3>(3 * factor_.variables[v]) = Eigen::Map<const Eigen::Vector3d>(parameters[v]);
+  }
+  Eigen::Matrix3d j[kMaxFactorVariables];
+  factor_.Evaluate(x, residuals, jacobians != nullptr ? j : nullptr);
+  if (jacobians == nullptr) return true;
+  for (int v = 0; v < factor_.num_variables; ++v) {
+    if (jacobians[v] == nullptr) continue;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> out(jacobians[v], factor_.dim, 3);
+    out = j[v].topRows(factor_.dim);
   }
   return true;
 }

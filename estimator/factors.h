@@ -1,83 +1,121 @@
-// The paper's three factor types as Ceres cost functions with analytic Jacobians, whitening
-// inside (STYLE.md 5), plus the helpers that turn a reported covariance into a square-root
-// information matrix (and reject bad ones) and a kernel into a ceres::LossFunction.
+// The factors of the per-epoch problem: ONE definition per factor kind (id, dimension, the
+// antennas it depends on, one Evaluate of whitened residual + Jacobian, kernel), consumed by the
+// own Newton back-end, ceres::TinySolver and ceres::Solve (through FactorCost) alike, plus the
+// helper that turns a reported covariance into a square-root information matrix.
 //
-//   PositionFactor      r = W (x_i - z)                 CLAS or reference-station RTK, 3 x [3]
-//   MovingBaseFactor    r = W (x_rover - x_base - b)    b = p(rover) - p(base), 3 x [3, 3]
-//   BaselineLengthFactor r = (|x_b - x_a| - L) / sigma  rigid pairs 1-2 and 3-4, 1 x [3, 3]
+//   kClas, kRtk    r = W (x_i - z)                  3-D, variables [i]      position solutions
+//   kMovingBase    r = W (x_rover - x_base - b)     3-D, variables [base, rover]
+//   kLength        r = (|x_b - x_a| - L) / sigma    1-D, variables [a, b]   rigid pairs 1-2, 3-4
 //
-// W is lower triangular (W = L^-1 for C = L L^T) with W^T W = C^-1 (C the reported covariance), so |r|^2 is the
-// Mahalanobis norm and robust thresholds are in sigmas.
+// W is lower triangular (W = L^-1 for C = L L^T) with W^T W = C^-1 (C the reported covariance),
+// so |r|^2 is the Mahalanobis norm and robust thresholds are in sigmas.
+// Adding a factor kind: a FactorKind value, its case in Factor::Evaluate, its options and its
+// test (the numeric-Jacobian test of factors_test.cc runs over every kind).
 //
 // Usage:
-//   Eigen::Matrix3d W;
-//   if (SqrtInformation(cov_W, options, &W) == CovarianceCheck::kOk)
-//     problem.AddResidualBlock(PositionFactor::Create(z_W, W), new KernelLoss(kernel), x_i);
+//   Factor f = PositionFactor(FactorKind::kClas, /*antenna=*/0, z_W, W, kernel);
+//   double r[kMaxFactorDim]; Eigen::Matrix3d j[kMaxFactorVariables];
+//   f.Evaluate(x, r, j);                        // j[v] = d r / d x_(variables[v]), dim x 3 rows
 #pragma once
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string_view>
 
+#include "core/types.h"
 #include "estimator/estimator_options.h"
 #include "estimator/robust_kernel.h"
 
 namespace adt::est {
 
+using StateVector = Eigen::Matrix<double, 12, 1>;
+using StateMatrix = Eigen::Matrix<double, 12, 12>;
+
 enum class CovarianceCheck {
   kOk,
+  kFloored,              // usable after raising eigenvalues below sigma_floor_m^2 to the floor
   kNotFinite,
   kNotSymmetric,
-  kNotPositiveDefinite,  // includes zero and negative covariances
-  kOutOfRange,           // a sigma below options.min_sigma_m or above options.max_sigma_m
+  kNotPositiveDefinite,  // nothing positive left (e.g. all negative), or strongly indefinite
+  kOutOfRange,           // a sigma above options.max_sigma_m
 };
+inline bool Usable(CovarianceCheck c) { return c == CovarianceCheck::kOk || c == CovarianceCheck::kFloored; }
 
 // Square-root information W (lower triangular, W^T W = cov^-1) of a reported 3x3 covariance in
-// m^2, or the reason it was refused (then *sqrt_info is untouched).
+// m^2, or the reason it was refused (then *sqrt_info is untouched). Eigenvalues below
+// options.sigma_floor_m^2 (RTKLIB prints sd with 4 decimals: 0.0000 on good fixes; printed cross
+// terms can make the matrix slightly indefinite) are raised to the floor: kFloored. A matrix
+// with a negative eigenvalue beyond floor^2 + 1 % of its largest is refused (all zero: floored).
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
                                 Eigen::Matrix3d* sqrt_info);
 
-class PositionFactor final : public ceres::SizedCostFunction<3, 3> {
- public:
-  // z_W: measured antenna position (m); sqrt_info: W (1/m).
-  static ceres::CostFunction* Create(const Eigen::Vector3d& z_W, const Eigen::Matrix3d& sqrt_info) {
-    return new PositionFactor(z_W, sqrt_info);
-  }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+enum class FactorKind : std::uint8_t { kClas = 0, kRtk = 1, kMovingBase = 2, kLength = 3 };
+inline constexpr int kNumFactorKinds = 4;
+std::string_view ToString(FactorKind kind);
 
- private:
-  PositionFactor(const Eigen::Vector3d& z_W, const Eigen::Matrix3d& sqrt_info) : z_W_(z_W), sqrt_info_(sqrt_info) {}
-  const Eigen::Vector3d z_W_;
-  const Eigen::Matrix3d sqrt_info_;
+// A factor's identity across the estimator: kind + index (antenna for kClas / kRtk, pair index
+// into kPairs for kMovingBase, 0 = pair 1-2 / 1 = pair 3-4 for kLength).
+struct FactorId {
+  FactorKind kind = FactorKind::kClas;
+  int index = 0;
+  bool operator==(const FactorId&) const = default;
+};
+// Slot count of each kind, and a dense index over all slots (for per-factor tables).
+int NumSlots(FactorKind kind);
+inline constexpr int kNumFactorSlots = 2 * kNumAntennas + kNumPairs + 2;
+int SlotIndex(FactorId id);
+FactorId SlotId(int slot);
+
+// The verdict and reason slots of a factor in a StateEstimate.
+FactorVerdict& VerdictOf(adt::StateEstimate* estimate, FactorId id);
+adt::FactorReason& ReasonOf(adt::StateEstimate* estimate, FactorId id);
+
+inline constexpr int kMaxFactorDim = 3;
+inline constexpr int kMaxFactorVariables = 2;
+
+struct Factor {
+  FactorId id;
+  int dim = 3;
+  int num_variables = 1;
+  std::array<int, kMaxFactorVariables> variables{};  // antenna indices 0..3
+  // Measurement: position z (kClas, kRtk; relative to the problem's origin) or baseline b
+  // (kMovingBase), whitened by sqrt_info; length_m and inv_sigma for kLength.
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sqrt_info = Eigen::Matrix3d::Identity();
+  double length_m = 1.0;
+  double inv_sigma = 1.0;
+  RobustKernel kernel;
+  // Error model of the measurement in whitened units (covariance.h): total sd error_scale (0 for
+  // an exact prior such as a rigid length), of which the variance fraction source_coef[k]^2 comes
+  // from the shared error source source[k] (-1: none), the rest is the factor's own.
+  double error_scale = 1.0;
+  std::array<int, 2> source{-1, -1};
+  std::array<double, 2> source_coef{};
+
+  // Whitened residual r[0 .. dim) at x and, if j is not null, j[v] = d r / d x(variables[v])
+  // (rows 0 .. dim of each 3x3). The length factor's direction is undefined when its two
+  // antennas coincide: its Jacobian is zero there.
+  void Evaluate(const StateVector& x, double* r, Eigen::Matrix3d* j) const;
+  double SquaredNorm(const StateVector& x) const;
 };
 
-class MovingBaseFactor final : public ceres::SizedCostFunction<3, 3, 3> {
+Factor PositionFactor(FactorKind kind, int antenna, const Eigen::Vector3d& z_W, const Eigen::Matrix3d& sqrt_info,
+                      const RobustKernel& kernel);
+Factor MovingBaseFactor(int pair, const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info,
+                        const RobustKernel& kernel);
+Factor LengthFactor(int index, int a, int b, double length_m, double sigma_m, const RobustKernel& kernel);
+
+// A Factor as a ceres::CostFunction on its antennas' 3-D parameter blocks (in variables order).
+class FactorCost final : public ceres::CostFunction {
  public:
-  // Parameter blocks in the order (x_base, x_rover); b_W = measured p(rover) - p(base) (m).
-  static ceres::CostFunction* Create(const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info) {
-    return new MovingBaseFactor(b_W, sqrt_info);
-  }
+  explicit FactorCost(const Factor& factor);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  MovingBaseFactor(const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info) : b_W_(b_W), sqrt_info_(sqrt_info) {}
-  const Eigen::Vector3d b_W_;
-  const Eigen::Matrix3d sqrt_info_;
-};
-
-class BaselineLengthFactor final : public ceres::SizedCostFunction<1, 3, 3> {
- public:
-  // Parameter blocks (x_a, x_b); length_m = the known |x_b - x_a|; sigma_m > 0. When the two
-  // estimates coincide the direction is undefined and the Jacobian is set to zero.
-  static ceres::CostFunction* Create(double length_m, double sigma_m) {
-    return new BaselineLengthFactor(length_m, sigma_m);
-  }
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
-
- private:
-  BaselineLengthFactor(double length_m, double sigma_m) : length_m_(length_m), inv_sigma_(1.0 / sigma_m) {}
-  const double length_m_;
-  const double inv_sigma_;
+  Factor factor_;
 };
 
 // A RobustKernel as a ceres::LossFunction (Ceres owns it when passed to AddResidualBlock).

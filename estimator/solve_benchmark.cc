@@ -4,6 +4,10 @@
 // Newton solution on the same epochs (equal accuracy check) and how many epochs did not end
 // with termination kConverged.
 //
+// proposed_robust rows: the fault search on clean epochs and with one planted fault per epoch
+// (wrong pair, antenna slip, wrong CLAS); there "mean iter" is hypotheses solved per epoch and
+// "not converged" counts epochs whose verdicts are wrong in kind (clean: an exclusion; fault: none).
+//
 // Usage: solve_benchmark [num_epochs=20000] [jump_m=0]
 //   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
 // "full" = EpochEstimator::Solve (assembly + solve + outputs + covariances); "solve" = the
@@ -132,6 +136,47 @@ int main(int argc, char** argv) {
       bad += e.report.termination != adt::SolveTermination::kConverged;
     }
     rows.push_back(Summarise(method.name + " full, gauss_newton", t_us, NAN, iters / n, bad));
+  }
+
+  // proposed_robust (fault search) on clean epochs and with one planted fault per epoch, each
+  // hypothesis class in turn; the error model states the synthetic one (CLAS 70 % common).
+  {
+    EstimatorOptions options;
+    options.clas_shared_fraction = options.clas_shared_fraction_moving = 0.7;
+    options.moving_base_antenna_fraction = 0.0;
+    const char* labels[4] = {"clean", "wrong pair", "antenna slip", "wrong CLAS"};
+    for (int fault = 0; fault < 4; ++fault) {
+      EpochEstimator estimator(adt::est::ProposedRobustMethod(), options, layout);
+      adt::RandomStream frng(7, "solve_benchmark/faults");
+      std::vector<double> t_us(n);
+      double iters = 0.0;
+      int found = 0;
+      for (int k = 0; k < n; ++k) {
+        adt::GnssEpoch epoch = epochs[k];
+        epoch.t_sec = 10.0 * k;  // unrelated random poses: no speed memory
+        const Eigen::Vector3d v = frng.Uniform(0.2, 2.0) * Eigen::Vector3d(frng.Normal(), frng.Normal(), frng.Normal()).normalized();
+        const int target = k % 4;
+        if (fault == 1) epoch.moving_base[(k % 6)].b_W += v;
+        if (fault == 2) {
+          for (int m = 0; m < adt::kNumPairs; ++m) {
+            if (adt::kPairs[m].rover == target) epoch.moving_base[m].b_W += v;
+            if (adt::kPairs[m].base == target) epoch.moving_base[m].b_W -= v;
+          }
+        }
+        if (fault == 3) epoch.clas[target].p_W += v;
+        const auto start = Clock::now();
+        const adt::StateEstimate e = estimator.Solve(epoch);
+        t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+        iters += e.report.iterations;
+        int rejected = 0;
+        for (auto verdict : e.moving_base_verdict) rejected += verdict == adt::FactorVerdict::kRejected;
+        for (auto verdict : e.clas_verdict) rejected += verdict == adt::FactorVerdict::kRejected;
+        found += fault == 0 ? rejected == 0 : rejected > 0;
+      }
+      // "not converged" column: epochs whose verdicts are wrong in kind (clean: any exclusion;
+      // fault: none); "mean iter": hypotheses solved per epoch.
+      rows.push_back(Summarise(std::string("proposed_robust full, ") + labels[fault], t_us, NAN, iters / n, n - found));
+    }
   }
 
   std::printf("solve_benchmark: %d synthetic epochs, per-antenna CLAS jump %.3f m\n\n", n, jump_m);

@@ -45,9 +45,16 @@ adt::GnssEpoch MakeSyntheticEpoch(const adt::AntennaLayout& layout, const Synthe
     r.cov_W = Eigen::Matrix3d::Identity() * noise.rtk_sigma_m * noise.rtk_sigma_m;
     r.status = noise.rtk_status;
   }
+  std::array<Eigen::Vector3d, kNumAntennas> carrier;
+  for (auto& c : carrier) {
+    c = noise.mb_per_antenna ? Eigen::Vector3d(std::sqrt(0.5) * gauss(noise.mb_sigma_h_m, noise.mb_sigma_v_m))
+                             : Eigen::Vector3d::Zero();
+  }
   for (int m = 0; m < kNumPairs; ++m) {
     BaselineSolution& b = e.moving_base[m];
-    b.b_W = p[kPairs[m].rover] - p[kPairs[m].base] + noise.noise_scale * gauss(noise.mb_sigma_h_m, noise.mb_sigma_v_m);
+    const Eigen::Vector3d error = noise.mb_per_antenna ? Eigen::Vector3d(carrier[kPairs[m].rover] - carrier[kPairs[m].base])
+                                                       : gauss(noise.mb_sigma_h_m, noise.mb_sigma_v_m);
+    b.b_W = p[kPairs[m].rover] - p[kPairs[m].base] + noise.noise_scale * error;
     b.cov_W = Eigen::Vector3d(noise.mb_sigma_h_m * noise.mb_sigma_h_m, noise.mb_sigma_h_m * noise.mb_sigma_h_m,
                               noise.mb_sigma_v_m * noise.mb_sigma_v_m)
                   .asDiagonal();

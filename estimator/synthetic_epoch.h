@@ -32,6 +32,10 @@ struct SyntheticNoise {
   double clas_sigma_h_m = 0.025;
   double clas_sigma_v_m = 0.06;
   double clas_common_fraction = 0.0;  // share of CLAS variance common to all antennas
+  // Baseline errors as a moving-base receiver makes them: one carrier error per antenna (sd
+  // mb_sigma / sqrt 2 each), baseline (a, b) = e_b - e_a, so the six close their triangles.
+  // false: independent per pair.
+  bool mb_per_antenna = false;
   double mb_sigma_h_m = 0.005;
   double mb_sigma_v_m = 0.01;
   double rtk_sigma_m = 0.01;

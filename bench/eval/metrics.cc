@@ -54,6 +54,8 @@ MetricsAccumulator::MetricsAccumulator(std::vector<std::string> methods) : metho
   vs_truth_.resize(methods_.size());
   vs_reference_.resize(methods_.size());
   nees_.resize(methods_.size());
+  reasons_.resize(methods_.size());
+  degraded_.resize(methods_.size());
 }
 
 void MetricsAccumulator::AddErrors(const StateEstimate& e, bool heading_valid, double heading_ref_rad,
@@ -87,6 +89,17 @@ void MetricsAccumulator::Add(const TruthSample& truth, const GnssEpoch& gnss,
     const StateEstimate& e = per_method[k];
     AddErrors(e, e.heading_valid, truth.heading_rad, e.articulation_valid, truth.articulation_rad,
               e.control_point_valid, truth.p_WC_W, &vs_truth_[k]);
+
+    auto count = [&](const auto& reasons) {
+      for (FactorReason r : reasons) {
+        if (r != FactorReason::kNone) ++reasons_[k][static_cast<int>(r)];
+      }
+    };
+    count(e.clas_reason);
+    count(e.moving_base_reason);
+    count(e.length_reason);
+    count(e.rtk_reason);
+    degraded_[k] += e.degraded;
 
     // NEES against truth.
     auto add_scalar = [](NeesSum* sum, bool valid, double error, double variance, double bound) {
@@ -170,6 +183,8 @@ Metrics MetricsAccumulator::Finish() const {
     m.heading_nees = nees(nees_[k][0], 1, kChiSquare95Dof1);
     m.articulation_nees = nees(nees_[k][1], 1, kChiSquare95Dof1);
     m.control_point_nees = nees(nees_[k][2], 3, kChiSquare95Dof3);
+    m.factor_reasons = reasons_[k];
+    m.degraded_epochs = degraded_[k];
     out.vs_truth.push_back(std::move(m));
   }
   if (reference_index_ >= 0) {

@@ -75,6 +75,10 @@ struct MethodMetrics {
   NeesMetrics heading_nees;
   NeesMetrics articulation_nees;
   NeesMetrics control_point_nees;
+  // Factor-epochs per reason (FactorReason, indexed by its value; kNone counts nothing) and
+  // epochs flagged degraded. Against truth only.
+  std::array<std::size_t, kNumFactorReasons> factor_reasons{};
+  std::size_t degraded_epochs = 0;
 };
 
 // Share of epochs in each status of one input (or of several pooled).
@@ -144,6 +148,8 @@ class MetricsAccumulator {
   std::vector<ErrorSeries> vs_truth_;
   std::vector<ErrorSeries> vs_reference_;  // indexed like methods_ (the reference's own is unused)
   std::vector<std::array<NeesSum, 3>> nees_;
+  std::vector<std::array<std::size_t, kNumFactorReasons>> reasons_;
+  std::vector<std::size_t> degraded_;
   std::array<StatusCount, kNumAntennas> clas_{};
   std::array<StatusCount, kNumPairs> moving_base_{};
   std::array<StatusCount, kNumAntennas> rtk_{};

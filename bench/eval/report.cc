@@ -298,6 +298,12 @@ void WriteMethod(JsonWriter& j, const MethodMetrics& m) {
   WriteNees(j, "heading_nees", m.heading_nees);
   WriteNees(j, "articulation_nees", m.articulation_nees);
   WriteNees(j, "control_point_nees", m.control_point_nees);
+  if (m.reference == "truth") {
+    j.BeginObject("factor_reasons");  // factor-epochs per reason of exclusion / down-weighting
+    for (int r = 1; r < kNumFactorReasons; ++r) j.Count(ToString(static_cast<FactorReason>(r)), m.factor_reasons[r]);
+    j.EndObject();
+    j.Count("degraded_epochs", m.degraded_epochs);
+  }
   j.EndObject();
 }
 

@@ -92,6 +92,13 @@ void VisitEstimate(StateEstimate& e, F& f) {
   f(std::string("len12_verdict"), e.length_verdict[0]);
   f(std::string("len34_verdict"), e.length_verdict[1]);
   for (int i = 0; i < kNumAntennas; ++i) f("rtk" + std::to_string(i + 1) + "_verdict", e.rtk_verdict[i]);
+  // Why a factor was excluded, down-weighted or altered (words of ToString(FactorReason)).
+  for (int i = 0; i < kNumAntennas; ++i) f("clas" + std::to_string(i + 1) + "_reason", e.clas_reason[i]);
+  for (int m = 0; m < kNumPairs; ++m) f(PairName(m) + "_reason", e.moving_base_reason[m]);
+  f(std::string("len12_reason"), e.length_reason[0]);
+  f(std::string("len34_reason"), e.length_reason[1]);
+  for (int i = 0; i < kNumAntennas; ++i) f("rtk" + std::to_string(i + 1) + "_reason", e.rtk_reason[i]);
+  f(std::string("degraded"), e.degraded);
 }
 
 struct NameCollector {
@@ -109,6 +116,7 @@ struct CellFormatter {
   void operator()(const std::string&, int& n) { cells->push_back(std::to_string(n)); }
   void operator()(const std::string&, FactorVerdict& v) { cells->emplace_back(ToString(v)); }
   void operator()(const std::string&, SolveTermination& t) { cells->emplace_back(ToString(t)); }
+  void operator()(const std::string&, FactorReason& r) { cells->emplace_back(ToString(r)); }
 };
 
 // Parses one row of a CsvTable into the visited fields, with errors naming file, line, column.
@@ -148,6 +156,10 @@ struct CellParser {
       }
     }
     Fail(c, "a verdict (absent, used, down-weighted, rejected)");
+  }
+  void operator()(const std::string& name, FactorReason& r) {
+    const std::size_t c = table->Column(name);
+    if (!ParseFactorReason(table->Text(row, c), &r)) Fail(c, "a factor reason (none, bad_data, sigma_floor, ...)");
   }
   void operator()(const std::string& name, SolveTermination& t) {
     const std::size_t c = table->Column(name);

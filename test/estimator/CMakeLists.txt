@@ -5,3 +5,5 @@ adt_add_test(estimator_epoch_estimator_test SOURCES epoch_estimator_test.cc
   DEPS adt::estimator adt::estimator_synthetic)
 adt_add_test(estimator_solver_test SOURCES solver_test.cc DEPS adt::estimator adt::estimator_synthetic)
 adt_add_test(estimator_defences_test SOURCES defences_test.cc DEPS adt::estimator adt::estimator_synthetic)
+adt_add_test(estimator_covariance_test SOURCES covariance_test.cc DEPS adt::estimator adt::estimator_synthetic)
+adt_add_test(estimator_fault_search_test SOURCES fault_search_test.cc DEPS adt::estimator adt::estimator_synthetic)

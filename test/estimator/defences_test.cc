@@ -238,7 +238,15 @@ TEST(DefencesTest, CleanEpochsRejectAtMostTheStatedRate) {
   // gate at 1e-4 and the checks at 1e-6, honest covariances give an expected ~2 rejections;
   // the limit 0.1% is 20. Poisson(2) exceeds 20 with probability < 1e-12.
   const AntennaLayout layout;
-  EpochEstimator est(ProposedRobustMethod(), EstimatorOptions(), layout);
+  // The synthetic errors are independent per antenna and per pair: the error model says so.
+  EstimatorOptions options;
+  options.clas_shared_fraction = options.clas_shared_fraction_moving = 0.0;
+  options.moving_base_antenna_fraction = 0.0;
+  MethodOptions method = ProposedRobustMethod();
+  method.fault_search = false;  // the defences of this file (the search has its own test)
+  method.check_baseline_length = method.check_loop_closure = method.check_hinge_radius = true;
+  method.check_temporal = method.chi2_gate = true;
+  EpochEstimator est(method, options, layout);
   RandomStream rng(19, "est/clean");
   SyntheticNoise noise;
   int rejected = 0;

@@ -171,7 +171,6 @@ TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
       {"absurd position", [](PositionSolution* s) { s->p_W.x() = 1e12; }},
       {"nan covariance", [](PositionSolution* s) { s->cov_W(0, 2) = s->cov_W(2, 0) = kNaN; }},
       {"inf covariance", [](PositionSolution* s) { s->cov_W(1, 1) = kInf; }},
-      {"zero covariance", [](PositionSolution* s) { s->cov_W.setZero(); }},
       {"negative covariance", [](PositionSolution* s) { s->cov_W = -s->cov_W; }},
       {"non-symmetric covariance", [](PositionSolution* s) { s->cov_W(0, 1) = 3e-4; }},
       {"indefinite covariance", [](PositionSolution* s) { s->cov_W(0, 1) = s->cov_W(1, 0) = 1e-2; }},
@@ -183,6 +182,7 @@ TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
     EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
     const StateEstimate e = proposed.Solve(epoch);
     EXPECT_EQ(e.clas_verdict[1], FactorVerdict::kRejected) << c.what;
+    EXPECT_EQ(e.clas_reason[1], FactorReason::kBadData) << c.what;
     ExpectRecovers(e, layout, pose, std::string("proposed with ") + c.what);
     // clas_only cannot bridge antenna 2: heading must be invalid, not garbage.
     EpochEstimator clas_only(ClasOnlyMethod(), EstimatorOptions(), layout);
@@ -202,12 +202,13 @@ TEST(EpochEstimatorTest, BadBaselineIsRejectedAndEverythingBadGivesInvalidEpoch)
   RandomStream rng(17, "est/bad_baseline");
   GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
   epoch.moving_base[0].b_W.z() = kNaN;
-  epoch.moving_base[5].cov_W.setZero();
+  epoch.moving_base[5].cov_W = -epoch.moving_base[5].cov_W;
   epoch.moving_base[3].status = static_cast<FixStatus>(200);  // garbage status: not a fix
   EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
   StateEstimate e = proposed.Solve(epoch);
   EXPECT_EQ(e.moving_base_verdict[0], FactorVerdict::kRejected);
   EXPECT_EQ(e.moving_base_verdict[5], FactorVerdict::kRejected);
+  EXPECT_EQ(e.moving_base_reason[5], FactorReason::kBadData);
   EXPECT_EQ(e.moving_base_verdict[3], FactorVerdict::kAbsent);
   EXPECT_EQ(e.moving_base_verdict[1], FactorVerdict::kUsed);
   ExpectRecovers(e, layout, pose, "proposed with two bad baselines");
@@ -221,6 +222,26 @@ TEST(EpochEstimatorTest, BadBaselineIsRejectedAndEverythingBadGivesInvalidEpoch)
     EXPECT_EQ(e.clas_verdict[i], FactorVerdict::kRejected);
   }
   EXPECT_EQ(e.report.termination, SolveTermination::kNotRun);
+}
+
+// A printed sd of 0.0000 is a good fix: used at the floor sigma, with the reason written.
+TEST(EpochEstimatorTest, ZeroReportedSigmaIsUsedAtTheFloorWithItsReason) {
+  const AntennaLayout layout;
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  const SyntheticPose pose{{5, -7, 1}, DegToRad(40), DegToRad(-20)};
+  RandomStream rng(18, "est/floor");
+  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  epoch.moving_base[2].cov_W.setZero();
+  epoch.clas[3].cov_W(2, 2) = 0.0;
+  EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
+  const StateEstimate e = proposed.Solve(epoch);
+  EXPECT_EQ(e.moving_base_verdict[2], FactorVerdict::kUsed);
+  EXPECT_EQ(e.moving_base_reason[2], FactorReason::kSigmaFloor);
+  EXPECT_EQ(e.clas_verdict[3], FactorVerdict::kUsed);
+  EXPECT_EQ(e.clas_reason[3], FactorReason::kSigmaFloor);
+  EXPECT_EQ(e.moving_base_reason[1], FactorReason::kNone);
+  ExpectRecovers(e, layout, pose, "zero sigmas floored");
 }
 
 TEST(EpochEstimatorTest, DegenerateInitialGuessDoesNotBreakTheLengthFactor) {
@@ -252,6 +273,9 @@ TEST(EpochEstimatorTest, PropagatedCovarianceMatchesMonteCarlo) {
     method.clas_loss = RobustLoss::kNone;
     EstimatorOptions options;
     options.control_point_model = model;
+    // The synthetic errors are independent per antenna and per pair: the error model says so.
+    options.clas_shared_fraction = options.clas_shared_fraction_moving = 0.0;
+    options.moving_base_antenna_fraction = 0.0;
     EpochEstimator estimator(method, options, layout);
     SyntheticPose pose{{3, 4, 0}, DegToRad(33), DegToRad(17)};
     pose.pitch_front_rad = pose.pitch_rear_rad = model == ControlPointModel::kYawPitch ? DegToRad(6) : 0.0;

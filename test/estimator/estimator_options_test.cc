@@ -49,7 +49,7 @@ TEST(EstimatorOptionsTest, InvalidCombinationsAreRefusedWithAReason) {
   m.clas_loss_sigmas = 0.0;
   EXPECT_FALSE(m.IsValid(&why));
   options = EstimatorOptions();
-  options.min_sigma_m = 2e3;  // above max_sigma_m
+  options.sigma_floor_m = 2e3;  // above max_sigma_m
   EXPECT_FALSE(options.IsValid(&why));
 }
 
@@ -70,12 +70,12 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   EstimatorOptions options;
   KeyCollector c;
   options.VisitFields(c);
-  EXPECT_EQ(c.keys.size(), 11u);
+  EXPECT_EQ(c.keys.size(), 16u);
   EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m"));
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
-  EXPECT_EQ(cm.keys.size(), 25u);
+  EXPECT_EQ(cm.keys.size(), 37u);
   EXPECT_TRUE(cm.keys.count("clas_loss_sigmas"));
 }
 

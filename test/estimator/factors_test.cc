@@ -51,56 +51,99 @@ double MaxJacobianError(const ceres::CostFunction& f, std::vector<Eigen::Vector3
   return worst;
 }
 
-TEST(FactorsTest, PositionJacobianMatchesNumeric) {
-  RandomStream rng(1, "factors/position");
+// One factor of every kind, at random measurements and whitening.
+std::vector<Factor> EveryKind(RandomStream* rng) {
   const EstimatorOptions options;
-  for (int trial = 0; trial < 20; ++trial) {
+  std::vector<Factor> out;
+  auto random_w = [&] {
     Eigen::Matrix3d w;
-    ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &w), CovarianceCheck::kOk);
-    std::unique_ptr<ceres::CostFunction> f(PositionFactor::Create(Eigen::Vector3d(1, 2, 3), w));
-    EXPECT_LT(MaxJacobianError(*f, {Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())}), 1e-6);
+    EXPECT_EQ(SqrtInformation(RandomCovariance(rng), options, &w), CovarianceCheck::kOk);
+    return w;
+  };
+  auto v3 = [&] { return Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal()); };
+  for (int k = 0; k < kNumFactorKinds; ++k) {
+    switch (static_cast<FactorKind>(k)) {
+      case FactorKind::kClas:
+      case FactorKind::kRtk:
+        out.push_back(PositionFactor(static_cast<FactorKind>(k), 2, v3(), random_w(), RobustKernel{}));
+        break;
+      case FactorKind::kMovingBase:
+        out.push_back(MovingBaseFactor(4, v3(), random_w(), RobustKernel{}));
+        break;
+      case FactorKind::kLength:
+        out.push_back(LengthFactor(1, 2, 3, 2.8, 0.01, RobustKernel{}));
+        break;
+    }
+  }
+  return out;
+}
+
+// Every factor kind's analytic Jacobian, through the Ceres adapter (FactorCost), against central
+// differences of the adapter's residuals.
+TEST(FactorsTest, EveryKindsJacobianMatchesNumericDifferentiation) {
+  RandomStream rng(1, "factors/jacobians");
+  for (int trial = 0; trial < 20; ++trial) {
+    for (const Factor& f : EveryKind(&rng)) {
+      FactorCost cost(f);
+      std::vector<Eigen::Vector3d> x(f.num_variables);
+      for (auto& v : x) v = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+      EXPECT_LT(MaxJacobianError(cost, x), 1e-5) << ToString(f.id.kind);
+      EXPECT_EQ(cost.num_residuals(), f.dim);
+    }
   }
 }
 
-TEST(FactorsTest, MovingBaseJacobianMatchesNumeric) {
-  RandomStream rng(1, "factors/moving_base");
-  const EstimatorOptions options;
+// The Jacobian Factor::Evaluate gives the Newton back-end (12 columns) against central
+// differences of its own residual, for every kind.
+TEST(FactorsTest, EveryKindsStateJacobianMatchesCentralDifferences) {
+  RandomStream rng(2, "factors/state_jacobians");
   for (int trial = 0; trial < 20; ++trial) {
-    Eigen::Matrix3d w;
-    ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &w), CovarianceCheck::kOk);
-    std::unique_ptr<ceres::CostFunction> f(MovingBaseFactor::Create(Eigen::Vector3d(2.8, 0.1, 0), w));
-    EXPECT_LT(MaxJacobianError(*f, {Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()),
-                                    Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal())}),
-              1e-6);
+    for (const Factor& f : EveryKind(&rng)) {
+      StateVector x;
+      for (int i = 0; i < 12; ++i) x(i) = rng.Normal();
+      double r[kMaxFactorDim];
+      Eigen::Matrix3d j[kMaxFactorVariables];
+      f.Evaluate(x, r, j);
+      const double h = 1e-6;
+      for (int v = 0; v < f.num_variables; ++v) {
+        for (int c = 0; c < 3; ++c) {
+          StateVector xp = x, xm = x;
+          xp(3 * f.variables[v] + c) += h;
+          xm(3 * f.variables[v] + c) -= h;
+          double rp[kMaxFactorDim], rm[kMaxFactorDim];
+          f.Evaluate(xp, rp, nullptr);
+          f.Evaluate(xm, rm, nullptr);
+          for (int d = 0; d < f.dim; ++d) {
+            const double numeric = (rp[d] - rm[d]) / (2 * h);
+            EXPECT_NEAR(j[v](d, c), numeric, 1e-5 * (1.0 + std::abs(numeric))) << ToString(f.id.kind);
+          }
+        }
+      }
+    }
   }
 }
 
 TEST(FactorsTest, MovingBaseResidualSignIsRoverMinusBase) {
-  std::unique_ptr<ceres::CostFunction> f(MovingBaseFactor::Create(Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity()));
-  const Eigen::Vector3d base(0, 0, 0), rover(1, 0, 0);
-  const double* params[2] = {base.data(), rover.data()};
+  const Factor f = MovingBaseFactor(0, Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity(), RobustKernel{});
+  StateVector x = StateVector::Zero();
+  x.segment<3>(3) = Eigen::Vector3d(1, 0, 0);  // antenna 2 (rover of pair 1-2) one metre east
   double r[3];
-  f->Evaluate(params, r, nullptr);
+  f.Evaluate(x, r, nullptr);
   EXPECT_EQ(r[0], 0.0);
 }
 
-TEST(FactorsTest, BaselineLengthJacobianMatchesNumeric) {
-  RandomStream rng(1, "factors/length");
-  for (int trial = 0; trial < 20; ++trial) {
-    std::unique_ptr<ceres::CostFunction> f(BaselineLengthFactor::Create(2.8, 0.01));
-    EXPECT_LT(MaxJacobianError(*f, {Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()),
-                                    Eigen::Vector3d(rng.Normal(3, 1), rng.Normal(), rng.Normal())}),
-              1e-5);
-  }
+TEST(FactorsTest, BaselineLengthResidualIsLengthErrorInSigmas) {
+  const Factor f = LengthFactor(0, 0, 1, 2.0, 0.01, RobustKernel{});
+  StateVector x = StateVector::Zero();
+  x.segment<3>(3) = Eigen::Vector3d(0, 2.03, 0);
+  double r[1];
+  f.Evaluate(x, r, nullptr);
+  EXPECT_NEAR(r[0], 3.0, 1e-9);
 }
 
-TEST(FactorsTest, BaselineLengthResidualIsLengthErrorInSigmas) {
-  std::unique_ptr<ceres::CostFunction> f(BaselineLengthFactor::Create(2.0, 0.01));
-  const Eigen::Vector3d a(0, 0, 0), b(0, 2.03, 0);
-  const double* params[2] = {a.data(), b.data()};
-  double r;
-  f->Evaluate(params, &r, nullptr);
-  EXPECT_NEAR(r, 3.0, 1e-9);
+TEST(FactorsTest, SlotsCoverEveryFactorIdOnce) {
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) EXPECT_EQ(SlotIndex(SlotId(slot)), slot);
+  EXPECT_EQ(SlotId(kNumFactorSlots - 1), (FactorId{FactorKind::kLength, 1}));
 }
 
 TEST(FactorsTest, SqrtInformationWhitens) {
@@ -124,17 +167,36 @@ TEST(FactorsTest, SqrtInformationRefusesBadCovariances) {
   c = good;
   c(2, 2) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kNotFinite);
-  EXPECT_EQ(SqrtInformation(Eigen::Matrix3d::Zero(), options, &w), CovarianceCheck::kNotPositiveDefinite);
   EXPECT_EQ(SqrtInformation(-good, options, &w), CovarianceCheck::kNotPositiveDefinite);
   c = good;
   c(0, 1) = 5e-5;  // c(1, 0) stays 0
   EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kNotSymmetric);
   c = good;
-  c(0, 1) = c(1, 0) = 2e-4;  // symmetric but indefinite
+  c(0, 1) = c(1, 0) = 3e-4;  // symmetric, eigenvalues 4e-4 and -2e-4: strongly indefinite
   EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kNotPositiveDefinite);
-  EXPECT_EQ(SqrtInformation(1e-12 * Eigen::Matrix3d::Identity(), options, &w), CovarianceCheck::kOutOfRange);
+  EXPECT_EQ(SqrtInformation(-good - 1e-3 * Eigen::Matrix3d::Ones(), options, &w), CovarianceCheck::kNotPositiveDefinite);
   EXPECT_EQ(SqrtInformation(1e9 * Eigen::Matrix3d::Identity(), options, &w), CovarianceCheck::kOutOfRange);
   EXPECT_EQ(w(0, 0), 7.0);  // untouched on refusal
+}
+
+// RTKLIB prints sd with 4 decimals: a zero (or tiny, or slightly indefinite) covariance is a
+// good fix, used at the floor sigma instead of being refused.
+TEST(FactorsTest, SqrtInformationFloorsSmallAndZeroSigmas) {
+  EstimatorOptions options;
+  options.sigma_floor_m = 0.001;
+  Eigen::Matrix3d w;
+  EXPECT_EQ(SqrtInformation(Eigen::Matrix3d::Zero(), options, &w), CovarianceCheck::kFloored);
+  EXPECT_LT((w - 1000.0 * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6);
+  Eigen::Matrix3d c = Eigen::Vector3d(0.0, 4e-6, 9e-6).asDiagonal();  // sd 0.0000, 0.0020, 0.0030
+  EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kFloored);
+  EXPECT_NEAR(w(0, 0), 1000.0, 1e-6);
+  EXPECT_NEAR(w(1, 1), 500.0, 1e-6);
+  c = 1e-4 * Eigen::Matrix3d::Identity();
+  c(0, 1) = c(1, 0) = 1.0001e-4;  // printed cross terms: eigenvalue -1e-8, slightly indefinite
+  EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kFloored);
+  EXPECT_TRUE(w.allFinite());
+  // At the floor exactly (the emulator floors too): not flagged.
+  EXPECT_EQ(SqrtInformation(1e-6 * Eigen::Matrix3d::Identity(), options, &w), CovarianceCheck::kOk);
 }
 
 TEST(RobustKernelTest, DerivativesMatchNumericAndAreContinuous) {
@@ -176,24 +238,26 @@ TEST(RobustKernelTest, DownWeightingBeyondThreshold) {
 TEST(EpochProblemTest, LinearizeMatchesNumericDerivatives) {
   RandomStream rng(3, "factors/linearize");
   const EstimatorOptions options;
+  // With the length priors the gradient is exact; the Hessian then leaves out the curvature of
+  // |x_b - x_a| (Gauss-Newton in the length), so it is compared without them.
+  for (bool with_length : {false, true})
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     EpochProblem p;
     p.active.fill(true);
     for (int i = 0; i < 4; ++i) {
-      PositionBlock& b = p.position[p.num_position++];
-      b.antenna = i;
-      b.z = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
-      ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &b.sqrt_info), CovarianceCheck::kOk);
-      b.kernel = RobustKernel{loss, 2.8};
+      Eigen::Matrix3d w;
+      ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &w), CovarianceCheck::kOk);
+      p.Add(PositionFactor(FactorKind::kClas, i, Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()), w,
+                           RobustKernel{loss, 2.8}));
     }
     for (int m = 0; m < kNumPairs; ++m) {
-      BaselineBlock& b = p.baseline[p.num_baseline++];
-      b.pair = m;
-      b.base = kPairs[m].base;
-      b.rover = kPairs[m].rover;
-      b.b = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
-      ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &b.sqrt_info), CovarianceCheck::kOk);
-      b.kernel = RobustKernel{loss, 2.8};
+      Eigen::Matrix3d w;
+      ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &w), CovarianceCheck::kOk);
+      p.Add(MovingBaseFactor(m, Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()), w, RobustKernel{loss, 2.8}));
+    }
+    if (with_length) {
+      p.Add(LengthFactor(0, 0, 1, 2.8, 0.05, RobustKernel{loss, 3.0}));
+      p.Add(LengthFactor(1, 2, 3, 2.6, 0.05, RobustKernel{loss, 3.0}));
     }
     StateVector x;
     for (int i = 0; i < 12; ++i) x(i) = rng.Normal(0.0, 0.5);
@@ -212,7 +276,7 @@ TEST(EpochProblemTest, LinearizeMatchesNumericDerivatives) {
       Linearize(p, xm, &gm, nullptr, nullptr);
       h_numeric.col(j) = (gp - gm) / (2 * h);
     }
-    if (loss != RobustLoss::kCauchy) {  // Cauchy's negative curvature is clamped on purpose
+    if (loss != RobustLoss::kCauchy && !with_length) {  // Cauchy's negative curvature is clamped on purpose
       EXPECT_LT((hn - h_numeric).cwiseAbs().maxCoeff(), 1e-4 * hn.cwiseAbs().maxCoeff()) << EnumToString(loss);
     }
   }

@@ -1,0 +1,78 @@
+#include "estimator/covariance.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace adt::est {
+
+void SetPositionErrorModel(int source, double shared, Factor* f, double error_scale) {
+  f->error_scale = error_scale;
+  f->source = {source, -1};
+  f->source_coef = {std::sqrt(shared), 0.0};
+}
+
+void SetBaselineErrorModel(double antenna_fraction, Factor* f) {
+  // b = x_rover - x_base: the rover's error enters with +, the base's with -, each carrying half
+  // of the antenna part of the pair's variance.
+  const double c = std::sqrt(0.5 * antenna_fraction);
+  f->error_scale = 1.0;
+  f->source = {kSourceAntenna0 + f->variables[0], kSourceAntenna0 + f->variables[1]};
+  f->source_coef = {-c, c};
+}
+
+void SetExactPrior(Factor* f) {
+  f->error_scale = 0.0;
+  f->source = {-1, -1};
+  f->source_coef = {0.0, 0.0};
+}
+
+bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix* cov) {
+  using Block = Eigen::Matrix<double, 12, 3>;
+  StateMatrix h = StateMatrix::Zero();
+  StateMatrix m = StateMatrix::Zero();
+  Block v[kNumErrorSources];
+  bool used[kNumErrorSources] = {};
+  for (auto& b : v) b.setZero();
+  double r[kMaxFactorDim];
+  Eigen::Matrix3d j[kMaxFactorVariables];
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    f.Evaluate(x, r, j);
+    double s = 0.0;
+    for (int d = 0; d < f.dim; ++d) s += r[d] * r[d];
+    double rho[3];
+    f.kernel.Evaluate(s, rho);
+    const double w = rho[1];
+    if (!(w > 0.0)) continue;  // a redescending kernel far out: no information, no error either
+    // J^T (12 x dim; rows beyond dim of a 1-D factor's Jacobian are zero) and A_f = w J^T.
+    Block jt = Block::Zero();
+    for (int q = 0; q < f.num_variables; ++q) jt.block<3, 3>(3 * f.variables[q], 0) = j[q].transpose();
+    const Block a = w * jt;
+    h += a * jt.transpose();
+    const double e = f.error_scale;
+    double own = 1.0;
+    for (int q = 0; q < 2; ++q) {
+      if (f.source[q] < 0) continue;
+      v[f.source[q]] += (f.source_coef[q] * e) * a;
+      used[f.source[q]] = true;
+      own -= f.source_coef[q] * f.source_coef[q];
+    }
+    if (own > 0.0 && e > 0.0) m += (own * e * e) * (a * a.transpose());
+  }
+  for (int q = 0; q < kNumErrorSources; ++q) {
+    if (used[q]) m += v[q] * v[q].transpose();
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (!p.active[i]) h.block<3, 3>(3 * i, 3 * i) = Eigen::Matrix3d::Identity();
+  }
+  Eigen::LLT<StateMatrix> llt(h);
+  if (llt.info() != Eigen::Success) return false;
+  const StateMatrix hinv = llt.solve(StateMatrix::Identity());
+  *cov = hinv * m * hinv;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (!p.active[i]) cov->block<3, 3>(3 * i, 3 * i) = Eigen::Matrix3d::Identity();
+  }
+  return cov->allFinite();
+}
+
+}  // namespace adt::est

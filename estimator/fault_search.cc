@@ -1,0 +1,222 @@
+#include "estimator/fault_search.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "estimator/consistency.h"
+
+namespace adt::est {
+namespace {
+
+// One fault event: the factors it excludes and its prior.
+struct Event {
+  SlotMask slots{};
+  double penalty = 0.0;  // -2 ln(p / (1 - p))
+};
+
+double Penalty(double p) {
+  p = std::min(std::max(p, 1e-12), 0.5);
+  return -2.0 * std::log(p / (1.0 - p));
+}
+
+bool Any(const SlotMask& m) {
+  for (bool b : m) {
+    if (b) return true;
+  }
+  return false;
+}
+
+SlotMask Union(const SlotMask& a, const SlotMask& b) {
+  SlotMask u{};
+  for (int k = 0; k < kNumFactorSlots; ++k) u[k] = a[k] || b[k];
+  return u;
+}
+
+}  // namespace
+
+FaultPriors MakeFaultPriors(const adt::GnssEpoch& epoch, const MethodOptions& method) {
+  FaultPriors p;
+  for (int m = 0; m < kNumPairs; ++m) {
+    const BaselineSolution& b = epoch.moving_base[m];
+    double q = method.prior_pair_fault;
+    if (b.ratio > 0.0 && b.ratio < method.prior_low_ratio) q *= method.prior_low_ratio_factor;
+    if (b.num_satellites >= 0 && b.num_satellites <= method.prior_few_satellites) q *= method.prior_few_satellites_factor;
+    if (std::isfinite(b.age_sec) && b.age_sec > 0.0) q *= method.prior_base_age_factor;
+    p.pair[m] = std::min(q, 0.5);
+  }
+  for (int a = 0; a < kNumAntennas; ++a) {
+    p.antenna[a] = method.prior_antenna_fault;
+    const PositionSolution& c = epoch.clas[a];
+    double q = method.prior_clas_fault;
+    if (c.num_satellites >= 0 && c.num_satellites <= method.prior_few_satellites) q *= method.prior_few_satellites_factor;
+    p.clas[a] = std::min(q, 0.5);
+  }
+  return p;
+}
+
+void Restrict(const EpochProblem& full, const SlotMask& excluded, EpochProblem* out) {
+  out->origin_W = full.origin_W;
+  out->num_factors = 0;
+  std::array<int, kNumAntennas> component = {0, 1, 2, 3};
+  auto find = [&](int a) {
+    while (component[a] != a) a = component[a];
+    return a;
+  };
+  std::array<bool, kNumAntennas> absolute{};
+  for (int k = 0; k < full.num_factors; ++k) {
+    const Factor& f = full.factors[k];
+    if (excluded[SlotIndex(f.id)]) continue;
+    if (f.id.kind == FactorKind::kClas || f.id.kind == FactorKind::kRtk) absolute[f.variables[0]] = true;
+    if (f.id.kind == FactorKind::kMovingBase) component[find(f.variables[0])] = find(f.variables[1]);
+  }
+  std::array<bool, kNumAntennas> component_absolute{};
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (absolute[i]) component_absolute[find(i)] = true;
+  }
+  for (int i = 0; i < kNumAntennas; ++i) out->active[i] = full.active[i] && component_absolute[find(i)];
+  for (int k = 0; k < full.num_factors; ++k) {
+    const Factor& f = full.factors[k];
+    if (excluded[SlotIndex(f.id)]) continue;
+    bool ok = true;
+    for (int v = 0; v < f.num_variables; ++v) ok = ok && out->active[f.variables[v]];
+    if (ok) out->Add(f);
+  }
+}
+
+double Statistic(const EpochProblem& p, const StateVector& x, int* dof) {
+  double t = 0.0;
+  int dims = 0;
+  for (int k = 0; k < p.num_factors; ++k) {
+    t += p.factors[k].SquaredNorm(x);
+    dims += p.factors[k].dim;
+  }
+  int active = 0;
+  for (bool a : p.active) active += a;
+  *dof = dims - 3 * active;
+  return t;
+}
+
+FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, const FaultPriors& priors,
+                               const ChiSquareTable& chi2, double cost_per_dim, const EstimatorOptions& options,
+                               EpochProblem* chosen, StateVector* x) {
+  FaultSearchResult result;
+  SlotMask present{};
+  for (int k = 0; k < full.num_factors; ++k) present[SlotIndex(full.factors[k].id)] = true;
+
+  // The no-fault solution; every hypothesis starts from it.
+  EpochProblem trial;
+  StateVector x_none = x0;
+  SolveWith(options.solver, full, options, &x_none);
+  ++result.solves;
+  struct Best {
+    bool found = false;
+    double score = std::numeric_limits<double>::infinity();
+    double t = 0.0;
+    int dof = 0;
+    SlotMask excluded{};
+    StateVector x;
+  } best;
+  auto evaluate = [&](const SlotMask& excluded, double penalty) {
+    Restrict(full, excluded, &trial);
+    // A hypothesis may not leave an antenna undetermined that the epoch determines: the
+    // fallback (CLAS only) keeps every antenna with a CLAS, so would be better.
+    if (trial.active != full.active) return;
+    StateVector xt = x_none;
+    if (Any(excluded)) {
+      SolveWith(options.solver, trial, options, &xt);
+      ++result.solves;
+    }
+    if (!xt.allFinite()) return;
+    int dof = 0;
+    const double t = Statistic(trial, xt, &dof);
+    const bool passes = dof <= 0 || t <= chi2.Quantile(dof);
+    if (!passes) return;
+    // Each excluded dimension costs search_cost_per_dim: without it dropping more (correct)
+    // factors would always lower T (an outlier's density is flat, an inlier's is not).
+    int excluded_dims = 0;
+    for (int k = 0; k < full.num_factors; ++k) excluded_dims += excluded[SlotIndex(full.factors[k].id)] ? full.factors[k].dim : 0;
+    const double score = t + penalty + cost_per_dim * excluded_dims;
+    if (score < best.score) {
+      best = Best{true, score, t, dof, excluded, xt};
+    }
+  };
+
+  evaluate(SlotMask{}, 0.0);
+  result.stage = 0;
+  if (!best.found) {
+    std::vector<Event> events;
+    auto add_event = [&](SlotMask slots, double p) {
+      for (int k = 0; k < kNumFactorSlots; ++k) slots[k] = slots[k] && present[k];
+      if (Any(slots)) events.push_back(Event{slots, Penalty(p)});
+    };
+    for (int m = 0; m < kNumPairs; ++m) {
+      SlotMask s{};
+      s[SlotIndex(FactorId{FactorKind::kMovingBase, m})] = true;
+      add_event(s, priors.pair[m]);
+    }
+    for (int a = 0; a < kNumAntennas; ++a) {
+      SlotMask s{};
+      for (int m = 0; m < kNumPairs; ++m) {
+        if (kPairs[m].base == a || kPairs[m].rover == a) s[SlotIndex(FactorId{FactorKind::kMovingBase, m})] = true;
+      }
+      add_event(s, priors.antenna[a]);
+    }
+    for (int i = 0; i < kNumAntennas; ++i) {
+      SlotMask s{};
+      s[SlotIndex(FactorId{FactorKind::kClas, i})] = true;
+      add_event(s, priors.clas[i]);
+    }
+    result.stage = 1;
+    for (const Event& e : events) evaluate(e.slots, e.penalty);
+    // Two of one antenna's three pairs (a stale base hits the pairs that used the old epoch):
+    // single events too, with the two pairs' priors, so they compete with the whole antenna.
+    for (int a = 0; a < kNumAntennas; ++a) {
+      for (int m1 = 0; m1 < kNumPairs; ++m1) {
+        for (int m2 = m1 + 1; m2 < kNumPairs; ++m2) {
+          const bool through = (kPairs[m1].base == a || kPairs[m1].rover == a) && (kPairs[m2].base == a || kPairs[m2].rover == a);
+          if (!through) continue;
+          const int s1 = SlotIndex(FactorId{FactorKind::kMovingBase, m1}), s2 = SlotIndex(FactorId{FactorKind::kMovingBase, m2});
+          if (!present[s1] || !present[s2]) continue;
+          SlotMask s{};
+          s[s1] = s[s2] = true;
+          evaluate(s, Penalty(priors.pair[m1]) + Penalty(priors.pair[m2]));
+        }
+      }
+    }
+    if (!best.found) {
+      result.stage = 2;
+      for (std::size_t a = 0; a < events.size(); ++a) {
+        for (std::size_t b = a + 1; b < events.size(); ++b) {
+          const SlotMask u = Union(events[a].slots, events[b].slots);
+          if (u == events[a].slots || u == events[b].slots) continue;  // one event already says it
+          evaluate(u, events[a].penalty + events[b].penalty);
+        }
+      }
+    }
+  }
+  if (!best.found) {
+    // Nothing consistent: keep the absolute factors (and the exact length priors) only.
+    result.stage = 3;
+    result.degraded = true;
+    SlotMask all_baselines{};
+    for (int m = 0; m < kNumPairs; ++m) {
+      all_baselines[SlotIndex(FactorId{FactorKind::kMovingBase, m})] = present[SlotIndex(FactorId{FactorKind::kMovingBase, m})];
+    }
+    Restrict(full, all_baselines, chosen);
+    *x = x_none;
+    SolveWith(options.solver, *chosen, options, x);
+    ++result.solves;
+    result.excluded = all_baselines;
+    result.statistic = Statistic(*chosen, *x, &result.dof);
+    return result;
+  }
+  Restrict(full, best.excluded, chosen);
+  *x = best.x;
+  result.excluded = best.excluded;
+  result.statistic = best.t;
+  result.dof = best.dof;
+  return result;
+}
+
+}  // namespace adt::est
