@@ -19,12 +19,13 @@
 
 #include "core/rng.h"
 #include "core/stats.h"
+#include "estimator/cpu_clock.h"
 #include "estimator/epoch_estimator.h"
 #include "estimator/synthetic_epoch.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = adt::est::ThreadCpuClock;  // CPU time: the machine is shared
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 

@@ -17,7 +17,7 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
   }
   Eigen::Matrix3d sym = 0.5 * (cov + cov.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(sym, Eigen::ComputeEigenvectors);
+  eig.computeDirect(sym, Eigen::EigenvaluesOnly);  // vectors only when a floor is applied
   const Eigen::Vector3d ev = eig.eigenvalues();
   if (ev(2) > options.max_sigma_m * options.max_sigma_m) return CovarianceCheck::kOutOfRange;
   // Rounding of printed terms makes small negative eigenvalues (~1e-7 m^2); more than the floor
@@ -27,7 +27,8 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
   // A reported value at the floor itself (the emulator floors at 1 mm too) is not "floored":
   // the eigen solver may return it a few ulps low.
   if (!(ev(0) >= floor2 * (1.0 - 1e-9))) {
-    sym = eig.eigenvectors() * ev.cwiseMax(floor2).asDiagonal() * eig.eigenvectors().transpose();
+    eig.computeDirect(sym, Eigen::ComputeEigenvectors);
+    sym = eig.eigenvectors() * eig.eigenvalues().cwiseMax(floor2).asDiagonal() * eig.eigenvectors().transpose();
     sym = 0.5 * (sym + sym.transpose()).eval();
     result = CovarianceCheck::kFloored;
   }

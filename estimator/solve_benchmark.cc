@@ -11,7 +11,7 @@
 // Usage: solve_benchmark [num_epochs=20000] [jump_m=0]
 //   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
 // "full" = EpochEstimator::Solve (assembly + solve + outputs + covariances); "solve" = the
-// back-end alone on a prebuilt problem. Wall-clock numbers: run on an idle core.
+// back-end alone on a prebuilt problem. Times are thread CPU time (cpu_clock.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,6 +22,7 @@
 
 #include "core/rng.h"
 #include "core/stats.h"
+#include "estimator/cpu_clock.h"
 #include "estimator/epoch_estimator.h"
 #include "estimator/synthetic_epoch.h"
 
@@ -31,7 +32,7 @@ using adt::est::EpochEstimator;
 using adt::est::EstimatorOptions;
 using adt::est::MethodOptions;
 using adt::est::Solver;
-using Clock = std::chrono::steady_clock;
+using Clock = adt::est::ThreadCpuClock;  // CPU time: the machine is shared
 
 struct Row {
   std::string label;
