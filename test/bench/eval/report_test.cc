@@ -324,8 +324,10 @@ TEST(Report, MetricsJsonParsesBackWithExactNumbersAndStableKeys) {
   for (const auto& k : proposed.member_keys) keys.push_back(k);
   const std::vector<std::string> expected = {"method", "reference", "heading_deg", "articulation_deg", "east_m",
                                              "north_m", "up_m", "horizontal_m", "position_3d_m", "heading_nees",
-                                             "articulation_nees", "control_point_nees"};
+                                             "articulation_nees", "control_point_nees", "factor_reasons",
+                                             "degraded_epochs"};
   EXPECT_EQ(keys, expected);
+  EXPECT_EQ(proposed["factor_reasons"]["sigma_floor"].number, 0.0);  // one count per reason
   EXPECT_EQ(MetricsJson(m), MetricsJson(m));
 }
 
