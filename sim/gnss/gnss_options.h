@@ -168,7 +168,16 @@ struct ClasOptions {
   }
 };
 
+// Where the moving-base baselines come from: this solution-level emulator, or raw observations
+// emulated per antenna and solved by RTKLIB's rnx2rtkp (sim/gnss_obs, the scenario's
+// `observation` block).
+enum class MovingBaseSource : std::uint8_t { kEmulated = 0, kRtklib = 1 };
+inline constexpr std::array<EnumName<MovingBaseSource>, 2> kMovingBaseSourceNames = {
+    {{MovingBaseSource::kEmulated, "emulated"}, {MovingBaseSource::kRtklib, "rtklib"}}};
+inline std::span<const EnumName<MovingBaseSource>> EnumNames(MovingBaseSource) { return kMovingBaseSourceNames; }
+
 struct MovingBaseOptions {
+  MovingBaseSource source = MovingBaseSource::kEmulated;
   // Per-axis 1-sigma of a fixed baseline (FACTS.md: ~5 mm H / 1 cm V). Each antenna carries
   // sigma / sqrt(2) so a baseline, the difference of two antennas, has sigma.
   double fixed_sigma_h_m = 0.005;
@@ -194,6 +203,9 @@ struct MovingBaseOptions {
 
   template <class V>
   void VisitFields(V& v) {
+    v("source", source,
+      Field("", "emulated (this solution-level model) | rtklib (observations per antenna solved by rnx2rtkp; see the "
+                "scenario's observation block)"));
     v("fixed_sigma_h_m", fixed_sigma_h_m, Field("m", "fixed baseline 1-sigma per horizontal axis (FACTS.md ~5 mm)").NonNegative());
     v("fixed_sigma_v_m", fixed_sigma_v_m, Field("m", "fixed baseline 1-sigma vertical (FACTS.md ~1 cm)").NonNegative());
     v("fixed_tau_sec", fixed_tau_sec, Field("s", "correlation time of the per-antenna carrier multipath (assumption)").Positive());
