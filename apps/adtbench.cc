@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
                   "Override a scenario key: --set gnss.clas.shared_fraction=0 (repeatable)");
   run->add_flag("--no-plots", run_args.no_plots, "Skip the figures");
   run->add_flag("-q,--quiet", run_args.quiet, "Print nothing but errors");
+  run->add_option("-j,--jobs", run_args.jobs, "Parallel rnx2rtkp processes (gnss.moving_base.source: rtklib)")
+      ->check(CLI::PositiveNumber);
 
   std::string validate_path;
   std::vector<std::string> validate_overrides;

@@ -25,9 +25,19 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.progress = !args.quiet;
   config.allow_plots = !args.no_plots;
   config.cancel = cancel;
+  config.jobs = args.jobs;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
-    std::cout << r.summary_text << "\n"
+    std::cout << r.summary_text << "\n" << r.observation_report;
+    if (!r.observation_report.empty()) {
+      const RunTiming& t = r.timing;
+      const double obs_total = t.obs_emulate_sec + t.obs_rinex_sec + t.obs_rtklib_sec + t.obs_parse_sec;
+      auto share = [&](double x) { return obs_total > 0 ? 100.0 * x / obs_total : 0.0; };
+      std::cout << "observation-level shares: emulation " << share(t.obs_emulate_sec) << " %, RINEX "
+                << share(t.obs_rinex_sec) << " %, rnx2rtkp " << share(t.obs_rtklib_sec) << " %, parsing + oracle "
+                << share(t.obs_parse_sec) << " % of " << obs_total << " s\n";
+    }
+    std::cout
               << "epochs " << r.epochs << ", wall " << r.timing.total_sec << " s (" << r.timing.realtime_factor
               << "x real time: simulate " << r.timing.simulate_sec << " s, gnss " << r.timing.gnss_sec
               << " s, estimate " << r.timing.estimate_sec << " s, write " << r.timing.write_sec << " s, plots "

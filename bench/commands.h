@@ -17,6 +17,7 @@ struct RunArgs {
   std::vector<std::string> overrides;  // key.path=value
   bool no_plots = false;
   bool quiet = false;
+  int jobs = 1;  // parallel rnx2rtkp processes (observation-level moving base)
 };
 int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
 

@@ -10,6 +10,7 @@
 #include "bench/eval/report.h"
 #include "bench/eval/run_files.h"
 #include "bench/metric_keys.h"
+#include "bench/observation_source.h"
 #include "bench/progress.h"
 #include "bench/truck_shape.h"
 #include "core/csv.h"
@@ -63,6 +64,7 @@ void RemovePreviousOutputs(const std::string& dir) {
   fs::remove(fs::path(dir) / kRunMarkerFile, ec);
   for (const auto& name : RunOutputFiles()) fs::remove(fs::path(dir) / name, ec);
   fs::remove_all(fs::path(dir) / "plots", ec);
+  fs::remove_all(fs::path(dir) / kRtklibDir, ec);
 }
 
 std::string RunJson(const Scenario& scenario, const RunResult& r) {
@@ -154,19 +156,44 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   GnssErrorTruth errors;
   std::vector<StateEstimate> estimates(methods.size());
   RunTiming& timing = result.timing;
+  auto simulate = [&](std::size_t k) {
+    const double t_sec = static_cast<double>(k) / rate_hz;
+    ScopedTimer timer(&timing.simulate_sec);
+    truck.AdvanceTo(t_sec);
+    TruthSample truth = truck.Truth();
+    truth.t_sec = t_sec;
+    return truth;
+  };
+  // Observation level: RTKLIB needs every epoch's observations at once, so the truck is
+  // simulated first and the six pairs are solved before the epoch loop.
+  const bool observation_level = UsesObservationLevel(scenario);
+  std::vector<TruthSample> truths;
+  gnss_obs::ObservationMovingBase moving_base;
+  if (observation_level) {
+    truths.reserve(epochs);
+    for (std::size_t k = 0; k < epochs; ++k) {
+      if (config.cancel != nullptr && config.cancel->load()) throw RunError("run '" + scenario.name + "' interrupted");
+      truths.push_back(simulate(k));
+    }
+    ScopedTimer timer(&timing.gnss_sec);
+    moving_base = ObservationMovingBaseOf(scenario, truths, (dir / kRtklibDir).string(), config.jobs);
+    timing.obs_emulate_sec = moving_base.timing.emulate_sec;
+    timing.obs_rinex_sec = moving_base.timing.rinex_sec;
+    timing.obs_rtklib_sec = moving_base.timing.rtklib_sec;
+    timing.obs_parse_sec = moving_base.timing.parse_sec;
+    result.observation_report = moving_base.BriefReport();
+  }
   for (std::size_t k = 0; k < epochs; ++k) {
     if (config.cancel != nullptr && config.cancel->load()) throw RunError("run '" + scenario.name + "' interrupted");
     const double t_sec = static_cast<double>(k) / rate_hz;
-    TruthSample truth;
-    {
-      ScopedTimer timer(&timing.simulate_sec);
-      truck.AdvanceTo(t_sec);
-      truth = truck.Truth();
-      truth.t_sec = t_sec;
-    }
+    const TruthSample truth = observation_level ? truths[k] : simulate(k);
     {
       ScopedTimer timer(&timing.gnss_sec);
       emulator.Measure(truth, &epoch, &errors);
+      if (observation_level) {
+        epoch.moving_base = moving_base.baselines[k];
+        errors.moving_base = moving_base.errors[k];
+      }
     }
     {
       ScopedTimer timer(&timing.estimate_sec);

@@ -27,6 +27,7 @@ struct RunConfig {
   bool progress = false;                      // terminal progress on stderr
   bool allow_plots = true;                    // false disables plots whatever the scenario says
   const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
+  int jobs = 1;  // parallel rnx2rtkp processes (observation-level moving base); outputs do not depend on it
 };
 
 // Wall-time breakdown of a run (seconds).
@@ -38,6 +39,11 @@ struct RunTiming {
   double write_sec = 0.0;
   double plot_sec = 0.0;
   double realtime_factor = 0.0;  // simulated seconds per wall second, whole run
+  // Observation-level moving base (inside gnss_sec): emulation, RINEX writing, rnx2rtkp, parsing.
+  double obs_emulate_sec = 0.0;
+  double obs_rinex_sec = 0.0;
+  double obs_rtklib_sec = 0.0;
+  double obs_parse_sec = 0.0;
 };
 
 struct RunResult {
@@ -47,6 +53,7 @@ struct RunResult {
   std::size_t epochs = 0;
   RunTiming timing;
   std::string scenario_hash;  // hash of the resolved scenario (hex), also in run.json
+  std::string observation_report;  // observation-level moving base summary (empty when emulated)
 };
 
 // Names of the files a run writes, relative to its directory (the plots directory excluded).

@@ -17,6 +17,16 @@ bool Scenario::IsValid(std::string* why) const {
     *why = "duration_sec * gnss.rate_hz must give at least one epoch";
     return false;
   }
+  if (gnss.moving_base.source == gnss::MovingBaseSource::kRtklib) {
+    if (gnss.rate_hz > 20.0) {
+      *why = "gnss.moving_base.source rtklib needs gnss.rate_hz <= 20 (RTKLIB pairs rover and base epochs within 25 ms)";
+      return false;
+    }
+    if (duration_sec > 3600.0) {
+      *why = "gnss.moving_base.source rtklib runs at most 3600 s (one broadcast ephemeris per satellite)";
+      return false;
+    }
+  }
   return true;
 }
 

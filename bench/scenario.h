@@ -14,6 +14,7 @@
 #include "estimator/estimator_options.h"
 #include "render/figures.h"
 #include "sim/gnss/gnss_options.h"
+#include "sim/gnss_obs/obs_options.h"
 #include "sim/truck/truck_options.h"
 
 namespace YAML {
@@ -70,6 +71,7 @@ struct Scenario {
   sim::TerrainOptions terrain;
   sim::RouteOptions route;
   gnss::GnssOptions gnss;
+  gnss_obs::ObservationOptions observation;  // used when gnss.moving_base.source is rtklib
   est::EstimatorOptions estimator;
   OutputOptions output;
 
@@ -83,6 +85,8 @@ struct Scenario {
     v("terrain", terrain, Field("", "ground"));
     v("route", route, Field("", "path and speed"));
     v("gnss", gnss, Field("", "GNSS emulator"));
+    v("observation", observation,
+      Field("", "observation-level GNSS and RTKLIB (used when gnss.moving_base.source is rtklib; docs/OBSERVATION.md)"));
     v("estimator", estimator, Field("", "estimation methods"));
     v("output", output, Field("", "what to write"));
   }

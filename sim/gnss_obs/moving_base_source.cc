@@ -7,6 +7,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/stats.h"
 #include "io/rtklib_pos.h"
 #include "sim/gnss_obs/oracle.h"
 #include "sim/gnss_obs/rinex.h"
@@ -56,7 +57,16 @@ std::string ObservationMovingBase::BriefReport() const {
     const double n = std::max<std::size_t>(1, p.epochs);
     os << "  pair " << PairLabel(m) << ": fix " << 100.0 * p.fix / n << " %, float " << 100.0 * p.float_ / n
        << " %, none " << 100.0 * p.none / n << " %, wrong fixes " << p.wrong_integer << " integer + " << p.wrong_stale
-       << " stale-base epochs in " << p.spans << " spans (max " << p.max_wrong_m << " m)\n";
+       << " stale-base epochs in " << p.spans << " spans (max " << p.max_wrong_m << " m)";
+    if (!p.correct_fix_error_W[0].empty()) {
+      os << "; correct fixes RMS E/N/U " << 1e3 * ComputeStats(p.correct_fix_error_W[0]).rms << " / "
+         << 1e3 * ComputeStats(p.correct_fix_error_W[1]).rms << " / " << 1e3 * ComputeStats(p.correct_fix_error_W[2]).rms
+         << " mm";
+    }
+    if (!p.correct_fix_vs_oracle_m.empty()) {
+      os << ", |fix - oracle| p99 " << 1e3 * Percentile(p.correct_fix_vs_oracle_m, 0.99) << " mm";
+    }
+    os << ", cross terms dropped on " << p.diagonal_covariance << " epochs\n";
   }
   os << "  timing: emulate " << timing.emulate_sec << " s, RINEX " << timing.rinex_sec << " s, rnx2rtkp "
      << timing.rtklib_sec << " s, parse + oracle " << timing.parse_sec << " s\n";
@@ -131,13 +141,18 @@ ObservationMovingBase RunObservationMovingBase(const ObservationOptions& options
       b.b_W = R_WEnu * r.value;
       Eigen::Matrix3d cov = r.Covariance();
       for (int i = 0; i < 3; ++i) cov(i, i) = std::max(cov(i, i), floor2);
-      // Printed cross terms can make the matrix indefinite (4 decimals): shrink them to 0.99 rho.
+      // RTKLIB prints sd with 4 decimals: small sds round to 0.0000 while their cross terms do
+      // not, and the rebuilt matrix is then (nearly) singular or indefinite. Keep the cross terms
+      // only when every correlation stays below 0.9; otherwise use the diagonal.
+      bool keep_cross = true;
       for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-          if (i == j) continue;
-          const double lim = 0.99 * std::sqrt(cov(i, i) * cov(j, j));
-          cov(i, j) = std::clamp(cov(i, j), -lim, lim);
+        for (int j = i + 1; j < 3; ++j) {
+          if (std::fabs(cov(i, j)) > 0.9 * std::sqrt(cov(i, i) * cov(j, j))) keep_cross = false;
         }
+      }
+      if (!keep_cross) {
+        cov = Eigen::Matrix3d(cov.diagonal().asDiagonal());
+        ++sum.diagonal_covariance;
       }
       b.cov_W = R_WEnu * cov * R_WEnu.transpose();
       b.num_satellites = r.ns;

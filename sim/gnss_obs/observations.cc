@@ -255,8 +255,18 @@ ObservationSet EmulateObservations(const ObservationOptions& options, const Emul
         const double rho_dot = (rho_p - rho_m) / (2.0 * h);
         const double clock_term = kSpeedOfLight * (clock - st.clock_sec);
         const double clock_rate = kSpeedOfLight * (drift - st.clock_drift);
-        const double iono_l1 = KlobucharDelayM(t_true, g, az, el, set.sky.klobuchar) * iono_factor[s];
+        auto iono_at = [&](const GpsTime& t, double az_a, double el_a) {
+          return KlobucharDelayM(t, g, az_a, el_a, set.sky.klobuchar) * iono_factor[s];
+        };
+        const double iono_l1 = iono_at(t_true, az, el);
         const double tropo = SaastamoinenDelayM(g, el) * tropo_factor;
+        // The atmosphere's rate belongs in the Doppler too (it is the carrier's rate): low
+        // satellites' mapping functions change by cm/s.
+        double az_p, el_p, az_m, el_m;
+        AzimuthElevation(g, rs_p - (r_rx + v_rx * h), &az_p, &el_p);
+        AzimuthElevation(g, rs_m - (r_rx - v_rx * h), &az_m, &el_m);
+        const double iono_rate = (iono_at(t_true.Plus(h), az_p, el_p) - iono_at(t_true.Plus(-h), az_m, el_m)) / (2.0 * h);
+        const double tropo_rate = (SaastamoinenDelayM(g, el_p) - SaastamoinenDelayM(g, el_m)) * tropo_factor / (2.0 * h);
         const double ef = ElevationFactor(el);
         const Eigen::Vector3d mp1 = ch.multipath.unit(), mp2 = ch.multipath_f2.unit();
         for (int f = 0; f < nfreq; ++f) {
@@ -272,7 +282,7 @@ ObservationSet EmulateObservations(const ObservationOptions& options, const Emul
           ob.code_m[f] = rho + clock_term + iono + tropo + mp_code + e_code;
           ob.phase_error_m[f] = -iono + tropo + mp_phase + e_phase;
           ob.phase_cyc[f] = (rho + clock_term + ob.phase_error_m[f]) / lambda + ch.n_cyc[f];
-          ob.doppler_hz[f] = -(rho_dot + clock_rate) / lambda + e_dopp;
+          ob.doppler_hz[f] = -(rho_dot + clock_rate - iono_rate * ratio * ratio + tropo_rate) / lambda + e_dopp;
           ob.cn0_dbhz[f] = std::round(options.cn0_zenith_dbhz - 18.0 * (1.0 - std::sin(el)) - (f == 1 ? 3.0 : 0.0));
           ob.lli[f] = lli[f];
         }

@@ -5,7 +5,7 @@
 // t (GPST, on the epoch grid) whose true measurement instant is t - dt_a(t):
 //   P = rho + c (dt_a - dts) + I_f + T + m_P + e_P
 //   L = (rho + c (dt_a - dts) - I_f + T + m_L + e_L) / lambda_f + N      (cycles, sign of range)
-//   D = -(d rho/dt + c (d dt_a/dt - d dts/dt)) / lambda_f + e_D           (Hz)
+//   D = -d/dt(rho + c (dt_a - dts) - I_f + T) / lambda_f + e_D          (Hz)
 // rho: geometric range with light time and Earth rotation (Sagnac) to the antenna phase centre
 // on the moving body; dts: broadcast clock incl. the relativistic term; I: Klobuchar x (1 + a
 // per-satellite model error), T: Saastamoinen x (1 + a shared error) -- both mostly cancel in a

@@ -2,3 +2,6 @@
 adt_add_test(orbits_test SOURCES orbits_test.cc DEPS adt::gnss_obs)
 adt_add_test(rinex_test SOURCES rinex_test.cc DEPS adt::gnss_obs)
 adt_add_test(moving_base_source_test SOURCES moving_base_source_test.cc DEPS adt::gnss_obs)
+adt_add_test(oracle_test SOURCES oracle_test.cc DEPS adt::gnss_obs)
+adt_add_test(observations_test SOURCES observations_test.cc DEPS adt::gnss_obs)
+adt_add_test(rtklib_runner_test SOURCES rtklib_runner_test.cc DEPS adt::gnss_obs)

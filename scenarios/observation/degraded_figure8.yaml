@@ -1,0 +1,48 @@
+# Observation-level moving base in a degraded pit: single frequency, a 30 deg RTKLIB mask, a pit
+# wall, heavy multipath (strongest at the rear antennas near the dump body), LLI-flagged cycle
+# slips growing with speed, a tall dump body shading the front antennas as the truck articulates,
+# an overpass zone, and receiver epoch gaps (stale base epochs). Float episodes, integer wrong
+# fixes and stale-base wrong fixes emerge from RTKLIB; the oracle finds and stamps them.
+name: obs_degraded_figure8
+description: "Observation-level moving base (rnx2rtkp), degraded: L1 only, 30 deg mask, multipath, slips, overpass, epoch gaps"
+seed: 1
+duration_sec: 300
+route:
+  kind: figure8
+  speed_mps: 2.78
+  figure8_lobe_radius_m: 20
+gnss:
+  rate_hz: 10
+  clas:
+    correlated_sigma_v_m: 0.038
+    environment: custom
+    status: {float_episode_rate_per_hour: 0, acquire_single_sec: 0, ttff_min_sec: 0, ttff_mean_extra_sec: 0}
+  moving_base:
+    source: rtklib
+  rtk:
+    status: {acquire_single_sec: 0, ttff_min_sec: 0, ttff_mean_extra_sec: 0}
+  faults:
+    outages:
+      - {center_e_m: 0, center_n_m: 0, radius_m: 4}   # an overpass across the figure-8's crossing
+observation:
+  dual_frequency: false
+  horizon:
+    - {az_from_deg: 300, az_to_deg: 60, elevation_deg: 35}   # pit wall to the north
+  body:
+    - {section: rear, min_m: [-7.2, -1.7, -1.2], max_m: [-1.8, 1.7, 3.0]}   # tall dump body
+    - {section: front, min_m: [0.0, -1.4, -1.2], max_m: [4.0, 1.4, 2.4]}    # cab
+  multipath_code_sigma_m: 0.8
+  multipath_phase_sigma_m: 0.006
+  multipath_tau_sec: 20
+  multipath_scale: [1.0, 1.0, 2.0, 2.0]
+  slip_rate_per_hour: 20
+  flag_slips: true
+  epoch_drop_rate_per_minute: 1.0
+  drop_min_sec: 0.2
+  drop_max_sec: 1.0
+  rtklib:
+    elevation_mask_deg: 30
+    ar_mode: continuous
+    ratio_threshold: 3.0
+output:
+  table: kinematic
