@@ -89,6 +89,15 @@ int main(int argc, char** argv) {
   regress->add_flag("--update-golden", regress_args.update_golden, "Rewrite the golden values from this run");
   regress->add_flag("--bit-exact", regress_args.bit_exact, "Also rerun each case and require identical files");
 
+  adt::bench::CalibrateObsArgs calibrate_args;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate-obs", "Moving base of one trajectory: solution-level emulator vs rnx2rtkp on emulated observations.");
+  calibrate->add_option("scenario", calibrate_args.scenario, "Scenario YAML (e.g. scenarios/observation/degraded_figure8.yaml)")
+      ->required();
+  calibrate->add_option("--out", calibrate_args.out_dir, "Output directory (default: <output.dir>/<name>_calibration)");
+  calibrate->add_option("--set", calibrate_args.overrides, "Override a scenario key (repeatable)");
+  calibrate->add_option("-j,--jobs", calibrate_args.jobs, "Parallel rnx2rtkp processes")->check(CLI::PositiveNumber);
+
   adt::bench::StudyArgs study_args;
   CLI::App* study = app.add_subcommand(
       "study", "Robustness studies: `study ambiguity` runs scenarios/robustness with every wrong-fix defence "
@@ -124,6 +133,7 @@ int main(int argc, char** argv) {
     if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
     if (*regress) return adt::bench::CommandRegress(regress_args, &g_interrupted);
     if (*study) return adt::bench::CommandStudy(study_args, &g_interrupted);
+    if (*calibrate) return adt::bench::CommandCalibrateObs(calibrate_args);
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

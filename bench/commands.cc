@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "bench/eval/run_files.h"
+#include "bench/observation_source.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
@@ -88,6 +89,14 @@ int CommandPlot(const std::string& results_dir) {
   run.reference_path_W = ReferencePathOf(scenario);
   render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
   std::cout << "figures in " << (dir / "plots").string() << "\n";
+  return 0;
+}
+
+int CommandCalibrateObs(const CalibrateObsArgs& args) {
+  const Scenario scenario = LoadScenarioFile(args.scenario, args.overrides);
+  const std::string out =
+      args.out_dir.empty() ? (fs::path(scenario.output.dir) / (scenario.name + "_calibration")).string() : args.out_dir;
+  std::cout << ObservationCalibrationReport(scenario, out, args.jobs) << "report in " << out << "/calibration.md\n";
   return 0;
 }
 

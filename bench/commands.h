@@ -33,4 +33,13 @@ int CommandEstimate(const EstimateArgs& args);
 
 int CommandPlot(const std::string& results_dir);
 
+// `adtbench calibrate-obs`: solution-level vs observation-level moving base on one trajectory.
+struct CalibrateObsArgs {
+  std::string scenario;
+  std::string out_dir;  // empty: <output.dir>/<name>_calibration
+  std::vector<std::string> overrides;
+  int jobs = 1;
+};
+int CommandCalibrateObs(const CalibrateObsArgs& args);
+
 }  // namespace adt::bench

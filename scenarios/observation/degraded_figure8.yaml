@@ -23,19 +23,19 @@ gnss:
     status: {acquire_single_sec: 0, ttff_min_sec: 0, ttff_mean_extra_sec: 0}
   faults:
     outages:
-      - {center_e_m: 0, center_n_m: 0, radius_m: 4}   # an overpass across the figure-8's crossing
+      - {start_sec: 150, duration_sec: 4}   # an overpass: every antenna loses the sky for 4 s
 observation:
   dual_frequency: false
   horizon:
-    - {az_from_deg: 300, az_to_deg: 60, elevation_deg: 35}   # pit wall to the north
+    - {az_from_deg: 330, az_to_deg: 30, elevation_deg: 40}   # pit wall to the north
   body:
     - {section: rear, min_m: [-7.2, -1.7, -1.2], max_m: [-1.8, 1.7, 3.0]}   # tall dump body
     - {section: front, min_m: [0.0, -1.4, -1.2], max_m: [4.0, 1.4, 2.4]}    # cab
   multipath_code_sigma_m: 0.8
-  multipath_phase_sigma_m: 0.006
+  multipath_phase_sigma_m: 0.003
   multipath_tau_sec: 20
-  multipath_scale: [1.0, 1.0, 2.0, 2.0]
-  slip_rate_per_hour: 20
+  multipath_scale: [1.0, 1.0, 1.5, 1.5]
+  slip_rate_per_hour: 6
   flag_slips: true
   epoch_drop_rate_per_minute: 1.0
   drop_min_sec: 0.2
