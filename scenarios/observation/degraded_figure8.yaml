@@ -29,7 +29,7 @@ observation:
   horizon:
     - {az_from_deg: 330, az_to_deg: 30, elevation_deg: 40}   # pit wall to the north
   body:
-    - {section: rear, min_m: [-7.2, -1.7, -1.2], max_m: [-1.8, 1.7, 3.0]}   # tall dump body
+    - {section: rear, min_m: [-7.2, -1.7, -1.2], max_m: [-2.4, 1.7, 3.2]}   # tall dump body (rim 4.4 m above ground)
     - {section: front, min_m: [0.0, -1.4, -1.2], max_m: [4.0, 1.4, 2.4]}    # cab
   multipath_code_sigma_m: 0.8
   multipath_phase_sigma_m: 0.003
