@@ -31,10 +31,10 @@ observation:
   body:
     - {section: rear, min_m: [-7.2, -1.7, -1.2], max_m: [-2.4, 1.7, 3.2]}   # tall dump body (rim 4.4 m above ground)
     - {section: front, min_m: [0.0, -1.4, -1.2], max_m: [4.0, 1.4, 2.4]}    # cab
-  multipath_code_sigma_m: 0.8
-  multipath_phase_sigma_m: 0.003
+  multipath_code_sigma_m: 0.15
+  multipath_phase_sigma_m: 0.002
   multipath_tau_sec: 20
-  multipath_scale: [1.0, 1.0, 1.5, 1.5]
+  multipath_scale: [1.0, 1.0, 3.0, 3.0]   # rear antennas beside the dump body
   slip_rate_per_hour: 6
   flag_slips: true
   epoch_drop_rate_per_minute: 1.0
