@@ -91,6 +91,7 @@ struct ObservationOptions {
   int gps_week = 2300;
   double start_tow_sec = 475200.0;  // Friday 12:00 GPST
   ConstellationOptions constellation;
+  std::string nav_file;  // a RINEX 3 NAV file to use instead of the synthetic constellation
   bool gps = true;
   bool galileo = true;
   bool dual_frequency = true;  // GPS L1 C/A + L2C, Galileo E1 + E5b; false: L1/E1 only
@@ -128,6 +129,9 @@ struct ObservationOptions {
     v("gps_week", gps_week, Field("-", "GPS week of the first epoch").Range(1, 9999));
     v("start_tow_sec", start_tow_sec, Field("s", "GPS time of week of the first epoch (>= 600: ephemerides are 600 s older)").Range(600.0, 600000.0));
     v("constellation", constellation, Field("", "synthetic Walker constellation (broadcast ephemeris)"));
+    v("nav_file", nav_file,
+      Field("", "RINEX 3 NAV file (GPS + Galileo records; per satellite the one with toe nearest the start) instead of "
+                "the synthetic constellation; empty = synthetic"));
     v("gps", gps, Field("", "track GPS"));
     v("galileo", galileo, Field("", "track Galileo"));
     v("dual_frequency", dual_frequency, Field("", "L1+L2C / E1+E5b; false: L1 / E1 only"));

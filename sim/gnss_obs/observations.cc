@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "sim/gnss/gauss_markov.h"
+#include "sim/gnss_obs/rinex.h"
 
 namespace adt::gnss_obs {
 
@@ -106,7 +107,9 @@ ObservationSet EmulateObservations(const ObservationOptions& options, const Emul
   set.rate_hz = in.rate_hz;
   set.origin = options.Origin();
   set.dual_frequency = options.dual_frequency;
-  set.sky = MakeConstellation(options.constellation, set.start.Plus(-600.0), in.seed);
+  set.sky = options.nav_file.empty() ? MakeConstellation(options.constellation, set.start.Plus(-600.0), in.seed)
+                                     : SelectEphemerides(ReadNavFile(options.nav_file), set.start);
+  if (set.sky.ephemerides.empty()) throw InputError(options.nav_file + ": no GPS or Galileo ephemeris near the start time");
   const double ns = in.noise_scale;
   const double dt = 1.0 / in.rate_hz;
   const std::size_t epochs = truths.size();

@@ -1,5 +1,6 @@
 #include "sim/gnss_obs/rinex.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -266,6 +267,29 @@ Constellation ParseNavText(const std::string& text, const std::string& src) {
   }
   if (c.ephemerides.empty()) throw InputError(src + ": no GPS or Galileo ephemeris");
   return c;
+}
+
+Constellation SelectEphemerides(const Constellation& all, const GpsTime& start) {
+  Constellation out;
+  out.klobuchar = all.klobuchar;
+  std::vector<const Ephemeris*> best;
+  for (const Ephemeris& e : all.ephemerides) {
+    const double dt = start.Minus(GpsTime{e.week, e.toe_sec});
+    if (std::fabs(dt) > 7200.0 || (e.sat.system == GnssSystem::kGalileo && dt <= 0.0)) continue;
+    bool replaced = false;
+    for (const Ephemeris*& b : best) {
+      if (b->sat == e.sat) {
+        if (std::fabs(dt) < std::fabs(start.Minus(GpsTime{b->week, b->toe_sec}))) b = &e;
+        replaced = true;
+      }
+    }
+    if (!replaced) best.push_back(&e);
+  }
+  std::sort(best.begin(), best.end(), [](const Ephemeris* a, const Ephemeris* b) {
+    return std::make_pair(a->sat.system, a->sat.prn) < std::make_pair(b->sat.system, b->sat.prn);
+  });
+  for (const Ephemeris* e : best) out.ephemerides.push_back(*e);
+  return out;
 }
 
 Constellation ReadNavFile(const std::string& path) {

@@ -31,4 +31,8 @@ void WriteObsFile(const std::string& path, const ObservationSet& obs, int antenn
 Constellation ReadNavFile(const std::string& path);
 Constellation ParseNavText(const std::string& text, const std::string& source_name);
 
+// One ephemeris per satellite: the record whose toe is nearest `start` (Galileo: at or before it,
+// which RTKLIB 2.4.3 requires), within 2 hours; ordered GPS then Galileo by PRN.
+Constellation SelectEphemerides(const Constellation& all, const GpsTime& start);
+
 }  // namespace adt::gnss_obs

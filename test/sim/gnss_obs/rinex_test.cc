@@ -48,6 +48,26 @@ TEST(RinexNav, ReaderReadsWhatTheWriterWrote) {
   for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(back.klobuchar[i], sky.klobuchar[i]);
 }
 
+TEST(RinexNav, SelectionKeepsOneRecordPerSatelliteNearestTheStart) {
+  Constellation sky = MakeConstellation(ConstellationOptions{}, GpsTime{2300, 474600.0}, 3);
+  Constellation later = MakeConstellation(ConstellationOptions{}, GpsTime{2300, 478800.0}, 4);
+  for (const Ephemeris& e : later.ephemerides) sky.ephemerides.push_back(e);
+  const Constellation chosen = SelectEphemerides(sky, GpsTime{2300, 475200.0});
+  ASSERT_EQ(chosen.ephemerides.size(), 54u);
+  for (const Ephemeris& e : chosen.ephemerides) EXPECT_EQ(e.toe_sec, 474600.0) << e.sat.Name();
+  // A user's NAV file drives the emulation.
+  const std::string dir = test::FreshTempDir("rinex_user_nav");
+  WriteNavFile(dir + "/user.rnx", later, GpsTime{2300, 478800.0});
+  ObservationOptions options;
+  options.nav_file = dir + "/user.rnx";
+  options.start_tow_sec = 479000.0;
+  EmulationInputs in;
+  in.noise_scale = 0.0;
+  const ObservationSet obs = EmulateObservations(options, in, StaticTruth(2, 10.0));
+  EXPECT_EQ(obs.sky.ephemerides.size(), 54u);
+  EXPECT_GE(obs.receivers[0][0].sats.size(), 12u);
+}
+
 TEST(RinexNav, BadFilesNameFileAndLine) {
   const Constellation sky = MakeConstellation(ConstellationOptions{}, GpsTime{2300, 474600.0}, 3);
   std::string text = NavFileText(sky, GpsTime{2300, 474600.0});
