@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   run->add_flag("--no-plots", run_args.no_plots, "Skip the figures");
   run->add_flag("--no-report", run_args.no_report, "Skip report.html (the page with every table and figure)");
   run->add_flag("-q,--quiet", run_args.quiet, "Print nothing but errors");
+  run->add_option("-j,--jobs", run_args.jobs, "Parallel rnx2rtkp processes (gnss.moving_base.source: rtklib)")
+      ->check(CLI::PositiveNumber);
 
   std::string validate_path;
   std::vector<std::string> validate_overrides;
@@ -106,6 +108,15 @@ int main(int argc, char** argv) {
   regress->add_flag("--update-golden", regress_args.update_golden, "Rewrite the golden values from this run");
   regress->add_flag("--bit-exact", regress_args.bit_exact, "Also rerun each case and require identical files");
 
+  adt::bench::CalibrateObsArgs calibrate_args;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate-obs", "Moving base of one trajectory: solution-level emulator vs rnx2rtkp on emulated observations.");
+  calibrate->add_option("scenario", calibrate_args.scenario, "Scenario YAML (e.g. scenarios/observation/degraded_figure8.yaml)")
+      ->required();
+  calibrate->add_option("--out", calibrate_args.out_dir, "Output directory (default: <output.dir>/<name>_calibration)");
+  calibrate->add_option("--set", calibrate_args.overrides, "Override a scenario key (repeatable)");
+  calibrate->add_option("-j,--jobs", calibrate_args.jobs, "Parallel rnx2rtkp processes")->check(CLI::PositiveNumber);
+
   adt::bench::StudyArgs study_args;
   CLI::App* study = app.add_subcommand(
       "study", "Robustness studies: `study ambiguity` runs scenarios/robustness with every wrong-fix defence "
@@ -145,6 +156,7 @@ int main(int argc, char** argv) {
     }
     if (*regress) return WithReport(adt::bench::CommandRegress(regress_args, &g_interrupted), regress_args.out_dir);
     if (*study) return WithReport(adt::bench::CommandStudy(study_args, &g_interrupted), study_args.out_dir);
+    if (*calibrate) return adt::bench::CommandCalibrateObs(calibrate_args);
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

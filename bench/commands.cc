@@ -6,6 +6,7 @@
 
 #include "bench/eval/html_report.h"
 #include "bench/eval/run_files.h"
+#include "bench/observation_source.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
@@ -27,9 +28,19 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.allow_plots = !args.no_plots;
   config.html_report = !args.no_report;
   config.cancel = cancel;
+  config.jobs = args.jobs;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
-    std::cout << r.summary_text << "\n"
+    std::cout << r.summary_text << "\n" << r.observation_report;
+    if (!r.observation_report.empty()) {
+      const RunTiming& t = r.timing;
+      const double obs_total = t.obs_emulate_sec + t.obs_rinex_sec + t.obs_rtklib_sec + t.obs_parse_sec;
+      auto share = [&](double x) { return obs_total > 0 ? 100.0 * x / obs_total : 0.0; };
+      std::cout << "observation-level shares: emulation " << share(t.obs_emulate_sec) << " %, RINEX "
+                << share(t.obs_rinex_sec) << " %, rnx2rtkp " << share(t.obs_rtklib_sec) << " %, parsing + oracle "
+                << share(t.obs_parse_sec) << " % of " << obs_total << " s\n";
+    }
+    std::cout
               << "epochs " << r.epochs << ", wall " << r.timing.total_sec << " s (" << r.timing.realtime_factor
               << "x real time: simulate " << r.timing.simulate_sec << " s, gnss " << r.timing.gnss_sec
               << " s, estimate " << r.timing.estimate_sec << " s, write " << r.timing.write_sec << " s, plots "
@@ -87,6 +98,14 @@ int CommandPlot(const std::string& results_dir) {
 
 int CommandReport(const std::string& dir) {
   std::cout << eval::WriteHtmlReport(dir).BriefReport() << "\n";
+  return 0;
+}
+
+int CommandCalibrateObs(const CalibrateObsArgs& args) {
+  const Scenario scenario = LoadScenarioFile(args.scenario, args.overrides);
+  const std::string out =
+      args.out_dir.empty() ? (fs::path(scenario.output.dir) / (scenario.name + "_calibration")).string() : args.out_dir;
+  std::cout << ObservationCalibrationReport(scenario, out, args.jobs) << "report in " << out << "/calibration.md\n";
   return 0;
 }
 

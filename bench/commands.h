@@ -18,6 +18,7 @@ struct RunArgs {
   bool no_plots = false;
   bool no_report = false;
   bool quiet = false;
+  int jobs = 1;  // parallel rnx2rtkp processes (observation-level moving base)
 };
 int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
 
@@ -35,5 +36,14 @@ int CommandPlot(const std::string& results_dir);
 
 // Writes <dir>/report.html from what a run, sweep merge, study or regression directory holds.
 int CommandReport(const std::string& dir);
+
+// `adtbench calibrate-obs`: solution-level vs observation-level moving base on one trajectory.
+struct CalibrateObsArgs {
+  std::string scenario;
+  std::string out_dir;  // empty: <output.dir>/<name>_calibration
+  std::vector<std::string> overrides;
+  int jobs = 1;
+};
+int CommandCalibrateObs(const CalibrateObsArgs& args);
 
 }  // namespace adt::bench

@@ -185,7 +185,16 @@ struct ClasOptions {
   }
 };
 
+// Where the moving-base baselines come from: this solution-level emulator, or raw observations
+// emulated per antenna and solved by RTKLIB's rnx2rtkp (sim/gnss_obs, the scenario's
+// `observation` block).
+enum class MovingBaseSource : std::uint8_t { kEmulated = 0, kRtklib = 1 };
+inline constexpr std::array<EnumName<MovingBaseSource>, 2> kMovingBaseSourceNames = {
+    {{MovingBaseSource::kEmulated, "emulated"}, {MovingBaseSource::kRtklib, "rtklib"}}};
+inline std::span<const EnumName<MovingBaseSource>> EnumNames(MovingBaseSource) { return kMovingBaseSourceNames; }
+
 struct MovingBaseOptions {
+  MovingBaseSource source = MovingBaseSource::kEmulated;
   // Per-axis 1-sigma of a fixed baseline after RTKLIB moving base on open sky (FACTS.md wave 2:
   // 1.9 / 3.0 / 6.9 mm E/N/U): h is the RMS of E and N, split by fixed_north_east_ratio. Of that,
   // pair_sigma_m is per-pair white noise; each antenna carries the rest / sqrt(2) so the
@@ -215,6 +224,9 @@ struct MovingBaseOptions {
 
   template <class V>
   void VisitFields(V& v) {
+    v("source", source,
+      Field("", "emulated (this solution-level model) | rtklib (observations per antenna solved by rnx2rtkp; see the "
+                "scenario's observation block)"));
     v("fixed_sigma_h_m", fixed_sigma_h_m,
       Field("m", "fixed baseline 1-sigma, RMS of E and N (RTKLIB open sky 1.9 / 3.0 mm E/N, FACTS.md wave 2)").NonNegative());
     v("fixed_sigma_v_m", fixed_sigma_v_m, Field("m", "fixed baseline 1-sigma vertical (RTKLIB open sky 6.9 mm)").NonNegative());

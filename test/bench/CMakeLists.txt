@@ -7,4 +7,6 @@ if(TARGET adt::bench)
   adt_add_test(sweep_test SOURCES sweep_test.cc DEPS adt::bench)
   adt_add_test(html_report_browser_test SOURCES html_report_browser_test.cc
     DEPS adt::bench nlohmann_json::nlohmann_json LABELS browser)
+  adt_add_test(observation_source_test SOURCES observation_source_test.cc DEPS adt::bench)
+  adt_add_test(observation_acceptance_test SOURCES observation_acceptance_test.cc DEPS adt::bench LABELS slow)
 endif()
