@@ -1,5 +1,9 @@
-# core: types that cross module boundaries, field reflection, named RNG streams, statistics, CSV.
-# Depends on nothing of ours.
+# core: types that cross module boundaries, field reflection, named RNG streams, statistics, CSV,
+# WGS84 geodesy (GeographicLib; Debian ships its find module outside CMake's default path).
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 adt_add_library(core
-  SOURCES antenna_layout.cc csv.cc fields.cc rng.cc stats.cc types.cc
-  PUBLIC_DEPS Eigen3::Eigen)
+  SOURCES antenna_layout.cc csv.cc fields.cc geodesy.cc rng.cc stats.cc types.cc
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS ${GeographicLib_LIBRARIES})
+target_include_directories(adt_core PRIVATE ${GeographicLib_INCLUDE_DIRS})
