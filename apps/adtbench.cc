@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "bench/commands.h"
+#include "bench/import.h"
 #include "bench/regress.h"
 #include "bench/study/study.h"
 #include "bench/sweep.h"
@@ -58,6 +59,22 @@ int main(int argc, char** argv) {
   estimate->add_option("--truck", estimate_args.truck_yaml,
                        "Scenario or truck YAML with the antenna layout and estimator options (default: built-in)");
   estimate->add_option("--out", estimate_args.out_dir, "Output directory (default: results/estimate)");
+  estimate->add_flag("--force", estimate_args.force, "Estimate even if the baselines do not fit the truck layout");
+
+  adt::bench::ImportArgs import_args;
+  CLI::App* import = app.add_subcommand(
+      "import", "Build a gnss.csv from receiver logs (RTKLIB .pos, NMEA 0183, u-blox UBX; see docs/REAL_DATA.md).");
+  import->add_option("--clas", import_args.clas, "CLAS log of an antenna: 1=FILE (repeatable)");
+  import->add_option("--rtk", import_args.rtk, "Reference-station RTK log of an antenna: 1=FILE (repeatable)");
+  import->add_option("--mb", import_args.mb, "Moving-base log of a pair, base then rover: 12=FILE (repeatable)");
+  import->add_option("--origin", import_args.origin, "Origin of the local frame: LAT,LON,H (deg, deg, m) or 'first'");
+  import->add_option("--rate-hz", import_args.rate_hz, "Epoch grid rate (default: from the first file)");
+  import->add_option("--tolerance-sec", import_args.tolerance_sec, "Largest distance of a record from its grid epoch "
+                                                                   "(default: a quarter of the period)");
+  import->add_option("--truck", import_args.truck_yaml, "Scenario or truck YAML with the antenna layout for the check");
+  import->add_flag("--force", import_args.force, "Write the file even if the baselines do not fit the layout");
+  import->add_option("--out", import_args.out, "Output gnss.csv (default: gnss.csv)");
+  import->add_flag("-q,--quiet", import_args.quiet, "Print nothing but errors");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "Redraw a run's figures from its CSV files, without rerunning.");
@@ -119,6 +136,7 @@ int main(int argc, char** argv) {
     if (*validate) return adt::bench::CommandValidate(validate_path, validate_overrides, validate_print);
     if (*schema) return adt::bench::CommandSchema();
     if (*estimate) return adt::bench::CommandEstimate(estimate_args);
+    if (*import) return adt::bench::CommandImport(import_args);
     if (*plot) return adt::bench::CommandPlot(plot_dir);
     if (*sweep) return adt::bench::CommandSweep(sweep_args, &g_interrupted);
     if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);

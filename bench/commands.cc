@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "bench/eval/run_files.h"
+#include "bench/import.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
@@ -64,7 +65,14 @@ int CommandSchema() {
 }
 
 int CommandEstimate(const EstimateArgs& args) {
-  const Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
+  Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
+  {
+    // Checks on the log before estimating: layout fit, methods without inputs.
+    const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.gnss_csv);
+    CheckLogLayout(log, scenario, args.force, args.gnss_csv);
+    for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
+    if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
+  }
   const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir);
   std::cout << "estimated " << n << " epochs with " << scenario.estimator.methods.size() << " methods -> "
             << (fs::path(args.out_dir) / "estimates.csv").string() << "\n";

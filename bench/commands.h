@@ -28,6 +28,7 @@ struct EstimateArgs {
   std::string gnss_csv;
   std::string truck_yaml;  // a scenario file; its truck.antennas and estimator blocks are used
   std::string out_dir = "results/estimate";
+  bool force = false;  // a layout mismatch is a warning instead of an error
 };
 int CommandEstimate(const EstimateArgs& args);
 
