@@ -1,6 +1,7 @@
 #include "io/ubx.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -118,6 +119,22 @@ void DecodeRelPosNed(const unsigned char* p, std::size_t n, long off, const std:
   e.ref_obs_miss = flags & 0x80;
 }
 
+bool ValidFrameAt(const unsigned char* d, std::size_t n, std::size_t i) {
+  if (i + 8 > n || d[i] != kSync1 || d[i + 1] != kSync2) return false;
+  const std::size_t len = Le<std::uint16_t>(d + i + 4);
+  if (i + 8 + len > n) return false;
+  std::uint8_t a, b;
+  Fletcher(d + i + 2, 4 + len, &a, &b);
+  return a == d[i + 6 + len] && b == d[i + 7 + len];
+}
+
+bool ValidFrameAfter(const unsigned char* d, std::size_t n, std::size_t from) {
+  for (std::size_t j = from; j + 8 <= n; ++j) {
+    if (ValidFrameAt(d, n, j)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string UbxFrame(std::uint8_t cls, std::uint8_t id, const std::string& payload) {
@@ -138,14 +155,9 @@ std::string UbxFrame(std::uint8_t cls, std::uint8_t id, const std::string& paylo
 
 bool LooksLikeUbx(const std::string& bytes) {
   const auto* d = reinterpret_cast<const unsigned char*>(bytes.data());
-  const std::size_t n = std::min<std::size_t>(bytes.size(), 4096);
-  for (std::size_t i = 0; i + 8 <= n; ++i) {
-    if (d[i] != kSync1 || d[i + 1] != kSync2) continue;
-    const std::size_t len = Le<std::uint16_t>(d + i + 4);
-    if (i + 8 + len > bytes.size()) return false;
-    std::uint8_t a, b;
-    Fletcher(d + i + 2, 4 + len, &a, &b);
-    if (a == d[i + 6 + len] && b == d[i + 7 + len]) return true;
+  const std::size_t scan = std::min<std::size_t>(bytes.size(), 4096);
+  for (std::size_t i = 0; i + 8 <= scan; ++i) {
+    if (ValidFrameAt(d, bytes.size(), i)) return true;
   }
   return false;
 }
@@ -164,6 +176,12 @@ UbxLog ParseUbx(const std::string& bytes, const std::string& src) {
     }
     if (i + 6 > n) Fail(src, static_cast<long>(i), "file ends inside a frame header");
     const std::size_t len = Le<std::uint16_t>(d + i + 4);
+    if (i + 8 + len > n && ValidFrameAfter(d, n, i + 1)) {
+      // A false sync pair whose length runs past the end: garbage, a real frame follows.
+      ++log.skipped_bytes;
+      ++i;
+      continue;
+    }
     if (i + 8 + len > n) {
       Fail(src, static_cast<long>(i), "file ends inside a frame (" + std::to_string(len) + "-byte payload, " +
                                           std::to_string(n - i - 6) + " bytes left)");

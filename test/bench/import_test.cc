@@ -1,0 +1,205 @@
+// `adtbench import` end to end on files in the real formats: observation-level RINEX of four
+// antennas -> the real rnx2rtkp (moving base enu for the six pairs, single point llh and NMEA per
+// antenna) -> import -> gnss.csv -> estimate; and the layout check on a swapped antenna order.
+#include "bench/import.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "bench/commands.h"
+#include "bench/layout_check.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/geodesy.h"
+#include "io/gnss_csv.h"
+#include "io/importer.h"
+#include "io/nmea.h"
+#include "io/rtklib_pos.h"
+#include "sim/gnss_obs/observations.h"
+#include "sim/gnss_obs/rinex.h"
+#include "sim/gnss_obs/rtklib_runner.h"
+#include "test/support/test_files.h"
+
+namespace adt::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A parked truck at zero articulation, heading east: W = front frame, joint at the origin.
+std::array<Eigen::Vector3d, kNumAntennas> ParkedAntennas() {
+  const AntennaLayout layout;
+  return {layout.p_JA(0), layout.p_JA(1), layout.p_JA(2), layout.p_JA(3)};
+}
+
+struct RealLogs {
+  std::string dir;
+  GeodeticPoint origin;
+};
+
+// Runs rnx2rtkp once per test process (ctest runs each test in its own; a directory of its own
+// keeps parallel tests apart).
+const RealLogs& Logs() {
+  static const RealLogs logs = [] {
+    using namespace gnss_obs;
+    RealLogs r;
+    r.dir = adt::test::FreshTempDir(std::string("import_real_") +
+                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    ObservationOptions options;
+    options.body.clear();
+    EmulationInputs in;
+    in.rate_hz = 5.0;
+    in.noise_scale = 0.0;
+    std::vector<TruthSample> truths(10);
+    for (std::size_t k = 0; k < truths.size(); ++k) {
+      truths[k].t_sec = static_cast<double>(k) / in.rate_hz;
+      truths[k].p_WA_W = ParkedAntennas();
+    }
+    const ObservationSet obs = EmulateObservations(options, in, truths);
+    r.origin = {options.origin_lat_deg, options.origin_lon_deg, options.origin_height_m};
+    WriteNavFile(r.dir + "/nav.rnx", obs.sky, obs.start);
+    for (int a = 0; a < kNumAntennas; ++a) WriteObsFile(r.dir + "/ant" + std::to_string(a + 1) + ".obs", obs, a);
+    WriteFileAtomic(r.dir + "/mb.conf", RtklibOptionsText(options, RtklibMode::kMovingBase));
+    std::string llh = RtklibOptionsText(options, RtklibMode::kSingle);
+    llh.replace(llh.find("out-solformat      =1"), 21, "out-solformat      =0");
+    WriteFileAtomic(r.dir + "/llh.conf", llh);
+    std::string nmea = llh;
+    nmea.replace(nmea.find("out-solformat      =0"), 21, "out-solformat      =3");
+    WriteFileAtomic(r.dir + "/nmea.conf", nmea);
+    std::vector<RtklibJob> mb, spp, nm;
+    for (int m = 0; m < kNumPairs; ++m) {
+      const AntennaPair p = kPairs[m];
+      const std::string name = "pair" + std::to_string(p.base + 1) + std::to_string(p.rover + 1);
+      mb.push_back({name + ".pos", "ant" + std::to_string(p.rover + 1) + ".obs", "ant" + std::to_string(p.base + 1) + ".obs",
+                    name + ".log", name});
+    }
+    for (int a = 1; a <= kNumAntennas; ++a) {
+      const std::string s = std::to_string(a);
+      spp.push_back({"ant" + s + ".pos", "ant" + s + ".obs", "", "ant" + s + ".log", "antenna " + s});
+    }
+    const std::string program = FindProgram("rnx2rtkp");
+    RunRnx2rtkp(program, r.dir, "mb.conf", "nav.rnx", mb, 2);
+    RunRnx2rtkp(program, r.dir, "llh.conf", "nav.rnx", spp, 2);
+    nm.push_back({"ant1.nmea", "ant1.obs", "", "ant1n.log", "antenna 1"});
+    RunRnx2rtkp(program, r.dir, "nmea.conf", "nav.rnx", nm, 1);
+    return r;
+  }();
+  return logs;
+}
+
+std::string F(const std::string& name) { return Logs().dir + "/" + name; }
+
+ImportArgs AllFiles(const std::string& clas_ext) {
+  ImportArgs a;
+  for (int i = 1; i <= 4; ++i) a.clas.push_back(std::to_string(i) + "=" + F("ant" + std::to_string(i) + clas_ext));
+  for (const char* p : {"12", "13", "14", "23", "24", "34"}) a.mb.push_back(std::string(p) + "=" + F(std::string("pair") + p + ".pos"));
+  a.quiet = true;
+  return a;
+}
+
+TEST(Import, RnxToRtkpRoundTripReproducesTheBaselinesToThePrintedPrecision) {
+  ImportArgs args = AllFiles(".pos");
+  const RealLogs& logs = Logs();
+  args.origin = std::to_string(logs.origin.lat_deg) + "," + std::to_string(logs.origin.lon_deg) + "," +
+                std::to_string(logs.origin.h_m);
+  args.out = F("gnss.csv");
+  ASSERT_EQ(CommandImport(args), 0);
+  const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.out);
+  ASSERT_EQ(log.size(), 10u);
+  EXPECT_DOUBLE_EQ(log[1].t_sec, 0.2);
+  const auto p = ParkedAntennas();
+  const LocalFrame W(logs.origin);
+  double worst_truth = 0.0, worst_printed = 0.0;
+  for (int m = 0; m < kNumPairs; ++m) {
+    const AntennaPair pr = kPairs[m];
+    const io::PosFile pos = io::ReadRtklibPos(F("pair" + std::to_string(pr.base + 1) + std::to_string(pr.rover + 1) + ".pos"));
+    // What the run's own conversion gives: the printed ENU rotated at the true base position.
+    const Eigen::Matrix3d R = W.RotationFrom(EcefToGeodetic(W.R_WEcef().transpose() * p[pr.base] + GeodeticToEcef(logs.origin)));
+    for (std::size_t k = 0; k < log.size(); ++k) {
+      const BaselineSolution& b = log[k].moving_base[m];
+      ASSERT_EQ(b.status, FixStatus::kFix) << PairLabel(m) << " epoch " << k;
+      worst_truth = std::max(worst_truth, (b.b_W - (p[pr.rover] - p[pr.base])).norm());
+      worst_printed = std::max(worst_printed, (b.b_W - R * pos.records[k].value).cwiseAbs().maxCoeff());
+      EXPECT_GE(b.ratio, 3.0);
+    }
+  }
+  std::printf("round trip: worst baseline error vs truth %.3f mm, vs the printed values rotated at the true base %.4f mm\n",
+              worst_truth * 1e3, worst_printed * 1e3);
+  EXPECT_LT(worst_truth, 0.001);
+  EXPECT_LT(worst_printed, 0.5e-4);  // half the printed 0.1 mm
+  // Single-point CLAS stand-ins land on the antennas within the noise-free single point's metre.
+  EXPECT_EQ(log[0].clas[0].status, FixStatus::kSingle);
+  EXPECT_LT((log[0].clas[2].p_W - p[2]).norm(), 1.0);
+
+  EstimateArgs est;
+  est.gnss_csv = args.out;
+  est.out_dir = F("estimate");
+  ASSERT_EQ(CommandEstimate(est), 0);
+  EXPECT_TRUE(fs::exists(F("estimate/estimates.csv")));
+}
+
+TEST(Import, OriginFirstIsTheFirstClasPositionOfAntennaOne) {
+  ImportArgs args = AllFiles(".pos");
+  io::ImportOptions o;
+  for (const auto& a : args.clas) o.inputs.push_back(io::ParseImportArgument(io::LogRole::kClas, a));
+  const io::ImportResult r = io::ImportLogs(o);
+  const io::PosFile pos = io::ReadRtklibPos(F("ant1.pos"));
+  EXPECT_DOUBLE_EQ(r.origin.lat_deg, pos.records[0].value.x());
+  EXPECT_NEAR(r.origin.h_m, pos.records[0].value.z(), 1e-6);
+  EXPECT_LT(r.epochs[0].clas[0].p_W.norm(), 1e-6);
+  EXPECT_EQ(r.epochs[0].clas[0].num_satellites, pos.records[0].ns);  // kept in GnssEpoch (gnss.csv has no ns column yet)
+}
+
+TEST(Import, RealRtklibNmeaParsesToTheSameFixesAsItsLlhOutput) {
+  const io::NmeaLog nmea = io::ReadNmea(F("ant1.nmea"));
+  const io::PosFile llh = io::ReadRtklibPos(F("ant1.pos"));
+  ASSERT_EQ(nmea.fixes.size(), llh.records.size());
+  for (std::size_t k = 0; k < nmea.fixes.size(); ++k) {
+    const io::NmeaFix& f = nmea.fixes[k];
+    const io::PosRecord& r = llh.records[k];
+    EXPECT_NEAR(f.gpst_sec, GpstFromWeekTow(r.gps_week, r.tow_sec), 1e-6);  // UTC + 18 s leap seconds
+    EXPECT_EQ(f.quality, 1);                                                 // single point
+    EXPECT_NEAR(f.position.lat_deg, r.value.x(), 1e-8);                      // GGA prints 1e-7 minutes
+    EXPECT_NEAR(f.position.lon_deg, r.value.y(), 1e-8);
+    EXPECT_NEAR(f.position.h_m, r.value.z(), 2e-3);                          // altitude + separation, 0.001 m each
+    EXPECT_EQ(f.num_satellites, r.ns);
+  }
+  // The importer takes NMEA for CLAS like .pos, mixed across files, and aligns UTC with GPST.
+  ImportArgs args = AllFiles(".pos");
+  args.clas[0] = "1=" + F("ant1.nmea");
+  args.out = F("gnss_nmea.csv");
+  ASSERT_EQ(CommandImport(args), 0);
+  const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.out);
+  ASSERT_EQ(log.size(), 10u);
+  for (const GnssEpoch& e : log) EXPECT_LT((e.clas[0].p_W - e.clas[1].p_W).norm(), 3.0);  // same epoch, 2.8 m apart
+}
+
+TEST(Import, LayoutCheckCatchesSwappedAntennasThreeAndFourOnRealPosFiles) {
+  // The files of antennas 3 and 4 given the other way round (as a wrong cable or label would).
+  ImportArgs args;
+  args.quiet = true;
+  auto label = [](int a) { return a == 3 ? 4 : a == 4 ? 3 : a; };
+  for (int i = 1; i <= 4; ++i) args.clas.push_back(std::to_string(label(i)) + "=" + F("ant" + std::to_string(i) + ".pos"));
+  for (const char* p : {"12", "13", "14", "23", "24", "34"}) {
+    args.mb.push_back(std::to_string(label(p[0] - '0')) + std::to_string(label(p[1] - '0')) + "=" + F(std::string("pair") + p + ".pos"));
+  }
+  args.out = F("swapped.csv");
+  try {
+    CommandImport(args);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pair 1-3 measures 2.010 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("antennas 3 and 4 look swapped"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(args.out));
+  args.force = true;
+  EXPECT_EQ(CommandImport(args), 0);
+  EstimateArgs est;
+  est.gnss_csv = args.out;
+  est.out_dir = F("estimate_swapped");
+  EXPECT_THROW(CommandEstimate(est), InputError);
+}
+
+}  // namespace
+}  // namespace adt::bench
