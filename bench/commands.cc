@@ -73,7 +73,9 @@ int CommandEstimate(const EstimateArgs& args) {
     for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
     if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
   }
-  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir);
+  std::string summary;
+  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir, args.reference, &summary);
+  std::cout << summary;
   std::cout << "estimated " << n << " epochs with " << scenario.estimator.methods.size() << " methods -> "
             << (fs::path(args.out_dir) / "estimates.csv").string() << "\n";
   return 0;

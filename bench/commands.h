@@ -29,6 +29,7 @@ struct EstimateArgs {
   std::string truck_yaml;  // a scenario file; its truck.antennas and estimator blocks are used
   std::string out_dir = "results/estimate";
   bool force = false;  // a layout mismatch is a warning instead of an error
+  std::string reference;  // truth.csv on the log's t_sec axis: evaluate like a run
 };
 int CommandEstimate(const EstimateArgs& args);
 

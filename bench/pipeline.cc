@@ -253,17 +253,86 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   return result;
 }
 
-std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir) {
-  const std::vector<GnssEpoch> log = io::ReadGnssCsv(gnss_csv_path);
+std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir,
+                            const std::string& reference_truth_csv, std::string* summary_text) {
+  std::vector<GnssEpoch> log = io::ReadGnssCsv(gnss_csv_path);
   PrepareOutputDirectory(out_dir);
   std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
   const std::vector<std::string> methods = MethodNames(scenario);
-  eval::EstimatesCsvWriter writer((fs::path(out_dir) / "estimates.csv").string());
-  for (const GnssEpoch& epoch : log) {
-    for (std::size_t m = 0; m < estimators.size(); ++m) writer.Write(methods[m], estimators[m].Solve(epoch));
+  const fs::path dir(out_dir);
+  auto path = [&](const char* name) { return (dir / name).string(); };
+  std::vector<TruthSample> reference;
+  if (!reference_truth_csv.empty()) {
+    // Keep the log epochs with a reference row within 1 ms (both files ascend in t_sec).
+    const std::vector<TruthSample> rows = eval::ReadTruthCsv(reference_truth_csv);
+    std::vector<GnssEpoch> kept;
+    std::size_t j = 0;
+    for (const GnssEpoch& e : log) {
+      while (j < rows.size() && rows[j].t_sec < e.t_sec - 1e-3) ++j;
+      if (j < rows.size() && std::abs(rows[j].t_sec - e.t_sec) <= 1e-3) {
+        kept.push_back(e);
+        reference.push_back(rows[j]);
+        reference.back().t_sec = e.t_sec;
+      }
+    }
+    if (kept.empty()) {
+      throw InputError(reference_truth_csv + ": no row within 1 ms of an epoch of " + gnss_csv_path +
+                       " (t_sec must be on the log's axis)");
+    }
+    log.swap(kept);
+  }
+  eval::EstimatesCsvWriter writer(path("estimates.csv"));
+  eval::MetricsAccumulator metrics(methods);
+  RunData run;
+  run.name = scenario.name;
+  run.methods = methods;
+  run.antennas = scenario.truck.antennas;
+  run.shape = TruckShapeOf(scenario.truck);
+  run.estimates.resize(methods.size());
+  std::vector<StateEstimate> estimates(methods.size());
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    for (std::size_t m = 0; m < estimators.size(); ++m) {
+      estimates[m] = estimators[m].Solve(log[k]);
+      writer.Write(methods[m], estimates[m]);
+    }
+    if (reference.empty()) continue;
+    metrics.Add(reference[k], log[k], estimates);
+    for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);
   }
   writer.Commit();
-  return log.size();
+  if (reference.empty()) return log.size();
+
+  const eval::Metrics result = metrics.Finish();
+  const eval::PaperTable table =
+      ResolveTableKind(scenario) == TableKind::kStatic ? eval::PaperTable::kStatic : eval::PaperTable::kKinematic;
+  if (summary_text) *summary_text = eval::SummaryText(result, table, scenario.name);
+  WriteFileAtomic(path("resolved_scenario.yaml"), ResolvedScenarioYaml(scenario));
+  eval::TruthCsvWriter truth_csv(path("truth.csv"));
+  io::GnssCsvWriter gnss_csv(path("gnss.csv"));
+  io::GnssErrorCsvWriter errors_csv(path("gnss_errors.csv"));
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    truth_csv.Write(reference[k]);
+    gnss_csv.Write(log[k]);
+    GnssErrorTruth none;
+    none.t_sec = log[k].t_sec;
+    errors_csv.Write(none);
+  }
+  truth_csv.Commit();
+  gnss_csv.Commit();
+  errors_csv.Commit();
+  eval::WriteMetricsJson(path("metrics.json"), result);
+  CsvWriter flat(path(kFlatMetricsFile), {"key", "value"});
+  for (const auto& [key, v] : FlattenMetrics(result, nullptr)) flat.TextRow({key, FormatDouble(v)});
+  flat.Commit();
+  eval::WriteSummaryMarkdown(path("summary.md"), result, table, scenario.name);
+  if (scenario.output.plots) {
+    run.truth = std::move(reference);
+    run.gnss = std::move(log);
+    run.gnss_errors.resize(run.truth.size());
+    for (std::size_t k = 0; k < run.truth.size(); ++k) run.gnss_errors[k].t_sec = run.truth[k].t_sec;
+    render::RenderAllFigures(run, path("plots"), FigureOptionsOf(scenario));
+  }
+  return run.truth.size();
 }
 
 }  // namespace adt::bench

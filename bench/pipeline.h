@@ -66,9 +66,14 @@ inline constexpr const char* kFlatMetricsFile = "metrics.csv";
 // work) and InputError (options the modules reject).
 RunResult RunScenario(const Scenario& scenario, const RunConfig& config);
 
-// The estimation methods of a scenario run on logged GNSS epochs (no truth): `adtbench estimate`.
+// The estimation methods of a scenario run on logged GNSS epochs: `adtbench estimate`.
 // Writes estimates.csv into out_dir. Returns the number of epochs.
-std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir);
+// With `reference_truth_csv` (a truth.csv on the log's t_sec axis) it evaluates like a run: the log
+// epochs that have a reference row within 1 ms are estimated and written with metrics.json,
+// metrics.csv, summary.md (printed to `summary_text`), resolved_scenario.yaml, truth.csv, gnss.csv,
+// gnss_errors.csv (zeros: nothing injected is known) and plots/, so `adtbench plot` works on it.
+std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir,
+                            const std::string& reference_truth_csv = "", std::string* summary_text = nullptr);
 
 // Hex FNV-1a hash of a text (resolved scenarios, for resumable sweeps).
 std::string HashText(const std::string& text);

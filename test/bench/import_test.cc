@@ -9,6 +9,8 @@
 
 #include "bench/commands.h"
 #include "bench/layout_check.h"
+#include "bench/pipeline.h"
+#include "bench/scenario.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/geodesy.h"
@@ -199,6 +201,31 @@ TEST(Import, LayoutCheckCatchesSwappedAntennasThreeAndFourOnRealPosFiles) {
   est.gnss_csv = args.out;
   est.out_dir = F("estimate_swapped");
   EXPECT_THROW(CommandEstimate(est), InputError);
+}
+
+// estimate --reference on a run's own gnss.csv and truth.csv evaluates exactly like the run did,
+// and `adtbench plot` works on its output directory.
+TEST(Import, EstimateWithReferenceReproducesTheRunsMetricsAndCanBePlotted) {
+  const std::string dir = adt::test::FreshTempDir("estimate_reference");
+  const Scenario s = LoadScenarioFile(std::string(ADT_SOURCE_DIR) + "/scenarios/figure8.yaml",
+                                      {"duration_sec=20", "output.plots=false"});
+  RunConfig config;
+  config.out_dir = dir + "/run";
+  RunScenario(s, config);
+  const std::string yaml = dir + "/run/resolved_scenario.yaml";
+  EstimateArgs est;
+  est.gnss_csv = dir + "/run/gnss.csv";
+  est.reference = dir + "/run/truth.csv";
+  est.truck_yaml = yaml;
+  est.out_dir = dir + "/est";
+  ASSERT_EQ(CommandEstimate(est), 0);
+  EXPECT_EQ(adt::test::ReadFileText(dir + "/est/metrics.json"), adt::test::ReadFileText(dir + "/run/metrics.json"));
+  EXPECT_EQ(adt::test::ReadFileText(dir + "/est/estimates.csv"), adt::test::ReadFileText(dir + "/run/estimates.csv"));
+  EXPECT_EQ(adt::test::ReadFileText(dir + "/est/summary.md"), adt::test::ReadFileText(dir + "/run/summary.md"));
+  EXPECT_TRUE(fs::exists(dir + "/est/resolved_scenario.yaml"));
+  EXPECT_EQ(CommandPlot(dir + "/est"), 0);
+  EXPECT_TRUE(fs::exists(dir + "/est/plots"));
+  EXPECT_FALSE(fs::is_empty(dir + "/est/plots"));
 }
 
 }  // namespace
