@@ -9,6 +9,7 @@
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "io/gnss_csv.h"
 #include "render/figures.h"
@@ -72,6 +73,10 @@ int CommandEstimate(const EstimateArgs& args) {
     CheckLogLayout(log, scenario, args.force, args.gnss_csv);
     for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
     if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
+    PrepareOutputDirectory(args.out_dir);
+    const std::string table = StatusTableMarkdown(log);
+    WriteFileAtomic((fs::path(args.out_dir) / "status.md").string(), "# Receiver statuses of " + args.gnss_csv + "\n\n" + table);
+    std::cout << table;
   }
   std::string summary;
   const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir, args.reference, &summary);

@@ -1,6 +1,9 @@
 #include "bench/import.h"
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
+#include <sstream>
 #include <iostream>
 
 #include "bench/layout_check.h"
@@ -32,8 +35,29 @@ int CommandImport(const ImportArgs& args) {
 void CheckLogLayout(const std::vector<GnssEpoch>& log, const Scenario& scenario, bool force, const std::string& source) {
   const LayoutCheck check = CheckLayout(log, scenario.truck.antennas, LayoutCheckOptions{});
   if (check.ok) return;
-  if (!force) throw InputError(check.Message(source) + " (--force estimates anyway)");
+  if (!force) throw InputError(check.Message(source) + " (--force goes on anyway)");
   std::fprintf(stderr, "adtbench: warning: %s\n", check.Message(source).c_str());
+}
+
+std::string StatusTableMarkdown(const std::vector<GnssEpoch>& log) {
+  std::ostringstream s;
+  s << "| input | fix % | float % | single % | none % |\n|---|---|---|---|---|\n";
+  const double n = static_cast<double>(std::max<std::size_t>(log.size(), 1));
+  auto row = [&](const std::string& name, auto status_of) {
+    std::array<int, 4> count{};
+    for (const GnssEpoch& e : log) ++count[static_cast<std::size_t>(status_of(e))];
+    if (count[0] == static_cast<int>(log.size())) return;  // never reported: not in the table
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "| %s | %.1f | %.1f | %.1f | %.1f |\n", name.c_str(), 100.0 * count[3] / n, 100.0 * count[2] / n,
+                  100.0 * count[1] / n, 100.0 * count[0] / n);
+    s << buf;
+  };
+  for (int a = 0; a < kNumAntennas; ++a) row("CLAS " + std::to_string(a + 1), [a](const GnssEpoch& e) { return e.clas[a].status; });
+  for (int m = 0; m < kNumPairs; ++m) {
+    row("moving base " + std::string(PairLabel(m)), [m](const GnssEpoch& e) { return e.moving_base[m].status; });
+  }
+  for (int a = 0; a < kNumAntennas; ++a) row("RTK " + std::to_string(a + 1), [a](const GnssEpoch& e) { return e.rtk[a].status; });
+  return s.str();
 }
 
 std::vector<std::string> DropMethodsWithoutInputs(const std::vector<GnssEpoch>& log, Scenario* scenario) {

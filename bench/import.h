@@ -29,6 +29,10 @@ int CommandImport(const ImportArgs& args);
 // on stderr). `source` names the log in the message.
 void CheckLogLayout(const std::vector<GnssEpoch>& log, const Scenario& scenario, bool force, const std::string& source);
 
+// Share of epochs per status for every input the log has (Markdown table): what `estimate`
+// writes as status.md, with or without a reference.
+std::string StatusTableMarkdown(const std::vector<GnssEpoch>& log);
+
 // Removes from scenario->estimator.methods those whose inputs (CLAS, RTK, moving base) never have
 // a status other than none in the log; returns one line per skipped method.
 std::vector<std::string> DropMethodsWithoutInputs(const std::vector<GnssEpoch>& log, Scenario* scenario);

@@ -138,6 +138,10 @@ TEST(Import, RnxToRtkpRoundTripReproducesTheBaselinesToThePrintedPrecision) {
   est.out_dir = F("estimate");
   ASSERT_EQ(CommandEstimate(est), 0);
   EXPECT_TRUE(fs::exists(F("estimate/estimates.csv")));
+  const std::string status = adt::test::ReadFileText(F("estimate/status.md"));
+  EXPECT_NE(status.find("| moving base 3-4 | 100.0 | 0.0 | 0.0 | 0.0 |"), std::string::npos) << status;
+  EXPECT_NE(status.find("| CLAS 1 | 0.0 | 0.0 | 100.0 | 0.0 |"), std::string::npos) << status;
+  EXPECT_EQ(status.find("RTK"), std::string::npos) << status;  // not in the log
 }
 
 TEST(Import, OriginFirstIsTheFirstClasPositionOfAntennaOne) {
