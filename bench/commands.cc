@@ -6,10 +6,12 @@
 
 #include "bench/eval/html_report.h"
 #include "bench/eval/run_files.h"
+#include "bench/import.h"
 #include "bench/observation_source.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "io/gnss_csv.h"
 #include "render/figures.h"
@@ -67,8 +69,21 @@ int CommandSchema() {
 }
 
 int CommandEstimate(const EstimateArgs& args) {
-  const Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
-  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir);
+  Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
+  {
+    // Checks on the log before estimating: layout fit, methods without inputs.
+    const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.gnss_csv);
+    CheckLogLayout(log, scenario, args.force, args.gnss_csv);
+    for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
+    if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
+    PrepareOutputDirectory(args.out_dir);
+    const std::string table = StatusTableMarkdown(log);
+    WriteFileAtomic((fs::path(args.out_dir) / "status.md").string(), "# Receiver statuses of " + args.gnss_csv + "\n\n" + table);
+    std::cout << table;
+  }
+  std::string summary;
+  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir, args.reference, &summary);
+  std::cout << summary;
   std::cout << "estimated " << n << " epochs with " << scenario.estimator.methods.size() << " methods -> "
             << (fs::path(args.out_dir) / "estimates.csv").string() << "\n";
   return 0;
