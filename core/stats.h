@@ -37,4 +37,23 @@ class RunningStats {
   double m2_ = 0.0;
 };
 
+// Distributions for confidence intervals and tests of means (closed forms: the t CDF through the
+// regularised incomplete beta function, quantiles by bisection to 1e-12).
+double NormalCdf(double x);
+double NormalQuantile(double p);                   // p in (0, 1)
+double StudentTCdf(double t, double dof);          // dof > 0
+double StudentTQuantile(double p, double dof);     // p in (0, 1), dof > 0
+
+// Mean of a sample with a two-sided t interval at `level` (Student, n - 1 dof). For n < 2 the
+// interval is unknown (lo = hi = NaN). NaNs must be filtered out by the caller.
+struct MeanInterval {
+  std::size_t n = 0;
+  double mean = 0.0;
+  double std = 0.0;         // sample standard deviation (n - 1)
+  double half_width = 0.0;  // NaN for n < 2
+  double lo = 0.0;
+  double hi = 0.0;
+};
+MeanInterval ComputeMeanInterval(std::span<const double> values, double level = 0.95);
+
 }  // namespace adt

@@ -63,5 +63,30 @@ TEST(Stats, RunningStatsIsStableWithALargeOffset) {
   EXPECT_EQ(single.variance(), 0.0);
 }
 
+TEST(Stats, QuantilesMatchTables) {
+  // Textbook values: z(0.975) = 1.959964, t(0.975; 1) = 12.7062, t(0.975; 10) = 2.22814,
+  // t(0.99; 7) = 2.99795; t with 1 dof is Cauchy: CDF(1) = 0.75 exactly.
+  EXPECT_NEAR(NormalQuantile(0.975), 1.959964, 1e-6);
+  EXPECT_NEAR(NormalQuantile(0.01), -2.326348, 1e-6);
+  EXPECT_NEAR(StudentTQuantile(0.975, 1), 12.7062, 1e-4);
+  EXPECT_NEAR(StudentTQuantile(0.975, 10), 2.22814, 1e-5);
+  EXPECT_NEAR(StudentTQuantile(0.99, 7), 2.99795, 1e-5);
+  EXPECT_NEAR(StudentTQuantile(0.025, 10), -2.22814, 1e-5);
+  EXPECT_NEAR(StudentTCdf(1.0, 1.0), 0.75, 1e-12);
+  EXPECT_NEAR(StudentTQuantile(0.975, 1e6), 1.959964, 1e-4);
+}
+
+TEST(Stats, MeanIntervalIsTheStudentInterval) {
+  // {1, 2, 3, 4, 5}: mean 3, s = sqrt(2.5), half width t(0.975; 4) * s / sqrt(5) = 2.776445 * 0.707107.
+  const std::vector<double> v = {1, 2, 3, 4, 5};
+  const MeanInterval m = ComputeMeanInterval(v);
+  EXPECT_EQ(m.n, 5u);
+  EXPECT_DOUBLE_EQ(m.mean, 3.0);
+  EXPECT_NEAR(m.half_width, 2.776445 * std::sqrt(0.5), 1e-5);
+  EXPECT_NEAR(m.lo, 3.0 - m.half_width, 1e-12);
+  const std::vector<double> one = {7.0};
+  EXPECT_TRUE(std::isnan(ComputeMeanInterval(one).half_width));
+}
+
 }  // namespace
 }  // namespace adt
