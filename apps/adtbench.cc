@@ -1,5 +1,6 @@
 // adtbench: the command line. Parses arguments and calls the bench; nothing else lives here.
-// Exit codes: 0 ok, 1 failure (physics blow-up, I/O error, a check that did not pass), 2 bad input.
+// Exit codes: 0 ok, 1 failure (physics blow-up, I/O error, a check that did not pass), 2 bad input,
+// 3 a regression case run erred (crash or blow-up; the other cases still ran).
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -84,8 +85,22 @@ int main(int argc, char** argv) {
   regress->add_option("suite", regress_args.suite_file, "Suite YAML (e.g. scenarios/regress/default.yaml)")->required();
   regress->add_option("--out", regress_args.out_dir, "Where the suite's runs go (default: results/regress)");
   regress->add_option("--junit", regress_args.junit_path, "JUnit XML path (default: <out>/junit.xml)");
-  regress->add_flag("--update-golden", regress_args.update_golden, "Rewrite the golden values from this run");
-  regress->add_flag("--bit-exact", regress_args.bit_exact, "Also rerun each case and require identical files");
+  regress->add_option("--golden", regress_args.golden_path, "Golden file (default: the suite's `golden`)");
+  regress->add_option("--tier", regress_args.tier, "all (default), exact (output hashes) or statistical (N seeds)")
+      ->check(CLI::IsMember({"all", "exact", "statistical"}));
+  regress->add_option("--seeds", regress_args.seeds, "Seeds per case in the statistical tier (default: the suite's)")
+      ->check(CLI::PositiveNumber);
+  regress->add_option("--seed-offset", regress_args.seed_offset, "Add this to every seed (a seed-only change)");
+  regress->add_option("--set", regress_args.overrides,
+                      "Override a scenario key in every case (repeatable; estimator.methods[name|*].key=value)");
+  regress->add_option("-j,--jobs", regress_args.jobs, "Runs in parallel, each in its own process")
+      ->check(CLI::PositiveNumber);
+  regress->add_flag("--update-golden", regress_args.update_golden,
+                    "Show what the golden would become; with --yes write it (refused while a hard bound fails)");
+  regress->add_flag("--yes", regress_args.yes, "Confirm --update-golden: write the golden");
+  regress->add_flag("--dry-run", regress_args.dry_run, "Show the golden differences; write nothing at all");
+  regress->add_flag("--prune", regress_args.prune, "With --update-golden: drop golden cases not in the suite (listed)");
+  regress->add_flag("--keep-outputs", regress_args.keep_outputs, "Keep the exact tier's CSV files (deleted after hashing)");
 
   adt::bench::StudyArgs study_args;
   CLI::App* study = app.add_subcommand(

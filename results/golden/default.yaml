@@ -1,39 +1,327 @@
-# Golden bands of regression suite 'default', written by adtbench regress --update-golden.
-# Review changes like code: value is the reference run's figure; a check passes when |actual - value| <= max(abs_tol, rel_tol * |value|).
-figure8_seed1:
-  truth.proposed.heading_deg.rms: {value: 0.09523319830441543, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.articulation_deg.rms: {value: 0.11514159842468827, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.east_m.rms: {value: 0.03313788661676861, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.north_m.rms: {value: 0.04199930236617982, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.up_m.rms: {value: 0.09368480258898257, rel_tol: 0.3, abs_tol: 0}
-  truth.clas_only.heading_deg.rms: {value: 0.8791576091294758, rel_tol: 0.25, abs_tol: 0}
-  ref.proposed.heading_deg.rms: {value: 0.007572051698684036, rel_tol: 0.25, abs_tol: 0}
-figure8_seed2:
-  truth.proposed.heading_deg.rms: {value: 0.09480775014212812, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.articulation_deg.rms: {value: 0.11781371913379084, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.east_m.rms: {value: 0.04359261454337942, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.north_m.rms: {value: 0.030635797751107346, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.up_m.rms: {value: 0.04175327428580679, rel_tol: 0.3, abs_tol: 0}
-  truth.clas_only.heading_deg.rms: {value: 0.8647145594337029, rel_tol: 0.25, abs_tol: 0}
-  ref.proposed.heading_deg.rms: {value: 0.0075526575216378075, rel_tol: 0.25, abs_tol: 0}
-figure8_seed3:
-  truth.proposed.heading_deg.rms: {value: 0.10048077400759013, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.articulation_deg.rms: {value: 0.12718164948326172, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.east_m.rms: {value: 0.0442973784138844, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.north_m.rms: {value: 0.03300248286717513, rel_tol: 0.3, abs_tol: 0}
-  truth.proposed.up_m.rms: {value: 0.05807410479722643, rel_tol: 0.3, abs_tol: 0}
-  truth.clas_only.heading_deg.rms: {value: 0.9932999559063947, rel_tol: 0.25, abs_tol: 0}
-  ref.proposed.heading_deg.rms: {value: 0.007325437263372098, rel_tol: 0.25, abs_tol: 0}
-static:
-  truth.proposed.heading_deg.std: {value: 0.09420813446480626, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.articulation_deg.std: {value: 0.11653794501505696, rel_tol: 0.15, abs_tol: 0}
-  truth.proposed.east_m.std: {value: 0.01144812271197667, rel_tol: 0.3, abs_tol: 0}
-  truth.clas_only.heading_deg.std: {value: 0.08479875729041549, rel_tol: 0.25, abs_tol: 0}
-bridge:
-  truth.proposed.heading_deg.availability_pct: {value: 87.85202466255625, rel_tol: 0.05, abs_tol: 0}
-  truth.proposed.heading_deg.rms: {value: 2.1726314095404606, rel_tol: 0.3, abs_tol: 0}
-wrong_fix_pair_1_3:
-  faults.proposed.pair_1-3.heading_deg.max: {value: 0.646496799949066, rel_tol: 0.3, abs_tol: 0}
-  faults.proposed_robust.pair_1-3.heading_deg.max: {value: 0.3187102398143002, rel_tol: 0.3, abs_tol: 0}
-wrong_fix_clas_3:
-  faults.proposed.horizontal_m.max: {value: 0.12739930556969564, rel_tol: 0.3, abs_tol: 0}
+# Golden distributions and output hashes of regression suite 'default'.
+# Written by `adtbench regress <suite> --update-golden --yes` after showing the differences;
+# review changes like code. metrics: the value of every seed (statistical tier); exact: hashes of
+# every output of the reference seed (exact tier). Tolerances are recorded here for the record;
+# the suite file's are the ones used.
+suite: "default"
+cases:
+  figure8:
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
+    metrics:
+      ref.proposed.heading_deg.rms:
+        mean: 0.007472174248696797
+        std: 0.00042733581853309074
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.007572051698684036, 0.0075526575216378075, 0.007325437263372098, 0.0073786031919800986, 0.007042519001374246, 0.0070824052626044035, 0.007388557612591389, 0.007527418333863385, 0.006966211642120617, 0.008200602946670443, 0.0073688609149711965, 0.0076163433304220944, 0.008645556803605708, 0.007104785746863556, 0.007352578013227572, 0.007430198695160112]
+      truth.clas_only.heading_deg.rms:
+        mean: 0.9015129010428988
+        std: 0.058040852860892674
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.8791576091294758, 0.8647145594337029, 0.9932999559063947, 0.8184142744302852, 0.9383544098681765, 0.837560957791151, 1.0210515616190694, 0.8851267727669522, 0.8627587879877585, 0.9009037836374321, 0.8800238631609095, 0.940530917811154, 0.8279078811270666, 0.9581232450764471, 0.8842101961044584, 0.9320676408359465]
+      truth.proposed.articulation_deg.rms:
+        mean: 0.1238580614287572
+        std: 0.006060929919915663
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.11514159842468827, 0.11781371913379084, 0.12718164948326172, 0.11688365474357032, 0.12794616961231348, 0.12113221884043582, 0.12162134304086639, 0.12362670091825939, 0.11678793951785911, 0.13329140268641984, 0.12067050268468263, 0.1232438587690454, 0.13584481751742772, 0.1311916709213384, 0.12386645201110645, 0.12548528455504945]
+      truth.proposed.articulation_nees.mean:
+        mean: 2.02841500082664
+        std: 0.19908055912663042
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: both
+        values: [1.7317841417075424, 1.8362411710540036, 2.144217935849478, 1.8082640456709744, 2.1306241200220786, 1.9411933263587506, 1.9615456765599784, 1.9821043940980383, 1.8089310893583923, 2.353132610679279, 1.9296730288425374, 2.0135738875907077, 2.429797393555593, 2.2625122381856295, 2.0333926893568486, 2.0876522643364095]
+      truth.proposed.control_point_nees.mean:
+        mean: 8.985481188539017
+        std: 4.426076606523297
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: both
+        values: [10.310921120752903, 5.792917566844037, 7.194977300769466, 4.068510154822666, 10.74094665881867, 7.034791048621975, 5.338646591943112, 7.278581449842303, 6.779799162286955, 14.267666488206464, 8.96619058784339, 8.853988268652948, 21.92839223520283, 12.689400162799311, 7.390784340628051, 5.131185878589206]
+      truth.proposed.east_m.rms:
+        mean: 0.042574280567868494
+        std: 0.019808520376379632
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.03313788661676861, 0.04359261454337942, 0.0442973784138844, 0.023456055055918718, 0.04243549556355684, 0.028578468851803814, 0.032276262029414624, 0.034982095197377085, 0.030592997689077053, 0.07457634010151896, 0.03682931982653251, 0.052764195575787, 0.10115903424626513, 0.04163167459946202, 0.03464730515357812, 0.026231365621571724]
+      truth.proposed.heading_deg.p95:
+        mean: 0.1629550312045493
+        std: 0.015293964141114356
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.15077143573036406, 0.16673080737553894, 0.14218792770977484, 0.16573127068724317, 0.15427628857351025, 0.14885328614317153, 0.1625616747852747, 0.16201342390927495, 0.1558577567918624, 0.1885168204814045, 0.17033444456007105, 0.13837627550228745, 0.19253224400113778, 0.15702474447437179, 0.17973242170620304, 0.17177967684129858]
+      truth.proposed.heading_deg.rms:
+        mean: 0.10151447644321236
+        std: 0.00501738382263112
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.09523319830441543, 0.09480775014212812, 0.10048077400759013, 0.10810282645652956, 0.10138304577853745, 0.09606253052922194, 0.10168105146293036, 0.09913832261389444, 0.09762742684312334, 0.1054583270316993, 0.1032217004255903, 0.09953417271673998, 0.11465765993181831, 0.10284096491870788, 0.10136364630692002, 0.10263822562155125]
+      truth.proposed.heading_nees.mean:
+        mean: 1.9690214062296199
+        std: 0.2010507237143822
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: both
+        values: [1.699790076912484, 1.7131173197586227, 1.9304861819452013, 2.235397735115938, 1.931718838555287, 1.768372469891288, 1.9800282410015204, 1.8523716115186983, 1.8262150420669052, 2.1281344672130373, 2.039592596396225, 1.8971732482078294, 2.498164157816909, 2.0177850097946437, 1.9689703432970729, 2.0170251601822557]
+      truth.proposed.north_m.rms:
+        mean: 0.03964052752462691
+        std: 0.006456413691732678
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.04199930236617982, 0.030635797751107346, 0.03300248286717513, 0.030429281354979517, 0.049285811706511515, 0.04578923720775438, 0.032432890808001186, 0.04722828445508863, 0.039657026736545344, 0.03728091007473175, 0.04787094207256641, 0.03631992168496718, 0.046780393949284176, 0.04200865406811574, 0.03920154451599369, 0.03432595877502889]
+      truth.proposed.up_m.rms:
+        mean: 0.06353877261213466
+        std: 0.01645357154398595
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.09368480258898257, 0.04175327428580679, 0.05807410479722643, 0.05069697428121722, 0.07688537627066505, 0.05898430209259683, 0.05443285279356884, 0.04991401545752929, 0.06445076593615165, 0.06649912529766633, 0.06806207449763454, 0.05696463059406517, 0.048207457716926465, 0.10411545636766474, 0.0672084045320015, 0.056686744284451286]
+    exact:
+      seed: 1
+      files:
+        resolved_scenario.yaml: {hash: "954afd5e66cbe867", lines: 284, blocks: ["954afd5e66cbe867"]}
+        truth.csv: {hash: "6a43d3f5693b5db2", lines: 12002, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "0c7c613ca6585eb3", "f8739e2a6a88c363", "f11549fb14b07b6a", "4a812f509e0fad80", "aeb3c2c107edc107", "787e56f05fdfe866", "df93e18eb0494d82", "8c7b6f6929d2a0df", "174367677277368e", "7cbb82a16ebfe13a", "4a00bab55cd8247f"]}
+        gnss.csv: {hash: "cf178357297f85c9", lines: 12002, blocks: ["4e84913448469bad", "7a245b3b87744d37", "2e9dd47c1ed67abd", "78865b90e2de35d6", "0eeeaa1486d2ae06", "383235635768e704", "f028a0e7ef448570", "7df0143074203692", "27d13d7dfe993b39", "a19c3f7fc4f0ead9", "336d63f7560f3af6", "b9f04eceb0583185", "e264a72b7d6a023f"]}
+        gnss_errors.csv: {hash: "8d0054eca438a5c8", lines: 12002, blocks: ["f895d4832f699a61", "c0fc0ae1d23c3416", "72fad4fba0aa9c1d", "7aeb86118b186f39", "3303971947cd8ab7", "51f6880785e9c7ff", "3b37cd64ea48e5bc", "ed40447d63d506a7", "76e2cd4804ffbfc4", "e086a15d45fdc130", "e893f8582f2ea6c3", "861ecd590bf592b1", "87aa9c0e07dd7c28"]}
+        estimates.csv: {hash: "af8d2593428b6d19", lines: 36004, blocks: ["e8c109dec542b1ff", "0d4fabf4ada5ab27", "577ac708cb58bd35", "e712a3f9e915cb77", "eb112fd5eb74435a", "cf6a7b078f836d9d", "b26c5fdebc488bb6", "1e535ebfb916dfb0", "4bbb5147b10d9cb8", "45e1fbf18238dc36", "23be486b791e399d", "804964638abc32a7", "bacba94784615b12", "8a60aefa64505b64", "75848105ae1a5468", "cc39a2dc6445f201", "2606cd2e277ac0db", "9899f62faeec2a4a", "275565732e008f2d", "7dd3dadc29597c7a", "f726399b85607cc1", "e1ecf48db0072797", "89982dfc3c8480b2", "16d4a65d4c5552e6", "b215c7995dd03cd6", "bfa312497dc96a40", "afe50d59090705e3", "0dfdafa4997a6d8b", "eca32378695718a7", "26fad9f9c9f12f9e", "0b6b3b36605fcf78", "ea514a7f8fe89d6f", "50921fe8919612e7", "e4e48ec9cad405e5", "5eefcc74d20992ca", "12fd61d437b145d8", "c327a3c3d99296d9"]}
+        metrics.json: {hash: "861c6d2bebfd9710", lines: 713, blocks: ["861c6d2bebfd9710"]}
+        faults.json: {hash: "8ae96e347f61994f", lines: 45, blocks: ["8ae96e347f61994f"]}
+        metrics.csv: {hash: "7cb7baceaf8343ad", lines: 355, blocks: ["446b6b73c29781f9", "872622cce256e1d7", "7be18ea4846acfab", "1261636c950fb469", "b713c542370e288f", "3a017752a0d00132", "a6e295b4f165f813", "b3836d945c45d261", "b2f62139aa259264", "c1f487221ec45b22", "afca4a3fdec02ba8", "871bfea1f5a08f75", "00940f6163dd7c92", "e890c89568813c31", "076956d2b1a991e3", "b38d36b6062b8f70", "a622743aa6dbfce3", "456077aa2406ba4f"]}
+        summary.md: {hash: "ac2740caaf87a259", lines: 74, blocks: ["ac2740caaf87a259"]}
+      values:
+        truth.proposed.heading_deg.rms: 0.09523319830441543
+        truth.proposed.articulation_deg.rms: 0.11514159842468827
+        truth.proposed.east_m.rms: 0.03313788661676861
+        truth.proposed.north_m.rms: 0.04199930236617982
+        truth.proposed.up_m.rms: 0.09368480258898257
+        truth.proposed.heading_deg.p95: 0.15077143573036406
+        truth.clas_only.heading_deg.rms: 0.8791576091294758
+        ref.proposed.heading_deg.rms: 0.007572051698684036
+        truth.proposed.heading_nees.mean: 1.699790076912484
+        truth.proposed.articulation_nees.mean: 1.7317841417075424
+        truth.proposed.control_point_nees.mean: 10.310921120752903
+        truth.proposed.heading_deg.availability_pct: 100
+  static:
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
+    metrics:
+      truth.clas_only.heading_deg.std:
+        mean: 0.10392691696030817
+        std: 0.014508237160184309
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.08479875729041549, 0.10495324732980012, 0.10575929715802622, 0.08425998495194426, 0.08581997547084025, 0.10709969388188384, 0.08837048207678984, 0.10872213193454919, 0.10580379620903593, 0.09955466234968544, 0.12457615415376477, 0.10863335979381439, 0.11907902780826614, 0.11976075283357383, 0.1280129784416882, 0.08762636968085262]
+      truth.proposed.articulation_deg.std:
+        mean: 0.12040538853857023
+        std: 0.006883547277141664
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.11653794501505696, 0.11719315161344443, 0.13052220135511816, 0.1293994086343747, 0.12836536312810545, 0.12791787039874325, 0.12246237589525098, 0.12121546912425082, 0.10820740631103719, 0.1113854708888782, 0.11615321997758353, 0.12699141639396916, 0.11645944002477712, 0.12273004323009351, 0.11261780484808664, 0.11832762977835388]
+      truth.proposed.east_m.std:
+        mean: 0.015278422510672351
+        std: 0.005290348807825738
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.01144812271197667, 0.010396415915692772, 0.02086241915863079, 0.011333922947081224, 0.018849248149067254, 0.015147090148979758, 0.007494885608472939, 0.014159090544911972, 0.013797472135775273, 0.015636937170955045, 0.011585679676683775, 0.02270833395198559, 0.028440761547256985, 0.016474101633745, 0.014524230466819624, 0.011596048402722957]
+      truth.proposed.heading_deg.std:
+        mean: 0.09814250455907056
+        std: 0.0057412983948882616
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.09420813446480626, 0.08945374697709044, 0.11123835830838963, 0.10411076255351202, 0.10282649987603953, 0.09493518210361103, 0.09598713748359623, 0.10626065871255902, 0.09866543069341978, 0.09697611702604232, 0.09498267251043421, 0.09638195562786761, 0.09945242195683444, 0.09452272275768366, 0.09993436521167232, 0.09034390668157033]
+    exact:
+      seed: 1
+      files:
+        resolved_scenario.yaml: {hash: "bc919e117c5ea0cd", lines: 284, blocks: ["bc919e117c5ea0cd"]}
+        truth.csv: {hash: "3eb719260e3d466d", lines: 6002, blocks: ["54b4659c830c1dc2", "8c7123fadcabc4f3", "7b34c4e25c2e0cec", "6ea4f50e02abe34a", "e23a8b96cd0f4826", "f774a8a121113d5e", "0fdd33fc98214628"]}
+        gnss.csv: {hash: "63d75715a0e21588", lines: 6002, blocks: ["0eeacdebfa0be604", "5f72cd9ed4c876e1", "407879594036a47c", "5562480ac7170b8a", "65c6611950437d16", "d507b5b3a731ce6c", "8eb541251ff57f77"]}
+        gnss_errors.csv: {hash: "32c01108d6132a94", lines: 6002, blocks: ["0fea43b97488fbc8", "02598d6cda1ec7de", "5690a72d9964a033", "1a599275e28b5a82", "e46268dcee3e84b5", "16e69280cd97b7dd", "056ef367e6ea30cf"]}
+        estimates.csv: {hash: "07be3aaf2532bb56", lines: 18004, blocks: ["5e1f18fb4b9d2372", "a60ce1d64aa78c00", "9be3527540d2885e", "d4626a3157761c4e", "5bdfc7bf93b92f93", "bee2574c9a53e969", "880d8cd950681b09", "425636960aa2fbf6", "723b4dbaf35fcacc", "3e5cf382dc706d81", "9ef1cc9e97d49347", "be3cb9050607c54b", "061ee4c08fa62657", "bf15a9d900334771", "88a20b9d242bf7c3", "7ec196d5413dee24", "8b7655c65b6c1342", "66fbf84cfc876339", "7ae96ed01d8a8ae4"]}
+        metrics.json: {hash: "a58aead19d62cfbf", lines: 713, blocks: ["a58aead19d62cfbf"]}
+        faults.json: {hash: "3aa0b5c3fda78691", lines: 45, blocks: ["3aa0b5c3fda78691"]}
+        metrics.csv: {hash: "da1d8e365d4680f6", lines: 355, blocks: ["db8ec88678b3bfdf", "4a696352f457eeab", "2e694db1db00a5eb", "22131dee10d179c5", "56d6b415674858b0", "b8c7fb6b54624bcb", "32c7f39811899cb5", "05493e67e7470135", "8e12dd07ced78259", "9153f98165259eb7", "bb782e59f9700e56", "eae761cce0f90f3a", "0d887a2810830c56", "5059b745e5bec3df", "00fc9ce847222614", "a07cc7ef49615d9f", "f564ff8212a02995", "95c5d776d6874ddb"]}
+        summary.md: {hash: "fe8f7665d9f24f65", lines: 64, blocks: ["fe8f7665d9f24f65"]}
+      values:
+        truth.proposed.heading_deg.std: 0.09420813446480626
+        truth.proposed.articulation_deg.std: 0.11653794501505696
+        truth.proposed.east_m.std: 0.01144812271197667
+        truth.clas_only.heading_deg.std: 0.08479875729041549
+        truth.proposed.heading_deg.availability_pct: 100
+  bridge:
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
+    metrics:
+      inputs.clas_all.fix_pct:
+        mean: 62.5231732211298
+        std: 1.9255702005979525
+        rel_tol: 0
+        abs_tol: 0.5
+        worse: lower
+        values: [61.8563572737877, 60.739876687218796, 61.310614897517084, 63.51024829195134, 61.777203799366774, 64.13514414264289, 62.310448258623566, 62.847858690218295, 62.24795867355441, 64.26428928511915, 60.081653057823694, 64.77253791034828, 62.452091318113645, 63.18530244959174, 58.461089818363604, 66.41809698383602]
+      inputs.moving_base_all.fix_pct:
+        mean: 74.30705993445535
+        std: 0.6375431040004419
+        rel_tol: 0
+        abs_tol: 0.5
+        worse: lower
+        values: [75.11248125312449, 74.62922846192302, 73.64050436038438, 74.79031272565683, 74.30150530467145, 74.02932844525913, 73.37665944564795, 74.56535021940788, 74.67922012997835, 74.53202244070434, 75.00416597233794, 73.99600066655557, 74.36538354718658, 75.23746042326279, 73.5432983391657, 73.11003721601956]
+      truth.proposed.heading_deg.availability_pct:
+        mean: 87.85202466255625
+        std: 0
+        rel_tol: 0
+        abs_tol: 0.5
+        worse: lower
+        values: [87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625, 87.85202466255625]
+      truth.proposed.heading_deg.rms:
+        mean: 2.0047888975704
+        std: 0.6437572166099199
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: higher
+        values: [2.1726314095404606, 1.3305383762536453, 2.3356731936612145, 1.600350286584859, 1.5972632920373198, 2.5541013197566618, 1.3785407182104812, 1.312946267133329, 1.2084217382452056, 2.967341095808003, 2.055113714915305, 2.7316700187524803, 1.4600985291531496, 2.8404806392425996, 1.5952724813220844, 2.9361792805096005]
+    exact:
+      seed: 1
+      files:
+        resolved_scenario.yaml: {hash: "ab8862b47ae6a97b", lines: 289, blocks: ["ab8862b47ae6a97b"]}
+        truth.csv: {hash: "b6d7ed9b180d99ff", lines: 6002, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "0c7c613ca6585eb3", "f8739e2a6a88c363", "f11549fb14b07b6a", "4a812f509e0fad80", "24d2c256dbb453ea"]}
+        gnss.csv: {hash: "f4ec5686f9e0e2a5", lines: 6002, blocks: ["f9ec5c5fb81b6102", "b93f47f8a8c27f36", "0064a40f7c5e8d5e", "afced0feba2bfeae", "5e60731d6dd899be", "b3830fbcc6ed8f49", "ac8e9347e1b5ba2a"]}
+        gnss_errors.csv: {hash: "8b3ae760588c8085", lines: 6002, blocks: ["d341182f5a991e28", "d59c50ec1d244f82", "e0f9bdccf096194e", "b123c65ea71ad0fc", "0de50b178e6e108c", "5808b3148936650f", "f38d35f01e060212"]}
+        estimates.csv: {hash: "c9817fb4a07c40b4", lines: 18004, blocks: ["072f493e34a66c98", "a7e8db520d86dbc5", "bf33f83946b6f0e2", "3389deea1380a804", "c6ae5b050ef0c22e", "aca80ef96b95318d", "a8214762b50b4cae", "f49352739900c9db", "f2b6a65dd3071328", "d7e68b46d3588653", "6649a13a182e5e55", "b310b44cbd0dfbf7", "a72b7408358b3755", "8a60aefa64505b64", "e5ce87bfca69c20c", "55e62c2d58c0d4c1", "2606cd2e277ac0db", "eab3b615db671be7", "7f57f00bae2069ea"]}
+        metrics.json: {hash: "d872e96fd6692bb5", lines: 713, blocks: ["d872e96fd6692bb5"]}
+        faults.json: {hash: "25e45d522b9ff744", lines: 45, blocks: ["25e45d522b9ff744"]}
+        metrics.csv: {hash: "7ddc3e38b7533e78", lines: 355, blocks: ["c3aa91626718ef5f", "ec73992e93c7b765", "c3b5a0626a6c9e89", "588e10ae7efc3092", "af97d525104d2306", "8185444ff984ee2a", "b2afdbee10f9bae8", "9a95343099e40576", "cbe09fa1d466e3a0", "65976a63a0d718ff", "b936fe9ebb55309a", "38c9bf4b716d9576", "b145f1c1e938a3b5", "859f8542d0657c2a", "a6b9c10691251a76", "2169d01ef9166189", "07a0fbc34fb41263", "8ae47dc3718ea5d2"]}
+        summary.md: {hash: "9ca1e60733027b52", lines: 74, blocks: ["9ca1e60733027b52"]}
+      values:
+        truth.proposed.heading_deg.availability_pct: 87.85202466255625
+        inputs.clas_all.fix_pct: 61.8563572737877
+        inputs.moving_base_all.fix_pct: 75.11248125312449
+        truth.proposed.heading_deg.rms: 2.1726314095404606
+  mb_loss:
+    seeds: [710, 711, 712, 713, 714, 715, 716, 717, 718, 719, 720, 721, 722, 723, 724, 725]
+    metrics:
+      truth.proposed.heading_deg.availability_pct:
+        mean: 95.8350687213661
+        std: 0
+        rel_tol: 0
+        abs_tol: 0.5
+        worse: lower
+        values: [95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661, 95.8350687213661]
+      truth.proposed.heading_deg.rms:
+        mean: 0.5265917573974773
+        std: 0.16764745396391859
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: higher
+        values: [0.42018213324034676, 0.3368901541575444, 0.5522300526696697, 0.3356496906776722, 0.29087694406448467, 0.4976565516988596, 0.5635225614716232, 0.7294725992431876, 0.46827666267982393, 0.7799626379223994, 0.698919857927922, 0.38684488966119296, 0.856218665418833, 0.5647612349779102, 0.5236802154648226, 0.42032326708334505]
+    exact:
+      seed: 710
+      files:
+        resolved_scenario.yaml: {hash: "1ff97903c9192ca2", lines: 363, blocks: ["1ff97903c9192ca2"]}
+        truth.csv: {hash: "886f78f6528c2a64", lines: 2402, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "b6c303b031f1453d"]}
+        gnss.csv: {hash: "1f0255dc6078af14", lines: 2402, blocks: ["82ea18328df3a4f1", "06b833f69c251a53", "2215959b18f7afda"]}
+        gnss_errors.csv: {hash: "d5c6b2eba9e57697", lines: 2402, blocks: ["5d343e11a7e46bc8", "4e594e32b00defcf", "e641ee5606f19fa8"]}
+        estimates.csv: {hash: "ff66ba5ce319f8c1", lines: 9605, blocks: ["332308aa2166d3a0", "22b13c1a36bfeefd", "c815753a3291931f", "cd3865b6e8392132", "6e3fa5bf5a32e645", "00982aac81443970", "9caebf543b94c27a", "65ae29b9692b3600", "140da27b78b1a6c6", "6445ed62c170a63b"]}
+        metrics.json: {hash: "e26194bdfc1a1a53", lines: 938, blocks: ["e26194bdfc1a1a53"]}
+        faults.json: {hash: "b1c997b36a0fda49", lines: 59, blocks: ["b1c997b36a0fda49"]}
+        metrics.csv: {hash: "4f7ef921c26bac80", lines: 487, blocks: ["9e1ba8d323b3378f", "c915fd41566ae76c", "24bb9cb83aa3bdcd", "fefc09d05eb86ba4", "79341326719b8a9e", "17f8f17573bf3178", "229d62b43476a9f2", "8e16684d544020a9", "e675cabf9997798c", "413e7dd7239d33b2", "13f11ea951fee091", "411f9dc374857fbd", "339eb3ff129d6d67", "d4c8a79eb171b922", "ddf4058374ed5d1d", "c3c19a0646d6c483", "5411d0f8385c21d3", "dc246f3018871f89", "bbdc3c8956e1f1f2", "99d81c43a8140e15", "14af71ec92b05d2c", "e65de4691dfab972", "7256ae22ab44ed53", "743e908acd006496", "9e29601ec2f2db3c"]}
+        summary.md: {hash: "34a6d633881e020c", lines: 81, blocks: ["34a6d633881e020c"]}
+      values:
+        truth.proposed.heading_deg.availability_pct: 95.8350687213661
+        truth.proposed.heading_deg.rms: 0.42018213324034676
+  wrong_fix_pair_1_3:
+    seeds: [703, 704, 705, 706, 707, 708, 709, 710, 711, 712, 713, 714, 715, 716, 717, 718]
+    metrics:
+      faults.proposed.pair_1-3.heading_deg.max:
+        mean: 0.8190101229165067
+        std: 0.22237938159584714
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: higher
+        values: [0.646496799949066, 0.6083355706593134, 1.0117651787458959, 0.8284122605341925, 0.35592944609224625, 1.080880701171246, 1.087772211881711, 0.4616310673917987, 0.921576817304278, 0.8920070307411222, 0.6891761300319215, 0.8441890657827389, 0.6884428840985101, 0.9753342663140621, 1.0421219270612099, 0.9700906089047925]
+      faults.proposed_robust.pair_1-3.heading_deg.max:
+        mean: 0.28342919221323437
+        std: 0.03851590813269239
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: higher
+        values: [0.3187102398143002, 0.26767475250666517, 0.25550867043850567, 0.2925433104667147, 0.2986428861042069, 0.20170222968901055, 0.31335579366870964, 0.30581842820355354, 0.30992569006071563, 0.2537116105293551, 0.2736779769915594, 0.33991917335898475, 0.25169402430889376, 0.25825886792425623, 0.24830255281089303, 0.34542086853542553]
+    exact:
+      seed: 703
+      files:
+        resolved_scenario.yaml: {hash: "af81aa487a6ae1e8", lines: 318, blocks: ["af81aa487a6ae1e8"]}
+        truth.csv: {hash: "886f78f6528c2a64", lines: 2402, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "b6c303b031f1453d"]}
+        gnss.csv: {hash: "c051b8a1eba44ec8", lines: 2402, blocks: ["cac389fc3c560e39", "dfbbb6dde26b8080", "afb7c9d608862231"]}
+        gnss_errors.csv: {hash: "6921dd0cb3827cf0", lines: 2402, blocks: ["ea734f21531677c9", "50424bb0f3cc41a3", "e2ce56d7bcc8ee6a"]}
+        estimates.csv: {hash: "86b306cfff05fb9a", lines: 9605, blocks: ["cd953c7a405d0a20", "8fddba2c5c575a73", "5c92ed1cf0e26d08", "69d36e48689ff67f", "3cea0e0fa2a1078d", "f2581567746126bc", "e4b4d00a2e8b1130", "32942addee7b56f7", "64c53159b39141fe", "c23812fb329e80b5"]}
+        metrics.json: {hash: "913270f81c61e21e", lines: 938, blocks: ["913270f81c61e21e"]}
+        faults.json: {hash: "71cf79045cca5b69", lines: 83, blocks: ["71cf79045cca5b69"]}
+        metrics.csv: {hash: "a1dd9340914d3bf1", lines: 511, blocks: ["79582b97d38a3b87", "b86081ee6a6e8073", "4084357a33321c01", "3931fd69dd2c9374", "a1f968a823b3b56c", "71bc70276f322140", "7bcd40fd9f1cb456", "7c8baa60fadc3fda", "ae7b0543fc4b9347", "78566eaef690d49d", "86811e89d283d86c", "1abb863a9a0a23b3", "7b4e99416d0abc03", "43e05bca852067c1", "8975ca903201be28", "ddc3f3cdf6092bcd", "b61d41d28f19b901", "b0b89159a73e24e1", "e68e7c43c40263c2", "af7dc1df3ab326dd", "48365954a0e38731", "f8588c0789338d56", "e1413d22edbb3cf9", "3a4c5bd12181c065", "3ebf4046bf2cec71", "9d5eeae1da6e970c"]}
+        summary.md: {hash: "697bd54289833b6d", lines: 81, blocks: ["697bd54289833b6d"]}
+      values:
+        faults.proposed.pair_1-3.heading_deg.max: 0.646496799949066
+        faults.proposed_robust.pair_1-3.heading_deg.max: 0.3187102398143002
+        faults.proposed_robust.pair_1-3.detected_pct: 100
+        faults.proposed_robust.pair_1-3.time_to_detection_sec: 0
+        faults.proposed_robust.excluded_pct: 100
+  wrong_fix_clas_3:
+    seeds: [705, 706, 707, 708, 709, 710, 711, 712, 713, 714, 715, 716, 717, 718, 719, 720]
+    metrics:
+      faults.proposed.horizontal_m.max:
+        mean: 0.11016220881858546
+        std: 0.035041188741181103
+        rel_tol: 0.05
+        abs_tol: 0
+        worse: higher
+        values: [0.12739930556969564, 0.18648776449210738, 0.0862392112841207, 0.12117870799144188, 0.13265813192036371, 0.11080649893457822, 0.05440255631160824, 0.112879272281746, 0.08137479189827872, 0.08881360241075223, 0.15984319014871087, 0.08717873254970784, 0.08681594587790782, 0.07314346991606607, 0.15155064207107752, 0.10182351743920434]
+    exact:
+      seed: 705
+      files:
+        resolved_scenario.yaml: {hash: "79bef3c6e4c88cb8", lines: 318, blocks: ["79bef3c6e4c88cb8"]}
+        truth.csv: {hash: "886f78f6528c2a64", lines: 2402, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "b6c303b031f1453d"]}
+        gnss.csv: {hash: "175e7b789fffff5c", lines: 2402, blocks: ["4900cf98f175df7f", "4ab6ca340855ad67", "974297f85859d788"]}
+        gnss_errors.csv: {hash: "cfb7b6f2b9fc204c", lines: 2402, blocks: ["e5501bdd61bde2e6", "8b98ef6a619fca15", "e3f222b518b6ecc7"]}
+        estimates.csv: {hash: "1820c40c36762fff", lines: 9605, blocks: ["af6191a6878746e3", "3dd500fb499f53ec", "5a848cd6ff22c397", "213d229099d67389", "110540b6127e7337", "2317dab0ebc4f511", "1ed6987c7e053171", "ccd0926e5c1dd5c5", "b5880667f797b3fa", "5f313b3e0d9eda71"]}
+        metrics.json: {hash: "5f81d284dfd27370", lines: 938, blocks: ["5f81d284dfd27370"]}
+        faults.json: {hash: "0596ec9b9518952d", lines: 83, blocks: ["0596ec9b9518952d"]}
+        metrics.csv: {hash: "c38f521f293c5f28", lines: 511, blocks: ["2cc7655c55fa60b8", "e0c2d6ab35ae02a5", "7ad0e9657894670e", "0e758d45c8dcc131", "21150441ab4d4073", "319b4a79da11f10a", "2b1cbd9b433bee31", "3c31a4db3c05439e", "6fbaaf5b8600f496", "09d9774cd11a678b", "5bb00513c31b0633", "ffd331899ba1ed69", "4b214931b1539b42", "06bb73da2db8d597", "28ee7b45f94721db", "a164998f65615804", "6aae096d14faf98d", "26ddefbbb3c8a995", "7c93512223b8cd03", "e76abd77d4a983ec", "e2b6c36221016d90", "76e11c31a45a6d50", "3d2f5c8d60790073", "c321462f0b93fdb9", "9c5be8b883659a3e", "95c44c13baa06b31"]}
+        summary.md: {hash: "5724bae9eafa324a", lines: 81, blocks: ["5724bae9eafa324a"]}
+      values:
+        faults.proposed.horizontal_m.max: 0.12739930556969564
+        faults.proposed.detected_pct: 100
+  clean:
+    seeds: [700, 701, 702, 703, 704, 705, 706, 707, 708, 709, 710, 711, 712, 713, 714, 715]
+    metrics:
+      faults.proposed_robust.clean.heading_deg.rms:
+        mean: 0.11313331813903556
+        std: 0.05544498054902174
+        rel_tol: 0.03
+        abs_tol: 0
+        worse: higher
+        values: [0.08640208456997463, 0.09375230347189367, 0.09952642435956482, 0.3129623162940616, 0.09729394493235315, 0.10504692542183545, 0.11012885374372107, 0.09858709327489708, 0.0947656822746565, 0.08893705676261943, 0.14873526535851042, 0.11077687633825804, 0.10056326701812938, 0.08760860941498154, 0.09258184657029869, 0.08246454041881371]
+    exact:
+      seed: 700
+      files:
+        resolved_scenario.yaml: {hash: "3dfb1c3fca438db3", lines: 309, blocks: ["3dfb1c3fca438db3"]}
+        truth.csv: {hash: "886f78f6528c2a64", lines: 2402, blocks: ["c5e2595b3ff3c6e3", "e55f231c433c354a", "b6c303b031f1453d"]}
+        gnss.csv: {hash: "34dad5ff7d5c6171", lines: 2402, blocks: ["00b7447da8140fb4", "fc69106ef0a72a99", "3afb90798de4dd26"]}
+        gnss_errors.csv: {hash: "c756d7297560906e", lines: 2402, blocks: ["50def2220f99fd93", "f4349b1388594b08", "7e2807d5df699401"]}
+        estimates.csv: {hash: "4488e5c830f9e7de", lines: 9605, blocks: ["0d719e3544bcc5b2", "f30dd6ae4cdd2676", "91a103d73aa32f6b", "0cb919920b4b55a3", "043cb571f58d25fe", "87040006fff238d5", "09e5a5743a5244f7", "3e6179fa8beb1736", "396f3a1a025deee9", "540c2ae284d4e682"]}
+        metrics.json: {hash: "c28ff3f8f29eaea7", lines: 938, blocks: ["c28ff3f8f29eaea7"]}
+        faults.json: {hash: "44801265ae49a778", lines: 59, blocks: ["44801265ae49a778"]}
+        metrics.csv: {hash: "7f700d17d4bbab85", lines: 487, blocks: ["aa7311ff40eb1f3a", "3e2af20cec52ba7e", "822f85e2a54def50", "d7330f3888d5596f", "0ed7034345e3e3e0", "2e9e5f131ea78cd3", "fc45cb042e9411cd", "e2eabcdd970eec1d", "ee41a8f94b8ae8d3", "ad1871cca4a8d53c", "e3802270fd3d4192", "006d44a75b3a42c9", "d323b17a5b72b38f", "9eec2d5d3366923a", "76a7888bccb87ae9", "89f6a92f2f5d75b3", "7a828f987e88c519", "332f33d36652758b", "68619428bc160bfe", "3564db662c891db6", "52ff8ccd3e898f4f", "9fd5d522f4f47faf", "fff538ae089075fb", "1da8f088e0d616ab", "a0115091637f7b08"]}
+        summary.md: {hash: "16dcf9977456cf05", lines: 81, blocks: ["16dcf9977456cf05"]}
+      values:
+        faults.proposed_robust.clean.heading_deg.rms: 0.08640208456997463
+        faults.proposed_robust.clean.false_flag_pct: 0
+        faults.proposed_robust.clean.false_reject_pct: 0
