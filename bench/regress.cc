@@ -57,14 +57,15 @@ struct Criterion {
   Worse worse = Worse::kHigher;
   std::vector<std::string> ablation_set;  // overrides of the ablation run
   double min_change = 0.0;
+  bool of_mean = false;  // a bound on the mean over the seeds (typical behaviour) instead of every seed
   std::string what;  // expected outcome description (empty for checks)
 
   std::string Name() const {
     std::string n;
     switch (kind) {
       case kBand: n = metric + " within golden band"; break;
-      case kMax: n = metric + " <= " + FormatDouble(bound); break;
-      case kMin: n = metric + " >= " + FormatDouble(bound); break;
+      case kMax: n = (of_mean ? "mean " : "") + metric + " <= " + FormatDouble(bound); break;
+      case kMin: n = (of_mean ? "mean " : "") + metric + " >= " + FormatDouble(bound); break;
       case kAblation: {
         n = metric + " changes by >= " + FormatDouble(min_change) + " with";
         for (const auto& s : ablation_set) n += " " + s;
@@ -166,7 +167,7 @@ bool IsKnownMetric(const std::string& key, const std::vector<std::string>& metho
 }
 
 Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const std::string& path, bool expectation) {
-  CheckMapKeys(src, node, path, {"metric", "golden", "max", "min", "ablation", "min_change", "worse", "what"});
+  CheckMapKeys(src, node, path, {"metric", "golden", "max", "min", "ablation", "min_change", "worse", "of", "what"});
   Criterion c;
   c.metric = ParseString(src, node["metric"], path + ".metric");
   c.worse = DefaultWorse(c.metric);
@@ -208,6 +209,12 @@ Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const st
     else if (s == "lower") c.worse = Worse::kLower;
     else if (s == "both") c.worse = Worse::kBoth;
     else ThrowAt(src, w, path + ".worse", "expected higher, lower or both");
+  }
+  if (const YAML::Node of = node["of"]) {
+    const std::string s = ParseString(src, of, path + ".of");
+    if (c.kind != Criterion::kMax && c.kind != Criterion::kMin) ThrowAt(src, of, path + ".of", "only with max or min");
+    if (s != "mean" && s != "every_seed") ThrowAt(src, of, path + ".of", "expected mean or every_seed");
+    c.of_mean = s == "mean";
   }
   if (node["what"]) c.what = ParseString(src, node["what"], path + ".what");
   return c;
@@ -1057,11 +1064,14 @@ int CommandRegress(const RegressArgs& args, const std::atomic<bool>* cancel) {
           for (std::size_t i = 0; i < values.size() && !std::isnan(worst); ++i) {
             if (std::isnan(values[i]) || (is_max ? values[i] > worst : values[i] < worst)) worst = values[i], worst_at = i;
           }
-          const bool ok = std::isfinite(worst) && (is_max ? worst <= crit.bound : worst >= crit.bound);
+          const MeanInterval mean = ComputeMeanInterval(values);
+          const double judged = crit.of_mean ? mean.mean : worst;
+          const bool ok = std::isfinite(judged) && (is_max ? judged <= crit.bound : judged >= crit.bound);
           v.outcome = ok ? Verdict::kPass : Verdict::kFail;
-          v.measured = "worst " + Num(worst) + " (seed " + std::to_string(seeds[worst_at]) + ")";
+          v.measured = crit.of_mean ? "mean " + Num(mean.mean) + (mean.n > 1 ? " +- " + Num(mean.half_width) + " (95 % CI)" : "")
+                                    : "worst " + Num(worst) + " (seed " + std::to_string(seeds[worst_at]) + ")";
           v.expected = (is_max ? "<= " : ">= ") + Num(crit.bound);
-          v.test = "on every seed (" + std::to_string(values.size()) + ")";
+          v.test = (crit.of_mean ? "mean over the seeds (" : "on every seed (") + std::to_string(values.size()) + ")";
           std::ostringstream body;
           body << "values:";
           for (double val : values) body << " " << Num(val);

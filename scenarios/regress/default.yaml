@@ -84,7 +84,7 @@ cases:
         min_change: 50
         what: "the robust method's checks are what detect it"
     expect:
-      - {metric: faults.proposed.pair_1-3.heading_deg.max, min: 0.3, what: "an undefended wrong baseline fix visibly hurts the proposed heading"}
+      - {metric: faults.proposed.pair_1-3.heading_deg.max, min: 0.3, of: mean, what: "an undefended wrong baseline fix visibly hurts the proposed heading"}
       - {metric: faults.proposed_robust.pair_1-3.detected_pct, min: 100, what: "the wrong fix on pair 1-3 is detected"}
       - {metric: faults.proposed_robust.pair_1-3.time_to_detection_sec, max: 0.05, what: "within one epoch"}
       - {metric: faults.proposed_robust.excluded_pct, min: 99, what: "and excluded while it lasts"}

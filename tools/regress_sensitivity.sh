@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Sensitivity table of the regression suite: injects plausible changes through `--set` and records
+# the verdict of each tier. Writes docs/REGRESSION.md (or $OUT).
+#   tools/regress_sensitivity.sh [SEEDS]        # seeds per case for the statistical tier (default 6)
+# The reference golden is written first into a scratch directory with the same seeds, so the table
+# measures the suite exactly as CI runs it (paired seeds), only with SEEDS instead of the suite's.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SEEDS=${1:-6}
+BIN=${ADTBENCH:-build/apps/adtbench}
+SUITE=scenarios/regress/default.yaml
+OUT=${OUT:-docs/REGRESSION.md}
+WORK=$(mktemp -d /tmp/adt-sensitivity.XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+GOLDEN="$WORK/golden.yaml"
+run() {  # name, args...
+  local name=$1; shift
+  local log="$WORK/$name.log"
+  set +e
+  "$BIN" regress "$SUITE" --golden "$GOLDEN" --seeds "$SEEDS" --out "$WORK/runs" -j2 "$@" >"$log" 2>&1
+  local rc=$?
+  set -e
+  local exact stat
+  exact=$(grep -m1 '^tier exact:' "$log" | sed 's/^tier exact: //' || true)
+  stat=$(grep -m1 '^tier statistical:' "$log" | sed 's/^tier statistical: //' || true)
+  echo "| $name | \`$*\` | ${exact:-n/a} | ${stat:-n/a} | $rc |" >>"$WORK/table.md"
+  echo "$name: rc $rc; exact ${exact:-n/a}; statistical ${stat:-n/a}" >&2
+}
+"$BIN" regress "$SUITE" --golden "$GOLDEN" --seeds "$SEEDS" --out "$WORK/runs" -j2 --update-golden --yes >"$WORK/golden.log" 2>&1
+run "unchanged (same build, same seeds)"
+run "seed-only" --seed-offset 1000
+run "MB noise x1.15" --set gnss.moving_base.fixed_sigma_h_m=0.00575 --set gnss.moving_base.fixed_sigma_v_m=0.0115
+run "MB noise x1.3" --set gnss.moving_base.fixed_sigma_h_m=0.0065 --set gnss.moving_base.fixed_sigma_v_m=0.013
+run "MB noise x2" --set gnss.moving_base.fixed_sigma_h_m=0.01 --set gnss.moving_base.fixed_sigma_v_m=0.02
+run "CLAS shared fraction 0.9" --set gnss.clas.shared_fraction=0.9
+run "Huber off" --set "estimator.methods[*].clas_loss=none"
+run "length factor off" --set "estimator.methods[*].use_baseline_length=false"
+run "loop closure off" --set "estimator.methods[*].check_loop_closure=false"
+run "CLAS re-fix 13 -> 20 s" --set gnss.clas.status.refix_short_outage_sec=20
+run "MB reported sigma x0.3" --set gnss.moving_base.reported_cov_scale_fix=0.3
+run "physics step 5 -> 10 ms (no-op)" --set truck.physics.step_sec=0.01
+run "Ceres back-end (no-op)" --set estimator.solver=ceres
+{
+  echo "# Regression sensitivity"
+  echo
+  echo "Produced by \`tools/regress_sensitivity.sh $SEEDS\` ($(date -u +%Y-%m-%d), commit $(git rev-parse --short HEAD)):"
+  echo "each change is injected into every case of \`$SUITE\` with \`--set\` and the suite is run"
+  echo "against a golden written by the same build with the same $SEEDS seeds per case (CI uses the suite's"
+  echo "\`seeds\`). Columns: criteria passing per tier (the statistical tier is every band, every hard"
+  echo "bound on every seed and every ablation; the exact tier the output hashes of each case's reference"
+  echo "seed), and the exit code (0 pass, 1 a criterion failed, 3 a run erred)."
+  echo
+  echo "| change | injected with | exact tier | statistical tier | exit |"
+  echo "|---|---|---|---|---|"
+  cat "$WORK/table.md"
+  echo
+  echo "Acceptance: the first three rows and the two no-ops must pass the statistical tier; every other"
+  echo "row must fail it. How each tier tests is printed in every verdict line of \`adtbench regress\`."
+} >"$OUT"
+echo "wrote $OUT" >&2
