@@ -24,6 +24,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "core/stats.h"
 #include "render/image.h"
 #include "render/sweep_figures.h"
 
@@ -173,6 +174,10 @@ Sweep LoadSweepFile(const std::string& path) {
   }
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) ThrowAt(src, set, "set", "expected a map of scenario keys");
+    if (set["seed"]) {
+      ThrowAt(src, set["seed"], "set.seed", "every run gets its own seed (hash of the sweep's seed and the run index); "
+              "set the sweep's top-level `seed`, or vary it with a `seed` parameter");
+    }
     FlattenOverrides(set, "", &sweep.fixed);
   }
   if (const YAML::Node params = root["parameters"]) {
@@ -183,6 +188,15 @@ Sweep LoadSweepFile(const std::string& path) {
       SweepParameter param;
       param.key = ParseString(src, params[i]["key"], p + ".key");
       param.values = ExpandParameter(src, params[i], p, param.key);
+      // A seed parameter is honoured: it is the run's seed (and then repetitions would repeat runs).
+      if (param.key == "seed") {
+        for (const auto& v : param.values) {
+          ParseUint64(src, YAML::Load(v), p + ".values");
+        }
+        if (root["repetitions"] && sweep.repetitions > 1) {
+          ThrowAt(src, root["repetitions"], "repetitions", "a `seed` parameter sets each run's seed: repetitions must be 1");
+        }
+      }
       sweep.parameters.push_back(std::move(param));
     }
   }
@@ -208,6 +222,7 @@ Sweep LoadSweepFile(const std::string& path) {
     for (std::size_t p = sweep.parameters.size(); p-- > 0;) {
       const auto& values = sweep.parameters[p].values;
       run.assignments.insert(run.assignments.begin(), {sweep.parameters[p].key, values[c % values.size()]});
+      if (sweep.parameters[p].key == "seed") run.seed = std::stoull(values[c % values.size()]);
       c /= values.size();
     }
     sweep.runs.push_back(std::move(run));
@@ -217,7 +232,9 @@ Sweep LoadSweepFile(const std::string& path) {
 
 std::vector<std::string> RunOverrides(const Sweep& sweep, const SweepRun& run) {
   std::vector<std::string> overrides = sweep.fixed;
-  for (const auto& [key, value] : run.assignments) overrides.push_back(key + "=" + value);
+  for (const auto& [key, value] : run.assignments) {
+    if (key != "seed") overrides.push_back(key + "=" + value);
+  }
   overrides.push_back("seed=" + std::to_string(run.seed));
   overrides.push_back("name=" + RunDirName(run.index));
   return overrides;
@@ -434,6 +451,7 @@ void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>&
   if (combos == 0) return;
   struct Agg {
     double mean = std::nan(""), lo = std::nan(""), hi = std::nan("");
+    MeanInterval ci;  // n, mean and the 95 % Student interval over the repetitions
   };
   std::vector<std::vector<Agg>> agg(combos, std::vector<Agg>(metric_keys.size()));
   std::vector<std::size_t> ok_count(combos, 0);
@@ -442,37 +460,61 @@ void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>&
       double sum = 0.0;
       std::size_t n = 0;
       Agg& a = agg[c][m];
+      std::vector<double> sample;
       for (std::size_t r = c * reps; r < (c + 1) * reps; ++r) {
         double v = std::nan("");
         if (merged[r].status != "ok" || !FindMetric(merged[r].metrics, metric_keys[m], &v) || !std::isfinite(v)) continue;
         sum += v;
         ++n;
+        sample.push_back(v);
         a.lo = n == 1 ? v : std::min(a.lo, v);
         a.hi = n == 1 ? v : std::max(a.hi, v);
       }
       if (n > 0) a.mean = sum / static_cast<double>(n);
+      a.ci = ComputeMeanInterval(sample);
       ok_count[c] = std::max(ok_count[c], n);
     }
   }
   auto value_of = [&](std::size_t c, std::size_t p) { return runs[c * reps]["values"][p].Scalar(); };
-  *md << "\n## Mean over the " << reps << " repetitions of each combination\n\n|";
+  *md << "\n## Mean and 95 % interval over the " << reps << " repetitions of each combination\n\n"
+      << "Each cell: mean [95 % Student interval of the mean] (n = runs with a value).\n\n|";
   for (const auto& p : params) *md << " " << p << " |";
   *md << " runs ok |";
   for (const auto& k : metric_keys) *md << " " << k << " |";
   *md << "\n|";
   for (std::size_t c = 0; c < params.size() + 1 + metric_keys.size(); ++c) *md << "---|";
   *md << "\n";
+  std::vector<std::string> header;
+  for (const auto& p : params) header.push_back(p);
+  for (const auto& k : metric_keys) {
+    for (const char* col : {".n", ".mean", ".ci95_lo", ".ci95_hi"}) header.push_back(k + col);
+  }
+  CsvWriter agg_csv((out / "summary_intervals.csv").string(), header);
   for (std::size_t c = 0; c < combos; ++c) {
     *md << "|";
-    for (std::size_t p = 0; p < params.size(); ++p) *md << " " << value_of(c, p) << " |";
+    std::vector<std::string> cells;
+    for (std::size_t p = 0; p < params.size(); ++p) {
+      *md << " " << value_of(c, p) << " |";
+      cells.push_back(value_of(c, p));
+    }
     *md << " " << ok_count[c] << " |";
     for (const auto& a : agg[c]) {
-      char buf[32];
-      std::snprintf(buf, sizeof(buf), "%.4g", a.mean);
-      *md << " " << (std::isfinite(a.mean) ? buf : "n/a") << " |";
+      char buf[96];
+      if (a.ci.n > 1) {
+        std::snprintf(buf, sizeof(buf), "%.4g [%.4g, %.4g] (n %zu)", a.ci.mean, a.ci.lo, a.ci.hi, a.ci.n);
+      } else if (a.ci.n == 1) {
+        std::snprintf(buf, sizeof(buf), "%.4g (n 1, no interval)", a.ci.mean);
+      } else {
+        std::snprintf(buf, sizeof(buf), "n/a");
+      }
+      *md << " " << buf << " |";
+      cells.push_back(std::to_string(a.ci.n));
+      for (double x : {a.ci.mean, a.ci.lo, a.ci.hi}) cells.push_back(a.ci.n > 0 ? FormatDouble(x) : "nan");
     }
     *md << "\n";
+    agg_csv.TextRow(cells);
   }
+  agg_csv.Commit();
 
   // Figures: group metric keys "<ref>.<method>.<rest>" by (ref, rest), methods as series.
   const fs::path fig_dir = out / "figures";
@@ -598,7 +640,9 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   PrepareOutputDirectory(out_dir);
   const fs::path out(out_dir);
   std::vector<std::string> header = {"index", "seed", "status"};
-  for (const auto& p : params) header.push_back(p);
+  for (const auto& p : params) {
+    if (p != "seed") header.push_back(p);  // a seed parameter is the seed column
+  }
   for (const auto& m : metric_keys) header.push_back(m);
   CsvWriter csv((out / "summary.csv").string(), header);
   std::ostringstream json;
@@ -621,7 +665,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
     json << ", \"parameters\": {";
     for (std::size_t p = 0; p < params.size(); ++p) {
       const std::string value = run["values"][p].Scalar();
-      cells.push_back(value);
+      if (params[p] != "seed") cells.push_back(value);
       json << (p ? ", " : "") << JsonString(params[p]) << ": " << JsonString(value);
       md << " " << value << " |";
     }

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/stats.h"
 #include "test/support/test_files.h"
 
 namespace adt::bench {
@@ -172,6 +175,48 @@ TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
   std::getline(lines, r1);
   EXPECT_NE(r0.substr(r0.find(",ok,")), r1.substr(r1.find(",ok,")));
   EXPECT_EQ(r0.find("nan"), std::string::npos) << r0;
+}
+
+TEST_F(SweepTest, ASeedParameterIsHonouredAndASeedInSetIsAnError) {
+  Write("base.yaml", "name: b\nduration_sec: 1\n");
+  const Sweep s = LoadSweepFile(Write("s.yaml", "base: base.yaml\nparameters:\n  - {key: seed, values: [7, 9]}\n"));
+  ASSERT_EQ(s.runs.size(), 2u);
+  EXPECT_EQ(s.runs[0].seed, 7u);
+  EXPECT_EQ(s.runs[1].seed, 9u);
+  const std::vector<std::string> o = RunOverrides(s, s.runs[1]);
+  EXPECT_EQ(std::count_if(o.begin(), o.end(), [](const std::string& x) { return x.rfind("seed=", 0) == 0; }), 1);
+  EXPECT_NE(std::find(o.begin(), o.end(), "seed=9"), o.end());
+  EXPECT_THROW(LoadSweepFile(Write("r.yaml", "base: base.yaml\nrepetitions: 2\nparameters:\n  - {key: seed, values: [7]}\n")),
+               InputError);
+  try {
+    LoadSweepFile(Write("t.yaml", "base: base.yaml\nset: {seed: 3}\n"));
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("set.seed"), std::string::npos) << e.what();
+  }
+}
+
+// Summaries state n, the mean and its 95 % Student interval per combination.
+TEST_F(SweepTest, SummaryCarriesTheMeanAndItsInterval) {
+  Write("base.yaml", "name: b\nduration_sec: 10\nroute: {kind: circle}\noutput: {plots: false}\n");
+  SweepArgs a;
+  a.sweep_file = Write("s.yaml", "base: base.yaml\nseed: 3\nrepetitions: 3\nmetrics: [truth.proposed.heading_deg.rms]\n");
+  a.out_dir = (dir_ / "out").string();
+  a.jobs = 2;
+  a.quiet = true;
+  ASSERT_EQ(RunSweep(a, nullptr).succeeded, 3u);
+  ASSERT_EQ(CommandMerge({a.out_dir}, a.out_dir), 0);
+  const CsvTable runs = CsvTable::Read((dir_ / "out" / "summary.csv").string());
+  std::vector<double> v;
+  for (std::size_t r = 0; r < runs.rows(); ++r) v.push_back(runs.Number(r, runs.Column("truth.proposed.heading_deg.rms")));
+  const MeanInterval expected = ComputeMeanInterval(v);
+  const CsvTable ci = CsvTable::Read((dir_ / "out" / "summary_intervals.csv").string());
+  ASSERT_EQ(ci.rows(), 1u);
+  EXPECT_EQ(ci.Number(0, ci.Column("truth.proposed.heading_deg.rms.n")), 3.0);
+  EXPECT_DOUBLE_EQ(ci.Number(0, ci.Column("truth.proposed.heading_deg.rms.mean")), expected.mean);
+  EXPECT_NEAR(ci.Number(0, ci.Column("truth.proposed.heading_deg.rms.ci95_lo")), expected.lo, 1e-12);
+  EXPECT_GT(expected.hi - expected.lo, 0.0);
+  EXPECT_NE(Read(dir_ / "out" / "summary.md").find("(n 3)"), std::string::npos);
 }
 
 }  // namespace
