@@ -174,6 +174,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     }
     metrics.Add(truth, epoch, estimates);
     fault_metrics.Add(truth, epoch, errors, estimates);
+    if (config.on_epoch) config.on_epoch(truth, epoch, errors, estimates);
     {
       ScopedTimer timer(&timing.write_sec);
       if (truth_csv) truth_csv->Write(truth);

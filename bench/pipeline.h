@@ -13,6 +13,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "bench/eval/fault_metrics.h"
@@ -27,6 +28,10 @@ struct RunConfig {
   bool progress = false;                      // terminal progress on stderr
   bool allow_plots = true;                    // false disables plots whatever the scenario says
   const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
+  // Called at every epoch after estimation (studies that need per-epoch values); estimates are in
+  // the order of scenario.estimator.methods.
+  std::function<void(const TruthSample&, const GnssEpoch&, const GnssErrorTruth&, const std::vector<StateEstimate>&)>
+      on_epoch;
 };
 
 // Wall-time breakdown of a run (seconds).

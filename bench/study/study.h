@@ -1,9 +1,11 @@
-// `adtbench study ambiguity`: the robustness study of ambiguity failures (issue 7). Runs the
-// fault scenarios of scenarios/robustness/ once each (truck + GNSS emulation) and estimates every
-// epoch with each defence configuration side by side, so all defences see identical data. Writes
-// report.md (tables of detection, delay, exclusion and errors per fault and defence; clean-data
-// false rejections and accuracy; the findings) and figures: error vs wrong-fix rate per defence,
-// ROC curves over the gate's / checks' false-alarm thresholds, a timeline of one fault.
+// `adtbench study ambiguity`: the robustness study of ambiguity failures. Runs every fault scenario
+// found in the scenario directory (files with a `base:` key are sweeps and skipped; clean.yaml and
+// random_wrong_fix.yaml feed the clean-data, rate and ROC sections) over N seeds each, through the
+// bench's epoch loop (RunScenario), with each defence configuration estimating the same epochs.
+// Writes report.md (cells: mean [95 % interval] over the seeds; findings generated from paired
+// 95 % intervals of defence minus no defence, covering heading, articulation and control point,
+// listing every case where a defence is worse than none), study.json (mean, n, ci95_lo/hi per key)
+// and figures: error vs wrong-fix rate, ROC over the false-alarm thresholds, a timeline of one fault.
 //
 // Usage:
 //   adt::bench::StudyArgs args;  args.out_dir = "results/study";  args.quick = true;
@@ -20,6 +22,8 @@ struct StudyArgs {
   std::string out_dir = "results/study_ambiguity";   // report.md, study.json, plots/*.png
   std::string scenario_dir = "scenarios/robustness";  // the fault scenarios
   bool quick = false;                                // CI size: shorter clean run, fewer rates/seeds
+  int seeds = 0;  // seeds per scenario; 0 = 10 (3 with quick). 10 seeds put the paired 95 % interval
+                  // of a difference at about +-0.7 sigma of the seed-to-seed spread
 };
 
 // Runs the study; prints a one-line summary per scenario to stdout. Returns the exit code:
