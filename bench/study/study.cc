@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -309,12 +310,19 @@ int CommandStudy(const StudyArgs& args, const std::atomic<bool>* cancel) {
       std::vector<std::vector<std::vector<double>>> peaks(3, std::vector<std::vector<double>>(n_def));
       std::vector<std::vector<double>> detected(n_def), delay(n_def), excluded(n_def);
       std::size_t seeds_with_spans = 0;
+      std::vector<std::string> fault_keys;                  // every faults.* key, first-seen order
+      std::map<std::string, std::vector<double>> fault_values;  // over the seeds with spans
       for (int k = 0; k < seeds; ++k) {
         const bool keep = !have_timeline && name == "wrong_fix_pair_12" && k == 0;
         SeedRun r = Simulate(seeded(file, {}, k), defences, keep ? 0 : -1, scratch, cancel);
         if (keep) timeline = r, have_timeline = true;
         const bool spans = !r.faults.spans.empty();
         seeds_with_spans += spans;
+        for (const auto& [key, value] : r.flat) {
+          if (!spans || key.rfind("faults.", 0) != 0) continue;
+          if (!fault_values.count(key)) fault_keys.push_back(key);
+          fault_values[key].push_back(value);
+        }
         for (std::size_t d = 0; d < n_def; ++d) {
           const auto& m = r.faults.summary[d];
           const double nan = std::nan("");
@@ -339,14 +347,8 @@ int CommandStudy(const StudyArgs& args, const std::atomic<bool>* cancel) {
         md << "| " << names[d] << " | " << Cell(detected[d], 1) << " | " << Cell(delay[d], 2) << " | "
            << Cell(excluded[d], 1) << " | " << Cell(peaks[0][d], 3) << " | " << Cell(peaks[1][d], 3) << " | "
            << Cell(peaks[2][d], 1, 100.0) << " |\n";
-        const std::string key = name + ".faults." + names[d];
-        add_flat(key + ".detected_pct", detected[d]);
-        add_flat(key + ".time_to_detection_sec", delay[d]);
-        add_flat(key + ".excluded_pct", excluded[d]);
-        add_flat(key + ".heading_deg.max", peaks[0][d]);
-        add_flat(key + ".articulation_deg.max", peaks[1][d]);
-        add_flat(key + ".horizontal_m.max", peaks[2][d]);
       }
+      for (const auto& key : fault_keys) add_flat(name + "." + key, fault_values[key]);
       md << "\n";
       // Findings from the paired intervals: who is better than no defence, and every worse case.
       std::vector<std::string> better;

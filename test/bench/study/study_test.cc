@@ -1,5 +1,5 @@
-// The ambiguity study end to end in its --quick size, held against the issue-7 acceptance
-// criteria it reports: the single wrong baseline on each pair is detected at its first epoch by
+// The ambiguity study end to end in its --quick size, held against the acceptance criteria
+// it reports: the single wrong baseline on each pair is detected at its first epoch by
 // proposed_robust with heading and articulation errors within 0.1 deg, a one-cycle wrong CLAS
 // fix moves the control point of `proposed` by at most a quarter of its size, and on clean data
 // proposed_robust rejects at most 0.1% of the factors with RMS heading within 10% of proposed.
