@@ -13,6 +13,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "bench/eval/fault_metrics.h"
@@ -29,6 +30,10 @@ struct RunConfig {
   bool html_report = false;                   // write report.html (interactive runs; not sweep runs)
   const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
   int jobs = 1;  // parallel rnx2rtkp processes (observation-level moving base); outputs do not depend on it
+  // Called at every epoch after estimation (studies that need per-epoch values); estimates are in
+  // the order of scenario.estimator.methods.
+  std::function<void(const TruthSample&, const GnssEpoch&, const GnssErrorTruth&, const std::vector<StateEstimate>&)>
+      on_epoch;
 };
 
 // Wall-time breakdown of a run (seconds).
