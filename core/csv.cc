@@ -1,5 +1,6 @@
 #include "core/csv.h"
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -7,12 +8,22 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "core/error.h"
 
 namespace adt {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_path_(path_ + ".tmp") {
-  file_ = std::fopen(tmp_path_.c_str(), "wb");
+std::string UniqueTempPath(const std::string& path) {
+  // pid + per-process counter: two processes (or two writers in one) never share a temporary file.
+  static std::atomic<unsigned long> counter{0};
+  return path + "." + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)) + ".tmp";
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_path_(UniqueTempPath(path_)) {
+  // "x": never open an existing file (a leftover of another writer) through the temporary name.
+  file_ = std::fopen(tmp_path_.c_str(), "wbx");
   if (file_ == nullptr) {
     throw RunError("cannot write '" + path_ + "': " + std::strerror(errno));
   }
@@ -61,12 +72,35 @@ std::string FormatDouble(double x) {
   return std::string(buf, result.ptr);
 }
 
+namespace {
+bool CsvCellNeedsQuotes(std::string_view cell) {
+  if (cell.empty()) return false;
+  // Leading/trailing blanks and a leading '#' would be stripped or read as a comment line.
+  return cell.find_first_of(",\"\r\n") != std::string_view::npos || cell.front() == ' ' || cell.front() == '\t' ||
+         cell.back() == ' ' || cell.back() == '\t' || cell.front() == '#';
+}
+
+}  // namespace
+
+void AppendCsvCell(std::string* line, std::string_view cell) {
+  if (!CsvCellNeedsQuotes(cell)) {
+    line->append(cell);
+    return;
+  }
+  line->push_back('"');
+  for (char c : cell) {
+    if (c == '"') line->push_back('"');
+    line->push_back(c);
+  }
+  line->push_back('"');
+}
+
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
     : file_(std::move(path)), columns_(columns.size()) {
   std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) header += ',';
-    header += columns[i];
+    AppendCsvCell(&header, columns[i]);
   }
   header += '\n';
   file_.Write(header);
@@ -88,30 +122,82 @@ void CsvWriter::TextRow(const std::vector<std::string>& cells) {
   line_.clear();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) line_ += ',';
-    line_ += cells[i];
+    AppendCsvCell(&line_, cells[i]);
   }
   line_ += '\n';
   file_.Write(line_);
 }
 
 namespace {
-std::vector<std::string> SplitCells(std::string_view line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
+std::string_view Trim(std::string_view cell) {
+  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t' || cell.back() == '\r')) cell.remove_suffix(1);
+  return cell;
+}
+
+// Splits one record starting at text[*pos] (RFC 4180: a quoted cell may hold commas, doubled
+// quotes and line breaks) and advances *pos past its line break. Unquoted cells are trimmed.
+// Returns false (with *why) on a quote that is not closed or text after a closing quote.
+bool SplitRecord(std::string_view text, std::size_t* pos, std::vector<std::string>* cells, std::size_t* lines,
+                 std::string* why) {
+  cells->clear();
+  *lines = 1;
+  std::size_t i = *pos;
   while (true) {
-    const std::size_t comma = line.find(',', start);
-    std::string_view cell = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t' || cell.back() == '\r')) cell.remove_suffix(1);
-    cells.emplace_back(cell);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
+    std::size_t j = i;
+    while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+    if (j < text.size() && text[j] == '"') {
+      std::string cell;
+      ++j;
+      while (true) {
+        if (j >= text.size()) {
+          *why = "quoted cell is not closed";
+          return false;
+        }
+        if (text[j] == '"') {
+          if (j + 1 < text.size() && text[j + 1] == '"') {
+            cell += '"';
+            j += 2;
+            continue;
+          }
+          ++j;
+          break;
+        }
+        if (text[j] == '\n') ++*lines;
+        cell += text[j++];
+      }
+      while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
+      if (j < text.size() && text[j] != ',' && text[j] != '\n') {
+        *why = "text after the closing quote of a cell";
+        return false;
+      }
+      cells->push_back(std::move(cell));
+      i = j;
+    } else {
+      std::size_t end = i;
+      while (end < text.size() && text[end] != ',' && text[end] != '\n') ++end;
+      cells->emplace_back(Trim(text.substr(i, end - i)));
+      i = end;
+    }
+    if (i >= text.size()) {
+      *pos = text.size() + 1;
+      return true;
+    }
+    if (text[i] == '\n') {
+      *pos = i + 1;
+      return true;
+    }
+    ++i;  // comma
   }
-  return cells;
 }
 }  // namespace
 
 std::string ReadTextFile(const std::string& path) {
+  // A directory opens as a stream on Linux and reads as empty: say what it is instead.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw InputError("cannot read '" + path + "': it is a directory, expected a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
   std::ostringstream ss;
@@ -127,38 +213,43 @@ CsvTable CsvTable::Parse(std::string_view text, std::string source_name) {
   std::size_t line_number = 0;
   std::size_t pos = 0;
   bool have_header = false;
+  std::vector<std::string> cells;
+  std::string why;
   while (pos <= text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
     std::string_view line = text.substr(pos, end - pos);
-    ++line_number;
-    pos = end + 1;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#') {
-      if (end == text.size()) break;
+    if (Trim(line).empty() || line.front() == '#') {
+      ++line_number;
+      pos = end + 1;
       continue;
     }
-    auto cells = SplitCells(line);
+    const std::size_t first_line = line_number + 1;
+    std::size_t lines = 1;
+    if (!SplitRecord(text, &pos, &cells, &lines, &why)) {
+      throw InputError(t.source_ + ":" + std::to_string(first_line) + ": " + why);
+    }
+    line_number += lines;
     if (!have_header) {
       t.header_ = cells;
       for (std::size_t i = 0; i < cells.size(); ++i) {
         if (cells[i].empty()) {
-          throw InputError(t.source_ + ":" + std::to_string(line_number) + ": empty column name in the header");
+          throw InputError(t.source_ + ":" + std::to_string(first_line) + ": empty column name in the header");
         }
         if (!t.index_.emplace(cells[i], i).second) {
-          throw InputError(t.source_ + ":" + std::to_string(line_number) + ": duplicate column '" + cells[i] + "'");
+          throw InputError(t.source_ + ":" + std::to_string(first_line) + ": duplicate column '" + cells[i] + "'");
         }
       }
       have_header = true;
     } else {
       if (cells.size() != t.header_.size()) {
-        throw InputError(t.source_ + ":" + std::to_string(line_number) + ": expected " +
+        throw InputError(t.source_ + ":" + std::to_string(first_line) + ": expected " +
                          std::to_string(t.header_.size()) + " cells, got " + std::to_string(cells.size()));
       }
-      t.cells_.push_back(std::move(cells));
-      t.lines_.push_back(line_number);
+      t.cells_.push_back(cells);
+      t.lines_.push_back(first_line);
     }
-    if (end == text.size()) break;
   }
   if (!have_header) throw InputError(t.source_ + ": empty file, expected a header line");
   return t;

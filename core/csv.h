@@ -1,8 +1,12 @@
-// Plain CSV in and out. Headers are named columns with units in the name (`t_sec`,
-// `clas1_e_m`); numbers are written with 17 significant digits (round-trip exact) so re-reading a
-// file reproduces the run. Files are written atomically: to `path.tmp`, renamed on Commit(), and
-// removed if the writer is destroyed without committing, so an interrupted run never leaves a
-// file that looks complete.
+// Plain CSV in and out (RFC 4180 quoting). Headers are named columns with units in the name
+// (`t_sec`, `clas1_e_m`); numbers are written in shortest round-trip form so re-reading a file
+// reproduces the run. A text cell holding a comma, a quote, a line break, leading/trailing blanks
+// or a leading '#' is written in double quotes (inner quotes doubled) and read back unchanged;
+// every other cell is written as is, so files of numbers and plain names are unchanged.
+// Files are written atomically: to a temporary name unique to the process and writer
+// (`path.<pid>-<n>.tmp`), renamed on Commit(), and removed if the writer is destroyed without
+// committing, so an interrupted run never leaves a file that looks complete and two writers never
+// share a temporary file.
 #pragma once
 
 #include <cstdio>
@@ -34,7 +38,13 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
 };
 
-// The whole file as bytes; throws InputError "cannot read '<path>': <reason>".
+// "path.<pid>-<n>.tmp": a temporary name no other process or writer uses.
+std::string UniqueTempPath(const std::string& path);
+
+// Appends one CSV cell to `line`, quoted per RFC 4180 when it needs it.
+void AppendCsvCell(std::string* line, std::string_view cell);
+
+// The whole file as bytes; throws InputError "cannot read '<path>': <reason>" (a directory too).
 std::string ReadTextFile(const std::string& path);
 
 // Writes `text` to `path` atomically.

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "core/error.h"
 #include "test/support/test_files.h"
 #include "core/rng.h"
@@ -83,7 +85,11 @@ TEST(Csv, AtomicFileLeavesNothingWithoutCommit) {
   {
     AtomicFile f(dir + "/out.txt");
     f.Write("half a run");
-    EXPECT_TRUE(fs::exists(dir + "/out.txt.tmp"));
+    // Exactly one file: the temporary one, under a name unique to this process and writer.
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    ASSERT_EQ(names.size(), 1u);
+    EXPECT_EQ(names[0].rfind("out.txt." + std::to_string(::getpid()) + "-", 0), 0u) << names[0];
     EXPECT_FALSE(fs::exists(dir + "/out.txt"));
   }
   EXPECT_TRUE(fs::is_empty(dir));
@@ -93,7 +99,9 @@ TEST(Csv, AtomicFileLeavesNothingWithoutCommit) {
     f.Commit();
   }
   EXPECT_EQ(ReadFileText(dir + "/out.txt"), "whole");
-  EXPECT_FALSE(fs::exists(dir + "/out.txt.tmp"));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
   // A committed file is replaced only by a later commit.
   {
     AtomicFile f(dir + "/out.txt");
@@ -144,6 +152,55 @@ TEST(Csv, TableErrorsNameFileLineAndColumn) {
     EXPECT_EQ(std::string(e.what()), "f.csv: missing column 'c'");
   }
   EXPECT_THROW(CsvTable::Read(FreshTempDir("adt_core_csv_missing") + "/absent.csv"), InputError);
+}
+
+}  // namespace
+}  // namespace adt
+
+namespace adt {
+namespace {
+
+// RFC 4180: cells holding separators, quotes, line breaks, edge blanks or a leading '#' are
+// quoted and read back unchanged; plain cells are written as they are.
+TEST(Csv, TextCellsRoundTripWithQuoting) {
+  const std::string dir = adt::test::FreshTempDir("adt_core_csv_quoting");
+  const std::vector<std::string> tricky = {"a,b",  "say \"hi\"", "line\nbreak", " lead", "trail ",
+                                           "#hash", "[1, 2]",      "plain",        "",      "cr\r\nlf"};
+  {
+    CsvWriter w(dir + "/q.csv", {"index", "value"});
+    for (std::size_t i = 0; i < tricky.size(); ++i) w.TextRow({std::to_string(i), tricky[i]});
+    w.Commit();
+  }
+  const std::string text = adt::test::ReadFileText(dir + "/q.csv");
+  EXPECT_NE(text.find("7,plain\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("0,\"a,b\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("1,\"say \"\"hi\"\"\"\n"), std::string::npos) << text;
+  const CsvTable t = CsvTable::Read(dir + "/q.csv");
+  ASSERT_EQ(t.rows(), tricky.size());
+  for (std::size_t i = 0; i < tricky.size(); ++i) EXPECT_EQ(t.Text(i, 1), tricky[i]) << i;
+  // The line break inside cell 2 moves the following rows down one line each.
+  EXPECT_EQ(t.LineOf(2), 4u);
+  EXPECT_EQ(t.LineOf(3), 6u);
+}
+
+TEST(Csv, UnclosedQuoteIsAnErrorNamingTheLine) {
+  try {
+    CsvTable::Parse("a,b\n1,\"open\n2,3\n", "mem.csv");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mem.csv:2: quoted cell is not closed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CsvTable::Parse("a,b\n\"x\"y,3\n", "mem.csv"), InputError);
+}
+
+TEST(Csv, ReadingADirectoryIsAnErrorSayingSo) {
+  const std::string dir = adt::test::FreshTempDir("adt_core_csv_dir");
+  try {
+    ReadTextFile(dir);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
