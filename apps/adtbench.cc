@@ -33,11 +33,15 @@ int main(int argc, char** argv) {
   run->add_option("scenario", run_args.scenario, "Scenario YAML file (e.g. scenarios/figure8.yaml)")->required();
   run->add_option("--out", run_args.out_dir,
                   "Directory of this run's results (default: <output.dir>/<name> from the scenario)");
-  run->add_option("--seed", run_args.seed, "Override the scenario seed");
+  std::string seed_text;  // parsed strictly (CLI11 would clamp -1 and 2^64 to 2^64-1)
+  run->add_option("--seed", seed_text, "Override the scenario seed (0 .. 2^64-1)");
   run->add_option("--set", run_args.overrides,
                   "Override a scenario key: --set gnss.clas.shared_fraction=0 (repeatable)");
   run->add_flag("--no-plots", run_args.no_plots, "Skip the figures");
   run->add_flag("-q,--quiet", run_args.quiet, "Print nothing but errors");
+  run->add_flag("--force", run_args.force,
+                "Write into a non-empty directory that adtbench did not write (only its own file names are replaced)");
+  run->add_flag("--wait", run_args.wait_for_lock, "If another adtbench process writes the directory, wait for it");
 
   std::string validate_path;
   std::vector<std::string> validate_overrides;
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
 
   adt::bench::SweepArgs sweep_args;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario sweep (all of it, a shard, or single runs).");
-  sweep->add_option("sweep", sweep_args.sweep_file, "Sweep YAML file (see scenarios/sweeps/README.md)")->required();
+  sweep->add_option("sweep", sweep_args.sweep_file, "Sweep YAML file (see docs/SWEEPS.md)")->required();
   sweep->add_option("--out", sweep_args.out_dir, "Output directory of the sweep (shards may share it)");
   sweep->add_option("-j,--jobs", sweep_args.jobs, "Runs in parallel on local cores")->check(CLI::PositiveNumber);
   sweep->add_flag("--count", sweep_args.count_only, "Print the number of runs N and exit");
@@ -110,18 +114,31 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   try {
+    int code = 2;
     if (*run) {
       run_args.seed_given = run->count("--seed") > 0;
-      return adt::bench::CommandRun(run_args, &g_interrupted);
+      if (run_args.seed_given) run_args.seed = adt::bench::ParseSeedArgument(seed_text);
+      code = adt::bench::CommandRun(run_args, &g_interrupted);
+    } else if (*validate) {
+      code = adt::bench::CommandValidate(validate_path, validate_overrides, validate_print);
+    } else if (*schema) {
+      code = adt::bench::CommandSchema();
+    } else if (*estimate) {
+      code = adt::bench::CommandEstimate(estimate_args);
+    } else if (*plot) {
+      code = adt::bench::CommandPlot(plot_dir);
+    } else if (*sweep) {
+      code = adt::bench::CommandSweep(sweep_args, &g_interrupted);
+    } else if (*merge) {
+      code = adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
+    } else if (*regress) {
+      code = adt::bench::CommandRegress(regress_args, &g_interrupted);
+    } else if (*study) {
+      code = adt::bench::CommandStudy(study_args, &g_interrupted);
     }
-    if (*validate) return adt::bench::CommandValidate(validate_path, validate_overrides, validate_print);
-    if (*schema) return adt::bench::CommandSchema();
-    if (*estimate) return adt::bench::CommandEstimate(estimate_args);
-    if (*plot) return adt::bench::CommandPlot(plot_dir);
-    if (*sweep) return adt::bench::CommandSweep(sweep_args, &g_interrupted);
-    if (*merge) return adt::bench::CommandMerge(merge_dirs, merge_out.empty() ? merge_dirs.front() : merge_out);
-    if (*regress) return adt::bench::CommandRegress(regress_args, &g_interrupted);
-    if (*study) return adt::bench::CommandStudy(study_args, &g_interrupted);
+    // A full disk or a closed pipe behind stdout must not pass for success (validate --print > file).
+    adt::bench::CheckStdoutWritten();
+    return code;
   } catch (const adt::InputError& e) {
     std::fprintf(stderr, "adtbench: %s\n", e.what());
     return 2;

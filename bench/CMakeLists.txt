@@ -8,7 +8,11 @@ adt_add_library(yaml_fields
 # The composing library needs every module; while one is still being built it is skipped.
 if(TARGET adt::truck AND TARGET adt::gnss AND TARGET adt::io AND TARGET adt::estimator AND TARGET adt::render)
   adt_add_library(bench
-    SOURCES commands.cc metric_keys.cc pipeline.cc progress.cc regress.cc scenario.cc sweep.cc truck_shape.cc
+    SOURCES commands.cc metric_keys.cc pipeline.cc progress.cc regress.cc run_dir.cc scenario.cc sweep.cc
+            truck_shape.cc
     PUBLIC_DEPS adt::yaml_fields adt::eval adt::truck adt::gnss adt::io adt::estimator adt::render)
+  # SHA-256 of run outputs (run.json) from nettle, a small library Debian ships (nettle-dev).
+  find_library(ADT_NETTLE_LIBRARY nettle REQUIRED)
+  target_link_libraries(adt_bench PRIVATE ${ADT_NETTLE_LIBRARY})
   add_subdirectory(study)
 endif()

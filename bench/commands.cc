@@ -1,6 +1,10 @@
 #include "bench/commands.h"
 
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -25,6 +29,8 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.progress = !args.quiet;
   config.allow_plots = !args.no_plots;
   config.cancel = cancel;
+  config.force = args.force;
+  config.wait_for_lock = args.wait_for_lock;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
     std::cout << r.summary_text << "\n"
@@ -79,6 +85,25 @@ int CommandPlot(const std::string& results_dir) {
   render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
   std::cout << "figures in " << (dir / "plots").string() << "\n";
   return 0;
+}
+
+std::uint64_t ParseSeedArgument(const std::string& text) {
+  std::uint64_t value = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    throw InputError("--seed: '" + text + "' is not an integer in [0, 18446744073709551615]");
+  }
+  return value;
+}
+
+void CheckStdoutWritten() {
+  std::cout.flush();
+  const bool stream_ok = static_cast<bool>(std::cout);
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+  if (!stream_ok || !flushed) {
+    throw RunError(std::string("cannot write to standard output") + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+  }
 }
 
 }  // namespace adt::bench

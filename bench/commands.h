@@ -17,6 +17,8 @@ struct RunArgs {
   std::vector<std::string> overrides;  // key.path=value
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;          // write into a non-empty directory the bench did not write
+  bool wait_for_lock = false;  // wait for another writer of the directory instead of failing
 };
 int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
 
@@ -31,5 +33,10 @@ struct EstimateArgs {
 int CommandEstimate(const EstimateArgs& args);
 
 int CommandPlot(const std::string& results_dir);
+
+// A seed given on the command line: a decimal integer in [0, 2^64-1], nothing else (InputError).
+std::uint64_t ParseSeedArgument(const std::string& text);
+// Flushes stdout and throws RunError if anything written to it was lost (disk full, closed pipe).
+void CheckStdoutWritten();
 
 }  // namespace adt::bench

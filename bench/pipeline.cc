@@ -7,10 +7,14 @@
 #include <memory>
 #include <sstream>
 
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include "bench/eval/report.h"
 #include "bench/eval/run_files.h"
 #include "bench/metric_keys.h"
 #include "bench/progress.h"
+#include "bench/run_dir.h"
 #include "bench/truck_shape.h"
 #include "core/csv.h"
 #include "core/error.h"
@@ -28,6 +32,13 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Output bytes per epoch for the free-space check, measured on the 60 s figure-8 (1201 epochs,
+// 3 methods: truth.csv 1.26 MB, gnss.csv + gnss_errors.csv 7.18 MB, estimates.csv 2.55 MB),
+// rounded down so the check never refuses a run that fits.
+constexpr double kTruthBytesPerEpoch = 1040;
+constexpr double kGnssBytesPerEpoch = 5970;
+constexpr double kEstimateBytesPerMethodEpoch = 700;
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 // Accumulates wall time into a counter for the scope's lifetime.
@@ -57,20 +68,35 @@ std::vector<std::string> MethodNames(const Scenario& scenario) {
 }
 
 // Removes what a previous run left in the directory, so a run that stops half-way never leaves
-// an older, complete-looking result beside its own partial one.
-void RemovePreviousOutputs(const std::string& dir) {
+// an older, complete-looking result beside its own partial one. Only names the bench writes are
+// removed (its outputs, their temporaries, the figures an earlier run.json listed or this run
+// would write); anything else in the directory, plots/ included, is left alone.
+void RemovePreviousOutputs(const std::string& dir, const std::vector<std::string>& figure_names) {
   std::error_code ec;
+  std::vector<std::string> names = RunOutputFiles();
+  RunManifest previous;
+  std::string why;
+  if (ReadRunManifest(dir, &previous, &why)) {
+    for (const auto& f : previous.files) names.push_back(f.name);
+  }
+  for (const auto& f : figure_names) names.push_back("plots/" + f);
   fs::remove(fs::path(dir) / kRunMarkerFile, ec);
-  for (const auto& name : RunOutputFiles()) fs::remove(fs::path(dir) / name, ec);
-  fs::remove_all(fs::path(dir) / "plots", ec);
+  RemoveNamedFiles(dir, names);
+  fs::remove(fs::path(dir) / "plots", ec);  // only if now empty
 }
 
-std::string RunJson(const Scenario& scenario, const RunResult& r) {
-  std::ostringstream os;
-  os << "{\n  \"status\": \"complete\",\n  \"scenario\": \"" << scenario.name << "\",\n  \"scenario_hash\": \""
-     << r.scenario_hash << "\",\n  \"seed\": " << scenario.seed << ",\n  \"epochs\": " << r.epochs
-     << ",\n  \"simulated_sec\": " << FormatDouble(scenario.duration_sec) << "\n}\n";
-  return os.str();
+std::string RunJson(const Scenario& scenario, const RunResult& r, const RunConfig& config,
+                    const std::vector<std::string>& written) {
+  RunManifest m;
+  m.status = "complete";
+  m.scenario = scenario.name;
+  m.scenario_hash = r.scenario_hash;
+  m.sweep_manifest_sha256 = config.sweep_manifest_sha256;
+  m.seed = scenario.seed;
+  m.epochs = r.epochs;
+  m.simulated_sec = scenario.duration_sec;
+  for (const auto& name : written) m.files.push_back(DigestFile(config.out_dir, name));
+  return RunManifestJson(m);
 }
 
 }  // namespace
@@ -88,16 +114,49 @@ std::string HashText(const std::string& text) {
   return buf;
 }
 
-void PrepareOutputDirectory(const std::string& dir) {
+void PrepareOutputDirectory(const std::string& dir, bool force) {
   std::error_code ec;
+  if (!force && !IsBenchDirectory(dir)) {
+    throw InputError("output directory '" + dir +
+                     "' is not empty and was not written by adtbench; refusing to write into it "
+                     "(choose a new or empty directory, or pass --force)");
+  }
   fs::create_directories(dir, ec);
   if (ec) throw RunError("cannot create output directory '" + dir + "': " + ec.message());
-  const std::string probe = (fs::path(dir) / ".adtbench-write-test").string();
-  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  // The lock file marks the directory as the bench's (IsBenchDirectory) and probes writability.
+  const std::string marker = (fs::path(dir) / kLockFile).string();
+  std::FILE* f = std::fopen(marker.c_str(), "ab");
+  if (f == nullptr || std::fclose(f) != 0) throw RunError("output directory '" + dir + "' is not writable");
+  const std::string probe = UniqueTempPath((fs::path(dir) / ".adtbench-write-test").string());
+  f = std::fopen(probe.c_str(), "wb");
   if (f == nullptr || std::fputs("ok\n", f) < 0 || std::fclose(f) != 0) {
     throw RunError("output directory '" + dir + "' is not writable");
   }
   std::remove(probe.c_str());
+}
+
+std::uint64_t EstimatedOutputBytes(const Scenario& scenario) {
+  // estimates.csv scales with the number of methods.
+  const double epochs = std::floor(scenario.duration_sec * scenario.gnss.rate_hz + 1e-9) + 1;
+  double per_epoch = 0.0;
+  if (scenario.output.write_truth) per_epoch += kTruthBytesPerEpoch;
+  if (scenario.output.write_gnss) per_epoch += kGnssBytesPerEpoch;
+  if (scenario.output.write_estimates) {
+    per_epoch += kEstimateBytesPerMethodEpoch * static_cast<double>(scenario.estimator.methods.size());
+  }
+  return static_cast<std::uint64_t>(epochs * per_epoch);
+}
+
+void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes) {
+  struct statvfs st {};
+  if (::statvfs(dir.c_str(), &st) != 0) return;  // unknown: the writes themselves will report
+  const std::uint64_t free_bytes = static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize;
+  if (needed_bytes > free_bytes) {
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "the run writes about %.3g GB but only %.3g GB are free in '%s'",
+                  static_cast<double>(needed_bytes) / 1e9, static_cast<double>(free_bytes) / 1e9, dir.c_str());
+    throw RunError(std::string(buf) + " (turn off output.write_truth / write_gnss / write_estimates or free space)");
+  }
 }
 
 RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
@@ -106,8 +165,14 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   const std::string resolved = ResolvedScenarioYaml(scenario);
   result.scenario_hash = HashText(resolved);
 
-  PrepareOutputDirectory(config.out_dir);
-  RemovePreviousOutputs(config.out_dir);
+  PrepareOutputDirectory(config.out_dir, config.force);
+  RunDirLock lock;
+  if (!config.caller_holds_lock) {
+    lock = RunDirLock(config.out_dir, config.wait_for_lock ? RunDirLock::Wait::kYes : RunDirLock::Wait::kNo);
+  }
+  const std::vector<std::string> figure_names = render::FigureFileNames(FigureOptionsOf(scenario));
+  RemovePreviousOutputs(config.out_dir, figure_names);
+  CheckFreeSpace(config.out_dir, EstimatedOutputBytes(scenario));
   const fs::path dir(config.out_dir);
   auto path = [&](const char* name) { return (dir / name).string(); };
 
@@ -216,11 +281,17 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     flat.Commit();
     eval::WriteSummaryMarkdown(path("summary.md"), result.metrics, table, scenario.name);
   }
+  std::vector<std::string> written;
+  for (const auto& name : RunOutputFiles()) {
+    if (fs::exists(dir / name)) written.push_back(name);
+  }
   if (plots) {
     ScopedTimer timer(&timing.plot_sec);
-    render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario));
+    for (const auto& p : render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario))) {
+      written.push_back("plots/" + fs::path(p).filename().string());
+    }
   }
-  WriteFileAtomic(path(kRunMarkerFile), RunJson(scenario, result));
+  WriteFileAtomic(path(kRunMarkerFile), RunJson(scenario, result, config, written));
   timing.total_sec = Seconds(Clock::now() - t_start);
   timing.realtime_factor = timing.total_sec > 0 ? scenario.duration_sec / timing.total_sec : 0.0;
   return result;

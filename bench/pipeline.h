@@ -9,7 +9,9 @@
 //
 // Files (all written atomically; `run.json` last, so a directory without it is not a finished
 // run): resolved_scenario.yaml, truth.csv, gnss.csv, gnss_errors.csv, estimates.csv,
-// metrics.json, faults.json, metrics.csv, summary.md, plots/*.png, run.json.
+// metrics.json, faults.json, metrics.csv, summary.md, plots/*.png, run.json. The run holds the
+// directory's lock (bench/run_dir.h) from before its first write; run.json lists every file
+// with its size and SHA-256, and a rerun removes only files the bench writes.
 #pragma once
 
 #include <atomic>
@@ -27,6 +29,10 @@ struct RunConfig {
   bool progress = false;                      // terminal progress on stderr
   bool allow_plots = true;                    // false disables plots whatever the scenario says
   const std::atomic<bool>* cancel = nullptr;  // polled every epoch (Ctrl-C); cancelling throws RunError
+  bool force = false;               // write into a non-empty directory the bench did not write
+  bool wait_for_lock = false;       // another writer holds the directory: wait instead of failing
+  bool caller_holds_lock = false;   // the caller (a sweep) already holds the directory's RunDirLock
+  std::string sweep_manifest_sha256;  // recorded in run.json for merge (sweep runs only)
 };
 
 // Wall-time breakdown of a run (seconds).
@@ -66,7 +72,13 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
 // Hex FNV-1a hash of a text (resolved scenarios, for resumable sweeps).
 std::string HashText(const std::string& text);
 
-// Creates `dir` (and parents) and checks that a file can be written in it. Throws RunError.
-void PrepareOutputDirectory(const std::string& dir);
+// Creates `dir` (and parents) and checks that a file can be written in it (RunError). A
+// non-empty directory the bench did not write is refused with InputError unless `force`.
+void PrepareOutputDirectory(const std::string& dir, bool force = false);
+
+// Bytes a run of this scenario is expected to write (CSV outputs, from the epoch count), and a
+// RunError before any work if the file system of `dir` has less free space than that.
+std::uint64_t EstimatedOutputBytes(const Scenario& scenario);
+void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes);
 
 }  // namespace adt::bench

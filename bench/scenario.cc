@@ -2,14 +2,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
+
+#include "bench/run_dir.h"
 #include "bench/yaml_fields.h"
 #include "core/error.h"
+#include "estimator/epoch_estimator.h"
+#include "sim/gnss/gnss_emulator.h"
+#include "sim/truck/truck_simulation.h"
 
 namespace adt::bench {
 
 bool Scenario::IsValid(std::string* why) const {
-  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") {
-    *why = "name must be a non-empty file name without '/'";
+  std::string name_why;
+  if (!IsSafePathName(name, &name_why)) {
+    *why = "name '" + name + "' names the results directory and " + name_why;
     return false;
   }
   const double epochs = duration_sec * gnss.rate_hz;
@@ -52,23 +59,105 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment, const std::s
   node[keys.back()] = value;
 }
 
-Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
-                          const std::vector<std::string>& overrides) {
-  const YamlSource src{source_name};
-  YAML::Node root = ParseYamlText(text, src);
+void ValidateScenario(const Scenario& scenario) {
+  const auto& methods = scenario.estimator.methods;
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    const std::string key = "estimator.methods[" + std::to_string(i) + "].name";
+    std::string why;
+    if (!IsSafePathName(methods[i].name, &why)) {
+      throw InputError(key + ": method name '" + methods[i].name + "' " + why);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (methods[j].name == methods[i].name) throw InputError(key + ": method '" + methods[i].name + "' is listed twice");
+    }
+  }
+  const auto& fig = scenario.output.figures;
+  const double pixels = static_cast<double>(fig.width_px) * static_cast<double>(fig.height_px);
+  if (scenario.output.plots && pixels > kMaxFigurePixels) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "output.figures.width_px: %d x %d px is %.0f Mpx, more than the %.0f Mpx a figure may have",
+                  fig.width_px, fig.height_px, pixels / 1e6, kMaxFigurePixels / 1e6);
+    throw InputError(buf);
+  }
+  // The modules' own checks, without stepping anything.
+  sim::TruckSimulation truck(scenario.truck, scenario.terrain, scenario.route);
+  gnss::GnssEmulator emulator(scenario.gnss, scenario.seed);
+  for (const auto& method : methods) est::EpochEstimator estimator(method, scenario.estimator, scenario.truck.antennas);
+}
+
+namespace {
+
+// The node of "a.b[2].c" in `root`, or an undefined node (for the position of a module's error).
+YAML::Node FindKeyNode(const YAML::Node& root, const std::string& path) {
+  YAML::Node node = root;
+  std::size_t pos = 0;
+  while (pos < path.size() && node.IsDefined()) {
+    std::size_t end = path.find_first_of(".[", pos);
+    if (end == std::string::npos) end = path.size();
+    if (end > pos) {
+      const std::string key = path.substr(pos, end - pos);
+      if (!node.IsMap() || !node[key]) return YAML::Node(YAML::NodeType::Undefined);
+      node.reset(node[key]);
+    }
+    if (end < path.size() && path[end] == '[') {
+      const std::size_t close = path.find(']', end);
+      if (close == std::string::npos) return YAML::Node(YAML::NodeType::Undefined);
+      const std::size_t index = std::stoul(path.substr(end + 1, close - end - 1));
+      if (!node.IsSequence() || index >= node.size()) return YAML::Node(YAML::NodeType::Undefined);
+      node.reset(node[index]);
+      end = close + 1;
+    }
+    pos = end < path.size() && path[end] == '.' ? end + 1 : end;
+  }
+  return node;
+}
+
+Scenario LoadScenarioNode(YAML::Node root, const std::string& source_name, const std::vector<std::string>& overrides) {
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    const std::string key = overrides[i].substr(0, overrides[i].find('='));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (overrides[j].substr(0, overrides[j].find('=')) == key) {
+        throw InputError(source_name + ": override '" + overrides[i] + "' sets '" + key + "' again (after '" +
+                         overrides[j] + "'); give each key once");
+      }
+    }
+  }
   for (const auto& o : overrides) ApplyOverride(root, o, source_name);
+  const YamlSource src{source_name, overrides};
   Scenario scenario;
   LoadFields(root, scenario, src, "");
+  try {
+    ValidateScenario(scenario);
+  } catch (const InputError& e) {
+    // Module messages start with the key path: point at that key in the file (or its override).
+    const std::string message = e.what();
+    const std::size_t colon = message.find(": ");
+    std::string key = colon == std::string::npos ? std::string() : message.substr(0, colon);
+    if (key.find(' ') != std::string::npos) key.clear();
+    YAML::Node node = key.empty() ? YAML::Node(YAML::NodeType::Undefined) : FindKeyNode(root, key);
+    while (!node.IsDefined() && !key.empty()) {  // the nearest enclosing block given in the file
+      const std::size_t dot = key.find_last_of(".[");
+      key = dot == std::string::npos ? std::string() : key.substr(0, dot);
+      node = key.empty() ? root : FindKeyNode(root, key);
+    }
+    if (!node.IsDefined()) node = root;
+    const std::string reported_key = colon == std::string::npos || message.substr(0, colon).find(' ') != std::string::npos
+                                         ? std::string("(document)")
+                                         : message.substr(0, colon);
+    ThrowAt(src, node, reported_key, colon == std::string::npos ? message : message.substr(colon + 2));
+  }
   return scenario;
 }
 
+}  // namespace
+
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<std::string>& overrides) {
+  return LoadScenarioNode(ParseYamlText(text, YamlSource{source_name}), source_name, overrides);
+}
+
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
-  const YamlSource src{path};
-  YAML::Node root = ParseYamlFile(path);
-  for (const auto& o : overrides) ApplyOverride(root, o, path);
-  Scenario scenario;
-  LoadFields(root, scenario, src, "");
-  return scenario;
+  return LoadScenarioNode(ParseYamlFile(path), path, overrides);
 }
 
 std::string ResolvedScenarioYaml(const Scenario& scenario) {

@@ -90,12 +90,21 @@ struct Scenario {
 };
 
 // Loads and validates a scenario file. `overrides` are "key.path=value" strings (value in YAML
-// syntax) applied on top of the file before validation, e.g. "gnss.clas.shared_fraction=0".
+// syntax) applied on top of the file before validation, e.g. "gnss.clas.shared_fraction=0"; a key
+// given twice is an error (one would silently win). Validation is the whole of it: keys, ranges,
+// IsValid of every struct, names used in paths, and ValidateScenario, so what loads also runs.
 Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
                           const std::vector<std::string>& overrides = {});
 // Sets `key.path` (dots between map keys) in a YAML tree to `value_yaml`; throws InputError.
 void ApplyOverride(YAML::Node& root, const std::string& assignment, const std::string& source_name);
+
+// The checks that span modules: what the truck simulation, the GNSS emulator and the estimators
+// reject when they are built (nothing is stepped), method names (distinct, safe in file names and
+// CSV cells) and the figure size. InputError "<key.path>: <why>" (LoadScenario* add file:line).
+void ValidateScenario(const Scenario& scenario);
+// The largest figure the bench renders (width_px x height_px); a canvas holds 4 bytes a pixel.
+inline constexpr double kMaxFigurePixels = 16e6;
 
 // The resolved scenario: every field, defaults filled in, as YAML that reloads to the same values.
 std::string ResolvedScenarioYaml(const Scenario& scenario);

@@ -1,6 +1,7 @@
 #include "bench/sweep.h"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -15,10 +16,13 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
+#include "bench/eval/fault_metrics.h"
 #include "bench/metric_keys.h"
 #include "bench/pipeline.h"
 #include "bench/progress.h"
+#include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "bench/yaml_fields.h"
 #include "core/csv.h"
@@ -104,7 +108,11 @@ std::string ManifestYaml(const Sweep& sweep) {
   os << "# Expansion of the sweep; identical in every shard of the same sweep.\n";
   os << "name: " << QuoteYamlString(sweep.name) << "\n";
   os << "base: " << QuoteYamlString(sweep.base_path) << "\n";
+  os << "base_sha256: " << QuoteYamlString(sweep.base_sha256) << "\n";
   os << "seed: " << sweep.seed << "\nrepetitions: " << sweep.repetitions << "\n";
+  os << "set: [";
+  for (std::size_t f = 0; f < sweep.fixed.size(); ++f) os << (f ? ", " : "") << QuoteYamlString(sweep.fixed[f]);
+  os << "]\n";
   os << "parameters: [";
   for (std::size_t p = 0; p < sweep.parameters.size(); ++p) os << (p ? ", " : "") << QuoteYamlString(sweep.parameters[p].key);
   os << "]\nmetrics: [";
@@ -120,18 +128,34 @@ std::string ManifestYaml(const Sweep& sweep) {
   return os.str();
 }
 
-bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash) {
-  const fs::path marker = run_dir / kRunMarkerFile;
-  if (!fs::exists(marker)) return false;
-  return ReadTextFile(marker.string()).find("\"scenario_hash\": \"" + scenario_hash + "\"") != std::string::npos;
+// A finished run: run.json of this scenario and sweep, every file it lists matching its size and
+// SHA-256. Anything else is run again; *why says what did not match (empty: nothing there yet).
+bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash, const std::string& manifest_sha256,
+                   std::string* why) {
+  why->clear();
+  if (!fs::exists(run_dir / kRunMarkerFile)) return false;
+  RunManifest m;
+  if (!VerifyRunManifest(run_dir.string(), &m, why)) return false;
+  if (m.scenario_hash != scenario_hash) {
+    *why = "it was run with a different scenario";
+    return false;
+  }
+  if (m.sweep_manifest_sha256 != manifest_sha256) {
+    *why = "it belongs to a different sweep";
+    return false;
+  }
+  return true;
 }
 
 // Executes one run in this (child) process. Returns the exit status for _exit.
-int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::atomic<bool>* cancel) {
+int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::string& manifest_sha256,
+               const std::atomic<bool>* cancel) {
   try {
     RunConfig config;
     config.out_dir = run_dir.string();
     config.cancel = cancel;
+    config.caller_holds_lock = true;  // the sweep took the run directory's lock before forking
+    config.sweep_manifest_sha256 = manifest_sha256;
     RunScenario(scenario, config);  // writes metrics.csv (kFlatMetricsFile) before run.json
     return 0;
   } catch (const std::exception& e) {
@@ -165,6 +189,11 @@ Sweep LoadSweepFile(const std::string& path) {
   if (!root["base"]) ThrowAt(src, root, "base", "missing: the base scenario file");
   const fs::path base = ParseString(src, root["base"], "base");
   sweep.base_path = (base.is_absolute() ? base : fs::path(path).parent_path() / base).lexically_normal().string();
+  try {
+    sweep.base_sha256 = Sha256Hex(ReadTextFile(sweep.base_path));
+  } catch (const InputError& e) {
+    ThrowAt(src, root["base"], "base", e.what());
+  }
   if (root["seed"]) sweep.seed = ParseUint64(src, root["seed"], "seed");
   if (root["repetitions"]) {
     const std::int64_t r = ParseInt(src, root["repetitions"], "repetitions");
@@ -221,6 +250,60 @@ std::vector<std::string> RunOverrides(const Sweep& sweep, const SweepRun& run) {
   overrides.push_back("seed=" + std::to_string(run.seed));
   overrides.push_back("name=" + RunDirName(run.index));
   return overrides;
+}
+
+void CheckSweep(const Sweep& sweep) {
+  const std::string where = sweep.file + ": ";
+  for (const auto& p : sweep.parameters) {
+    if (p.key == "seed" || p.key == "name") {
+      throw InputError(where + "parameter '" + p.key + "' is set per run by the sweep (use the sweep's seed)");
+    }
+    for (const auto& f : sweep.fixed) {
+      if (f.substr(0, f.find('=')) == p.key) {
+        throw InputError(where + "parameter '" + p.key + "' is also given in set: (one of them would silently win)");
+      }
+    }
+  }
+  for (std::size_t a = 0; a < sweep.parameters.size(); ++a) {
+    for (std::size_t b = a + 1; b < sweep.parameters.size(); ++b) {
+      if (sweep.parameters[a].key == sweep.parameters[b].key) {
+        throw InputError(where + "parameter '" + sweep.parameters[a].key + "' is listed twice");
+      }
+    }
+  }
+  // Every combination (repetitions differ only in seed and name) loads and builds (LoadScenarioFile
+  // runs ValidateScenario).
+  Scenario first;
+  for (std::size_t i = 0; i < sweep.runs.size(); i += static_cast<std::size_t>(sweep.repetitions)) {
+    const SweepRun& run = sweep.runs[i];
+    try {
+      const Scenario scenario = LoadScenarioFile(sweep.base_path, RunOverrides(sweep, run));
+      if (i == 0) first = scenario;
+    } catch (const InputError& e) {
+      std::string values;
+      for (const auto& [key, value] : run.assignments) values += (values.empty() ? "" : ", ") + key + "=" + value;
+      throw InputError(where + "run " + std::to_string(i) + (values.empty() ? "" : " (" + values + ")") + ": " +
+                       e.what());
+    }
+  }
+  // Summary metrics: keys of the flat metrics of a run with these methods (faults.* depend on the
+  // faults a run meets, so only their method part is checked).
+  std::vector<std::string> methods;
+  for (const auto& m : first.estimator.methods) methods.push_back(m.name);
+  std::vector<std::string> known;
+  for (const auto& [k, v] : FlattenMetrics(eval::MetricsAccumulator(methods).Finish(),
+                                           nullptr)) {
+    known.push_back(k);
+  }
+  for (const auto& key : sweep.metrics) {
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    bool fault_key = false;
+    for (const auto& m : methods) fault_key = fault_key || key.rfind("faults." + m + ".", 0) == 0;
+    if (fault_key) continue;
+    const std::string guess = ClosestMatch(key, known);
+    throw InputError(where + "metrics: '" + key + "' is not a metric of these runs" +
+                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+  }
 }
 
 Shard ParseShard(const std::string& text) {
@@ -289,17 +372,27 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
   } else {
     for (std::size_t i = shard.index; i < sweep.runs.size(); i += shard.count) selected.push_back(i);
   }
-  // Every run's scenario is loaded up front: a bad parameter combination is recorded as that run's
-  // failure, while an unreadable base scenario stops the sweep before any work.
-  LoadScenarioFile(sweep.base_path, sweep.fixed);
+  // Everything a run would reject is rejected here, before any work (exit 2).
+  CheckSweep(sweep);
 
   const fs::path out(args.out_dir);
   PrepareOutputDirectory(args.out_dir);
-  WriteFileAtomic((out / kManifestFile).string(), ManifestYaml(sweep));
+  const std::string manifest = ManifestYaml(sweep);
+  const fs::path manifest_path = out / kManifestFile;
+  if (fs::exists(manifest_path) && ReadTextFile(manifest_path.string()) != manifest) {
+    throw InputError("sweep: '" + args.out_dir + "' holds a different sweep (its " + kManifestFile +
+                     " differs: sweep file, base scenario or set: changed); use another --out");
+  }
+  if (!fs::exists(manifest_path)) WriteFileAtomic(manifest_path.string(), manifest);
+  const std::string manifest_sha256 = Sha256Hex(manifest);
 
   SweepOutcome outcome;
   outcome.selected = selected.size();
-  std::map<pid_t, std::size_t> children;
+  struct Child {
+    std::size_t index;
+    RunDirLock lock;  // held until the child is reaped: one writer per run directory
+  };
+  std::map<pid_t, Child> children;
   Progress progress(sweep.name, !args.quiet && Progress::StderrIsTerminal(), 0.5, 0.0);
   std::size_t done = 0;
   const auto started = std::chrono::steady_clock::now();
@@ -314,8 +407,9 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
     if (pid <= 0) return false;
-    const std::size_t index = children[pid];
-    children.erase(pid);
+    auto it = children.find(pid);
+    if (it == children.end()) return true;
+    const std::size_t index = it->second.index;
     ++done;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       ++outcome.succeeded;
@@ -328,44 +422,71 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
         WriteFileAtomic(err.string(), why + "\n");
       }
     }
+    children.erase(it);  // releases the run directory's lock
     report();
     return true;
   };
 
   const int jobs = std::max(1, args.jobs);
-  for (std::size_t i : selected) {
-    if (cancel != nullptr && cancel->load()) {
-      outcome.interrupted = true;
-      break;
-    }
-    const SweepRun& run = sweep.runs[i];
-    const fs::path run_dir = out / "runs" / RunDirName(i);
-    Scenario scenario;
-    try {
-      scenario = LoadScenarioFile(sweep.base_path, RunOverrides(sweep, run));
-    } catch (const InputError& e) {
+  const pid_t sweep_pid = ::getpid();
+  // Runs whose directory another process holds are retried at the end, waiting for their lock.
+  std::vector<std::size_t> queue = selected;
+  std::vector<std::size_t> busy;
+  bool waiting_pass = false;
+  while (true) {
+    for (std::size_t i : queue) {
+      if (cancel != nullptr && cancel->load()) {
+        outcome.interrupted = true;
+        break;
+      }
+      const SweepRun& run = sweep.runs[i];
+      const fs::path run_dir = out / "runs" / RunDirName(i);
+      const Scenario scenario = LoadScenarioFile(sweep.base_path, RunOverrides(sweep, run));
       fs::create_directories(run_dir);
-      WriteFileAtomic((run_dir / kErrorFile).string(), std::string(e.what()) + "\n");
-      ++outcome.failed;
-      ++done;
-      continue;
+      RunDirLock lock;
+      int holder = 0;
+      while (!RunDirLock::TryAcquire(run_dir.string(), &lock, &holder)) {
+        if (!waiting_pass) break;
+        if (cancel != nullptr && cancel->load()) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      if (!lock.held()) {
+        if (!waiting_pass) busy.push_back(i);
+        continue;
+      }
+      std::string why;
+      if (RunIsFinished(run_dir, HashText(ResolvedScenarioYaml(scenario)), manifest_sha256, &why)) {
+        ++outcome.skipped;
+        ++done;
+        continue;
+      }
+      if (!why.empty() && !args.quiet) {
+        std::cerr << "sweep: " << RunDirName(i) << ": " << why << "; running it again\n";
+      }
+      std::error_code ec;
+      fs::remove(run_dir / kErrorFile, ec);
+      while (static_cast<int>(children.size()) >= jobs) reap(true);
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid < 0) throw RunError("cannot start a run process (fork failed)");
+      if (pid == 0) {
+        // Child: dies with the sweep (kill -9 included), so no orphan writes into a run directory
+        // a resumed sweep is writing. The check after prctl closes the race with a parent that died
+        // before it.
+        if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != sweep_pid) _exit(1);
+        // Keep only this run's lock: the other children's would otherwise outlive them here.
+        for (auto& [other_pid, other] : children) other.lock.CloseInChild();
+        // SIGINT from the terminal reaches it too; it stops its run, leaving no run.json.
+        _exit(ExecuteRun(scenario, run_dir, manifest_sha256, cancel));
+      }
+      children.emplace(pid, Child{i, std::move(lock)});
     }
-    if (RunIsFinished(run_dir, HashText(ResolvedScenarioYaml(scenario)))) {
-      ++outcome.skipped;
-      ++done;
-      continue;
-    }
-    std::error_code ec;
-    fs::remove(run_dir / kErrorFile, ec);
-    while (static_cast<int>(children.size()) >= jobs) reap(true);
-    std::fflush(nullptr);
-    const pid_t pid = fork();
-    if (pid < 0) throw RunError("cannot start a run process (fork failed)");
-    if (pid == 0) {
-      // Child: SIGINT from the terminal reaches it too; it stops its run, leaving no run.json.
-      _exit(ExecuteRun(scenario, run_dir, cancel));
-    }
-    children[pid] = i;
+    if (outcome.interrupted || busy.empty() || waiting_pass) break;
+    queue = std::move(busy);
+    busy.clear();
+    waiting_pass = true;
+    // Our own children may hold some of these: let them finish first.
+    while (!children.empty()) reap(true);
   }
   while (!children.empty()) reap(true);
   progress.Finish();

@@ -2,7 +2,7 @@
 // combination, expanded into a fixed list of runs "run i of N" that can be split across local
 // processes, shards, Slurm job arrays, Kubernetes Indexed Jobs or CI matrices, and merged back.
 //
-// Sweep file (see scenarios/sweeps/README.md):
+// Sweep file (see docs/SWEEPS.md):
 //   name: clas_shared_fraction
 //   base: ../figure8.yaml          # relative to the sweep file
 //   seed: 100                      # base seed; run i's seed = hash(seed, i)
@@ -42,6 +42,7 @@ struct Sweep {
   std::string file;       // the sweep file as given
   std::string name;
   std::string base_path;  // resolved against the sweep file's directory
+  std::string base_sha256;  // of the base scenario's text (in the manifest: shards must agree)
   std::uint64_t seed = 1;
   int repetitions = 1;
   std::vector<std::string> fixed;  // "key=value" overrides for every run
@@ -52,6 +53,10 @@ struct Sweep {
 
 // Loads a sweep file and expands it. Strict like scenario files: InputError naming file/line/key.
 Sweep LoadSweepFile(const std::string& path);
+// Everything a run would reject, before the first run starts: every parameter combination loads
+// and builds (ValidateScenario), parameters do not repeat `set:` keys or the per-run seed/name,
+// and every summary metric is a key the runs produce. InputError naming the sweep file.
+void CheckSweep(const Sweep& sweep);
 // The seed of run i.
 std::uint64_t SweepRunSeed(std::uint64_t base_seed, std::size_t index);
 // The overrides that turn the base scenario into run i ("key=value" strings, seed and name included).

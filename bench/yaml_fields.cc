@@ -1,5 +1,6 @@
 #include "bench/yaml_fields.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -18,6 +19,16 @@ std::string JoinIndex(std::string_view parent, std::size_t index) {
 }
 
 void ThrowAt(const YamlSource& src, const YAML::Node& node, std::string_view key_path, std::string_view message) {
+  std::string with;
+  for (const auto& o : src.overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    const bool inside = key_path == key || key_path.rfind(key + ".", 0) == 0 || key_path.rfind(key + "[", 0) == 0;
+    if (inside) throw InputError("override '" + o + "': " + std::string(key_path) + ": " + std::string(message));
+    // A check of a whole block the override is part of: the file position stays, the override is named.
+    const bool encloses = key_path.empty() || key_path == "(document)" || key.rfind(std::string(key_path) + ".", 0) == 0;
+    if (encloses) with += (with.empty() ? " (with override '" : ", '") + o + "'";
+  }
+  if (!with.empty()) with += ")";
   std::string where = src.file;
   if (node.IsDefined()) {
     const YAML::Mark mark = node.Mark();
@@ -25,7 +36,7 @@ void ThrowAt(const YamlSource& src, const YAML::Node& node, std::string_view key
       where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
     }
   }
-  throw InputError(where + ": " + std::string(key_path) + ": " + std::string(message));
+  throw InputError(where + ": " + std::string(key_path) + ": " + std::string(message) + with);
 }
 
 namespace {
@@ -154,16 +165,80 @@ void FlattenOverrides(const YAML::Node& node, const std::string& prefix, std::ve
   }
 }
 
+namespace {
+
+// Quoted scalars must close on the line they open: a forgotten closing quote otherwise runs on
+// over the next lines and swallows their keys as text. Aliased nodes share a mark and are
+// visited once (billion-laughs documents stay linear).
+void CheckQuotesClose(const YAML::Node& node, const std::vector<std::string_view>& lines, const YamlSource& src,
+                      std::vector<std::pair<int, int>>* seen) {
+  const YAML::Mark mark = node.Mark();
+  const std::pair<int, int> at{mark.line, mark.column};
+  if (std::find(seen->begin(), seen->end(), at) != seen->end()) return;
+  seen->push_back(at);
+  if (node.IsScalar()) {
+    if (mark.line < 0 || static_cast<std::size_t>(mark.line) >= lines.size()) return;
+    const std::string_view line = lines[static_cast<std::size_t>(mark.line)];
+    const std::size_t col = static_cast<std::size_t>(mark.column);
+    if (col >= line.size() || (line[col] != '"' && line[col] != '\'')) return;
+    const char q = line[col];
+    for (std::size_t i = col + 1; i < line.size(); ++i) {
+      if (q == '"' && line[i] == '\\') {
+        ++i;
+      } else if (line[i] == q) {
+        if (q == '\'' && i + 1 < line.size() && line[i + 1] == '\'') {
+          ++i;
+        } else {
+          return;
+        }
+      }
+    }
+    ThrowAt(src, node, "(quoted text)",
+            "the closing quote is not on this line; a missing quote swallows the keys that follow");
+  } else if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      CheckQuotesClose(it->first, lines, src, seen);
+      CheckQuotesClose(it->second, lines, src, seen);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& child : node) CheckQuotesClose(child, lines, src, seen);
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYamlText(const std::string& text, const YamlSource& src) {
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     std::string where = src.file;
     if (e.mark.line >= 0) where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
     throw InputError(where + ": invalid YAML: " + e.msg);
   }
+  if (docs.size() > 1) {
+    ThrowAt(src, docs[1], "(document)",
+            "a second YAML document ('---'); a file holds one document, the rest would be ignored");
+  }
+  if (docs.empty()) return YAML::Node();
+  std::vector<std::string_view> lines;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    lines.emplace_back(text.data() + pos, end - pos);
+    pos = end + 1;
+  }
+  std::vector<std::pair<int, int>> seen;
+  CheckQuotesClose(docs[0], lines, src, &seen);
+  return docs[0];
 }
 
-YAML::Node ParseYamlFile(const std::string& path) { return ParseYamlText(ReadTextFile(path), YamlSource{path}); }
+YAML::Node ParseYamlFile(const std::string& path) {
+  YAML::Node root = ParseYamlText(ReadTextFile(path), YamlSource{path});
+  if (!root.IsDefined() || root.IsNull()) {
+    throw InputError(path + ": the file holds no YAML document (it is empty or only comments)");
+  }
+  return root;
+}
 
 }  // namespace adt::bench

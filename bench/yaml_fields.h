@@ -29,9 +29,11 @@
 
 namespace adt::bench {
 
-// Where a node came from, for error messages.
+// Where a node came from, for error messages. Errors at a key an override set (or inside it)
+// name the override instead of a position in the file, which the override's value never had.
 struct YamlSource {
   std::string file;
+  std::vector<std::string> overrides;  // "key.path=value" applied on top of the file
 };
 
 // "file:line:column: key.path: message" (line and column 1-based; omitted if unknown).
@@ -61,8 +63,12 @@ std::string FlowText(const YAML::Node& node);
 // Flattens a nested map of scenario keys ({a: {b: 1}, c.d: 2}) into "a.b=1", "c.d=2" overrides.
 void FlattenOverrides(const YAML::Node& node, const std::string& prefix, std::vector<std::string>* out);
 
-// Parses a YAML document; syntax errors become InputError naming file, line and column.
+// Parses a YAML document; syntax errors become InputError naming file, line and column, and so do
+// a second document in the text and a quoted value whose closing quote is not on its line (a
+// forgotten quote would otherwise swallow the keys that follow).
 YAML::Node ParseYamlText(const std::string& text, const YamlSource& src);
+// ParseYamlText of a file; a directory, or a file without a document (empty, comments only), is an
+// InputError too: it would otherwise load as "every default".
 YAML::Node ParseYamlFile(const std::string& path);
 
 template <class T>

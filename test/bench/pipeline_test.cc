@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bench/eval/run_files.h"
+#include "bench/run_dir.h"
 #include "core/angles.h"
 #include "core/error.h"
 #include "test/support/test_files.h"
@@ -115,7 +116,10 @@ TEST_F(PipelineTest, InterruptedRunLeavesNothingThatLooksComplete) {
   EXPECT_THROW(RunScenario(s, config), RunError);
   EXPECT_FALSE(fs::exists(dir_ / kRunMarkerFile));
   for (const auto& name : RunOutputFiles()) EXPECT_FALSE(fs::exists(dir_ / name)) << name;
-  for (const auto& entry : fs::directory_iterator(dir_)) ADD_FAILURE() << "left behind: " << entry.path();
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    // The lock file marks the directory as the bench's; it is not an output.
+    if (entry.path().filename() != kLockFile) ADD_FAILURE() << "left behind: " << entry.path();
+  }
 }
 
 TEST_F(PipelineTest, UnwritableDirectoryFailsBeforeAnyWork) {

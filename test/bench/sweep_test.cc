@@ -131,9 +131,25 @@ TEST(Shard, ExplicitAndSchedulerConventions) {
 // finished runs; a bad parameter combination is recorded and does not stop the others.
 TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
   Write("base.yaml", "name: b\nduration_sec: 40\nroute: {kind: circle}\noutput: {plots: false}\n");
+  // A combination every run would reject stops the sweep before any run (exit 2), naming it.
+  const std::string bad = Write("bad.yaml",
+                                "base: base.yaml\nseed: 11\nrepetitions: 2\nparameters:\n"
+                                "  - {key: route.speed_mps, values: [2.0, 3.0, -1.0]}\n");
+  SweepArgs bad_args;
+  bad_args.sweep_file = bad;
+  bad_args.out_dir = (dir_ / "bad").string();
+  bad_args.quiet = true;
+  try {
+    RunSweep(bad_args, nullptr);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run 4 (route.speed_mps=-1.0)"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "runs"));
+
   const std::string sweep = Write("s.yaml",
                                   "base: base.yaml\nseed: 11\nrepetitions: 2\nparameters:\n"
-                                  "  - {key: route.speed_mps, values: [2.0, 3.0, -1.0]}\n"
+                                  "  - {key: route.speed_mps, values: [2.0, 3.0]}\n"
                                   "metrics: [truth.proposed.heading_deg.rms, truth.clas_only.east_m.rms]\n");
   SweepArgs all;
   all.sweep_file = sweep;
@@ -141,11 +157,9 @@ TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
   all.jobs = 2;
   all.quiet = true;
   const SweepOutcome o = RunSweep(all, nullptr);
-  EXPECT_EQ(o.selected, 6u);
+  EXPECT_EQ(o.selected, 4u);
   EXPECT_EQ(o.succeeded, 4u);
-  EXPECT_EQ(o.failed, 2u);  // speed -1 is out of range: recorded per run
-  EXPECT_TRUE(fs::exists(dir_ / "all" / "runs" / RunDirName(4) / "error.txt"));
-  EXPECT_NE(Read(dir_ / "all" / "runs" / RunDirName(4) / "error.txt").find("route.speed_mps"), std::string::npos);
+  EXPECT_EQ(o.failed, 0u);
 
   const SweepOutcome again = RunSweep(all, nullptr);
   EXPECT_EQ(again.skipped, 4u);

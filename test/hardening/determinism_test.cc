@@ -39,7 +39,8 @@ std::string Slurp(const fs::path& p) {
 std::map<std::string, std::string> Tree(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
+    // The lock file holds the pid of the last writer: an ownership marker, not an output.
+    if (!e.is_regular_file() || e.path().filename() == ".adtbench.lock") continue;
     files[fs::relative(e.path(), dir).string()] = Slurp(e.path());
   }
   return files;

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "bench/pipeline.h"
+#include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "core/error.h"
 
@@ -86,6 +87,7 @@ TEST(RunFiles, CancelledRunLeavesNothingThatLooksComplete) {
   for (const auto& name : RunOutputFiles()) EXPECT_FALSE(fs::exists(dir / name)) << name;
   EXPECT_FALSE(fs::exists(dir / "plots"));
   for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().filename() == kLockFile) continue;  // ownership marker, not an output
     EXPECT_EQ(entry.path().extension(), ".tmp") << "unexpected file " << entry.path();
   }
   fs::remove_all(dir);
