@@ -12,6 +12,7 @@
 
 #include "bench/metric_keys.h"
 #include "bench/pipeline.h"
+#include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "bench/yaml_fields.h"
 #include "core/csv.h"
@@ -92,6 +93,9 @@ std::vector<Case> LoadSuite(const std::string& path, std::string* name, std::str
     CheckMapKeys(src, cases[i], p, {"name", "scenario", "set", "checks", "expect"});
     Case c;
     c.name = ParseString(src, cases[i]["name"], p + ".name");
+    // The name is the case's directory under --out: it must not climb out of it ("../x", "a/b").
+    std::string why;
+    if (!IsSafePathName(c.name, &why)) ThrowAt(src, cases[i]["name"], p + ".name", "case name '" + c.name + "' " + why);
     for (const auto& other : out) {
       if (other.name == c.name) ThrowAt(src, cases[i]["name"], p + ".name", "duplicate case name '" + c.name + "'");
     }

@@ -529,6 +529,40 @@ FlatMetrics ReadFlatMetrics(const std::string& path) {
   return out;
 }
 
+FlatMetrics SelectMetrics(const FlatMetrics& all, const std::vector<std::string>& keys) {
+  FlatMetrics out;
+  for (const auto& [k, v] : all) {
+    if (std::find(keys.begin(), keys.end(), k) != keys.end()) out.emplace_back(k, v);
+  }
+  return out;
+}
+
+// The fields merge reads, with their types: a damaged manifest is an InputError naming it, not a
+// yaml-cpp "invalid node" escaping.
+void CheckManifest(const YamlSource& src, const YAML::Node& manifest) {
+  auto fail = [&](const std::string& why) {
+    throw InputError(src.file + ": not a sweep manifest adtbench wrote (" + why + ")");
+  };
+  if (!manifest.IsMap()) fail("not a map");
+  for (const char* key : {"name", "repetitions", "parameters", "metrics", "runs"}) {
+    if (!manifest[key]) fail(std::string("no ") + key);
+  }
+  if (!manifest["parameters"].IsSequence() || !manifest["metrics"].IsSequence() || !manifest["runs"].IsSequence()) {
+    fail("parameters, metrics and runs must be lists");
+  }
+  ParseUint64(src, manifest["repetitions"], "repetitions");
+  const std::size_t params = manifest["parameters"].size();
+  for (std::size_t i = 0; i < manifest["runs"].size(); ++i) {
+    const YAML::Node run = manifest["runs"][i];
+    if (!run.IsMap() || !run["index"] || !run["seed"] || !run["values"] || !run["values"].IsSequence() ||
+        run["values"].size() != params) {
+      fail("run " + std::to_string(i) + " lacks index, seed or its parameter values");
+    }
+    if (ParseUint64(src, run["index"], JoinIndex("runs", i) + ".index") != i) fail("runs out of order");
+    ParseUint64(src, run["seed"], JoinIndex("runs", i) + ".seed");
+  }
+}
+
 std::string JsonString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -693,6 +727,8 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   }
   const YamlSource src{(fs::path(dirs[0]) / kManifestFile).string()};
   const YAML::Node manifest = ParseYamlText(manifest_text, src);
+  CheckManifest(src, manifest);
+  const std::string manifest_sha256 = Sha256Hex(manifest_text);
   std::vector<std::string> params;
   for (const auto& p : manifest["parameters"]) params.push_back(p.Scalar());
   std::vector<std::string> metric_keys;
@@ -703,9 +739,20 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   for (std::size_t i = 0; i < runs.size(); ++i) {
     for (const auto& d : dirs) {
       const fs::path run_dir = fs::path(d) / "runs" / RunDirName(i);
-      if (fs::exists(run_dir / kRunMarkerFile) && fs::exists(run_dir / kFlatMetricsFile)) {
+      if (fs::exists(run_dir / kRunMarkerFile)) {
+        // A run counts only if its files are the ones its run.json vouches for, of this sweep.
+        RunManifest m;
+        std::string why;
+        if (!VerifyRunManifest(run_dir.string(), &m, &why)) {
+          throw RunError("merge: " + run_dir.string() + ": " + why + "; rerun the sweep (it runs such runs again)");
+        }
+        if (m.sweep_manifest_sha256 != manifest_sha256 || m.seed != runs[i]["seed"].as<std::uint64_t>()) {
+          throw RunError("merge: " + run_dir.string() + " was run by a different sweep (scenario, set: or seed differ "
+                         "from " + kManifestFile + ")");
+        }
         merged[i].status = "ok";
-        merged[i].metrics = ReadFlatMetrics((run_dir / kFlatMetricsFile).string());
+        // Only the summary's metrics are kept: memory stays bounded by runs x summary columns.
+        merged[i].metrics = SelectMetrics(ReadFlatMetrics((run_dir / kFlatMetricsFile).string()), metric_keys);
         break;
       }
       if (fs::exists(run_dir / kErrorFile)) {
