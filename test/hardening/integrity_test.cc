@@ -1,0 +1,313 @@
+// Run-directory integrity and strict inputs, end to end through the `adtbench` binary:
+//  - kill -9 of a sweep, an immediate resume, kill -9 of the resumed sweep, a final resume: no
+//    orphan keeps writing, every run.json's sizes and SHA-256 verify, no NUL-filled file, no *.tmp;
+//    a file damaged after the run makes merge refuse and resume re-run exactly that run;
+//  - two sweeps on one --out: no false error.txt;
+//  - --out never deletes or overwrites what the bench did not write; path names are validated;
+//  - summaries quote their cells and merge refuses shards of a different `set:`;
+//  - malformed inputs exit 2 with one sentence naming file and line (or the override);
+//  - stdout on a full disk is an error.
+// ADT_HARDENING_EXE overrides the binary (to show a test failing on an older build).
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/run_dir.h"
+#include "test/support/test_files.h"
+
+namespace adt::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using adt::test::FreshTempDir;
+using adt::test::ReadFileText;
+
+std::string Exe() {
+  const char* over = std::getenv("ADT_HARDENING_EXE");
+  return over != nullptr && *over != '\0' ? over : ADTBENCH_EXE;
+}
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+// Runs `adtbench <args>` through the shell, stdout to `out` (default /dev/null).
+Result Adt(const std::string& dir, const std::string& args, const std::string& out = "/dev/null") {
+  const std::string err_file = dir + "/.stderr";
+  const int status = std::system((Exe() + " " + args + " >" + out + " 2>" + err_file).c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.err = ReadFileText(err_file);
+  fs::remove(err_file);
+  return r;
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// Starts `adtbench <args...>` as a child (not in a shell, so its pid is adtbench's).
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    const std::string exe = Exe();
+    argv.push_back(const_cast<char*>(exe.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Processes (other than `except`) whose command line mentions `needle`: the sweep's run children.
+std::vector<int> ProcessesMentioning(const std::string& needle) {
+  std::vector<int> pids;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = ReadFileText(e.path().string() + "/cmdline");
+    for (char& c : cmdline) c = c == '\0' ? ' ' : c;
+    // Zombies (waiting for a reaper) no longer write; only count live processes.
+    const std::string stat = ReadFileText(e.path().string() + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    const bool zombie = paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
+    if (!zombie && cmdline.find(needle) != std::string::npos) pids.push_back(std::stoi(name));
+  }
+  return pids;
+}
+
+std::vector<int> WaitForNoProcesses(const std::string& needle, double timeout_sec) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_sec);
+  std::vector<int> left = ProcessesMentioning(needle);
+  while (!left.empty() && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    left = ProcessesMentioning(needle);
+  }
+  return left;
+}
+
+// True once some run directory holds a file being written (a temporary) or a finished run.
+bool SweepIsWriting(const fs::path& out) {
+  std::error_code ec;
+  if (!fs::exists(out / "runs", ec)) return false;
+  for (fs::recursive_directory_iterator it(out / "runs", ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() == ".tmp") return true;
+  }
+  return false;
+}
+
+void KillWhileWriting(pid_t pid, const fs::path& out) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!SweepIsWriting(out) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the sweep ended before it was killed";
+}
+
+std::size_t NulBytes(const std::string& bytes) {
+  std::size_t n = 0;
+  for (char c : bytes) n += c == '\0';
+  return n;
+}
+
+// Every run directory: run.json verifies (sizes, SHA-256), no NUL byte in any CSV, no temporary.
+void ExpectEveryRunVerified(const fs::path& out, std::size_t runs) {
+  for (std::size_t i = 0; i < runs; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "run-%06zu", i);
+    const fs::path dir = out / "runs" / name;
+    RunManifest m;
+    std::string why;
+    EXPECT_TRUE(VerifyRunManifest(dir.string(), &m, &why)) << name << ": " << why;
+    EXPECT_GE(m.files.size(), 8u) << name;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+      if (e.path().extension() == ".csv") EXPECT_EQ(NulBytes(ReadFileText(e.path().string())), 0u) << e.path();
+    }
+    EXPECT_FALSE(fs::exists(dir / "error.txt")) << name;
+  }
+}
+
+class Integrity : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = FreshTempDir("adt_integrity_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    // 90 s runs without figures: ~0.45 s of CPU each in Release, long enough to be killed mid-write.
+    Write(dir_ + "/base.yaml", "name: b\nduration_sec: 90\nroute: {kind: figure8}\noutput: {plots: false}\n");
+  }
+  std::string dir_;
+};
+
+TEST_F(Integrity, KillNineResumeKillAgainResumeEndsWithEveryChecksumVerified) {
+  const std::size_t runs = 6;
+  Write(dir_ + "/s.yaml", "base: base.yaml\nseed: 5\nrepetitions: 6\n"
+                          "metrics: [truth.proposed.heading_deg.rms]\n");
+  const fs::path out = fs::path(dir_) / "out";
+  const std::vector<std::string> args = {"sweep", dir_ + "/s.yaml", "--out", out.string(), "-j", "2", "-q"};
+
+  KillWhileWriting(Spawn(args), out);
+  // The run children die with the sweep: nothing keeps writing into the run directories.
+  // (A child dies within milliseconds of the signal; an orphan would still have most of a run to do.)
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 0.25), std::vector<int>{}) << "orphans after kill -9 of the sweep";
+
+  KillWhileWriting(Spawn(args), out);  // the resumed sweep, killed again
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 0.25), std::vector<int>{}) << "orphans after the second kill -9";
+
+  const Result final_resume = Adt(dir_, "sweep " + dir_ + "/s.yaml --out " + out.string() + " -j 2 -q");
+  EXPECT_EQ(final_resume.code, 0) << final_resume.err;
+  ExpectEveryRunVerified(out, runs);
+  const Result merged = Adt(dir_, "merge " + out.string());
+  EXPECT_EQ(merged.code, 0) << merged.err;
+
+  // A file damaged after the run (same size, NUL-filled): merge refuses, resume re-runs that run.
+  const fs::path truth = out / "runs" / "run-000002" / "truth.csv";
+  const std::size_t bytes = fs::file_size(truth);
+  Write(truth.string(), std::string(bytes, '\0'));
+  const Result refused = Adt(dir_, "merge " + out.string());
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_NE(refused.err.find("run-000002: truth.csv does not match its SHA-256"), std::string::npos) << refused.err;
+  const Result resumed = Adt(dir_, "sweep " + dir_ + "/s.yaml --out " + out.string() + " -j 2", dir_ + "/summary.txt");
+  EXPECT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(ReadFileText(dir_ + "/summary.txt").find("1 finished, 5 already done"), std::string::npos)
+      << ReadFileText(dir_ + "/summary.txt");
+  ExpectEveryRunVerified(out, runs);
+  EXPECT_EQ(Adt(dir_, "merge " + out.string()).code, 0);
+}
+
+TEST_F(Integrity, TwoSweepsOnOneOutputDirectoryGiveNoFalseErrors) {
+  Write(dir_ + "/s.yaml", "base: base.yaml\nseed: 6\nrepetitions: 4\nset: {duration_sec: 20}\n"
+                          "metrics: [truth.proposed.heading_deg.rms]\n");
+  const std::string out = dir_ + "/out";
+  const std::vector<std::string> args = {"sweep", dir_ + "/s.yaml", "--out", out, "-q"};
+  const pid_t a = Spawn(args);
+  const pid_t b = Spawn(args);
+  int sa = 0, sb = 0;
+  ::waitpid(a, &sa, 0);
+  ::waitpid(b, &sb, 0);
+  EXPECT_TRUE(WIFEXITED(sa) && WEXITSTATUS(sa) == 0);
+  EXPECT_TRUE(WIFEXITED(sb) && WEXITSTATUS(sb) == 0);
+  ExpectEveryRunVerified(out, 4);
+}
+
+TEST_F(Integrity, OutNeverDeletesOrOverwritesWhatTheBenchDidNotWrite) {
+  const std::string user = dir_ + "/thesis";
+  fs::create_directories(user + "/plots/deep");
+  Write(user + "/plots/deep/thesis.tex", "my thesis");
+  Write(user + "/summary.md", "my notes");
+  const std::string run = "run " + dir_ + "/base.yaml --set duration_sec=1 --set output.plots=true -q --out " + user;
+  const Result refused = Adt(dir_, run);
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("was not written by adtbench"), std::string::npos) << refused.err;
+  EXPECT_EQ(ReadFileText(user + "/summary.md"), "my notes");
+  EXPECT_FALSE(fs::exists(user + "/run.json"));
+  // --force writes the run but still removes nothing it did not write (plots/deep survives).
+  const Result forced = Adt(dir_, run + " --force");
+  EXPECT_EQ(forced.code, 0) << forced.err;
+  EXPECT_EQ(ReadFileText(user + "/plots/deep/thesis.tex"), "my thesis");
+  // A second run into what is now a bench directory needs no --force and keeps the user's file.
+  EXPECT_EQ(Adt(dir_, run).code, 0);
+  EXPECT_EQ(ReadFileText(user + "/plots/deep/thesis.tex"), "my thesis");
+}
+
+TEST_F(Integrity, NamesUsedInPathsAreValidatedAtLoad) {
+  // A method name with a space, comma, quote, '#' or line break: validate rejects it with the line.
+  for (const std::string bad : {"a b", "a,b", "a\\\"b", "a#b", "a\\nb"}) {
+    Write(dir_ + "/m.yaml", "name: m\nduration_sec: 1\nestimator:\n  methods:\n    - {name: \"" + bad +
+                                "\", kind: proposed}\noutput: {plots: false}\n");
+    const Result v = Adt(dir_, "validate " + dir_ + "/m.yaml");
+    EXPECT_EQ(v.code, 2) << bad << ": " << v.err;
+    EXPECT_NE(v.err.find("m.yaml:5:"), std::string::npos) << bad << ": " << v.err;
+    const Result r = Adt(dir_, "run " + dir_ + "/m.yaml -q --out " + dir_ + "/m_out");
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;  // was SIGABRT (134) with *.tmp left behind
+    EXPECT_FALSE(fs::exists(dir_ + "/m_out/run.json"));
+  }
+  // A regression case named to climb out of --out.
+  Write(dir_ + "/suite.yaml", "name: s\ncases:\n  - {name: ../../victim, scenario: base.yaml}\n");
+  const Result r = Adt(dir_, "regress " + dir_ + "/suite.yaml --out " + dir_ + "/reg/a/b");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("suite.yaml:3:"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/reg/victim"));
+}
+
+TEST_F(Integrity, SummaryQuotesCellsAndMergeRefusesADifferentSet) {
+  Write(dir_ + "/s.yaml", "base: base.yaml\nrepetitions: 1\nset: {duration_sec: 1}\nparameters:\n"
+                          "  - {key: output.figures.scene_times_sec, values: [[0.25, 0.5]]}\n"
+                          "metrics: [truth.proposed.heading_deg.rms]\n");
+  Write(dir_ + "/t.yaml", "base: base.yaml\nrepetitions: 1\nset: {duration_sec: 2}\nparameters:\n"
+                          "  - {key: output.figures.scene_times_sec, values: [[0.25, 0.5]]}\n"
+                          "metrics: [truth.proposed.heading_deg.rms]\n");
+  const Result a = Adt(dir_, "sweep " + dir_ + "/s.yaml -q --out " + dir_ + "/a");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(Adt(dir_, "sweep " + dir_ + "/t.yaml -q --out " + dir_ + "/b").code, 0);
+  ASSERT_EQ(Adt(dir_, "merge " + dir_ + "/a").code, 0);
+  const std::string csv = ReadFileText(dir_ + "/a/summary.csv");
+  EXPECT_NE(csv.find(",\"[0.25, 0.5]\","), std::string::npos) << csv;
+  const Result mixed = Adt(dir_, "merge " + dir_ + "/a " + dir_ + "/b --out " + dir_ + "/m");
+  EXPECT_EQ(mixed.code, 2) << mixed.err;
+  EXPECT_NE(mixed.err.find("different sweep"), std::string::npos) << mixed.err;
+  // The same sweep file with another set: into an existing sweep directory is refused up front.
+  const Result reuse = Adt(dir_, "sweep " + dir_ + "/t.yaml -q --out " + dir_ + "/a");
+  EXPECT_EQ(reuse.code, 2) << reuse.err;
+}
+
+TEST_F(Integrity, MalformedInputsExitTwoWithOneSentence) {
+  const std::string base = dir_ + "/base.yaml";
+  Write(dir_ + "/empty.yaml", "");
+  Write(dir_ + "/comments.yaml", "# nothing here\n");
+  Write(dir_ + "/two.yaml", "name: a\n---\nseed: 3\n");
+  Write(dir_ + "/quote.yaml", "description: \"abc\nseed: 3\"\nname: x\n");
+  fs::create_directories(dir_ + "/adir");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"validate " + dir_ + "/adir", "is a directory"},
+      {"validate " + dir_ + "/empty.yaml", "holds no YAML document"},
+      {"validate " + dir_ + "/comments.yaml", "holds no YAML document"},
+      {"validate " + dir_ + "/two.yaml", "two.yaml:3:1:"},
+      {"validate " + dir_ + "/quote.yaml", "quote.yaml:1:14:"},
+      {"validate " + base + " --set seed=1 --set seed=2", "sets 'seed' again"},
+      {"run " + base + " --seed -1 -q --out " + dir_ + "/o1", "--seed"},
+      {"run " + base + " --seed 18446744073709551616 -q --out " + dir_ + "/o2", "--seed"},
+      // A check that spans modules: validate rejects it first and names the override.
+      {"validate " + base + " --set route.figure8_lobe_radius_m=6", "override 'route.figure8_lobe_radius_m=6'"},
+      {"validate " + base + " --set output.figures.width_px=8000 --set output.figures.height_px=8000 "
+       "--set output.plots=true", "Mpx"},
+      {"estimate " + dir_ + "/missing.csv --truck " + dir_ + "/adir --out " + dir_ + "/e", "is a directory"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Result r = Adt(dir_, args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  }
+  // A sweep metric that does not exist: exit 2 before any run, not a column of nan.
+  Write(dir_ + "/s.yaml", "base: base.yaml\nmetrics: [truth.proposed.heading_deg.rsm]\n");
+  const Result s = Adt(dir_, "sweep " + dir_ + "/s.yaml -q --out " + dir_ + "/so");
+  EXPECT_EQ(s.code, 2) << s.err;
+  EXPECT_NE(s.err.find("did you mean 'truth.proposed.heading_deg.rms'"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/so/runs"));
+}
+
+TEST_F(Integrity, StdoutOnAFullDiskIsAnError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const Result r = Adt(dir_, "validate " + dir_ + "/base.yaml --print", "/dev/full");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace adt::bench
