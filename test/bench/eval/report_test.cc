@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 #include <map>
@@ -326,7 +328,18 @@ TEST(Report, MetricsJsonParsesBackWithExactNumbersAndStableKeys) {
                                              "north_m", "up_m", "horizontal_m", "position_3d_m", "heading_nees",
                                              "articulation_nees", "control_point_nees"};
   EXPECT_EQ(keys, expected);
-  EXPECT_EQ(MetricsJson(m), MetricsJson(m));
+  // Stable: an equal Metrics built independently gives the same bytes, and a real JSON parser
+  // (nlohmann-json) reads the same exact numbers, null for NaN, and the same key order.
+  Metrics again = Fixture();
+  again.vs_truth[1].east_m.stats.rms = 0.1 + 0.2;
+  again.vs_truth[1].east_m.stats.mean = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(MetricsJson(again), MetricsJson(m));
+  const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse(MetricsJson(m));
+  EXPECT_EQ(parsed["vs_truth"][1]["east_m"]["rms"].get<double>(), 0.1 + 0.2);
+  EXPECT_TRUE(parsed["vs_truth"][1]["east_m"]["mean"].is_null());
+  std::vector<std::string> parsed_keys;
+  for (const auto& item : parsed["vs_truth"][1].items()) parsed_keys.push_back(item.key());
+  EXPECT_EQ(parsed_keys, expected);
 }
 
 TEST(Report, PaperFiguresAndLabels) {
