@@ -10,8 +10,10 @@
 
 #include "bench/eval/run_files.h"
 #include "bench/pipeline.h"
+#include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "io/gnss_csv.h"
 #include "render/figures.h"
@@ -70,11 +72,22 @@ int CommandEstimate(const EstimateArgs& args) {
 int CommandPlot(const std::string& results_dir) {
   const fs::path dir(results_dir);
   const Scenario scenario = LoadScenarioFile((dir / "resolved_scenario.yaml").string());
+  const RunDirLock lock(results_dir);  // the figures are rewritten: no run may be writing here
   RunData run;
   run.name = scenario.name;
   run.antennas = scenario.truck.antennas;
   run.shape = TruckShapeOf(scenario.truck);
   eval::ReadRunFiles(results_dir, &run);
+  // Truth sets the axes of every figure: a non-finite one would reach the renderer as a raw
+  // library error instead of a message naming the row.
+  for (std::size_t k = 0; k < run.truth.size(); ++k) {
+    const TruthSample& t = run.truth[k];
+    if (!t.X_WF.matrix().allFinite() || !t.X_WR.matrix().allFinite() || !t.p_WC_W.allFinite() ||
+        !std::isfinite(t.heading_rad) || !std::isfinite(t.articulation_rad)) {
+      throw InputError((dir / "truth.csv").string() + ": epoch " + std::to_string(k) + " (t = " +
+                       FormatDouble(t.t_sec) + " s) has a non-finite truth value; the figures need finite truth");
+    }
+  }
   run.gnss = io::ReadGnssCsv((dir / "gnss.csv").string());
   run.gnss_errors = io::ReadGnssErrorCsv((dir / "gnss_errors.csv").string());
   if (run.gnss.size() != run.truth.size() || run.gnss_errors.size() != run.truth.size()) {

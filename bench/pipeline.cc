@@ -300,6 +300,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
 std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir) {
   const std::vector<GnssEpoch> log = io::ReadGnssCsv(gnss_csv_path);
   PrepareOutputDirectory(out_dir);
+  const RunDirLock lock(out_dir);
   std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
   const std::vector<std::string> methods = MethodNames(scenario);
   eval::EstimatesCsvWriter writer((fs::path(out_dir) / "estimates.csv").string());

@@ -302,6 +302,34 @@ TEST_F(Integrity, MalformedInputsExitTwoWithOneSentence) {
   EXPECT_FALSE(fs::exists(dir_ + "/so/runs"));
 }
 
+// `estimate` on a run's own GNSS log reproduces the run's estimates byte for byte; `plot` redraws
+// the figures; non-finite truth is an InputError naming the file, not a raw library error.
+TEST_F(Integrity, EstimateAndPlotEndToEnd) {
+  const std::string run_dir = dir_ + "/run";
+  ASSERT_EQ(Adt(dir_, "run " + dir_ + "/base.yaml --set duration_sec=3 -q --out " + run_dir).code, 0);
+  const Result e = Adt(dir_, "estimate " + run_dir + "/gnss.csv --truck " + run_dir + "/resolved_scenario.yaml --out " +
+                                 dir_ + "/est");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const std::string original = ReadFileText(run_dir + "/estimates.csv");
+  EXPECT_GT(original.size(), 1000u);
+  EXPECT_TRUE(ReadFileText(dir_ + "/est/estimates.csv") == original) << "estimate differs from the run's estimates";
+
+  const Result p = Adt(dir_, "plot " + run_dir);
+  ASSERT_EQ(p.code, 0) << p.err;
+  std::size_t pngs = 0;
+  for (const auto& f : fs::directory_iterator(run_dir + "/plots")) pngs += f.path().extension() == ".png";
+  EXPECT_GE(pngs, 3u);
+
+  std::string truth = ReadFileText(run_dir + "/truth.csv");
+  const std::size_t row = truth.find('\n') + 1;
+  const std::size_t cell = truth.find(',', row) + 1;
+  truth.replace(cell, truth.find(',', cell) - cell, "nan");
+  Write(run_dir + "/truth.csv", truth);
+  const Result bad = Adt(dir_, "plot " + run_dir);
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("truth.csv: epoch 0"), std::string::npos) << bad.err;
+}
+
 TEST_F(Integrity, StdoutOnAFullDiskIsAnError) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   const Result r = Adt(dir_, "validate " + dir_ + "/base.yaml --print", "/dev/full");
