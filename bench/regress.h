@@ -2,7 +2,7 @@
 // (results/golden/), explicit bounds, and expected outcomes, reported as JUnit XML (one testcase
 // per criterion, with actual and expected values) and a Markdown verdict table.
 //
-// Suite file (scenarios/regress/README.md):
+// Suite file (docs/SWEEPS.md, "Regression"):
 //   name: default
 //   golden: ../../results/golden/default.yaml   # relative to the suite file
 //   cases:

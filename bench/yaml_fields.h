@@ -259,8 +259,14 @@ struct SchemaWriter {
       } else {
         WriteValue(value, field, 0);
       }
+      // '|' inside a cell would end it: escaped, so every row keeps its six columns.
+      auto cell = [](std::string text) {
+        for (std::size_t p = text.find('|'); p != std::string::npos; p = text.find('|', p + 2)) text.insert(p, "\\");
+        return text;
+      };
       os << "| `" << path << "` | " << TypeName<U>() << " | " << (info.unit.empty() ? "" : std::string(info.unit))
-         << " | `" << value.str() << "` | " << info.RangeText() << " | " << info.doc << " |\n";
+         << " | `" << cell(value.str()) << "` | " << cell(info.RangeText()) << " | " << cell(std::string(info.doc))
+         << " |\n";
       if constexpr (IsStructList<U>::value) {
         SchemaWriter nested{os, path + "[]"};
         typename U::value_type element{};
