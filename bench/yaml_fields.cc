@@ -23,7 +23,9 @@ void ThrowAt(const YamlSource& src, const YAML::Node& node, std::string_view key
   for (const auto& o : src.overrides) {
     const std::string key = o.substr(0, o.find('='));
     const bool inside = key_path == key || key_path.rfind(key + ".", 0) == 0 || key_path.rfind(key + "[", 0) == 0;
-    if (inside) throw InputError("override '" + o + "': " + std::string(key_path) + ": " + std::string(message));
+    if (inside) {
+      throw InputError(src.file + ": override '" + o + "': " + std::string(key_path) + ": " + std::string(message));
+    }
     // A check of a whole block the override is part of: the file position stays, the override is named.
     const bool encloses = key_path.empty() || key_path == "(document)" || key.rfind(std::string(key_path) + ".", 0) == 0;
     if (encloses) with += (with.empty() ? " (with override '" : ", '") + o + "'";
