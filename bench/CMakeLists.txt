@@ -11,8 +11,8 @@ if(TARGET adt::truck AND TARGET adt::gnss AND TARGET adt::io AND TARGET adt::est
     SOURCES commands.cc metric_keys.cc pipeline.cc progress.cc regress.cc run_dir.cc scenario.cc sweep.cc
             truck_shape.cc
     PUBLIC_DEPS adt::yaml_fields adt::eval adt::truck adt::gnss adt::io adt::estimator adt::render)
-  # SHA-256 of run outputs (run.json) from nettle, a small library Debian ships (nettle-dev).
-  find_library(ADT_NETTLE_LIBRARY nettle REQUIRED)
-  target_link_libraries(adt_bench PRIVATE ${ADT_NETTLE_LIBRARY})
+  # Checksums of run outputs (run.json): XXH3 from Debian's libxxhash-dev.
+  find_library(ADT_XXHASH_LIBRARY xxhash REQUIRED)
+  target_link_libraries(adt_bench PRIVATE ${ADT_XXHASH_LIBRARY})
   add_subdirectory(study)
 endif()

@@ -91,7 +91,7 @@ std::string RunJson(const Scenario& scenario, const RunResult& r, const RunConfi
   m.status = "complete";
   m.scenario = scenario.name;
   m.scenario_hash = r.scenario_hash;
-  m.sweep_manifest_sha256 = config.sweep_manifest_sha256;
+  m.sweep_manifest_hash = config.sweep_manifest_hash;
   m.seed = scenario.seed;
   m.epochs = r.epochs;
   m.simulated_sec = scenario.duration_sec;

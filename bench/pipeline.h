@@ -11,7 +11,7 @@
 // run): resolved_scenario.yaml, truth.csv, gnss.csv, gnss_errors.csv, estimates.csv,
 // metrics.json, faults.json, metrics.csv, summary.md, plots/*.png, run.json. The run holds the
 // directory's lock (bench/run_dir.h) from before its first write; run.json lists every file
-// with its size and SHA-256, and a rerun removes only files the bench writes.
+// with its size and checksum, and a rerun removes only files the bench writes.
 #pragma once
 
 #include <atomic>
@@ -32,7 +32,7 @@ struct RunConfig {
   bool force = false;               // write into a non-empty directory the bench did not write
   bool wait_for_lock = false;       // another writer holds the directory: wait instead of failing
   bool caller_holds_lock = false;   // the caller (a sweep) already holds the directory's RunDirLock
-  std::string sweep_manifest_sha256;  // recorded in run.json for merge (sweep runs only)
+  std::string sweep_manifest_hash;  // recorded in run.json for merge (sweep runs only)
 };
 
 // Wall-time breakdown of a run (seconds).

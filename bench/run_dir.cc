@@ -1,9 +1,9 @@
 #include "bench/run_dir.h"
 
 #include <fcntl.h>
-#include <nettle/sha2.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <xxhash.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -139,44 +139,44 @@ bool IsBenchDirectory(const std::string& dir) {
 }
 
 namespace {
-std::string HexDigest(sha256_ctx* ctx) {
-  std::uint8_t digest[SHA256_DIGEST_SIZE];
-  sha256_digest(ctx, sizeof(digest), digest);
-  static const char* kHex = "0123456789abcdef";
-  std::string hex;
-  for (std::uint8_t b : digest) {
-    hex += kHex[b >> 4];
-    hex += kHex[b & 15];
-  }
-  return hex;
+
+std::string Hex(XXH128_hash_t h) {
+  char buf[33];
+  std::snprintf(buf, sizeof(buf), "%016llx%016llx", static_cast<unsigned long long>(h.high64),
+                static_cast<unsigned long long>(h.low64));
+  return buf;
 }
+
+struct XxhState {
+  XXH3_state_t* state = XXH3_createState();
+  ~XxhState() { XXH3_freeState(state); }
+};
+
 }  // namespace
 
-std::string Sha256Hex(std::string_view bytes) {
-  sha256_ctx ctx;
-  sha256_init(&ctx);
-  sha256_update(&ctx, bytes.size(), reinterpret_cast<const std::uint8_t*>(bytes.data()));
-  return HexDigest(&ctx);
-}
+std::string ContentHash(std::string_view bytes) { return Hex(XXH3_128bits(bytes.data(), bytes.size())); }
 
 FileDigest DigestFile(const std::string& dir, const std::string& name) {
   const std::string path = (fs::path(dir) / name).string();
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) throw RunError("cannot read '" + path + "': " + std::strerror(errno));
-  sha256_ctx ctx;
-  sha256_init(&ctx);
-  std::vector<std::uint8_t> buf(1 << 16);
+  XxhState xxh;
+  if (xxh.state == nullptr || XXH3_128bits_reset(xxh.state) != XXH_OK) {
+    std::fclose(f);
+    throw RunError("cannot hash '" + path + "': out of memory");
+  }
+  std::vector<char> buf(1 << 16);
   FileDigest d;
   d.name = name;
   std::size_t n = 0;
   while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
-    sha256_update(&ctx, n, buf.data());
+    XXH3_128bits_update(xxh.state, buf.data(), n);
     d.bytes += n;
   }
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw RunError("cannot read '" + path + "'");
-  d.sha256 = HexDigest(&ctx);
+  d.checksum = Hex(XXH3_128bits_digest(xxh.state));
   return d;
 }
 
@@ -205,10 +205,10 @@ std::string RunManifestJson(const RunManifest& m) {
   j["seed"] = m.seed;
   j["epochs"] = m.epochs;
   j["simulated_sec"] = m.simulated_sec;
-  if (!m.sweep_manifest_sha256.empty()) j["sweep_manifest_sha256"] = m.sweep_manifest_sha256;
+  if (!m.sweep_manifest_hash.empty()) j["sweep_manifest_hash"] = m.sweep_manifest_hash;
   nlohmann::ordered_json files = nlohmann::ordered_json::array();
   for (const auto& f : m.files) {
-    files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"sha256", f.sha256}});
+    files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"xxh3_128", f.checksum}});
   }
   j["files"] = std::move(files);
   return j.dump(2) + "\n";
@@ -229,13 +229,13 @@ bool ReadRunManifest(const std::string& dir, RunManifest* m, std::string* why) {
     m->seed = j.at("seed").get<std::uint64_t>();
     m->epochs = j.value("epochs", std::uint64_t{0});
     m->simulated_sec = j.value("simulated_sec", 0.0);
-    m->sweep_manifest_sha256 = j.value("sweep_manifest_sha256", std::string());
+    m->sweep_manifest_hash = j.value("sweep_manifest_hash", std::string());
     m->files.clear();
     for (const auto& f : j.at("files")) {
       FileDigest d;
       d.name = f.at("name").get<std::string>();
       d.bytes = f.at("bytes").get<std::uint64_t>();
-      d.sha256 = f.at("sha256").get<std::string>();
+      d.checksum = f.at("xxh3_128").get<std::string>();
       if (!SafeRelativeName(d.name)) {
         *why = "run.json lists an unsafe file name '" + d.name + "'";
         return false;
@@ -274,8 +274,8 @@ bool VerifyRunManifest(const std::string& dir, RunManifest* m, std::string* why)
              std::to_string(expected.bytes);
       return false;
     }
-    if (actual.sha256 != expected.sha256) {
-      *why = expected.name + " does not match its SHA-256 in run.json";
+    if (actual.checksum != expected.checksum) {
+      *why = expected.name + " does not match its checksum in run.json";
       return false;
     }
   }

@@ -6,7 +6,9 @@
 //  - A directory is the bench's if it is empty, or holds the lock file or a run.json the bench
 //    wrote. Anything else is refused (unless forced), so `--out` never deletes or overwrites files
 //    a user put there.
-//  - run.json (the run manifest) lists every output it vouches for with size and SHA-256;
+//  - run.json (the run manifest) lists every output it vouches for with size and checksum (XXH3
+//    128-bit from Debian's libxxhash: integrity against truncation, NUL-filled or half-written
+//    files, not against tampering; ~50x faster than SHA-256, so a run's throughput is unchanged);
 //    VerifyRunManifest re-reads them, so a file changed, truncated or NUL-filled after the run is
 //    noticed by resume and merge.
 //
@@ -64,18 +66,19 @@ void RemoveNamedFiles(const std::string& dir, const std::vector<std::string>& na
 struct FileDigest {
   std::string name;  // relative to the run directory ("truth.csv", "plots/errors.png")
   std::uint64_t bytes = 0;
-  std::string sha256;  // lowercase hex
+  std::string checksum;  // XXH3-128, 32 lowercase hex digits
 };
 
-// SHA-256 and size of a file; throws RunError if it cannot be read.
+// Checksum and size of a file; throws RunError if it cannot be read.
 FileDigest DigestFile(const std::string& dir, const std::string& name);
-std::string Sha256Hex(std::string_view bytes);
+// The same checksum of a text (sweep manifests, base scenarios).
+std::string ContentHash(std::string_view bytes);
 
 struct RunManifest {
   std::string status;  // "complete"
   std::string scenario;
   std::string scenario_hash;
-  std::string sweep_manifest_sha256;  // empty outside sweeps
+  std::string sweep_manifest_hash;  // ContentHash of the sweep manifest; empty outside sweeps
   std::uint64_t seed = 0;
   std::uint64_t epochs = 0;
   double simulated_sec = 0.0;
@@ -88,7 +91,7 @@ std::string RunManifestJson(const RunManifest& manifest);
 // Reads `<dir>/run.json` (nlohmann-json). False with *why if it is missing, not JSON, or lacks a
 // field; names listed must be safe relative paths (no "..", no absolute paths).
 bool ReadRunManifest(const std::string& dir, RunManifest* manifest, std::string* why);
-// ReadRunManifest, status "complete", and every listed file present with its size and SHA-256.
+// ReadRunManifest, status "complete", and every listed file present with its size and checksum.
 bool VerifyRunManifest(const std::string& dir, RunManifest* manifest, std::string* why);
 
 }  // namespace adt::bench

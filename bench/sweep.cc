@@ -108,7 +108,7 @@ std::string ManifestYaml(const Sweep& sweep) {
   os << "# Expansion of the sweep; identical in every shard of the same sweep.\n";
   os << "name: " << QuoteYamlString(sweep.name) << "\n";
   os << "base: " << QuoteYamlString(sweep.base_path) << "\n";
-  os << "base_sha256: " << QuoteYamlString(sweep.base_sha256) << "\n";
+  os << "base_hash: " << QuoteYamlString(sweep.base_hash) << "\n";
   os << "seed: " << sweep.seed << "\nrepetitions: " << sweep.repetitions << "\n";
   os << "set: [";
   for (std::size_t f = 0; f < sweep.fixed.size(); ++f) os << (f ? ", " : "") << QuoteYamlString(sweep.fixed[f]);
@@ -129,8 +129,8 @@ std::string ManifestYaml(const Sweep& sweep) {
 }
 
 // A finished run: run.json of this scenario and sweep, every file it lists matching its size and
-// SHA-256. Anything else is run again; *why says what did not match (empty: nothing there yet).
-bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash, const std::string& manifest_sha256,
+// checksum. Anything else is run again; *why says what did not match (empty: nothing there yet).
+bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash, const std::string& manifest_hash,
                    std::string* why) {
   why->clear();
   if (!fs::exists(run_dir / kRunMarkerFile)) return false;
@@ -140,7 +140,7 @@ bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash, co
     *why = "it was run with a different scenario";
     return false;
   }
-  if (m.sweep_manifest_sha256 != manifest_sha256) {
+  if (m.sweep_manifest_hash != manifest_hash) {
     *why = "it belongs to a different sweep";
     return false;
   }
@@ -148,14 +148,14 @@ bool RunIsFinished(const fs::path& run_dir, const std::string& scenario_hash, co
 }
 
 // Executes one run in this (child) process. Returns the exit status for _exit.
-int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::string& manifest_sha256,
+int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::string& manifest_hash,
                const std::atomic<bool>* cancel) {
   try {
     RunConfig config;
     config.out_dir = run_dir.string();
     config.cancel = cancel;
     config.caller_holds_lock = true;  // the sweep took the run directory's lock before forking
-    config.sweep_manifest_sha256 = manifest_sha256;
+    config.sweep_manifest_hash = manifest_hash;
     RunScenario(scenario, config);  // writes metrics.csv (kFlatMetricsFile) before run.json
     return 0;
   } catch (const std::exception& e) {
@@ -190,7 +190,7 @@ Sweep LoadSweepFile(const std::string& path) {
   const fs::path base = ParseString(src, root["base"], "base");
   sweep.base_path = (base.is_absolute() ? base : fs::path(path).parent_path() / base).lexically_normal().string();
   try {
-    sweep.base_sha256 = Sha256Hex(ReadTextFile(sweep.base_path));
+    sweep.base_hash = ContentHash(ReadTextFile(sweep.base_path));
   } catch (const InputError& e) {
     ThrowAt(src, root["base"], "base", e.what());
   }
@@ -384,7 +384,7 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
                      " differs: sweep file, base scenario or set: changed); use another --out");
   }
   if (!fs::exists(manifest_path)) WriteFileAtomic(manifest_path.string(), manifest);
-  const std::string manifest_sha256 = Sha256Hex(manifest);
+  const std::string manifest_hash = ContentHash(manifest);
 
   SweepOutcome outcome;
   outcome.selected = selected.size();
@@ -455,7 +455,7 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
         continue;
       }
       std::string why;
-      if (RunIsFinished(run_dir, HashText(ResolvedScenarioYaml(scenario)), manifest_sha256, &why)) {
+      if (RunIsFinished(run_dir, HashText(ResolvedScenarioYaml(scenario)), manifest_hash, &why)) {
         ++outcome.skipped;
         ++done;
         continue;
@@ -477,7 +477,7 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
         // Keep only this run's lock: the other children's would otherwise outlive them here.
         for (auto& [other_pid, other] : children) other.lock.CloseInChild();
         // SIGINT from the terminal reaches it too; it stops its run, leaving no run.json.
-        _exit(ExecuteRun(scenario, run_dir, manifest_sha256, cancel));
+        _exit(ExecuteRun(scenario, run_dir, manifest_hash, cancel));
       }
       children.emplace(pid, Child{i, std::move(lock)});
     }
@@ -728,7 +728,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   const YamlSource src{(fs::path(dirs[0]) / kManifestFile).string()};
   const YAML::Node manifest = ParseYamlText(manifest_text, src);
   CheckManifest(src, manifest);
-  const std::string manifest_sha256 = Sha256Hex(manifest_text);
+  const std::string manifest_hash = ContentHash(manifest_text);
   std::vector<std::string> params;
   for (const auto& p : manifest["parameters"]) params.push_back(p.Scalar());
   std::vector<std::string> metric_keys;
@@ -746,7 +746,7 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
         if (!VerifyRunManifest(run_dir.string(), &m, &why)) {
           throw RunError("merge: " + run_dir.string() + ": " + why + "; rerun the sweep (it runs such runs again)");
         }
-        if (m.sweep_manifest_sha256 != manifest_sha256 || m.seed != runs[i]["seed"].as<std::uint64_t>()) {
+        if (m.sweep_manifest_hash != manifest_hash || m.seed != runs[i]["seed"].as<std::uint64_t>()) {
           throw RunError("merge: " + run_dir.string() + " was run by a different sweep (scenario, set: or seed differ "
                          "from " + kManifestFile + ")");
         }

@@ -42,7 +42,7 @@ struct Sweep {
   std::string file;       // the sweep file as given
   std::string name;
   std::string base_path;  // resolved against the sweep file's directory
-  std::string base_sha256;  // of the base scenario's text (in the manifest: shards must agree)
+  std::string base_hash;  // of the base scenario's text (in the manifest: shards must agree)
   std::uint64_t seed = 1;
   int repetitions = 1;
   std::vector<std::string> fixed;  // "key=value" overrides for every run

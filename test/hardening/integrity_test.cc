@@ -1,6 +1,6 @@
 // Run-directory integrity and strict inputs, end to end through the `adtbench` binary:
 //  - kill -9 of a sweep, an immediate resume, kill -9 of the resumed sweep, a final resume: no
-//    orphan keeps writing, every run.json's sizes and SHA-256 verify, no NUL-filled file, no *.tmp;
+//    orphan keeps writing, every run.json's sizes and checksum verify, no NUL-filled file, no *.tmp;
 //    a file damaged after the run makes merge refuse and resume re-run exactly that run;
 //  - two sweeps on one --out: no false error.txt;
 //  - --out never deletes or overwrites what the bench did not write; path names are validated;
@@ -126,7 +126,7 @@ std::size_t NulBytes(const std::string& bytes) {
   return n;
 }
 
-// Every run directory: run.json verifies (sizes, SHA-256), no NUL byte in any CSV, no temporary.
+// Every run directory: run.json verifies (sizes, checksum), no NUL byte in any CSV, no temporary.
 void ExpectEveryRunVerified(const fs::path& out, std::size_t runs) {
   for (std::size_t i = 0; i < runs; ++i) {
     char name[32];
@@ -181,7 +181,7 @@ TEST_F(Integrity, KillNineResumeKillAgainResumeEndsWithEveryChecksumVerified) {
   Write(truth.string(), std::string(bytes, '\0'));
   const Result refused = Adt(dir_, "merge " + out.string());
   EXPECT_EQ(refused.code, 1);
-  EXPECT_NE(refused.err.find("run-000002: truth.csv does not match its SHA-256"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("run-000002: truth.csv does not match its checksum"), std::string::npos) << refused.err;
   const Result resumed = Adt(dir_, "sweep " + dir_ + "/s.yaml --out " + out.string() + " -j 2", dir_ + "/summary.txt");
   EXPECT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_NE(ReadFileText(dir_ + "/summary.txt").find("1 finished, 5 already done"), std::string::npos)
