@@ -29,20 +29,26 @@ std::string Slurp(const fs::path& p) {
   return ss.str();
 }
 
-// Runs `body` on every file of fuzz/regressions/<target>; only InputError (or success) may come out.
+// Runs `body` on every file of fuzz/regressions/<target> and of the fuzzer's seed corpus
+// fuzz/corpus/<target>; only InputError (or success) may come out. A target without any input
+// is a failure, not a skip: a replay of nothing would pass whatever the loader does.
 template <class F>
 void ForEachInput(const std::string& target, F body) {
-  const fs::path dir = kRegressions / target;
-  if (!fs::exists(dir)) GTEST_SKIP() << "no regression inputs for " << target;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    SCOPED_TRACE(e.path().string());
-    try {
-      body(e.path());
-    } catch (const InputError&) {
-    } catch (const std::exception& ex) {
-      ADD_FAILURE() << "unexpected exception: " << ex.what();
+  std::size_t inputs = 0;
+  for (const fs::path& dir : {kRegressions / target, fs::path(ADT_SOURCE_DIR) / "fuzz" / "corpus" / target}) {
+    if (!fs::exists(dir)) continue;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      SCOPED_TRACE(e.path().string());
+      ++inputs;
+      try {
+        body(e.path());
+      } catch (const InputError&) {
+      } catch (const std::exception& ex) {
+        ADD_FAILURE() << "unexpected exception: " << ex.what();
+      }
     }
   }
+  EXPECT_GT(inputs, 0u) << "no inputs for " << target;
 }
 
 TEST(FuzzRegression, ScenarioInputs) {
