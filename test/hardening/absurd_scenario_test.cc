@@ -27,6 +27,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/fields.h"
+#include "test/support/test_files.h"
 
 namespace adt::bench {
 namespace {
@@ -148,7 +149,7 @@ TEST(AbsurdScenario, EveryNumericKeyAtItsExtremesEndsCleanly) {
   defaults.VisitFields(collector);
   ASSERT_GT(cases.size(), 100u);  // the walk reached the nested option structs
 
-  const fs::path root = fs::temp_directory_path() / ("adt-hardening-absurd-" + std::to_string(::getpid()));
+  const fs::path root = adt::test::FreshTempDir("adt-hardening-absurd");
   const bool verbose = std::getenv("ADT_HARDENING_VERBOSE") != nullptr;
   int counts[4] = {0, 0, 0, 0};
   for (std::size_t i = 0; i < cases.size(); ++i) {

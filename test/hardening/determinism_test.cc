@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path& Root() {
-  static const fs::path root = fs::temp_directory_path() / ("adt-hardening-det-" + std::to_string(::getpid()));
+  // Below the GoogleTest temporary directory, like every test's scratch files (test/support).
+  static const fs::path root = fs::path(::testing::TempDir()) / "adt-hardening-det";
   return root;
 }
 

@@ -16,18 +16,14 @@
 #include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "core/error.h"
+#include "test/support/test_files.h"
 
 namespace adt::bench {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("adt-hardening-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& name) { return adt::test::FreshTempDir("adt-hardening-" + name); }
 
 Scenario ShortScenario(double duration_sec, bool plots) {
   return LoadScenarioText("name: t\nroute: {kind: figure8}\n", "test.yaml",
