@@ -17,10 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path& Root() {
-  // Below the GoogleTest temporary directory, like every test's scratch files (test/support).
-  static const fs::path root = fs::path(::testing::TempDir()) / "adt-hardening-det";
-  return root;
+// Below the GoogleTest temporary directory, one per test: ctest runs the tests of this file as
+// parallel processes, so a shared name would let one test remove the other's files.
+fs::path Root() {
+  return fs::path(::testing::TempDir()) /
+         ("adt-hardening-det-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
 }
 
 int Adtbench(const std::string& args) {
