@@ -1,6 +1,10 @@
 #include "bench/commands.h"
 
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -9,6 +13,7 @@
 #include "bench/import.h"
 #include "bench/observation_source.h"
 #include "bench/pipeline.h"
+#include "bench/run_dir.h"
 #include "bench/scenario.h"
 #include "bench/truck_shape.h"
 #include "core/csv.h"
@@ -31,6 +36,8 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.html_report = !args.no_report;
   config.cancel = cancel;
   config.jobs = args.jobs;
+  config.force = args.force;
+  config.wait_for_lock = args.wait_for_lock;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
     std::cout << r.summary_text << "\n" << r.observation_report;
@@ -92,11 +99,22 @@ int CommandEstimate(const EstimateArgs& args) {
 int CommandPlot(const std::string& results_dir) {
   const fs::path dir(results_dir);
   const Scenario scenario = LoadScenarioFile((dir / "resolved_scenario.yaml").string());
+  const RunDirLock lock(results_dir);  // the figures are rewritten: no run may be writing here
   RunData run;
   run.name = scenario.name;
   run.antennas = scenario.truck.antennas;
   run.shape = TruckShapeOf(scenario.truck);
   eval::ReadRunFiles(results_dir, &run);
+  // Truth sets the axes of every figure: a non-finite one would reach the renderer as a raw
+  // library error instead of a message naming the row.
+  for (std::size_t k = 0; k < run.truth.size(); ++k) {
+    const TruthSample& t = run.truth[k];
+    if (!t.X_WF.matrix().allFinite() || !t.X_WR.matrix().allFinite() || !t.p_WC_W.allFinite() ||
+        !std::isfinite(t.heading_rad) || !std::isfinite(t.articulation_rad)) {
+      throw InputError((dir / "truth.csv").string() + ": epoch " + std::to_string(k) + " (t = " +
+                       FormatDouble(t.t_sec) + " s) has a non-finite truth value; the figures need finite truth");
+    }
+  }
   run.gnss = io::ReadGnssCsv((dir / "gnss.csv").string());
   run.gnss_errors = io::ReadGnssErrorCsv((dir / "gnss_errors.csv").string());
   if (run.gnss.size() != run.truth.size() || run.gnss_errors.size() != run.truth.size()) {
@@ -122,6 +140,25 @@ int CommandCalibrateObs(const CalibrateObsArgs& args) {
       args.out_dir.empty() ? (fs::path(scenario.output.dir) / (scenario.name + "_calibration")).string() : args.out_dir;
   std::cout << ObservationCalibrationReport(scenario, out, args.jobs) << "report in " << out << "/calibration.md\n";
   return 0;
+}
+
+std::uint64_t ParseSeedArgument(const std::string& text) {
+  std::uint64_t value = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    throw InputError("--seed: '" + text + "' is not an integer in [0, 18446744073709551615]");
+  }
+  return value;
+}
+
+void CheckStdoutWritten() {
+  std::cout.flush();
+  const bool stream_ok = static_cast<bool>(std::cout);
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0 && std::ferror(stdout) == 0;
+  if (!stream_ok || !flushed) {
+    throw RunError(std::string("cannot write to standard output") + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+  }
 }
 
 }  // namespace adt::bench

@@ -19,6 +19,8 @@ struct RunArgs {
   bool no_report = false;
   bool quiet = false;
   int jobs = 1;  // parallel rnx2rtkp processes (observation-level moving base)
+  bool force = false;          // write into a non-empty directory the bench did not write
+  bool wait_for_lock = false;  // wait for another writer of the directory instead of failing
 };
 int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel);
 
@@ -47,5 +49,9 @@ struct CalibrateObsArgs {
   int jobs = 1;
 };
 int CommandCalibrateObs(const CalibrateObsArgs& args);
+// A seed given on the command line: a decimal integer in [0, 2^64-1], nothing else (InputError).
+std::uint64_t ParseSeedArgument(const std::string& text);
+// Flushes stdout and throws RunError if anything written to it was lost (disk full, closed pipe).
+void CheckStdoutWritten();
 
 }  // namespace adt::bench

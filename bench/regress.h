@@ -16,7 +16,7 @@
 //   Hard bounds (max/min) hold on every seed; ablation criteria rerun the reference seed with a
 //   change and require the metric to move by at least min_change.
 //
-// Suite file (scenarios/regress/README.md):
+// Suite file (docs/SWEEPS.md, "Regression"):
 //   name: default
 //   golden: ../../results/golden/default.yaml   # relative to the suite file
 //   seeds: 16                                   # statistical tier: seeds per case (seed, seed+1, ...)

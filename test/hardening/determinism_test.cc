@@ -17,9 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path& Root() {
-  static const fs::path root = fs::temp_directory_path() / ("adt-hardening-det-" + std::to_string(::getpid()));
-  return root;
+// Below the GoogleTest temporary directory, one per test: ctest runs the tests of this file as
+// parallel processes, so a shared name would let one test remove the other's files.
+fs::path Root() {
+  return fs::path(::testing::TempDir()) /
+         ("adt-hardening-det-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
 }
 
 int Adtbench(const std::string& args) {
@@ -39,7 +41,8 @@ std::string Slurp(const fs::path& p) {
 std::map<std::string, std::string> Tree(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
+    // The lock file holds the pid of the last writer: an ownership marker, not an output.
+    if (!e.is_regular_file() || e.path().filename() == ".adtbench.lock") continue;
     files[fs::relative(e.path(), dir).string()] = Slurp(e.path());
   }
   return files;
