@@ -18,9 +18,7 @@ estimator:
     - {name: clas_only, use_clas: true}
     - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
     - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
-    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true,
-       check_baseline_length: true, check_loop_closure: true, check_hinge_radius: true,
-       check_temporal: true, chi2_gate: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
 gnss:
   faults:
     scheduled:
