@@ -222,6 +222,19 @@ Criterion ParseCriterion(const YamlSource& src, const YAML::Node& node, const st
 }
 
 // Output switches of a run that only needs its metrics.
+// Sets key=value in an override list, replacing an earlier value of the same key (the loader
+// rejects a key given twice; a case's seed, CSV switches and ablations replace the suite's).
+void SetOverride(std::vector<std::string>* overrides, const std::string& key_value) {
+  const std::string key = key_value.substr(0, key_value.find('='));
+  for (auto& o : *overrides) {
+    if (o.substr(0, o.find('=')) == key) {
+      o = key_value;
+      return;
+    }
+  }
+  overrides->push_back(key_value);
+}
+
 const std::vector<std::string>& NoCsvOverrides() {
   static const std::vector<std::string> k = {"output.write_truth=false", "output.write_gnss=false",
                                              "output.write_estimates=false", "output.plots=false"};
@@ -901,8 +914,10 @@ int CommandRegress(const RegressArgs& args, const std::atomic<bool>* cancel) {
       j.exact = exact_tier && s == 0;
       j.dir = (fs::path(out_dir) / c.name / ("seed-" + std::to_string(j.seed))).string();
       std::vector<std::string> o = c.overrides;
-      o.push_back("seed=" + std::to_string(j.seed));
-      if (!j.exact) o.insert(o.end(), NoCsvOverrides().begin(), NoCsvOverrides().end());
+      SetOverride(&o, "seed=" + std::to_string(j.seed));
+      if (!j.exact) {
+        for (const auto& kv : NoCsvOverrides()) SetOverride(&o, kv);
+      }
       j.scenario = LoadScenarioWithMethodOverrides(c.scenario_path, o);
       j.scenario.name = c.name;
       jobs.push_back(std::move(j));
@@ -915,9 +930,9 @@ int CommandRegress(const RegressArgs& args, const std::atomic<bool>* cancel) {
       j.seed = c.reference_seed;
       j.dir = (fs::path(out_dir) / c.name / ("ablation-" + std::to_string(k))).string();
       std::vector<std::string> o = c.overrides;
-      o.push_back("seed=" + std::to_string(j.seed));
-      o.insert(o.end(), NoCsvOverrides().begin(), NoCsvOverrides().end());
-      o.insert(o.end(), c.criteria[k].ablation_set.begin(), c.criteria[k].ablation_set.end());
+      SetOverride(&o, "seed=" + std::to_string(j.seed));
+      for (const auto& kv : NoCsvOverrides()) SetOverride(&o, kv);
+      for (const auto& kv : c.criteria[k].ablation_set) SetOverride(&o, kv);
       j.scenario = LoadScenarioWithMethodOverrides(c.scenario_path, o);
       j.scenario.name = c.name;
       jobs.push_back(std::move(j));

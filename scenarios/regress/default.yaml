@@ -66,8 +66,8 @@ cases:
       - {metric: truth.proposed.heading_deg.rms, golden: {rel_tol: 0.05}}
     expect:
       - {metric: truth.proposed.heading_deg.availability_pct, min: 90, what: "heading stays available through the moving-base loss"}
-  # A wrong moving-base fix: undefended it hurts; the robust method detects and excludes it. The
-  # detection is redundant: no single check turned off changes it, all of them off does.
+  # A wrong moving-base fix: undefended it hurts; the robust method detects and excludes it.
+  # proposed_robust is the fault-hypothesis search: turning it off must lose the detection.
   - name: wrong_fix_pair_1_3
     scenario: ../robustness/wrong_fix_pair_13.yaml
     checks:
@@ -76,13 +76,9 @@ cases:
       - metric: faults.proposed_robust.pair_1-3.detected_pct
         ablation:
           set:
-            "estimator.methods[proposed_robust].check_loop_closure": false
-            "estimator.methods[proposed_robust].check_hinge_radius": false
-            "estimator.methods[proposed_robust].check_baseline_length": false
-            "estimator.methods[proposed_robust].check_temporal": false
-            "estimator.methods[proposed_robust].chi2_gate": false
+            "estimator.methods[proposed_robust].fault_search": false
         min_change: 50
-        what: "the robust method's checks are what detect it"
+        what: "the fault-hypothesis search is what detects it"
     expect:
       - {metric: faults.proposed.pair_1-3.heading_deg.max, min: 0.3, of: mean, what: "an undefended wrong baseline fix visibly hurts the proposed heading"}
       - {metric: faults.proposed_robust.pair_1-3.detected_pct, min: 100, what: "the wrong fix on pair 1-3 is detected"}
@@ -102,5 +98,7 @@ cases:
     scenario: ../robustness/clean.yaml
     checks:
       - {metric: faults.proposed_robust.clean.heading_deg.rms, golden: {rel_tol: 0.03}}
-      - {metric: faults.proposed_robust.clean.false_flag_pct, max: 0.5, what: "clean-data false-alarm rate of the robust method"}
+      # Flags include Huber down-weighting of correct CLAS (held by its golden band); exclusions of
+      # correct factors are bounded below.
+      - {metric: faults.proposed_robust.clean.false_flag_pct, golden: {rel_tol: 0.25}}
       - {metric: faults.proposed_robust.clean.false_reject_pct, max: 0.1}
