@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "core/geodesy.h"
 #include "core/rng.h"
 
 namespace adt::gnss_obs {
@@ -22,40 +23,19 @@ double CarrierHz(GnssSystem system, int f) {
   return system == GnssSystem::kGps ? kFreqL2 : kFreqE5b;
 }
 
-Eigen::Vector3d GeodeticToEcef(const Geodetic& g) {
-  const double e2 = kWgs84F * (2.0 - kWgs84F);
-  const double sinp = std::sin(g.lat_rad), cosp = std::cos(g.lat_rad);
-  const double n = kWgs84A / std::sqrt(1.0 - e2 * sinp * sinp);
-  return {(n + g.h_m) * cosp * std::cos(g.lon_rad), (n + g.h_m) * cosp * std::sin(g.lon_rad),
-          (n * (1.0 - e2) + g.h_m) * sinp};
-}
+// WGS84 conversions are core's (GeographicLib); this module keeps radians.
+namespace {
+GeodeticPoint Degrees(const Geodetic& g) { return {g.lat_rad * 180.0 / kPi, g.lon_rad * 180.0 / kPi, g.h_m}; }
+}  // namespace
+
+Eigen::Vector3d GeodeticToEcef(const Geodetic& g) { return adt::GeodeticToEcef(Degrees(g)); }
 
 Geodetic EcefToGeodetic(const Eigen::Vector3d& r) {
-  const double e2 = kWgs84F * (2.0 - kWgs84F);
-  const double r2 = r.x() * r.x() + r.y() * r.y();
-  double z = r.z(), zk = 0.0, v = kWgs84A;
-  for (int i = 0; i < 20 && std::fabs(z - zk) >= 1e-4; ++i) {
-    zk = z;
-    const double sinp = z / std::sqrt(r2 + z * z);
-    v = kWgs84A / std::sqrt(1.0 - e2 * sinp * sinp);
-    z = r.z() + v * e2 * sinp;
-  }
-  Geodetic g;
-  g.lat_rad = r2 > 1e-12 ? std::atan(z / std::sqrt(r2)) : (r.z() > 0.0 ? kPi / 2.0 : -kPi / 2.0);
-  g.lon_rad = r2 > 1e-12 ? std::atan2(r.y(), r.x()) : 0.0;
-  g.h_m = std::sqrt(r2 + z * z) - v;
-  return g;
+  const GeodeticPoint p = adt::EcefToGeodetic(r);
+  return {p.lat_deg * kPi / 180.0, p.lon_deg * kPi / 180.0, p.h_m};
 }
 
-Eigen::Matrix3d EnuToEcefRotation(const Geodetic& g) {
-  const double sinp = std::sin(g.lat_rad), cosp = std::cos(g.lat_rad);
-  const double sinl = std::sin(g.lon_rad), cosl = std::cos(g.lon_rad);
-  Eigen::Matrix3d R;
-  R.col(0) << -sinl, cosl, 0.0;
-  R.col(1) << -sinp * cosl, -sinp * sinl, cosp;
-  R.col(2) << cosp * cosl, cosp * sinl, sinp;
-  return R;
-}
+Eigen::Matrix3d EnuToEcefRotation(const Geodetic& g) { return adt::EnuToEcefRotation(Degrees(g)); }
 
 void AzimuthElevation(const Geodetic& g, const Eigen::Vector3d& u_ecef, double* az_rad, double* el_rad) {
   const Eigen::Vector3d enu = EnuToEcefRotation(g).transpose() * u_ecef.normalized();
