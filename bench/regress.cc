@@ -1143,6 +1143,10 @@ int CommandRegress(const RegressArgs& args, const std::atomic<bool>* cancel) {
   const double total_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!args.dry_run) {
     const std::string junit = args.junit_path.empty() ? (fs::path(out_dir) / "junit.xml").string() : args.junit_path;
+    const fs::path junit_dir = fs::path(junit).parent_path();
+    std::error_code ec;
+    if (!junit_dir.empty()) fs::create_directories(junit_dir, ec);
+    if (ec) throw RunError("cannot create '" + junit_dir.string() + "' for the JUnit file: " + ec.message());
     WriteFileAtomic(junit, JUnitXml(suite.name, verdicts, total_sec));
   }
 
