@@ -284,7 +284,7 @@ Suite LoadSuite(const RegressArgs& args) {
       if (!set.IsMap()) ThrowAt(src, set, p + ".set", "expected a map of scenario keys");
       FlattenOverrides(set, "", &c.overrides);
     }
-    c.overrides.insert(c.overrides.end(), args.overrides.begin(), args.overrides.end());
+    for (const auto& kv : args.overrides) SetOverride(&c.overrides, kv);
     c.seed_count = suite.seeds;
     if (const YAML::Node s = cases[i]["seeds"]) {
       const std::int64_t n = ParseInt(src, s, p + ".seeds");

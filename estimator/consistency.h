@@ -1,5 +1,5 @@
 // Wrong-fix defences that need no solve: geometric and temporal consistency of the fixed
-// moving-base baselines against what the truck guarantees (issue 7), and the chi-square
+// moving-base baselines against what the truck guarantees, and the chi-square
 // quantiles every defence uses. EpochEstimator runs CheckBaselines before its solve when a
 // method enables any check (MethodOptions::check_*), and the chi-square gate after it.
 //

@@ -26,7 +26,7 @@
 // Solve keeps the previous epoch's solution only as an initial guess fallback, and, for a method
 // with check_temporal, the last accepted baseline of each pair (consistency.h).
 //
-// Defences (MethodOptions::check_*, chi2_gate; issue 7): the consistency checks run on the fixed
+// Defences (MethodOptions::check_*, chi2_gate): the consistency checks run on the fixed
 // baselines before the solve, the gate after it (re-solving without the worst factor). Each
 // exclusion shows as kRejected in the estimate's verdicts; last_defence_report() says why.
 #pragma once
@@ -45,7 +45,7 @@
 namespace adt::est {
 
 // Factors a caller excludes from an epoch (e.g. a chi-square gate or a baseline-loop check that
-// ran after a first solve, issue 7); each excluded factor that was present gets kRejected.
+// ran after a first solve); each excluded factor that was present gets kRejected.
 struct FactorMask {
   std::array<bool, kNumAntennas> clas{};
   std::array<bool, kNumAntennas> rtk{};

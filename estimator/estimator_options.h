@@ -72,7 +72,7 @@ struct MethodOptions {
   RobustLoss baseline_length_loss = RobustLoss::kNone;
   double baseline_length_loss_sigmas = 3.0;  // 1-D block: 3 sigma
 
-  // Wrong-fix defences (issue 7), all off by default so the three named methods stay the paper's.
+  // Wrong-fix defences, all off by default so the three named methods stay the paper's.
   // A wrong fix is reported as fixed with a small covariance; these checks use what the truck
   // guarantees instead of the receiver's word. Every test is a chi-square test on whitened
   // residuals at a stated false-alarm probability per test (1-D or 3-D), so one setting serves

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI hardening step (issue 8): the whole test suite under AddressSanitizer + UndefinedBehavior-
+# CI hardening step: the whole test suite under AddressSanitizer + UndefinedBehavior-
 # Sanitizer in its own tree, then every libFuzzer target (clang) for a bounded time on the
 # committed seed corpus. Fails on any test failure, sanitizer report or fuzzer finding.
 #

@@ -32,13 +32,14 @@ run() {  # name, expected statistical verdict (pass|fail), args...
 "$BIN" regress "$SUITE" --golden "$GOLDEN" --seeds "$SEEDS" --out "$WORK/runs" -j2 --update-golden --yes >"$WORK/golden.log" 2>&1
 run "unchanged (same build, same seeds)" pass
 run "seed-only" pass --seed-offset 1000
-run "MB noise x1.15" fail --set gnss.moving_base.fixed_sigma_h_m=0.00575 --set gnss.moving_base.fixed_sigma_v_m=0.0115
-run "MB noise x1.3" fail --set gnss.moving_base.fixed_sigma_h_m=0.0065 --set gnss.moving_base.fixed_sigma_v_m=0.013
-run "MB noise x2" fail --set gnss.moving_base.fixed_sigma_h_m=0.01 --set gnss.moving_base.fixed_sigma_v_m=0.02
+run "MB noise x1.15" fail --set gnss.moving_base.fixed_sigma_h_m=0.002887 --set gnss.moving_base.fixed_sigma_v_m=0.007935
+run "MB noise x1.3" fail --set gnss.moving_base.fixed_sigma_h_m=0.003263 --set gnss.moving_base.fixed_sigma_v_m=0.00897
+run "MB noise x2" fail --set gnss.moving_base.fixed_sigma_h_m=0.00502 --set gnss.moving_base.fixed_sigma_v_m=0.0138
 run "CLAS shared fraction 0.9" fail --set gnss.clas.shared_fraction=0.9
 run "Huber off" fail --set "estimator.methods[*].clas_loss=none"
 run "length factor off" fail --set "estimator.methods[*].use_baseline_length=false"
 run "loop closure off" fail --set "estimator.methods[*].check_loop_closure=false"
+run "fault search off" fail --set "estimator.methods[*].fault_search=false"
 run "CLAS re-fix 13 -> 20 s" fail --set gnss.clas.status.refix_short_outage_sec=20
 run "MB reported sigma x0.3" fail --set gnss.moving_base.reported_cov_scale_fix=0.3
 run "physics step 5 -> 10 ms (no-op)" pass --set truck.physics.step_sec=0.01

@@ -1,5 +1,5 @@
 # Loss of sky at 40 s and 80 s (4 s each); fix events in the 10 s after re-initialisation are wrong with probability 0.5
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/burst_after_reinit.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: burst_after_reinit

@@ -1,5 +1,5 @@
 # A common-mode CLAS jump of 30 cm east on all antennas (correction-stream fault), 60-90 s
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/clas_jump_common.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: clas_jump_common

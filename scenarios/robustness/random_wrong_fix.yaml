@@ -1,5 +1,5 @@
 # Random wrong fixes on CLAS and moving base at a rate per fix event (swept by sweep_wrong_fix_rate.yaml)
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/random_wrong_fix.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: random_wrong_fix

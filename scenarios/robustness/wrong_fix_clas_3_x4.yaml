@@ -1,5 +1,5 @@
 # A wrong CLAS fix of four L1 wavelengths (76 cm) on antenna 3, 60-90 s (east)
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/wrong_fix_clas_3_x4.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: wrong_fix_clas_3_x4

@@ -1,5 +1,5 @@
 # Wrong CLAS fixes on antennas 1 and 4 at once, 60-90 s (one and two L1 cycles)
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/wrong_fix_clas_two.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: wrong_fix_clas_two

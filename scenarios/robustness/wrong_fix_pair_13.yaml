@@ -1,5 +1,5 @@
 # A single wrong moving-base fix (one L1 cycle) on the cross pair 1-3, 60-90 s
-# Robustness study (issue 7): figure-8 of ../figure8.yaml, shortened. Run alone with
+# Robustness study: figure-8 of ../figure8.yaml, shortened. Run alone with
 # `adtbench run scenarios/robustness/wrong_fix_pair_13.yaml`; `adtbench study ambiguity` runs them all with
 # every defence configuration. Faults start at 60 s, after CLAS first fix (TTFF p95 51 s).
 name: wrong_fix_pair_13

@@ -50,7 +50,7 @@ Eigen::Vector3d PaperControlPoint(const TruthSample& t, const AntennaLayout& lay
   return sum / kNumAntennas;
 }
 
-// Issue 4: with all noise set to zero every method recovers the truth (0.1 mm, 0.001 deg).
+// With all noise set to zero every method recovers the truth (0.1 mm, 0.001 deg).
 TEST_F(PipelineTest, ZeroNoiseRecoversTruthForEveryMethod) {
   for (const char* name : {"figure8", "static"}) {
     const Scenario s = Load(name, {"duration_sec=40", "gnss.noise_scale=0", "output.plots=false"});

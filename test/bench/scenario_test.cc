@@ -39,7 +39,7 @@ TEST(Scenario, ShippedScenariosLoad) {
   EXPECT_EQ(ResolveTableKind(st), TableKind::kStatic);
 }
 
-// Each error class of issue 2 produces a message naming file, line, column and key path.
+// Each class of input error produces a message naming file, line, column and key path.
 TEST(Scenario, ErrorClassesNameFileLineColumnAndKey) {
   EXPECT_EQ(ErrorOf("truck:\n  articulation:\n    limit_deg: 90\n"),
             "s.yaml:3:16: truck.articulation.limit_deg: must be in (0, 90), got 90");

@@ -1,4 +1,4 @@
-// Wrong-fix defences (issue 7) on synthetic epochs whose answer is known: chi-square quantiles
+// Wrong-fix defences on synthetic epochs whose answer is known: chi-square quantiles
 // against tabulated values, each consistency check and the gate catching a scheduled fault on
 // the right factor (and only it), robust kernels on the moving base down-weighting a wrong
 // baseline, false alarms on clean noisy epochs within the stated rate, and the default methods
