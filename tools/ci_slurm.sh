@@ -2,8 +2,8 @@
 # The cluster path end to end, as a user runs it: brings up a one-node Slurm cluster on loopback
 # (tools/slurm_local.sh), runs the smoke sweep through tools/slurm_sweep.sh as a job array plus a
 # merge job, requires the merged summary to be byte-identical to a local `--jobs 2` run, then runs
-# the sweep again with one task made to fail (a file stands where one of its run directories
-# must go) and requires the merge to name that task and its error. Stops the daemons on exit.
+# a sweep whose last run physics forbids and requires the merge to name that task and carry the
+# run's error. Stops the daemons on exit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/bootstrap.sh install slurm-wlm munge
@@ -33,19 +33,18 @@ for f in summary.csv summary.json summary.md; do
 done
 echo "ci_slurm: smoke sweep through a 4-task array + merge job in ${elapsed} s; summaries identical to the local run"
 
-# 2. One task fails: the merge job must fail and name the task with its error.
-runs=$("$BIN" sweep "$SWEEP" --count)
-victim=$(printf 'run-%06d' $((runs - 1)))
-mkdir -p "$WORK/failing/runs"
-echo "not a run directory" > "$WORK/failing/runs/$victim"
-if tools/slurm_sweep.sh "$SWEEP" --out "$WORK/failing" --tasks 4 --wait >"$WORK/failing.log" 2>&1; then
+# 2. One task fails (scenarios/sweeps/ci_failing.yaml: its last run stalls on a +30 % grade): the
+# merge job must fail and name the task with its error.
+FAILING=scenarios/sweeps/ci_failing.yaml
+runs=$("$BIN" sweep "$FAILING" --count)
+if tools/slurm_sweep.sh "$FAILING" --out "$WORK/failing" --tasks "$runs" --wait >"$WORK/failing.log" 2>&1; then
   cat "$WORK/failing.log"; fail "a sweep with a failing task was reported as a success"
 fi
-task=$(( (runs - 1) % 4 ))
+task=$((runs - 1))
 grep -q "task $task of the array failed" "$WORK/failing.log" ||
   { cat "$WORK/failing.log"; fail "the merge did not name the failed task $task"; }
-grep -q "$victim" "$WORK/failing.log" ||
-  { cat "$WORK/failing.log"; fail "the merge did not carry the failed task's error"; }
-grep -q '"status": "ok"' "$WORK/failing/merged/summary.json" ||
-  fail "the merged summary of the failing sweep holds no successful run"
-echo "ci_slurm: the failing task $task was reported by the merge job with its error"
+grep -q "cannot hold the commanded" "$WORK/failing/merged/summary.json" ||
+  { cat "$WORK/failing.log"; fail "the merged summary does not carry the failed run's error"; }
+ok=$(grep -c '"status": "ok"' "$WORK/failing/merged/summary.json" || true)
+[ "$ok" -eq $((runs - 1)) ] || fail "expected $((runs - 1)) successful runs in the merged summary, found $ok"
+echo "ci_slurm: the failing task $task was reported by the merge job, its run's error in the merged summary"

@@ -7,6 +7,7 @@
 #                        [--array-limit K] [--time T] [--bin PATH] [--wait]
 #
 # Writes DIR/slurm/{task.sbatch,merge.sbatch}, submits them, prints "array job A, merge job M".
+# The sweep's runs go to DIR/sweep (shared by every task), the merged summary to DIR/merged.
 # Task i logs to DIR/slurm/task-i.{out,err} and leaves its exit status in DIR/slurm/task-i.status;
 # the merge writes DIR/merged/summary.{csv,json,md}, prints every failed task with the end of its
 # error log, and fails when a run failed or is missing. With --wait the script follows the merge
@@ -53,6 +54,7 @@ runs=$("$bin" sweep "$sweep" --count) || die "$sweep: the sweep does not load (s
 mkdir -p "$out/slurm"
 out=$(cd "$out" && pwd)
 log="$out/slurm"
+runs_dir="$out/sweep"  # the sweep's own directory: adtbench refuses one holding files it did not write
 
 array="0-$((tasks - 1))"
 [ -z "$array_limit" ] || array="$array%$array_limit"
@@ -69,7 +71,7 @@ cat > "$log/task.sbatch" <<EOF
 #SBATCH --error=$log/task-%a.err
 # One shard of $sweep ($runs runs in $tasks shards); the shard comes from SLURM_ARRAY_TASK_ID.
 status=0
-"$bin" sweep "$sweep" --out "$out" --shard auto --jobs "\${SLURM_CPUS_PER_TASK:-1}" --quiet || status=\$?
+"$bin" sweep "$sweep" --out "$runs_dir" --shard auto --jobs "\${SLURM_CPUS_PER_TASK:-1}" --quiet || status=\$?
 echo "\$status" > "$log/task-\${SLURM_ARRAY_TASK_ID}.status"
 exit "\$status"
 EOF
@@ -91,7 +93,7 @@ for i in \$(seq 0 $((tasks - 1))); do
   fi
 done
 status=0
-"$bin" merge "$out" --out "$out/merged" || status=\$?
+"$bin" merge "$runs_dir" --out "$out/merged" || status=\$?
 if [ "\$failed" -gt 0 ] && [ "\$status" -eq 0 ]; then status=1; fi
 echo "merge: \$failed of $tasks tasks failed; merged summary in $out/merged"
 exit "\$status"
