@@ -138,7 +138,9 @@ void ExpectEveryRunVerified(const fs::path& out, std::size_t runs) {
     EXPECT_GE(m.files.size(), 8u) << name;
     for (const auto& e : fs::directory_iterator(dir)) {
       EXPECT_NE(e.path().extension(), ".tmp") << e.path();
-      if (e.path().extension() == ".csv") EXPECT_EQ(NulBytes(ReadFileText(e.path().string())), 0u) << e.path();
+      if (e.path().extension() == ".csv") {
+        EXPECT_EQ(NulBytes(ReadFileText(e.path().string())), 0u) << e.path();
+      }
     }
     EXPECT_FALSE(fs::exists(dir / "error.txt")) << name;
   }
