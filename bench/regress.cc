@@ -243,7 +243,7 @@ const std::vector<std::string>& NoCsvOverrides() {
 
 Suite LoadSuite(const RegressArgs& args) {
   const std::string& path = args.suite_file;
-  const YamlSource src{path};
+  const YamlSource src{path, {}};
   const YAML::Node root = ParseYamlFile(path);
   CheckMapKeys(src, root, "", {"name", "golden", "seeds", "alpha", "detect", "cases"});
   Suite suite;
@@ -380,7 +380,7 @@ FileHash HashFile(const std::string& path, std::size_t block_lines) {
 
 Golden LoadGolden(const std::string& path) {
   Golden g;
-  const YamlSource src{path};
+  const YamlSource src{path, {}};
   const YAML::Node root = ParseYamlFile(path);
   CheckMapKeys(src, root, "", {"suite", "cases"});
   const YAML::Node cases = root["cases"];
@@ -857,7 +857,7 @@ Scenario LoadScenarioWithMethodOverrides(const std::string& path, const std::vec
     const std::string name = o.substr(18, close - 18);
     if (close + 1 >= eq || o[close + 1] != '.') throw InputError(path + ": override '" + o + "': expected [name].key=value");
     const std::string key = o.substr(close + 2, eq - close - 2);
-    const YAML::Node value = ParseYamlText(o.substr(eq + 1), YamlSource{"override " + o.substr(0, eq)});
+    const YAML::Node value = ParseYamlText(o.substr(eq + 1), YamlSource{"override " + o.substr(0, eq), {}});
     bool matched = false;
     for (std::size_t i = 0; i < methods.size(); ++i) {
       YAML::Node m = methods[i];
