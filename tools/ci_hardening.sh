@@ -33,11 +33,17 @@ printf 'leak:libfontconfig.so\nleak:libOSMesa.so\n' > "$LSAN_SUPP"
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$LSAN_SUPP:print_suppressions=0}
 
 install_clang() { tools/bootstrap.sh install clang libclang-rt-14-dev; }
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}  # -g objects shared across checkouts
 
 configure() {
   install_clang
   if [ ! -f "$ASAN_DIR/CMakeCache.txt" ]; then
-    CC=clang CXX=clang++ cmake -S . -B "$ASAN_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    # Through ccache where installed (CCACHE_BASEDIR: paths relative to the checkout).
+    local launcher=()
+    command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+    CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CC=clang CXX=clang++ cmake -S . -B "$ASAN_DIR" -G Ninja \
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
       -DADT_SANITIZE=ON -DADT_BUILD_FUZZERS=ON -DADT_BUILD_BENCHMARKS=OFF \
       -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link"
   fi
