@@ -749,7 +749,9 @@ std::string FirstExactDifference(const GoldenCase& gc, const std::uint64_t seed,
   if (gc.exact_seed != seed) {
     return "reference seed " + std::to_string(seed) + " differs from the golden's " + std::to_string(gc.exact_seed);
   }
-  for (const auto& [name, g] : gc.files) {
+  for (const auto& entry : gc.files) {
+    const std::string& name = entry.first;  // not a structured binding: clang 14 cannot capture one
+    const auto& g = entry.second;
     const auto it = std::find_if(files.begin(), files.end(), [&](const auto& f) { return f.first == name; });
     if (it == files.end()) return name + " was not written (the golden has it)";
     if (it->second.hash == g.hash) continue;
