@@ -12,6 +12,17 @@
 #include "core/error.h"
 #include "test/support/test_files.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define ADT_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ADT_TEST_UNDER_ASAN 1
+#endif
+#endif
+#ifndef ADT_TEST_UNDER_ASAN
+#define ADT_TEST_UNDER_ASAN 0
+#endif
+
 namespace adt::bench {
 namespace {
 
@@ -186,7 +197,13 @@ TEST_F(RegressTest, ACrashOrBlowUpIsAnErrorTestcaseAndTheOtherCasesStillRun) {
   EXPECT_EQ(CommandRegress(a, nullptr), 3);
   const std::string xml = Read("out/junit.xml");
   EXPECT_NE(xml.find("errors=\"2\""), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<error type=\"crash\" message=\"1 run(s) erred: seed 1: run crashed with signal 11\""),
+  // AddressSanitizer turns the child's SIGSEGV into its own report and exit status 1.
+#if ADT_TEST_UNDER_ASAN
+  const std::string crash_message = "run ended with exit status 1 without metrics";
+#else
+  const std::string crash_message = "run crashed with signal 11";
+#endif
+  EXPECT_NE(xml.find("<error type=\"crash\" message=\"1 run(s) erred: seed 1: " + crash_message + "\""),
             std::string::npos)
       << xml;
   EXPECT_NE(xml.find("physics blew up at t = 3 s"), std::string::npos) << xml;
