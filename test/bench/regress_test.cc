@@ -197,15 +197,16 @@ TEST_F(RegressTest, ACrashOrBlowUpIsAnErrorTestcaseAndTheOtherCasesStillRun) {
   EXPECT_EQ(CommandRegress(a, nullptr), 3);
   const std::string xml = Read("out/junit.xml");
   EXPECT_NE(xml.find("errors=\"2\""), std::string::npos) << xml;
-  // AddressSanitizer turns the child's SIGSEGV into its own report and exit status 1.
+  // AddressSanitizer catches the child's SIGSEGV itself: it then aborts (abort_on_error=1, signal
+  // 6) or exits with status 1, depending on ASAN_OPTIONS. Either way the case is a crash error.
+  const std::string crash = "<error type=\"crash\" message=\"1 run(s) erred: seed 1: ";
 #if ADT_TEST_UNDER_ASAN
-  const std::string crash_message = "run ended with exit status 1 without metrics";
-#else
-  const std::string crash_message = "run crashed with signal 11";
-#endif
-  EXPECT_NE(xml.find("<error type=\"crash\" message=\"1 run(s) erred: seed 1: " + crash_message + "\""),
-            std::string::npos)
+  EXPECT_TRUE(xml.find(crash + "run crashed with signal 6\"") != std::string::npos ||
+              xml.find(crash + "run ended with exit status 1 without metrics\"") != std::string::npos)
       << xml;
+#else
+  EXPECT_NE(xml.find(crash + "run crashed with signal 11\""), std::string::npos) << xml;
+#endif
   EXPECT_NE(xml.find("physics blew up at t = 3 s"), std::string::npos) << xml;
   // The case after the failures ran and passed.
   const std::size_t fine = xml.find("classname=\"t.fine\" name=\"epochs &gt;= 1\"");
