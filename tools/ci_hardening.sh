@@ -75,7 +75,8 @@ step_fuzz() {
     local seeds=("fuzz/corpus/$name")
     [ -d "fuzz/regressions/$name" ] && seeds+=("fuzz/regressions/$name")
     echo "-- $f for ${FUZZ_SECONDS}s"
-    if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+    # 60 s per unit: since loading builds every module, one YAML unit took 11-14 s under ASan.
+    if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=60 -rss_limit_mb=2048 \
           -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$findings/" \
           "$work" "${seeds[@]/#/$root/}") > "$findings/log.txt" 2>&1; then
       failed+=("$f")
