@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/fields.h"
 
 namespace adt::io {
 
@@ -185,13 +186,76 @@ std::vector<double> Times(const Loaded& f) {
   return times;
 }
 
-// Every header column must be one the format knows: a misspelt optional column would otherwise
-// read as "not reported" without a word.
-void RejectUnknownColumns(const Loaded& f, const std::vector<std::string>& known) {
-  for (const std::string& name : f.table.header()) {
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw InputError(f.table.source() + ":" + std::to_string(f.header_line) + ": unknown column '" + name + "'");
+// The group prefix of a column name ("mb21" of "mb21_e_m"), or empty.
+std::string GroupOf(const std::string& name) {
+  const std::size_t u = name.find('_');
+  return u == std::string::npos ? std::string() : name.substr(0, u);
+}
+
+// Why an unknown header name is unknown and what was probably meant. Group-aware first, because
+// plain edit distance is misleading for group names: 'mb21_e_m' is one edit from 'mb23_e_m' but
+// means pair 1-2, and 'clas5_e_m' is one edit from every other antenna's column.
+std::string UnknownColumnHint(const std::string& name, const std::vector<std::string>& known) {
+  const std::string group = GroupOf(name);
+  const std::string suffix = group.empty() ? std::string() : name.substr(group.size());
+  auto known_name = [&](const std::string& n) { return std::find(known.begin(), known.end(), n) != known.end(); };
+  // The suggestion for `g` + this suffix: the exact name, else the closest column of group g.
+  auto in_group = [&](const std::string& g) {
+    const std::string exact = g + suffix;
+    if (known_name(exact)) return exact;
+    std::vector<std::string> of_group;
+    for (const auto& k : known) {
+      if (GroupOf(k) == g) of_group.push_back(k);
     }
+    return ClosestMatch(exact, of_group);
+  };
+  auto digits = [](const std::string& g, std::size_t from) {
+    for (std::size_t i = from; i < g.size(); ++i) {
+      if (g[i] < '0' || g[i] > '9') return false;
+    }
+    return g.size() > from;
+  };
+  bool group_known = false;
+  for (const auto& k : known) group_known |= !group.empty() && GroupOf(k) == group;
+  if (group_known) {
+    const std::string m = in_group(group);
+    return m.empty() ? "group '" + group + "_' has no such column (its columns are listed in io/GNSS_CSV.md)"
+                     : "did you mean '" + m + "'?";
+  }
+  if (group.rfind("mb", 0) == 0 && digits(group, 2)) {
+    const std::string ab = group.substr(2);
+    if (ab.size() == 2 && ab[0] != ab[1] && ab[0] >= '1' && ab[0] <= '4' && ab[1] >= '1' && ab[1] <= '4') {
+      const std::string swapped = std::string("mb") + ab[1] + ab[0];
+      const std::string m = in_group(swapped);
+      return "pairs are named with the lower antenna number first (" + swapped + " is antenna " + ab[0] + " minus antenna " +
+             ab[1] + "; negate a baseline from " + ab[0] + " to " + ab[1] + ")" +
+             (m.empty() ? std::string() : "; did you mean '" + m + "'?");
+    }
+    return "there is no pair '" + group + "': the pairs are mb12, mb13, mb14, mb23, mb24 and mb34";
+  }
+  for (const char* role : {"clas", "rtk"}) {
+    if (group.rfind(role, 0) == 0 && digits(group, std::string(role).size())) {
+      return "there is no antenna " + group.substr(std::string(role).size()) + ": antennas are numbered 1 to " +
+             std::to_string(kNumAntennas) + " (" + role + "1_ .. " + role + std::to_string(kNumAntennas) + "_)";
+    }
+  }
+  const std::string m = ClosestMatch(name, known);
+  return m.empty() ? "not a column of this format (see io/GNSS_CSV.md)" : "did you mean '" + m + "'?";
+}
+
+// Every header column must be one the format knows: a misspelt optional column would otherwise
+// read as "not reported" without a word, and a misnamed group as status none throughout.
+void RejectUnknownColumns(const Loaded& f, const std::vector<std::string>& known) {
+  const std::vector<std::string>& header = f.table.header();
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& name = header[c];
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::size_t unknown = 0;
+    for (const auto& n : header) unknown += std::find(known.begin(), known.end(), n) == known.end();
+    std::string more;
+    if (unknown > 1) more = " (" + std::to_string(unknown - 1) + " more unknown column" + (unknown > 2 ? "s" : "") + " follow)";
+    throw InputError(f.table.source() + ":" + std::to_string(f.header_line) + ": unknown column '" + name + "' (column " +
+                     std::to_string(c + 1) + " of the header): " + UnknownColumnHint(name, known) + more);
   }
 }
 

@@ -340,6 +340,73 @@ TEST_F(GnssCsvTest, AbsentOptionalColumnsReadAsUnknownAndUnknownColumnsAreErrors
   WriteText("typo.csv", OneEpochText(h, row));
   const std::string m = Message([&] { ReadGnssCsv(Path("typo.csv")); });
   EXPECT_NE(m.find(Path("typo.csv") + ":1: unknown column 'mb12_nss'"), std::string::npos) << m;
+  EXPECT_NE(m.find("did you mean 'mb12_ns'?"), std::string::npos) << m;
+}
+
+// A misnamed or partly misnamed group is an error naming the header line, the column and what
+// was probably meant: never read as "group absent, status none throughout".
+TEST_F(GnssCsvTest, UnknownColumnGroupsAreErrorsWithDidYouMean) {
+  const auto header = GnssCsvColumns();
+  const auto row = CleanRow(1.0);
+  // Renames the columns for which `pick` holds by `rename`, writes the file after one comment line
+  // (so the header is line 2) and returns the reader's message.
+  auto message = [&](const std::string& file, auto pick, auto rename) {
+    auto h = header;
+    for (auto& c : h) {
+      if (pick(c)) c = rename(c);
+    }
+    WriteText(file, "# a receiver log\n" + OneEpochText(h, row));
+    return Message([&] { ReadGnssCsv(Path(file)); });
+  };
+  auto column_of = [&](const std::string& name) {
+    return std::to_string(std::find(header.begin(), header.end(), name) - header.begin() + 1);
+  };
+  auto group = [](const std::string& g) { return [g](const std::string& c) { return c.rfind(g + "_", 0) == 0; }; };
+  auto regroup = [](const std::string& to) {
+    return [to](const std::string& c) { return to + c.substr(c.find('_')); };
+  };
+  {  // The pair written base-last: mb21 for mb12. Edit distance alone would say mb23.
+    const std::string m = message("mb21.csv", group("mb12"), regroup("mb21"));
+    EXPECT_EQ(m, Path("mb21.csv") + ":2: unknown column 'mb21_e_m' (column " + column_of("mb12_e_m") +
+                     " of the header): pairs are named with the lower antenna number first (mb12 is antenna 2 minus "
+                     "antenna 1; negate a baseline from 2 to 1); did you mean 'mb12_e_m'? (12 more unknown columns follow)");
+  }
+  {  // An antenna the bench does not have.
+    const std::string m = message("clas5.csv", group("clas4"), regroup("clas5"));
+    EXPECT_NE(m.find(Path("clas5.csv") + ":2: unknown column 'clas5_e_m' (column " + column_of("clas4_e_m") +
+                     " of the header): there is no antenna 5: antennas are numbered 1 to 4 (clas1_ .. clas4_)"),
+              std::string::npos) << m;
+  }
+  {  // A pair that does not exist.
+    const std::string m = message("mb11.csv", group("mb34"), regroup("mb33"));
+    EXPECT_NE(m.find("unknown column 'mb33_e_m' (column " + column_of("mb34_e_m") +
+                     " of the header): there is no pair 'mb33': the pairs are mb12, mb13, mb14, mb23, mb24 and mb34"),
+              std::string::npos) << m;
+  }
+  {  // A typo'd suffix inside a known group: one column of an otherwise complete group.
+    const std::string m = message(
+        "suffix.csv", [](const std::string& c) { return c == "clas2_cov_ee_m2"; },
+        [](const std::string&) { return std::string("clas2_cov_ee_m"); });
+    EXPECT_EQ(m, Path("suffix.csv") + ":2: unknown column 'clas2_cov_ee_m' (column " + column_of("clas2_cov_ee_m2") +
+                     " of the header): did you mean 'clas2_cov_ee_m2'?");
+  }
+  {  // A typo'd suffix in the baseline vector, and a misspelt group name.
+    const std::string up = message(
+        "up.csv", [](const std::string& c) { return c == "mb24_u_m"; }, [](const std::string&) { return std::string("mb24_up_m"); });
+    EXPECT_NE(up.find("unknown column 'mb24_up_m' (column " + column_of("mb24_u_m") + " of the header): did you mean 'mb24_u_m'?"),
+              std::string::npos) << up;
+    const std::string clsa = message("clsa.csv", group("clas2"), regroup("clsa2"));
+    EXPECT_NE(clsa.find("unknown column 'clsa2_e_m' (column " + column_of("clas2_e_m") +
+                        " of the header): did you mean 'clas2_e_m'?"),
+              std::string::npos) << clsa;
+  }
+  {  // Nothing close: says so instead of guessing.
+    const std::string m = message(
+        "far.csv", [](const std::string& c) { return c == "rtk3_ns"; }, [](const std::string&) { return std::string("speed_mps"); });
+    EXPECT_NE(m.find("unknown column 'speed_mps' (column " + column_of("rtk3_ns") +
+                     " of the header): not a column of this format (see io/GNSS_CSV.md)"),
+              std::string::npos) << m;
+  }
 }
 
 // io/GNSS_CSV.md documents every column (indices written as <i> and <ab>).
