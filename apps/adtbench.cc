@@ -78,8 +78,9 @@ int main(int argc, char** argv) {
                        "Scenario or truck YAML with the antenna layout and estimator options (default: built-in)");
   estimate->add_option("--out", estimate_args.out_dir, "Output directory (default: results/estimate)");
   estimate->add_option("--reference", estimate_args.reference,
-                       "Reference truth (truth.csv format, t_sec on the log's axis): write metrics, summary and "
-                       "figures like a run");
+                       "Evaluate like a run (metrics, summary, figures) against: 'rtk' (the log's own "
+                       "reference-station RTK, all four antennas fix), a gnss.csv (its rtk1..rtk4 groups) or a "
+                       "truth.csv; t_sec on the log's axis (docs/REAL_DATA.md)");
   estimate->add_flag("--force", estimate_args.force, "Estimate even if the baselines do not fit the truck layout");
 
   adt::bench::ImportArgs import_args;

@@ -77,19 +77,24 @@ int CommandSchema() {
 
 int CommandEstimate(const EstimateArgs& args) {
   Scenario scenario = args.truck_yaml.empty() ? Scenario{} : LoadScenarioFile(args.truck_yaml);
-  {
-    // Checks on the log before estimating: layout fit, methods without inputs.
-    const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.gnss_csv);
-    CheckLogLayout(log, scenario, args.force, args.gnss_csv);
-    for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
-    if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
-    PrepareOutputDirectory(args.out_dir);
-    const std::string table = StatusTableMarkdown(log);
-    WriteFileAtomic((fs::path(args.out_dir) / "status.md").string(), "# Receiver statuses of " + args.gnss_csv + "\n\n" + table);
-    std::cout << table;
+  // Checks on the log before estimating: layout fit, methods without inputs.
+  std::vector<GnssEpoch> log = io::ReadGnssCsv(args.gnss_csv);
+  CheckLogLayout(log, scenario, args.force, args.gnss_csv);
+  Reference reference;
+  if (!args.reference.empty()) {
+    reference = LoadReference(args.reference, log, scenario);
+    std::cout << reference.note << "\n";
+    for (const std::string& line : DropMethodsUsingTheReference(reference, &scenario)) std::cout << line << "\n";
   }
+  for (const std::string& line : DropMethodsWithoutInputs(log, &scenario)) std::cout << line << "\n";
+  if (scenario.estimator.methods.empty()) throw InputError(args.gnss_csv + ": no method has its inputs in this log");
+  PrepareOutputDirectory(args.out_dir);
+  const std::string table = StatusTableMarkdown(log);
+  WriteFileAtomic((fs::path(args.out_dir) / "status.md").string(), "# Receiver statuses of " + args.gnss_csv + "\n\n" + table);
+  std::cout << table;
   std::string summary;
-  const std::size_t n = EstimateFromLog(args.gnss_csv, scenario, args.out_dir, args.reference, &summary);
+  const std::size_t n = EstimateFromLog(std::move(log), args.gnss_csv, scenario, args.out_dir,
+                                        args.reference.empty() ? nullptr : &reference.samples, &summary);
   std::cout << summary;
   std::cout << "estimated " << n << " epochs with " << scenario.estimator.methods.size() << " methods -> "
             << (fs::path(args.out_dir) / "estimates.csv").string() << "\n";

@@ -32,7 +32,9 @@ struct EstimateArgs {
   std::string truck_yaml;  // a scenario file; its truck.antennas and estimator blocks are used
   std::string out_dir = "results/estimate";
   bool force = false;  // a layout mismatch is a warning instead of an error
-  std::string reference;  // truth.csv on the log's t_sec axis: evaluate like a run
+  // Evaluate like a run against: "rtk" (the log's own rtk1..rtk4), a gnss.csv (its rtk groups) or a
+  // truth.csv, on the log's t_sec axis (bench/import.h LoadReference).
+  std::string reference;
 };
 int CommandEstimate(const EstimateArgs& args);
 

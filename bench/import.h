@@ -37,4 +37,33 @@ std::string StatusTableMarkdown(const std::vector<GnssEpoch>& log);
 // a status other than none in the log; returns one line per skipped method.
 std::vector<std::string> DropMethodsWithoutInputs(const std::vector<GnssEpoch>& log, Scenario* scenario);
 
+// What `estimate --reference SPEC` compares the estimates with:
+//   "rtk"        the log's own reference-station RTK groups (rtk1..rtk4: `import --rtk N=FILE`,
+//                so they share the log's grid and origin by construction);
+//   a gnss.csv   (header with t_sec and rtk<i>_ columns) its rtk1..rtk4 groups, on the log's t_sec
+//                axis (write it with the same `import` call, or the same --origin and first epoch);
+//   a truth.csv  anything else: the bench's truth format, t_sec on the log's axis.
+// From RTK, an epoch is a reference only when all four antennas are RTK fix; heading,
+// articulation and control point come from the four positions through core/truck_state
+// (ReferenceFromRtk). Methods that use RTK are then dropped: they would be scored against their
+// own input.
+struct Reference {
+  std::vector<TruthSample> samples;  // ascending t_sec
+  bool from_rtk = false;
+  std::string note;  // one line for stdout: source and how many epochs qualified
+};
+Reference LoadReference(const std::string& spec, const std::vector<GnssEpoch>& log, const Scenario& scenario);
+
+// One reference sample per epoch whose four RTK solutions are all fix (`skipped` counts the
+// others): p_WA_W the RTK positions; heading, rear heading, articulation, the paper's raw angles
+// and the control point from TruckStateFromAntennas with the yaw-and-tilt rotation (the joint
+// itself also on slopes); X_WF / X_WR rotated by the section headings about the control point;
+// v_WF_W by central differences of the control point over neighbouring reference samples at most
+// two epochs apart (zero otherwise).
+std::vector<TruthSample> ReferenceFromRtk(const std::vector<GnssEpoch>& epochs, const AntennaLayout& layout,
+                                          std::size_t* skipped = nullptr);
+
+// With an RTK reference, removes the methods that use RTK; one line per skipped method.
+std::vector<std::string> DropMethodsUsingTheReference(const Reference& reference, Scenario* scenario);
+
 }  // namespace adt::bench

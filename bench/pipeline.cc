@@ -13,6 +13,7 @@
 
 #include "bench/eval/report.h"
 #include "bench/eval/run_files.h"
+#include "bench/log_outputs.h"
 #include "bench/metric_keys.h"
 #include "bench/observation_source.h"
 #include "bench/progress.h"
@@ -342,9 +343,9 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   return result;
 }
 
-std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir,
-                            const std::string& reference_truth_csv, std::string* summary_text) {
-  std::vector<GnssEpoch> log = io::ReadGnssCsv(gnss_csv_path);
+std::size_t EstimateFromLog(std::vector<GnssEpoch> log, const std::string& log_name, const Scenario& scenario,
+                            const std::string& out_dir, const std::vector<TruthSample>* reference_samples,
+                            std::string* summary_text) {
   PrepareOutputDirectory(out_dir);
   const RunDirLock lock(out_dir);
   std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
@@ -352,9 +353,9 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
   const fs::path dir(out_dir);
   auto path = [&](const char* name) { return (dir / name).string(); };
   std::vector<TruthSample> reference;
-  if (!reference_truth_csv.empty()) {
-    // Keep the log epochs with a reference row within 1 ms (both files ascend in t_sec).
-    const std::vector<TruthSample> rows = eval::ReadTruthCsv(reference_truth_csv);
+  if (reference_samples != nullptr) {
+    // Keep the log epochs with a reference row within 1 ms (both ascend in t_sec).
+    const std::vector<TruthSample>& rows = *reference_samples;
     std::vector<GnssEpoch> kept;
     std::size_t j = 0;
     for (const GnssEpoch& e : log) {
@@ -366,11 +367,12 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
       }
     }
     if (kept.empty()) {
-      throw InputError(reference_truth_csv + ": no row within 1 ms of an epoch of " + gnss_csv_path +
+      throw InputError("the reference has no row within 1 ms of an epoch of " + log_name +
                        " (t_sec must be on the log's axis)");
     }
     log.swap(kept);
   }
+  const bool evaluate = !reference.empty();
   eval::EstimatesCsvWriter writer(path("estimates.csv"));
   eval::MetricsAccumulator metrics(methods);
   RunData run;
@@ -379,18 +381,32 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
   run.antennas = scenario.truck.antennas;
   run.shape = TruckShapeOf(scenario.truck);
   run.estimates.resize(methods.size());
+  // Without a reference the figures keep every k-th epoch, as a run's do.
+  const std::size_t stride = evaluate ? 1 : render::PlotStride(log.size(), scenario.output.plot_max_epochs);
+  std::vector<std::vector<StateEstimate>> kept_estimates(methods.size());
+  AvailabilityCounter availability(methods);
   std::vector<StateEstimate> estimates(methods.size());
   for (std::size_t k = 0; k < log.size(); ++k) {
     for (std::size_t m = 0; m < estimators.size(); ++m) {
       estimates[m] = estimators[m].Solve(log[k]);
       writer.Write(methods[m], estimates[m]);
     }
-    if (reference.empty()) continue;
-    metrics.Add(reference[k], log[k], estimates);
-    for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);
+    availability.Add(estimates);
+    if (evaluate) {
+      metrics.Add(reference[k], log[k], estimates);
+      for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);
+    } else if (k % stride == 0) {
+      for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);
+      run.gnss.push_back(log[k]);
+    }
   }
   writer.Commit();
-  if (reference.empty()) return log.size();
+  WriteFileAtomic(path("availability.md"), "# Availability of each method on " + log_name + "\n\n" + availability.Markdown());
+  if (!evaluate) {
+    if (summary_text) *summary_text = availability.Markdown();
+    if (scenario.output.plots) RenderLogFigures(run, path("plots"));
+    return log.size();
+  }
 
   const eval::Metrics result = metrics.Finish();
   const eval::PaperTable table =

@@ -78,14 +78,20 @@ inline constexpr const char* kFlatMetricsFile = "metrics.csv";
 // work) and InputError (options the modules reject).
 RunResult RunScenario(const Scenario& scenario, const RunConfig& config);
 
-// The estimation methods of a scenario run on logged GNSS epochs: `adtbench estimate`.
-// Writes estimates.csv into out_dir. Returns the number of epochs.
-// With `reference_truth_csv` (a truth.csv on the log's t_sec axis) it evaluates like a run: the log
-// epochs that have a reference row within 1 ms are estimated and written with metrics.json,
-// metrics.csv, summary.md (printed to `summary_text`), resolved_scenario.yaml, truth.csv, gnss.csv,
-// gnss_errors.csv (zeros: nothing injected is known) and plots/, so `adtbench plot` works on it.
-std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& scenario, const std::string& out_dir,
-                            const std::string& reference_truth_csv = "", std::string* summary_text = nullptr);
+// The estimation methods of a scenario run on logged GNSS epochs: `adtbench estimate`. `log_name`
+// names the log in messages. Writes estimates.csv and availability.md (per method: share of
+// epochs with a valid heading, articulation and control point) into out_dir; returns the number
+// of epochs estimated.
+// With `reference` (bench/import.h LoadReference: a truth.csv or reference-station RTK, on the
+// log's t_sec axis) it evaluates like a run: the log epochs that have a reference row within 1 ms
+// are estimated and written with metrics.json, metrics.csv, summary.md (printed to
+// `summary_text`), resolved_scenario.yaml, truth.csv (the reference), gnss.csv, gnss_errors.csv
+// (zeros: nothing injected is known) and plots/, so `adtbench plot` works on it. Without one,
+// `summary_text` gets the availability table and plots/ the figures that need no truth
+// (bench/log_outputs.h).
+std::size_t EstimateFromLog(std::vector<GnssEpoch> log, const std::string& log_name, const Scenario& scenario,
+                            const std::string& out_dir, const std::vector<TruthSample>* reference = nullptr,
+                            std::string* summary_text = nullptr);
 
 // Hex FNV-1a hash of a text (resolved scenarios, for resumable sweeps).
 std::string HashText(const std::string& text);
