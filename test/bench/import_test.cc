@@ -14,6 +14,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/geodesy.h"
+#include "core/truck_state.h"
+#include "bench/eval/run_files.h"
 #include "io/gnss_csv.h"
 #include "io/importer.h"
 #include "io/nmea.h"
@@ -133,15 +135,40 @@ TEST(Import, RnxToRtkpRoundTripReproducesTheBaselinesToThePrintedPrecision) {
   EXPECT_EQ(log[0].clas[0].status, FixStatus::kSingle);
   EXPECT_LT((log[0].clas[2].p_W - p[2]).norm(), 1.0);
 
+  // Without a reference: statuses, availability and the figures that need no truth; the method
+  // whose input the log lacks is skipped with one line.
   EstimateArgs est;
   est.gnss_csv = args.out;
   est.out_dir = F("estimate");
+  testing::internal::CaptureStdout();
   ASSERT_EQ(CommandEstimate(est), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("skipping method rtk_reference: the log has no reference-station RTK solutions\n"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(F("estimate/estimates.csv")));
   const std::string status = adt::test::ReadFileText(F("estimate/status.md"));
   EXPECT_NE(status.find("| moving base 3-4 | 100.0 | 0.0 | 0.0 | 0.0 |"), std::string::npos) << status;
   EXPECT_NE(status.find("| CLAS 1 | 0.0 | 0.0 | 100.0 | 0.0 |"), std::string::npos) << status;
   EXPECT_EQ(status.find("RTK"), std::string::npos) << status;  // not in the log
+  // Availability counted from estimates.csv by hand: the table must agree with it.
+  const CsvTable estimates = CsvTable::Read(F("estimate/estimates.csv"));
+  const std::string availability = adt::test::ReadFileText(F("estimate/availability.md"));
+  for (const char* method : {"clas_only", "proposed"}) {
+    int epochs = 0, heading = 0;
+    for (std::size_t r = 0; r < estimates.rows(); ++r) {
+      if (estimates.Text(r, estimates.Column("method")) != method) continue;
+      ++epochs;
+      heading += estimates.Text(r, estimates.Column("heading_valid")) == "1";
+    }
+    char row[96];
+    std::snprintf(row, sizeof row, "| %s | %d | %.1f |", method, epochs, 100.0 * heading / epochs);
+    EXPECT_EQ(epochs, 10) << method;
+    EXPECT_NE(availability.find(row), std::string::npos) << row << "\n" << availability;
+  }
+  EXPECT_EQ(availability.find("rtk_reference"), std::string::npos) << availability;
+  for (const char* figure : {"log_trajectory.png", "log_angles.png", "log_status.png"}) {
+    EXPECT_GT(fs::file_size(F(std::string("estimate/plots/") + figure)), 10000u) << figure;
+  }
+  EXPECT_FALSE(fs::exists(F("estimate/metrics.json")));  // nothing to score against
 }
 
 TEST(Import, OriginFirstIsTheFirstClasPositionOfAntennaOne) {
@@ -230,6 +257,101 @@ TEST(Import, EstimateWithReferenceReproducesTheRunsMetricsAndCanBePlotted) {
   EXPECT_EQ(CommandPlot(dir + "/est"), 0);
   EXPECT_TRUE(fs::exists(dir + "/est/plots"));
   EXPECT_FALSE(fs::is_empty(dir + "/est/plots"));
+}
+
+// estimate --reference rtk: the reference is the four antennas' RTK fixes through
+// core/truck_state, the RTK method is skipped (it would be scored against its own input), and the
+// proposed method's error against it is the reference's own error against truth (RTK noise,
+// ~10x the proposed method's). The same reference read from another gnss.csv gives the same
+// metrics.
+TEST(Import, EstimateAgainstReferenceStationRtkUsesTheFourFixedAntennas) {
+  const std::string dir = adt::test::FreshTempDir("estimate_rtk_reference");
+  const Scenario s = LoadScenarioFile(std::string(ADT_SOURCE_DIR) + "/scenarios/figure8.yaml",
+                                      {"duration_sec=20", "output.plots=false"});
+  RunConfig config;
+  config.out_dir = dir + "/run";
+  RunScenario(s, config);
+  EstimateArgs est;
+  est.gnss_csv = dir + "/run/gnss.csv";
+  est.reference = "rtk";
+  est.truck_yaml = dir + "/run/resolved_scenario.yaml";
+  est.out_dir = dir + "/est";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(CommandEstimate(est), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("skipping method rtk_reference: it uses reference-station RTK, which is the reference\n"), std::string::npos)
+      << out;
+
+  // The reference rows: exactly the epochs with four RTK fixes, and truck_state of their positions.
+  const std::vector<GnssEpoch> log = io::ReadGnssCsv(est.gnss_csv);
+  const std::vector<TruthSample> truth = eval::ReadTruthCsv(dir + "/run/truth.csv");
+  const std::vector<TruthSample> reference = eval::ReadTruthCsv(dir + "/est/truth.csv");
+  std::size_t expected_rows = 0, k_ref = 0;
+  double sum_sq_ref_heading_deg = 0.0;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    bool all_fix = true;
+    std::array<Eigen::Vector3d, kNumAntennas> p;
+    for (int a = 0; a < kNumAntennas; ++a) {
+      all_fix &= log[k].rtk[a].status == FixStatus::kFix;
+      p[a] = log[k].rtk[a].p_W;
+    }
+    if (!all_fix) continue;
+    ++expected_rows;
+    ASSERT_LT(k_ref, reference.size());
+    const TruthSample& r = reference[k_ref++];
+    const TruckState ts = TruckStateFromAntennas(p, s.truck.antennas, ControlPointRotation::kYawTilt);
+    EXPECT_DOUBLE_EQ(r.t_sec, log[k].t_sec);
+    EXPECT_NEAR(r.heading_rad, ts.heading_rad, 1e-12);
+    EXPECT_NEAR(r.articulation_rad, ts.articulation_rad, 1e-12);
+    EXPECT_LT((r.p_WC_W - ts.p_WC_W).norm(), 1e-9);
+    const double d = (r.heading_rad - truth[k].heading_rad) * 180.0 / M_PI;
+    sum_sq_ref_heading_deg += d * d;
+  }
+  ASSERT_GT(expected_rows, 100u);
+  EXPECT_EQ(reference.size(), expected_rows);
+  const double ref_rms_deg = std::sqrt(sum_sq_ref_heading_deg / static_cast<double>(expected_rows));
+  auto metric = [](const std::string& csv, const std::string& key) {
+    const CsvTable t = CsvTable::Read(csv);
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      if (t.Text(r, 0) == key) return t.Number(r, 1);
+    }
+    ADD_FAILURE() << "no " << key << " in " << csv;
+    return 0.0;
+  };
+  const double proposed_rms_deg = metric(dir + "/est/metrics.csv", "truth.proposed.heading_deg.rms");
+  const double proposed_true_rms_deg = metric(dir + "/run/metrics.csv", "truth.proposed.heading_deg.rms");
+  std::printf("heading RMS: RTK reference vs truth %.4f deg, proposed vs RTK reference %.4f deg, proposed vs truth %.4f deg\n",
+              ref_rms_deg, proposed_rms_deg, proposed_true_rms_deg);
+  // Independent errors add in quadrature: sqrt(ref^2 + proposed^2) within 20 %.
+  const double expected = std::hypot(ref_rms_deg, proposed_true_rms_deg);
+  EXPECT_NEAR(proposed_rms_deg, expected, 0.2 * expected);
+  EXPECT_EQ(adt::test::ReadFileText(dir + "/est/estimates.csv").find("rtk_reference"), std::string::npos);
+  EXPECT_EQ(CommandPlot(dir + "/est"), 0);
+
+  // The same RTK from a separate gnss.csv (as `import --rtk` of the reference receivers writes).
+  est.reference = dir + "/run/gnss.csv";
+  est.out_dir = dir + "/est_file";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(CommandEstimate(est), 0);
+  testing::internal::GetCapturedStdout();
+  EXPECT_EQ(adt::test::ReadFileText(dir + "/est_file/metrics.json"), adt::test::ReadFileText(dir + "/est/metrics.json"));
+
+  // A log without RTK cannot be its own reference: one sentence saying what to do.
+  est.gnss_csv = F("gnss.csv");
+  est.truck_yaml.clear();
+  est.reference = "rtk";
+  est.out_dir = dir + "/est_none";
+  ImportArgs args = AllFiles(".pos");
+  args.out = est.gnss_csv;
+  ASSERT_EQ(CommandImport(args), 0);
+  try {
+    CommandEstimate(est);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--reference rtk: no epoch has all four antennas' reference-station RTK fixed "
+                                         "(import them with --rtk 1=FILE .. --rtk 4=FILE)"),
+              std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
