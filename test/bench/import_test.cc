@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "bench/commands.h"
 #include "bench/layout_check.h"
@@ -205,6 +206,72 @@ TEST(Import, RealRtklibNmeaParsesToTheSameFixesAsItsLlhOutput) {
   const std::vector<GnssEpoch> log = io::ReadGnssCsv(args.out);
   ASSERT_EQ(log.size(), 10u);
   for (const GnssEpoch& e : log) EXPECT_LT((e.clas[0].p_W - e.clas[1].p_W).norm(), 3.0);  // same epoch, 2.8 m apart
+}
+
+// Samples written by a real tool (Debian's rnx2rtkp): every number the parsers return is the
+// number printed in the file, field by field (.pos enu and llh with week/TOW, NMEA GGA including
+// RTKLIB's "3460.0000000" = 34 deg 60 min for 35 deg).
+TEST(Import, RealToolSamplesParseToTheValuesPrintedInThem) {
+  auto data_lines = [](const std::string& path, char comment) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(adt::test::ReadFileText(path));
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == comment) continue;
+      std::istringstream fields(line);
+      std::vector<std::string> f;
+      for (std::string x; fields >> x;) f.push_back(x);
+      rows.push_back(f);
+    }
+    return rows;
+  };
+  auto num = [](const std::string& t) { return std::strtod(t.c_str(), nullptr); };
+  for (const char* file : {"pair12.pos", "ant1.pos"}) {
+    const io::PosFile pos = io::ReadRtklibPos(F(file));
+    const auto rows = data_lines(F(file), '%');
+    ASSERT_EQ(rows.size(), pos.records.size()) << file;
+    ASSERT_EQ(rows.size(), 10u) << file;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const auto& f = rows[k];
+      const io::PosRecord& r = pos.records[k];
+      ASSERT_EQ(f.size(), 15u) << file;  // week tow x3 Q ns sd x3 cross x3 age ratio
+      EXPECT_EQ(r.gps_week, std::stoi(f[0]));
+      EXPECT_EQ(r.tow_sec, num(f[1]));
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(r.value[i], num(f[2 + i])) << file << " line " << r.line;
+        EXPECT_EQ(r.sd[i], num(f[7 + i])) << file << " line " << r.line;
+        EXPECT_EQ(r.cross[i], num(f[10 + i])) << file << " line " << r.line;
+      }
+      EXPECT_EQ(r.q, std::stoi(f[5]));
+      EXPECT_EQ(r.ns, std::stoi(f[6]));
+      EXPECT_EQ(r.age_sec, num(f[13]));
+      EXPECT_EQ(r.ratio, num(f[14]));
+    }
+  }
+  const io::NmeaLog nmea = io::ReadNmea(F("ant1.nmea"));
+  std::vector<std::vector<std::string>> gga;
+  std::istringstream in(adt::test::ReadFileText(F("ant1.nmea")));
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("GGA,") != 3) continue;
+    std::vector<std::string> f;
+    std::istringstream fields(line.substr(0, line.find('*')));
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    gga.push_back(f);
+  }
+  ASSERT_EQ(gga.size(), nmea.fixes.size());
+  ASSERT_EQ(gga.size(), 10u);
+  for (std::size_t k = 0; k < gga.size(); ++k) {
+    const auto& f = gga[k];  // $xxGGA time lat N/S lon E/W quality ns hdop alt M sep M age station
+    const double lat = (num(f[2].substr(0, 2)) + num(f[2].substr(2)) / 60.0) * (f[3] == "S" ? -1 : 1);
+    const double lon = (num(f[4].substr(0, 3)) + num(f[4].substr(3)) / 60.0) * (f[5] == "W" ? -1 : 1);
+    EXPECT_DOUBLE_EQ(nmea.fixes[k].position.lat_deg, lat) << f[2];
+    EXPECT_DOUBLE_EQ(nmea.fixes[k].position.lon_deg, lon) << f[4];
+    EXPECT_DOUBLE_EQ(nmea.fixes[k].position.h_m, num(f[9]) + num(f[11]));
+    EXPECT_EQ(nmea.fixes[k].quality, std::stoi(f[6]));
+    EXPECT_EQ(nmea.fixes[k].num_satellites, std::stoi(f[7]));
+    EXPECT_EQ(nmea.fixes[k].age_sec, num(f[13]));
+  }
+  EXPECT_EQ(gga[0][2], "3460.0000000");  // the sample really has the 60-minute form
+  EXPECT_DOUBLE_EQ(nmea.fixes[0].position.lat_deg, 35.0);
 }
 
 TEST(Import, LayoutCheckCatchesSwappedAntennasThreeAndFourOnRealPosFiles) {

@@ -56,6 +56,17 @@ TEST(Nmea, GgaGstAndRmcGiveGpstPositionStatusAndSigmas) {
   EXPECT_NEAR(b.gpst_sec - a.gpst_sec, 0.2, 1e-6);
 }
 
+// RTKLIB's NMEA writer rounds the minutes after splitting off the degrees, so 35 deg can come
+// out as 34 deg 60.0000000 min (seen in rnx2rtkp output); it must read as 35 deg, not be refused.
+TEST(Nmea, SixtyMinutesAsRtklibPrintsThemAreTheNextDegree) {
+  const NmeaLog log = ParseNmea(S("GNRMC,115942.00,A,3460.0000000,N,13700.0003943,E,0.01,0.00,090224,0.0,E,A,V") +
+                                    S("GNGGA,115942.00,3460.0000000,N,13659.9999999,E,1,16,1.0,15.008,M,37.492,M,0.0,0000"),
+                                "r.nmea");
+  ASSERT_EQ(log.fixes.size(), 1u);
+  EXPECT_DOUBLE_EQ(log.fixes[0].position.lat_deg, 35.0);
+  EXPECT_DOUBLE_EQ(log.fixes[0].position.lon_deg, 136.0 + 59.9999999 / 60.0);
+}
+
 TEST(Nmea, ZdaDateAndMidnightRollover) {
   const std::string text = S("GPZDA,235959.80,31,12,2023,00,00") +
                            S("GPGGA,235959.80,3500.0,N,13700.0,E,1,7,1.0,0.0,M,0.0,M,,") +
