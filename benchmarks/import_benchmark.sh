@@ -41,11 +41,16 @@ cd "$dir"
 args=()
 for i in 1 2 3 4; do args+=(--clas "$i=clas$i.pos"); done
 for p in 12 13 14 23 24 34; do args+=(--mb "$p=mb$p.pos"); done
-start=$(date +%s.%N)
-/usr/bin/time -f "import: %e s wall, %U s user" "$adtbench" import "${args[@]}" --out gnss.csv -q
-mid=$(date +%s.%N)
-/usr/bin/time -f "estimate: %e s wall, %U s user" "$adtbench" estimate gnss.csv --out est > /dev/null
-end=$(date +%s.%N)
-python3 -c "
-import sys; s, m, e = map(float, sys.argv[1:])
-print(f'import {m - s:.2f} s, estimate {e - m:.2f} s, total {e - s:.2f} s for 10 files x 12001 epochs (target <= 5 s)')" "$start" "$mid" "$end"
+# CPU time (user + sys) is what the target is judged on: the machine is shared, wall time is not
+# this program's alone.
+/usr/bin/time -o import.time -f "%e %U %S" "$adtbench" import "${args[@]}" --out gnss.csv -q
+/usr/bin/time -o estimate.time -f "%e %U %S" "$adtbench" estimate gnss.csv --out est > /dev/null
+python3 - import.time estimate.time <<'PY'
+import sys
+(iw, iu, isy), (ew, eu, esy) = [map(float, open(f).read().split()[-3:]) for f in sys.argv[1:]]
+icpu, ecpu = iu + isy, eu + esy
+print(f"import:   {iw:.2f} s wall, {icpu:.2f} s CPU ({iu:.2f} user + {isy:.2f} sys)")
+print(f"estimate: {ew:.2f} s wall, {ecpu:.2f} s CPU ({eu:.2f} user + {esy:.2f} sys)")
+print(f"total for 10 files x 12001 epochs: {iw + ew:.2f} s wall, {icpu + ecpu:.2f} s CPU; "
+      f"CPU / 5 s target = {(icpu + ecpu) / 5.0:.2f} (wall / 5 s = {(iw + ew) / 5.0:.2f})")
+PY
