@@ -181,7 +181,7 @@ TEST(Import, OriginFirstIsTheFirstClasPositionOfAntennaOne) {
   EXPECT_DOUBLE_EQ(r.origin.lat_deg, pos.records[0].value.x());
   EXPECT_NEAR(r.origin.h_m, pos.records[0].value.z(), 1e-6);
   EXPECT_LT(r.epochs[0].clas[0].p_W.norm(), 1e-6);
-  EXPECT_EQ(r.epochs[0].clas[0].num_satellites, pos.records[0].ns);  // kept in GnssEpoch (gnss.csv has no ns column yet)
+  EXPECT_EQ(r.epochs[0].clas[0].num_satellites, pos.records[0].ns);  // written as gnss.csv clas1_ns
 }
 
 TEST(Import, RealRtklibNmeaParsesToTheSameFixesAsItsLlhOutput) {
