@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sys/wait.h>
 #include <sstream>
 
 #include "bench/commands.h"
@@ -420,6 +421,73 @@ TEST(Import, EstimateAgainstReferenceStationRtkUsesTheFourFixedAntennas) {
               std::string::npos) << e.what();
   }
 }
+
+#ifdef ADTBENCH_EXE
+// Bad input through the binary, on copies of the real samples: one sentence on stderr naming the
+// file and line, exit status 2, and no output file.
+TEST(Import, BadRealFilesAreOneSentenceWithFileAndLineAndExitTwo) {
+  const std::string dir = adt::test::FreshTempDir("import_bad_cli");
+  auto run = [&](const std::string& args, std::string* err) {
+    const int status = std::system((std::string(ADTBENCH_EXE) + " " + args + " >/dev/null 2>" + dir + "/err").c_str());
+    *err = adt::test::ReadFileText(dir + "/err");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  auto lines_of = [](const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+      if (!l.empty() && l.back() == '\r') l.pop_back();  // RTKLIB ends NMEA sentences with CRLF
+      lines.push_back(l);
+    }
+    return lines;
+  };
+  auto write_lines = [](const std::string& path, const std::vector<std::string>& lines) {
+    std::string text;
+    for (const auto& l : lines) text += l + "\n";
+    WriteFileAtomic(path, text);
+  };
+  std::string base;
+  for (int i = 1; i <= 4; ++i) base += " --clas " + std::to_string(i) + "=" + F("ant" + std::to_string(i) + ".pos");
+  for (const char* p : {"13", "14", "23", "24", "34"}) base += std::string(" --mb ") + p + "=" + F(std::string("pair") + p + ".pos");
+  std::string err;
+  {  // A .pos data line cut short.
+    auto lines = lines_of(adt::test::ReadFileText(F("pair12.pos")));
+    std::size_t k = 0;
+    while (lines[k][0] == '%') ++k;
+    lines[k + 3] = lines[k + 3].substr(0, 40);
+    write_lines(dir + "/cut.pos", lines);
+    EXPECT_EQ(run("import" + base + " --mb 12=" + dir + "/cut.pos --out " + dir + "/g1.csv", &err), 2);
+    EXPECT_EQ(err.rfind("adtbench: " + dir + "/cut.pos:" + std::to_string(k + 4) + ": ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(dir + "/g1.csv"));
+  }
+  {  // An NMEA sentence whose checksum does not match.
+    auto lines = lines_of(adt::test::ReadFileText(F("ant1.nmea")));
+    lines[3][lines[3].size() - 1] = lines[3].back() == '0' ? '1' : '0';
+    write_lines(dir + "/sum.nmea", lines);
+    EXPECT_EQ(run("import --clas 1=" + dir + "/sum.nmea --out " + dir + "/g2.csv", &err), 2);
+    EXPECT_NE(err.find(dir + "/sum.nmea:4: wrong checksum"), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+  {  // Not a receiver log at all.
+    WriteFileAtomic(dir + "/notes.txt", "antenna 1 was on the cab\n");
+    EXPECT_EQ(run("import --clas 1=" + dir + "/notes.txt --out " + dir + "/g3.csv", &err), 2);
+    EXPECT_NE(err.find(dir + "/notes.txt: unknown format"), std::string::npos) << err;
+  }
+  {  // estimate on a gnss.csv whose pair is written base-last.
+    ImportArgs good = AllFiles(".pos");
+    good.out = dir + "/good.csv";
+    ASSERT_EQ(CommandImport(good), 0);
+    auto lines = lines_of(adt::test::ReadFileText(good.out));
+    ASSERT_FALSE(lines.empty());
+    for (std::size_t p = lines[0].find("mb12_"); p != std::string::npos; p = lines[0].find("mb12_", p)) lines[0].replace(p, 4, "mb21");
+    write_lines(dir + "/mb21.csv", lines);
+    EXPECT_EQ(run("estimate " + dir + "/mb21.csv --out " + dir + "/est", &err), 2);
+    EXPECT_NE(err.find(dir + "/mb21.csv:1: unknown column 'mb21_e_m'"), std::string::npos) << err;
+    EXPECT_NE(err.find("did you mean 'mb12_e_m'?"), std::string::npos) << err;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace adt::bench
