@@ -348,6 +348,10 @@ std::size_t EstimateFromLog(std::vector<GnssEpoch> log, const std::string& log_n
                             std::string* summary_text) {
   PrepareOutputDirectory(out_dir);
   const RunDirLock lock(out_dir);
+  // An earlier estimate with a reference must not leave its metrics beside one without.
+  std::vector<std::string> figure_names = render::FigureFileNames(FigureOptionsOf(scenario));
+  for (const std::string& f : LogFigureFileNames()) figure_names.push_back(f);
+  RemovePreviousOutputs(out_dir, figure_names);
   std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
   const std::vector<std::string> methods = MethodNames(scenario);
   const fs::path dir(out_dir);

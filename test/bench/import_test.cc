@@ -404,6 +404,17 @@ TEST(Import, EstimateAgainstReferenceStationRtkUsesTheFourFixedAntennas) {
   testing::internal::GetCapturedStdout();
   EXPECT_EQ(adt::test::ReadFileText(dir + "/est_file/metrics.json"), adt::test::ReadFileText(dir + "/est/metrics.json"));
 
+  // Estimating again without a reference into the same directory leaves no stale evaluation.
+  est.reference.clear();
+  est.out_dir = dir + "/est";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(CommandEstimate(est), 0);
+  testing::internal::GetCapturedStdout();
+  for (const char* stale : {"metrics.json", "summary.md", "truth.csv", "plots/errors_vs_time.png"}) {
+    EXPECT_FALSE(fs::exists(dir + "/est/" + stale)) << stale;
+  }
+  EXPECT_TRUE(fs::exists(dir + "/est/availability.md"));
+
   // A log without RTK cannot be its own reference: one sentence saying what to do.
   est.gnss_csv = F("gnss.csv");
   est.truck_yaml.clear();
