@@ -196,6 +196,8 @@ std::string GroupOf(const std::string& name) {
 // plain edit distance is misleading for group names: 'mb21_e_m' is one edit from 'mb23_e_m' but
 // means pair 1-2, and 'clas5_e_m' is one edit from every other antenna's column.
 std::string UnknownColumnHint(const std::string& name, const std::vector<std::string>& known) {
+  // No column is this long: not a typo, and edit distances on it would cost for nothing.
+  if (name.size() > 64) return "not a column of this format (see io/GNSS_CSV.md)";
   const std::string group = GroupOf(name);
   const std::string suffix = group.empty() ? std::string() : name.substr(group.size());
   auto known_name = [&](const std::string& n) { return std::find(known.begin(), known.end(), n) != known.end(); };
