@@ -1,7 +1,7 @@
 # sim/truck: the ODE articulated-truck simulation (truth), its routes, terrain and options.
 # ODE stays PRIVATE: only ode_handles.h includes it and no public header includes that.
 adt_add_library(truck
-  SOURCES ode_handles.cc route.cc terrain.cc truck_options.cc truck_simulation.cc
+  SOURCES ode_handles.cc route.cc route_follower.cc terrain.cc truck_options.cc truck_simulation.cc
   PUBLIC_DEPS adt::core
   PRIVATE_DEPS PkgConfig::ODE)
 

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -12,6 +14,7 @@
 #include "core/error.h"
 #include "core/truck_state.h"
 #include "sim/truck/ode_handles.h"
+#include "sim/truck/route_follower.h"
 #include "sim/truck/route.h"
 #include "sim/truck/terrain.h"
 
@@ -56,12 +59,6 @@ struct TruckSimulation::Impl {
   void UpdateSpeedControl(double speed_cmd_mps, double speed_mps, double h_sec);
   void AddContactsAndDrive(double h_sec);
   void CheckState() const;
-  // Brake friction at full brake: the option, capped so brakes plus rolling resistance stay
-  // within the tyre's grip (a locked wheel slides at mu).
-  double MaxBrakeCoefficient() const {
-    return std::clamp(opt.tyre.friction_coefficient - opt.tyre.rolling_resistance, 0.0,
-                      opt.drive.brake_friction_coefficient);
-  }
   Eigen::Vector3d JointPosition(int section) const;
   double MeasuredArticulation() const;
 
@@ -86,8 +83,12 @@ struct TruckSimulation::Impl {
   bool manual = false;
   double manual_speed_mps = 0.0;
   double manual_articulation_rad = 0.0;
-  double speed_integral = 0.0;
-  int nearest_index = 0;
+  std::optional<RouteFollower> follower;         // built with the path
+  std::optional<SpeedController> speed_control;  // built with the masses
+  std::unique_ptr<EstimateFeedback> feedback;    // closed loop only
+  ServoArticulation feedback_servo = ServoArticulation::kEstimate;
+  double speed_cmd_mps = 0.0;
+  double peak_rate_demand_rad_per_sec = 0.0;     // since TakeControlSample
   double articulation_cmd_rad = 0.0;
   double drive_force_n = 0.0;  // total demand, split over the wheels by AddContactsAndDrive
   double brake_coefficient = 0.0;  // friction added along the rolling direction by the brakes
@@ -138,6 +139,8 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   p_Jcm_local[kRear] = rear_com;
   total_mass_kg = mass_front.mass + mass_rear.mass;
   nominal_wheel_load_n = total_mass_kg * opt.physics.gravity_mps2 / kNumWheels;
+  follower.emplace(path, route, g, DegToRad(opt.articulation.limit_deg));
+  speed_control.emplace(opt, total_mass_kg);
 
   // Wheels: centres relative to J at rest are (x, +-track/2, r - joint_height).
   const double z_wheel = g.wheel_radius_m - g.joint_height_m;
@@ -225,7 +228,6 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   steps = 0;
   all_steps = 0;
   time_sec = 0.0;
-  speed_integral = 0.0;
 }
 
 Eigen::Vector3d TruckSimulation::Impl::JointPosition(int section) const {
@@ -256,78 +258,29 @@ void TruckSimulation::Impl::UpdateControls(double h_sec) {
   } else if (manual) {
     speed_cmd = manual_speed_mps;
     articulation_cmd_rad = std::clamp(manual_articulation_rad, -limit_rad, limit_rad);
+  } else if (feedback && !feedback->status().have_estimate) {
+    // Closed loop before the first estimate: the truck waits, hinge held.
   } else {
-    // Nearest path point: a local search ahead of the last one keeps the follower on its branch
-    // where the figure-8 crosses itself.
-    const auto& pts = path.points_W;
-    const int n = static_cast<int>(pts.size());
-    const Eigen::Vector2d p = p_F.head<2>();
-    int best = nearest_index;
-    double best_d2 = std::numeric_limits<double>::infinity();
-    for (int di = -20; di <= 300; ++di) {
-      int i = nearest_index + di;
-      if (path.closed) {
-        i = ((i % n) + n) % n;
-      } else if (i < 0 || i >= n) {
-        continue;
-      }
-      const double d2 = (pts[i] - p).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = i;
-      }
-    }
-    nearest_index = best;
-    // Lookahead point at arc length lookahead_m ahead (beyond the end: along the last tangent).
-    double remaining_lookahead = route.lookahead_m;
-    int i = best;
-    Eigen::Vector2d target = pts[i];
-    bool reached_end = false;
-    while (remaining_lookahead > 0.0) {
-      int next = i + 1;
-      if (next >= n) {
-        if (!path.closed) {
-          reached_end = true;
-          break;
-        }
-        next = 0;
-      }
-      const double seg = (pts[next] - pts[i]).norm();
-      if (seg >= remaining_lookahead) {
-        target = pts[i] + (pts[next] - pts[i]) * (remaining_lookahead / seg);
-        remaining_lookahead = 0.0;
-      } else {
-        remaining_lookahead -= seg;
-        i = next;
-        target = pts[i];
-      }
-    }
-    if (reached_end) {
-      const Eigen::Vector2d tangent = (pts[n - 1] - pts[n - 2]).normalized();
-      target = pts[n - 1] + tangent * remaining_lookahead;
-    }
-    const Eigen::Vector2d d = target - p;
-    const double c = std::cos(heading), s = std::sin(heading);
-    const double y_local = -s * d.x() + c * d.y();
-    const double curvature = 2.0 * y_local / std::max(d.squaredNorm(), 1e-6);
-    double gamma = ArticulationForCurvature(curvature, opt.geometry.l_f_m, opt.geometry.l_r_m);
-    if (!std::isfinite(gamma)) gamma = curvature > 0 ? limit_rad : -limit_rad;
-    articulation_cmd_rad = std::clamp(gamma, -limit_rad, limit_rad);
-
-    if (route.kind != RouteKind::kStatic) {
-      speed_cmd = route.speed_mps;
-      if (!path.closed) {
-        // Remaining arc length from the nearest point (point spacing <= 0.1 m).
-        const double remaining = (n - 1 - best) * (path.length_m / std::max(n - 1, 1));
-        speed_cmd = std::min(speed_cmd, std::sqrt(2.0 * route.stop_decel_mps2 * std::max(remaining - 0.5, 0.0)));
-      }
-    }
+    // Open loop the follower steers on the truck's own pose; closed loop on the estimate.
+    FollowerPose pose;
+    pose.t_sec = time_sec;
+    pose.p_WF_W = p_F.head<2>();
+    pose.heading_rad = heading;
+    pose.articulation_rad = MeasuredArticulation();
+    pose.speed_mps = speed;
+    const FollowerCommand cmd = follower->Update(feedback ? feedback->pose() : pose);
+    articulation_cmd_rad = cmd.articulation_rad;
+    speed_cmd = feedback ? std::min(cmd.speed_mps, feedback->status().speed_limit_mps) : cmd.speed_mps;
   }
 
   // Articulation servo: rate-limited velocity command, torque-limited by the motor's FMax.
   const double rate_max = DegToRad(opt.articulation.max_rate_deg_per_sec);
-  const double rate_cmd =
-      std::clamp(opt.articulation.gain_per_sec * (articulation_cmd_rad - MeasuredArticulation()), -rate_max, rate_max);
+  const bool servo_on_estimate = feedback && feedback->status().have_estimate &&
+                                 feedback_servo == ServoArticulation::kEstimate;
+  const double rate_demand = opt.articulation.gain_per_sec *
+                             (articulation_cmd_rad - (servo_on_estimate ? feedback->pose().articulation_rad : MeasuredArticulation()));
+  const double rate_cmd = std::clamp(rate_demand, -rate_max, rate_max);
+  if (!settling) peak_rate_demand_rad_per_sec = std::max(peak_rate_demand_rad_per_sec, std::abs(rate_demand));
   if (opt.oscillation.enabled) {
     dJointSetUniversalParam(joint, dParamVel, rate_cmd);
     const double roll = dJointGetUniversalAngle2(joint);
@@ -339,21 +292,20 @@ void TruckSimulation::Impl::UpdateControls(double h_sec) {
   }
 
   UpdateSpeedControl(speed_cmd, speed, h_sec);
+  speed_cmd_mps = speed_cmd;
+  if (feedback && !settling) feedback->Advance(h_sec, speed_cmd, rate_cmd);
 }
 
-// Speed: a PI on acceleration plus a feed-forward of what the grade and rolling resistance take,
-// from the grade the truck's wheels stand on, so the integral only trims model errors. The force demand is
-// limited by the drive torque and the grip of all wheels (drive) or the brake friction capped at
-// the grip (brakes); the integral stops while a limit holds it (anti-windup). Standing still with
-// a zero command parks the truck. A limit that keeps the speed off the command for
-// drive.stall_detect_sec, or rolling backwards with drive applied, is a RunError: physics cannot
-// hold the command there and a silent crawl backwards or runaway would corrupt the truth.
+// Speed: the PI of SpeedController (route_follower.h) on the truck's own speed, from the grade
+// the truck's wheels stand on. Standing still with a zero command parks the truck. A limit that
+// keeps the speed off the command for drive.stall_detect_sec, or rolling backwards with drive
+// applied, is a RunError: physics cannot hold the command there and a silent crawl backwards or
+// runaway would corrupt the truth.
 void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, double h_sec) {
-  const double g = opt.physics.gravity_mps2;
   if (settling || (speed_cmd <= 0.0 && std::abs(speed) < 0.1)) {
-    speed_integral = 0.0;
-    drive_force_n = 0.0;
-    brake_coefficient = MaxBrakeCoefficient();
+    const SpeedControlOutput parked = speed_control->Park();
+    drive_force_n = parked.drive_force_n;
+    brake_coefficient = parked.brake_coefficient;
     drive_saturated_sec = 0.0;
     brake_saturated_sec = 0.0;
     return;
@@ -362,33 +314,13 @@ void TruckSimulation::Impl::UpdateSpeedControl(double speed_cmd, double speed, d
   // terrain, weighted by the wheel's load, so that m g sin is the gravity the drive must carry
   // even where the wheels stand on different grades (a heightfield). The sections' own frames
   // would add the tyres' static deflection (~0.2 deg nose down), which no grade is.
-  const double sin_pitch = load_weighted_sin_grade;
-  const double cos_pitch = std::sqrt(std::max(0.0, 1.0 - sin_pitch * sin_pitch));
-  const double normal_n = total_mass_kg * g * cos_pitch;
-  const double error = speed_cmd - speed;
   const DriveOptions& d = opt.drive;
-  const double accel_raw = d.speed_kp_per_sec * error + d.speed_ki_per_sec2 * speed_integral;
-  const double accel = std::clamp(accel_raw, -d.max_accel_mps2, d.max_accel_mps2);
-  const double force = total_mass_kg * (accel + g * sin_pitch + opt.tyre.rolling_resistance * g * cos_pitch);
-  const double max_drive_n =
-      std::min(d.max_drive_torque_nm / opt.geometry.wheel_radius_m, opt.tyre.friction_coefficient * normal_n);
-  const double max_brake_coefficient = MaxBrakeCoefficient();
-  const double max_brake_n = max_brake_coefficient * normal_n;
-  const bool drive_limited = accel_raw >= d.max_accel_mps2 || force >= max_drive_n;
-  const bool brake_limited = accel_raw <= -d.max_accel_mps2 || force <= -max_brake_n;
-  if ((!drive_limited && !brake_limited) || (drive_limited && error < 0.0) || (brake_limited && error > 0.0)) {
-    speed_integral += error * h_sec;  // anti-windup: hold the integral while a limit holds the output
-  }
-  if (force >= 0.0) {
-    drive_force_n = std::min(force, max_drive_n);
-    brake_coefficient = 0.0;
-  } else {
-    drive_force_n = 0.0;
-    const double fraction =
-        max_brake_coefficient > 0.0 ? std::min(1.0, -force / (max_brake_coefficient * total_mass_kg * g * cos_pitch))
-                                    : 0.0;
-    brake_coefficient = fraction * max_brake_coefficient;
-  }
+  const SpeedControlOutput out = speed_control->Update({speed_cmd, speed, load_weighted_sin_grade, h_sec});
+  drive_force_n = out.drive_force_n;
+  brake_coefficient = out.brake_coefficient;
+  const double force = out.force_n;
+  const double max_drive_n = out.max_drive_n;
+  const double max_brake_n = out.max_brake_n;
 
   // Outcomes physics forbids: name the time and the terrain's grade along the heading under the
   // joint (what the scenario set; the sections' pitch adds the tyres' deflection).
@@ -691,6 +623,22 @@ Eigen::Vector3d TruckSimulation::FrontAxleCentre() const {
 }
 
 double TruckSimulation::articulation_command_rad() const { return impl_->articulation_cmd_rad; }
+
+void TruckSimulation::EnableClosedLoop(const ClosedLoopOptions& options) {
+  impl_->feedback = std::make_unique<EstimateFeedback>(options, impl_->opt.geometry, impl_->route.speed_mps);
+  impl_->feedback_servo = options.servo_articulation;
+}
+void TruckSimulation::DeliverEstimate(const StateEstimate& estimate) {
+  if (impl_->feedback) impl_->feedback->Deliver(estimate);
+}
+const FeedbackStatus* TruckSimulation::closed_loop_status() const {
+  return impl_->feedback ? &impl_->feedback->status() : nullptr;
+}
+TruckSimulation::ControlSample TruckSimulation::TakeControlSample() {
+  ControlSample c{impl_->speed_cmd_mps, impl_->articulation_cmd_rad, impl_->peak_rate_demand_rad_per_sec};
+  impl_->peak_rate_demand_rad_per_sec = 0.0;
+  return c;
+}
 void TruckSimulation::InjectNanForTest() { impl_->inject_nan = true; }
 
 }  // namespace adt::sim

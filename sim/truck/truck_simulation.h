@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "sim/truck/route_follower.h"
 #include "sim/truck/truck_options.h"
 
 namespace adt::sim {
@@ -70,6 +71,25 @@ class TruckSimulation {
   Eigen::Vector3d FrontAxleCentre() const;
   // The articulation command after the follower and the angle limit, rad.
   double articulation_command_rad() const;
+
+  // Closed loop: from now on the route follower steers on the estimates given to DeliverEstimate
+  // (held, or propagated, between them; route_follower.h) instead of the truck's own pose, with
+  // the options' safety reaction; the truck stands until the first estimate arrives. Open loop
+  // (never called) is bit for bit the follower on truth.
+  void EnableClosedLoop(const ClosedLoopOptions& options);
+  // An estimate available at the current time (its t_sec may be older: the estimator's latency).
+  void DeliverEstimate(const StateEstimate& estimate);
+  // The closed loop's reaction status (nullptr in open loop).
+  const FeedbackStatus* closed_loop_status() const;
+
+  // The controllers' demands: the last speed command, and the peak |articulation rate| the servo
+  // asked for (before the hydraulic rate limit) since the previous call, which resets it.
+  struct ControlSample {
+    double speed_cmd_mps = 0.0;
+    double articulation_cmd_rad = 0.0;
+    double peak_rate_demand_rad_per_sec = 0.0;
+  };
+  ControlSample TakeControlSample();
 
   // Test hook: corrupts the state with a NaN so the next AdvanceTo must throw RunError.
   void InjectNanForTest();
