@@ -60,6 +60,9 @@ FlatMetrics FlattenMetrics(const eval::Metrics& metrics, const eval::FaultMetric
   AddRates("inputs.clas_all", metrics.inputs.clas_all, &out);
   AddRates("inputs.moving_base_all", metrics.inputs.moving_base_all, &out);
   AddRates("inputs.rtk_all", metrics.inputs.rtk_all, &out);
+  if (metrics.road.epochs > 0) {
+    for (const auto& [key, v] : eval::RoadMetricKeys(metrics.road)) out.emplace_back("road." + key, v);
+  }
   if (faults != nullptr) eval::AppendFaultMetricKeys(*faults, &out);
   return out;
 }

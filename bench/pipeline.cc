@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -25,6 +26,7 @@
 #include "io/gnss_csv.h"
 #include "render/figures.h"
 #include "sim/gnss/gnss_emulator.h"
+#include "sim/truck/route.h"
 #include "sim/truck/truck_simulation.h"
 
 namespace adt::bench {
@@ -113,6 +115,16 @@ std::string RunJson(const Scenario& scenario, const RunResult& r, const RunConfi
   return RunManifestJson(m);
 }
 
+// Index of the method the follower steers on, or -1 for the truck's own truth (open loop).
+int ClosedLoopMethod(const Scenario& scenario) {
+  const auto& methods = scenario.estimator.methods;
+  if (scenario.control.feedback == "truth") return -1;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    if (methods[m].name == scenario.control.feedback) return static_cast<int>(m);
+  }
+  return -1;
+}
+
 }  // namespace
 
 const std::vector<std::string>& RunOutputFiles() {
@@ -196,6 +208,15 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   const std::vector<std::string> methods = MethodNames(scenario);
   eval::MetricsAccumulator metrics(methods);
   eval::FaultMetricsAccumulator fault_metrics(methods);
+  // Closed loop: the follower steers on one method's estimate, delivered latency_epochs late.
+  const int feedback_method = ClosedLoopMethod(scenario);
+  if (feedback_method >= 0) truck.EnableClosedLoop(scenario.control.follower);
+  std::deque<StateEstimate> in_flight;
+  std::vector<eval::RoadSample> controls;  // per epoch, taken right after the physics reached it
+  const sim::ReferencePath route_path = sim::BuildReferencePath(scenario.route);
+  eval::RoadMetricsAccumulator road(route_path.points_W, route_path.closed, scenario.control.road,
+                                    scenario.truck.geometry.l_f_m, scenario.truck.geometry.l_r_m,
+                                    scenario.route.kind == sim::RouteKind::kStatic ? 0.0 : scenario.route.speed_mps);
 
   const OutputOptions& out = scenario.output;
   const bool plots = out.plots && config.allow_plots;
@@ -236,6 +257,10 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     truck.AdvanceTo(t_sec);
     TruthSample truth = truck.Truth();
     truth.t_sec = t_sec;
+    const sim::TruckSimulation::ControlSample c = truck.TakeControlSample();
+    const sim::FeedbackStatus* status = truck.closed_loop_status();
+    controls.push_back({c.speed_cmd_mps, c.peak_rate_demand_rad_per_sec, status != nullptr && status->reacting,
+                        status != nullptr ? status->reaction_events : 0});
     return truth;
   };
   // Observation level: RTKLIB needs every epoch's observations at once, so the truck is
@@ -273,8 +298,16 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       ScopedTimer timer(&timing.estimate_sec);
       for (std::size_t m = 0; m < estimators.size(); ++m) estimates[m] = estimators[m].Solve(epoch);
     }
+    if (feedback_method >= 0) {
+      in_flight.push_back(estimates[feedback_method]);
+      while (in_flight.size() > static_cast<std::size_t>(scenario.control.latency_epochs)) {
+        truck.DeliverEstimate(in_flight.front());
+        in_flight.pop_front();
+      }
+    }
     metrics.Add(truth, epoch, estimates);
     fault_metrics.Add(truth, epoch, errors, estimates);
+    road.Add(truth, controls[k]);
     if (config.on_epoch) config.on_epoch(truth, epoch, errors, estimates);
     {
       ScopedTimer timer(&timing.write_sec);
@@ -299,6 +332,8 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   result.epochs = epochs;
   result.metrics = metrics.Finish();
   result.faults = fault_metrics.Finish();
+  result.metrics.road = road.Finish();
+  result.metrics.road.feedback = scenario.control.feedback;
 
   const eval::PaperTable table =
       ResolveTableKind(scenario) == TableKind::kStatic ? eval::PaperTable::kStatic : eval::PaperTable::kKinematic;

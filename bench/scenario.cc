@@ -81,6 +81,23 @@ void ValidateScenario(const Scenario& scenario) {
       if (methods[j].name == methods[i].name) throw InputError(key + ": method '" + methods[i].name + "' is listed twice");
     }
   }
+  const std::string& feedback = scenario.control.feedback;
+  if (feedback != "truth") {
+    bool known = false;
+    std::string names;
+    for (const auto& m : methods) {
+      known = known || m.name == feedback;
+      names += (names.empty() ? "" : ", ") + m.name;
+    }
+    if (!known) {
+      throw InputError("control.feedback: '" + feedback + "' is neither truth nor a method of estimator.methods (" +
+                       names + ")");
+    }
+    if (scenario.gnss.moving_base.source != gnss::MovingBaseSource::kEmulated) {
+      throw InputError("control.feedback: closing the loop needs gnss.moving_base.source: emulated (the observation "
+                       "level simulates the whole trajectory before estimating)");
+    }
+  }
   const auto& fig = scenario.output.figures;
   const double pixels = static_cast<double>(fig.width_px) * static_cast<double>(fig.height_px);
   if (scenario.output.plots && pixels > kMaxFigurePixels) {

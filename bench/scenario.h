@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/eval/road_metrics.h"
 #include "core/fields.h"
 #include "estimator/estimator_options.h"
 #include "render/figures.h"
 #include "sim/gnss/gnss_options.h"
 #include "sim/gnss_obs/obs_options.h"
+#include "sim/truck/route_follower.h"
 #include "sim/truck/truck_options.h"
 
 namespace YAML {
@@ -62,6 +64,28 @@ struct OutputOptions {
   }
 };
 
+// What the route follower steers on (closed loop), its safety reaction, and the corridors of the
+// road metrics. `truth` is the follower on the truck's own pose at every physics step (open loop,
+// the default); a method's name closes the loop on that method's estimate, delivered at the GNSS
+// rate with `latency_epochs` of latency (scenarios/README.md, "Closed loop").
+struct ControlOptions {
+  std::string feedback = "truth";
+  int latency_epochs = 1;
+  sim::ClosedLoopOptions follower;
+  eval::RoadMetricsOptions road;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("feedback", feedback,
+      Field("", "what the route follower steers on: truth (open loop) or the name of a method in estimator.methods"));
+    v("latency_epochs", latency_epochs,
+      Field("-", "closed loop: the estimate of epoch k reaches the follower at epoch k + latency_epochs").Range(0, 100));
+    follower.VisitFields(v);  // flat under control.
+    road.VisitFields(v);
+  }
+  bool IsValid(std::string* why) const { return road.IsValid(why); }
+};
+
 struct Scenario {
   std::string name = "scenario";  // run name: results go to <output.dir>/<name>
   std::string description;
@@ -74,6 +98,7 @@ struct Scenario {
   gnss_obs::ObservationOptions observation;  // used when gnss.moving_base.source is rtklib
   est::EstimatorOptions estimator;
   OutputOptions output;
+  ControlOptions control;
 
   template <class V>
   void VisitFields(V& v) {
@@ -89,6 +114,7 @@ struct Scenario {
       Field("", "observation-level GNSS and RTKLIB (used when gnss.moving_base.source is rtklib; docs/OBSERVATION.md)"));
     v("estimator", estimator, Field("", "estimation methods"));
     v("output", output, Field("", "what to write"));
+    v("control", control, Field("", "closed loop (what the route follower steers on), safety reaction, road corridors"));
   }
   bool IsValid(std::string* why) const;
 };

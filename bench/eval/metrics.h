@@ -34,6 +34,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bench/eval/road_metrics.h"
 #include "core/stats.h"
 #include "core/types.h"
 
@@ -106,6 +107,7 @@ struct Metrics {
   // One per method other than rtk_reference, same order; empty if rtk_reference is not a method.
   std::vector<MethodMetrics> vs_reference;
   InputRates inputs;
+  RoadMetrics road;  // what the truck did on the road (epochs 0: not computed)
 };
 
 // Index of `method` in metrics.vs_truth / vs_reference, or -1.

@@ -165,6 +165,27 @@ Table CompactTable(const std::vector<MethodMetrics>& list) {
   return t;
 }
 
+Table RoadTable(const RoadMetrics& r) {
+  Table t;
+  t.title = "Road (truth): the truck's axles against the route, follower on " + r.feedback;
+  t.header = {"Quantity", "front axle", "rear bogie"};
+  t.rows.push_back({"Cross-track RMS m", Fixed(r.front.rms_m, 3), Fixed(r.rear.rms_m, 3)});
+  t.rows.push_back({"Cross-track p95 m", Fixed(r.front.p95_abs_m, 3), Fixed(r.rear.p95_abs_m, 3)});
+  t.rows.push_back({"Cross-track max m", Fixed(r.front.max_abs_m, 3), Fixed(r.rear.max_abs_m, 3)});
+  for (const auto& c : r.corridors) {
+    t.rows.push_back({"Outside +-" + Fixed(c.half_width_m, 1) + " m: s / m / excursions",
+                      Fixed(c.time_outside_sec, 2) + " / " + Fixed(c.distance_outside_m, 2) + " / " +
+                          std::to_string(c.excursions), "(either axle)"});
+  }
+  t.rows.push_back({"Peak articulation-rate demand deg/s", Fixed(r.peak_articulation_rate_demand_deg_per_sec, 2), ""});
+  t.rows.push_back({"Speed loss % (mean / route speed m/s)",
+                    Fixed(r.speed_loss_pct, 2) + " (" + Fixed(r.mean_speed_mps, 3) + " / " + Fixed(r.route_speed_mps, 3) + ")", ""});
+  t.rows.push_back({"Safety reactions / stops / longest time to stop s",
+                    std::to_string(r.reaction_events) + " / " + std::to_string(r.stops) + " / " +
+                        Fixed(r.max_time_to_stop_sec, 2), ""});
+  return t;
+}
+
 Table InputTable(const InputRates& in) {
   Table t;
   t.title = "Input solution status";
@@ -197,6 +218,7 @@ std::vector<Table> SummaryTables(const Metrics& metrics, PaperTable table) {
   }
   tables.push_back(CompactTable(metrics.vs_truth));
   tables.push_back(InputTable(metrics.inputs));
+  if (metrics.road.epochs > 0) tables.push_back(RoadTable(metrics.road));
   return tables;
 }
 
@@ -395,6 +417,11 @@ std::string MetricsJson(const Metrics& metrics) {
   j.EndArray();
   WriteRates(j, "rtk_all", metrics.inputs.rtk_all);
   j.EndObject();
+  if (metrics.road.epochs > 0) {  // road metrics (road_metrics.h), under their flat names
+    j.BeginObject("road");
+    for (const auto& [key, v] : RoadMetricKeys(metrics.road)) j.Number(key, v);
+    j.EndObject();
+  }
   j.EndObject();
   return j.Take();
 }

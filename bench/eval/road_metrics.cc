@@ -1,0 +1,185 @@
+#include "bench/eval/road_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/angles.h"
+
+namespace adt::eval {
+
+namespace {
+
+CrossTrackStats Stats(const std::vector<double>& xte) {
+  CrossTrackStats s;
+  if (xte.empty()) return s;
+  std::vector<double> abs_values;
+  abs_values.reserve(xte.size());
+  double sum2 = 0.0;
+  for (double e : xte) {
+    sum2 += e * e;
+    abs_values.push_back(std::abs(e));
+  }
+  s.rms_m = std::sqrt(sum2 / static_cast<double>(xte.size()));
+  std::sort(abs_values.begin(), abs_values.end());
+  s.max_abs_m = abs_values.back();
+  // Nearest-rank 95th percentile.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(abs_values.size())));
+  s.p95_abs_m = abs_values[std::max<std::size_t>(rank, 1) - 1];
+  return s;
+}
+
+// Signed distance to segment i -> i+1 (left positive) and the unsigned one.
+double SegmentSigned(const std::vector<Eigen::Vector2d>& pts, int i, int next, const Eigen::Vector2d& p, double* dist) {
+  const Eigen::Vector2d& a = pts[i];
+  const Eigen::Vector2d ab = pts[next] - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+  const Eigen::Vector2d r = p - (a + t * ab);
+  *dist = r.norm();
+  const double cross = ab.x() * r.y() - ab.y() * r.x();
+  return cross >= 0.0 ? *dist : -*dist;
+}
+
+}  // namespace
+
+bool RoadMetricsOptions::IsValid(std::string* why) const {
+  for (double w : corridor_half_widths_m) {
+    if (!(w > 0.0) || !std::isfinite(w)) {
+      if (why) *why = "corridor_half_widths_m: every half-width must be a positive number of metres";
+      return false;
+    }
+  }
+  if (corridor_half_widths_m.size() > 8) {
+    if (why) *why = "corridor_half_widths_m: at most 8 corridors";
+    return false;
+  }
+  return true;
+}
+
+double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, const Eigen::Vector2d& p_W, int* hint) {
+  const int n = static_cast<int>(pts.size());
+  if (n < 2) return n == 1 ? (p_W - pts[0]).norm() : 0.0;
+  const int segments = closed ? n : n - 1;
+  auto search = [&](int from, int to, int* best_i) {  // segment indices [from, to], wrapped if closed
+    double best = std::numeric_limits<double>::infinity(), best_signed = 0.0;
+    for (int k = from; k <= to; ++k) {
+      int i = k;
+      if (closed) {
+        i = ((i % n) + n) % n;
+      } else if (i < 0 || i >= segments) {
+        continue;
+      }
+      double d = 0.0;
+      const double s = SegmentSigned(pts, i, (i + 1) % n, p_W, &d);
+      if (d < best) {
+        best = d;
+        best_signed = s;
+        *best_i = i;
+      }
+    }
+    return std::pair(best, best_signed);
+  };
+  int best_i = *hint;
+  // 200 vertices (~20 m at the route's 0.1 m spacing) either side of the last answer.
+  auto [d, s] = search(*hint - 200, *hint + 200, &best_i);
+  if (d > 0.5) std::tie(d, s) = search(0, segments - 1, &best_i);
+  *hint = best_i;
+  return s;
+}
+
+RoadMetricsAccumulator::RoadMetricsAccumulator(std::vector<Eigen::Vector2d> path_W, bool closed,
+                                               RoadMetricsOptions options, double l_f_m, double l_r_m,
+                                               double route_speed_mps)
+    : path_W_(std::move(path_W)), closed_(closed), options_(std::move(options)), l_f_m_(l_f_m), l_r_m_(l_r_m) {
+  m_.route_speed_mps = route_speed_mps;
+  for (double w : options_.corridor_half_widths_m) m_.corridors.push_back({w, 0.0, 0.0, 0});
+  outside_.assign(m_.corridors.size(), false);
+}
+
+void RoadMetricsAccumulator::Add(const TruthSample& truth, const RoadSample& sample) {
+  // Axle centres in the E-N plane: front axle l_f ahead of the joint along the front section,
+  // rear bogie centre l_r behind it along the rear section.
+  const Eigen::Vector2d p_front = (truth.X_WF * Eigen::Vector3d(l_f_m_, 0.0, 0.0)).head<2>();
+  const Eigen::Vector2d p_rear = (truth.X_WR * Eigen::Vector3d(-l_r_m_, 0.0, 0.0)).head<2>();
+  const double e_front = SignedCrossTrack(path_W_, closed_, p_front, &hint_front_);
+  const double e_rear = SignedCrossTrack(path_W_, closed_, p_rear, &hint_rear_);
+  series_.t_sec.push_back(truth.t_sec);
+  series_.front_xte_m.push_back(e_front);
+  series_.rear_xte_m.push_back(e_rear);
+  series_.p_front_W.push_back(p_front);
+
+  const Eigen::Vector2d p = truth.p_WC_W.head<2>();
+  const double dt = have_previous_ ? truth.t_sec - previous_t_sec_ : 0.0;
+  const double ds = have_previous_ ? (p - previous_p_W_).norm() : 0.0;
+  m_.distance_m += ds;
+  speed_sum_ += truth.speed_mps;
+  const double worst = std::max(std::abs(e_front), std::abs(e_rear));
+  for (std::size_t c = 0; c < m_.corridors.size(); ++c) {
+    const bool out = worst > m_.corridors[c].half_width_m;
+    if (out) {
+      m_.corridors[c].time_outside_sec += dt;
+      m_.corridors[c].distance_outside_m += ds;
+      if (!outside_[c]) ++m_.corridors[c].excursions;
+    }
+    outside_[c] = out;
+  }
+  m_.peak_articulation_rate_demand_deg_per_sec =
+      std::max(m_.peak_articulation_rate_demand_deg_per_sec, RadToDeg(sample.peak_rate_demand_rad_per_sec));
+
+  // Stops the safety reaction caused: moving -> standing while reacting.
+  if (sample.reacting && reaction_start_sec_ < 0.0) reaction_start_sec_ = truth.t_sec;
+  const bool standing = std::abs(truth.speed_mps) < options_.standstill_speed_mps;
+  if (standing && !standing_ && sample.reacting && m_.route_speed_mps > 0.0) {
+    ++m_.stops;
+    m_.max_time_to_stop_sec = std::max(m_.max_time_to_stop_sec, truth.t_sec - reaction_start_sec_);
+  }
+  if (!sample.reacting) reaction_start_sec_ = -1.0;
+  standing_ = standing;
+  m_.reaction_events = sample.reaction_events;
+
+  have_previous_ = true;
+  previous_p_W_ = p;
+  previous_t_sec_ = truth.t_sec;
+  ++m_.epochs;
+}
+
+RoadMetrics RoadMetricsAccumulator::Finish() const {
+  RoadMetrics m = m_;
+  m.front = Stats(series_.front_xte_m);
+  m.rear = Stats(series_.rear_xte_m);
+  m.mean_speed_mps = m.epochs > 0 ? speed_sum_ / static_cast<double>(m.epochs) : 0.0;
+  m.speed_loss_pct = m.route_speed_mps > 0.0 ? 100.0 * (1.0 - m.mean_speed_mps / m.route_speed_mps) : 0.0;
+  return m;
+}
+
+std::vector<std::pair<std::string, double>> RoadMetricKeys(const RoadMetrics& m) {
+  std::vector<std::pair<std::string, double>> out;
+  auto xte = [&](const char* name, const CrossTrackStats& s) {
+    out.emplace_back(std::string(name) + ".rms", s.rms_m);
+    out.emplace_back(std::string(name) + ".p95", s.p95_abs_m);
+    out.emplace_back(std::string(name) + ".max", s.max_abs_m);
+  };
+  xte("front_xte_m", m.front);
+  xte("rear_xte_m", m.rear);
+  for (const auto& c : m.corridors) {
+    char name[48];
+    std::snprintf(name, sizeof(name), "outside_%gm", c.half_width_m);
+    for (char* q = name; *q != '\0'; ++q) {
+      if (*q == '.') *q = 'p';  // dots separate the levels of a flat key: 0.5 m -> outside_0p5m
+    }
+    out.emplace_back(std::string(name) + ".time_sec", c.time_outside_sec);
+    out.emplace_back(std::string(name) + ".distance_m", c.distance_outside_m);
+    out.emplace_back(std::string(name) + ".excursions", c.excursions);
+  }
+  out.emplace_back("peak_rate_demand_deg_per_sec", m.peak_articulation_rate_demand_deg_per_sec);
+  out.emplace_back("distance_m", m.distance_m);
+  out.emplace_back("mean_speed_mps", m.mean_speed_mps);
+  out.emplace_back("speed_loss_pct", m.speed_loss_pct);
+  out.emplace_back("reaction_events", m.reaction_events);
+  out.emplace_back("stops", m.stops);
+  out.emplace_back("max_time_to_stop_sec", m.max_time_to_stop_sec);
+  return out;
+}
+
+}  // namespace adt::eval
