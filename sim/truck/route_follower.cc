@@ -189,6 +189,7 @@ void EstimateFeedback::Deliver(const StateEstimate& e) {
   for (const Command& c : history_) Propagate(&pose, c.h_sec, c.speed_mps, c.rate_rad_per_sec);
   pose_ = pose;
   status_.have_estimate = true;
+  status_.pose_age_sec = now_sec_ - pose_.t_sec;
 }
 
 void EstimateFeedback::Advance(double h_sec, double speed_cmd_mps, double articulation_rate_cmd_rad_per_sec) {
