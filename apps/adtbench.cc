@@ -164,6 +164,8 @@ int main(int argc, char** argv) {
   study->add_option("--out", study_args.out_dir, "Output directory (default: results/study_ambiguity)");
   study->add_option("--scenarios", study_args.scenario_dir, "Directory of the fault scenarios (default: scenarios/robustness)");
   study->add_flag("--quick", study_args.quick, "CI size: 120 s clean run, 3 rates, 3 seeds");
+  study->add_flag("--closed-loop", study_args.closed_loop,
+                  "Instead: road metrics with the truck driven on each defence's estimate, beside open loop");
   study->add_option("--seeds", study_args.seeds, "Seeds per scenario (default 10, 3 with --quick)")
       ->check(CLI::PositiveNumber);
 

@@ -22,6 +22,7 @@ struct StudyArgs {
   std::string out_dir = "results/study_ambiguity";   // report.md, study.json, plots/*.png
   std::string scenario_dir = "scenarios/robustness";  // the fault scenarios
   bool quick = false;                                // CI size: shorter clean run, fewer rates/seeds
+  bool closed_loop = false;  // instead: the road metrics closed loop beside open loop (closed_loop_study.h)
   int seeds = 0;  // seeds per scenario; 0 = 10 (3 with quick). 10 seeds put the paired 95 % interval
                   // of a difference at about +-0.7 sigma of the seed-to-seed spread
 };
