@@ -25,6 +25,7 @@
 #include "estimator/epoch_estimator.h"
 #include "io/gnss_csv.h"
 #include "render/figures.h"
+#include "render/road_figure.h"
 #include "sim/gnss/gnss_emulator.h"
 #include "sim/truck/route.h"
 #include "sim/truck/truck_simulation.h"
@@ -307,6 +308,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     }
     metrics.Add(truth, epoch, estimates);
     fault_metrics.Add(truth, epoch, errors, estimates);
+    controls[k].fault_active = eval::AnyInjectedFault(errors);
     road.Add(truth, controls[k]);
     if (config.on_epoch) config.on_epoch(truth, epoch, errors, estimates);
     {
@@ -362,6 +364,14 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     for (const auto& p : render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario))) {
       written.push_back("plots/" + fs::path(p).filename().string());
     }
+    // The road figure (closed loop or not): cross-track against time, corridors on the route.
+    const eval::RoadSeries& series = road.series();
+    render::RoadFigureData road_figure{"Route and corridors; front axle (follower on " + scenario.control.feedback + ")",
+                                       route_path.points_W, route_path.closed,
+                                       scenario.control.road.corridor_half_widths_m, series.t_sec, series.front_xte_m,
+                                       series.rear_xte_m, series.p_front_W, series.fault, series.reacting};
+    render::WriteRoadFigure(road_figure, (dir / "plots" / "road.png").string());
+    written.push_back("plots/road.png");
   }
   if (config.html_report) {
     ScopedTimer timer(&timing.write_sec);

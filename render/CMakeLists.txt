@@ -2,7 +2,7 @@
 # Includes no Ceres or ODE header; draws from adt::RunData. The GL backend is chosen at configure
 # time (ADT_GL_BACKEND, see the top-level CMakeLists.txt): an OSMesa build links libOSMesa only,
 # never libGL; an EGL build links libEGL + libOpenGL; an `off` build has no 3-D scene.
-set(render_sources figure.cc figures.cc gl_context.cc image.cc sweep_figures.cc synthetic_run.cc ticks.cc)
+set(render_sources figure.cc figures.cc gl_context.cc image.cc road_figure.cc sweep_figures.cc synthetic_run.cc ticks.cc)
 if(ADT_GL_BACKEND STREQUAL "osmesa")
   list(APPEND render_sources gl_context_osmesa.cc gl_pixels.cc scene_3d.cc)
   set(render_gl_deps PkgConfig::OSMESA)

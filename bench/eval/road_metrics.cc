@@ -43,6 +43,19 @@ double SegmentSigned(const std::vector<Eigen::Vector2d>& pts, int i, int next, c
 
 }  // namespace
 
+bool AnyInjectedFault(const GnssErrorTruth& e) {
+  for (const auto& x : e.clas) {
+    if (x.fault_id != 0) return true;
+  }
+  for (const auto& x : e.moving_base) {
+    if (x.fault_id != 0) return true;
+  }
+  for (const auto& x : e.rtk) {
+    if (x.fault_id != 0) return true;
+  }
+  return false;
+}
+
 bool RoadMetricsOptions::IsValid(std::string* why) const {
   for (double w : corridor_half_widths_m) {
     if (!(w > 0.0) || !std::isfinite(w)) {
@@ -108,6 +121,8 @@ void RoadMetricsAccumulator::Add(const TruthSample& truth, const RoadSample& sam
   series_.front_xte_m.push_back(e_front);
   series_.rear_xte_m.push_back(e_rear);
   series_.p_front_W.push_back(p_front);
+  series_.fault.push_back(sample.fault_active ? 1 : 0);
+  series_.reacting.push_back(sample.reacting ? 1 : 0);
 
   const Eigen::Vector2d p = truth.p_WC_W.head<2>();
   const double dt = have_previous_ ? truth.t_sec - previous_t_sec_ : 0.0;

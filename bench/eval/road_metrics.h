@@ -51,7 +51,11 @@ struct RoadSample {
   double peak_rate_demand_rad_per_sec = 0.0;  // since the previous epoch
   bool reacting = false;                      // closed loop: the safety reaction is active
   int reaction_events = 0;                    // closed loop: cumulative count
+  bool fault_active = false;                  // an injected fault is active (for the figure)
 };
+
+// An injected fault is active at this epoch (any stamped fault id).
+bool AnyInjectedFault(const GnssErrorTruth& errors);
 
 struct CrossTrackStats {
   double rms_m = 0.0;
@@ -88,6 +92,8 @@ struct RoadSeries {
   std::vector<double> front_xte_m;
   std::vector<double> rear_xte_m;
   std::vector<Eigen::Vector2d> p_front_W;  // front axle centre (E, N)
+  std::vector<char> fault;                 // 1 where an injected fault is active
+  std::vector<char> reacting;              // 1 where the safety reaction is active
 };
 
 // Flat keys (prefix "road." in metrics.csv / FlattenMetrics): front_xte_m.<rms|p95|max>,

@@ -24,13 +24,6 @@ struct RoadRun {
   double window_rear_max_m = std::nan("");
 };
 
-bool AnyFault(const GnssErrorTruth& e) {
-  for (const auto& x : e.clas) if (x.fault_id != 0) return true;
-  for (const auto& x : e.moving_base) if (x.fault_id != 0) return true;
-  for (const auto& x : e.rtk) if (x.fault_id != 0) return true;
-  return false;
-}
-
 RoadRun RunOne(Scenario s, const est::MethodOptions& method, bool closed, const std::string& scratch,
                const std::atomic<bool>* cancel) {
   s.estimator.methods = {method};
@@ -54,7 +47,7 @@ RoadRun RunOne(Scenario s, const est::MethodOptions& method, bool closed, const 
     t.push_back(truth.t_sec);
     front.push_back(std::abs(eval::SignedCrossTrack(path.points_W, path.closed, p_f, &hint_f)));
     rear.push_back(std::abs(eval::SignedCrossTrack(path.points_W, path.closed, p_r, &hint_r)));
-    if (AnyFault(errors)) {
+    if (eval::AnyInjectedFault(errors)) {
       if (!std::isfinite(first_fault)) first_fault = truth.t_sec;
       last_fault = truth.t_sec;
     }
