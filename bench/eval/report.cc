@@ -165,6 +165,10 @@ Table CompactTable(const std::vector<MethodMetrics>& list) {
   return t;
 }
 
+// Open loop the road metrics stay in metrics.csv (and plots/road.png) only, so metrics.json and
+// summary.md of an open-loop run are what `estimate --reference` reproduces from its logs.
+bool ReportRoad(const RoadMetrics& r) { return r.epochs > 0 && r.feedback != "truth"; }
+
 Table RoadTable(const RoadMetrics& r) {
   Table t;
   t.title = "Road (truth): the truck's axles against the route, follower on " + r.feedback;
@@ -218,7 +222,7 @@ std::vector<Table> SummaryTables(const Metrics& metrics, PaperTable table) {
   }
   tables.push_back(CompactTable(metrics.vs_truth));
   tables.push_back(InputTable(metrics.inputs));
-  if (metrics.road.epochs > 0) tables.push_back(RoadTable(metrics.road));
+  if (ReportRoad(metrics.road)) tables.push_back(RoadTable(metrics.road));
   return tables;
 }
 
@@ -417,7 +421,7 @@ std::string MetricsJson(const Metrics& metrics) {
   j.EndArray();
   WriteRates(j, "rtk_all", metrics.inputs.rtk_all);
   j.EndObject();
-  if (metrics.road.epochs > 0) {  // road metrics (road_metrics.h), under their flat names
+  if (ReportRoad(metrics.road)) {  // road metrics (road_metrics.h), under their flat names
     j.BeginObject("road");
     for (const auto& [key, v] : RoadMetricKeys(metrics.road)) j.Number(key, v);
     j.EndObject();
