@@ -12,6 +12,7 @@
 #include "bench/commands.h"
 #include "bench/import.h"
 #include "bench/regress.h"
+#include "bench/reproduce.h"
 #include "bench/study/study.h"
 #include "bench/sweep.h"
 #include "core/error.h"
@@ -167,6 +168,26 @@ int main(int argc, char** argv) {
   study->add_option("--seeds", study_args.seeds, "Seeds per scenario (default 10, 3 with --quick)")
       ->check(CLI::PositiveNumber);
 
+  adt::bench::ReproduceArgs reproduce_args;
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "`reproduce paper`: the paper's Tables 1 and 2 over seeds (figure8 and static as resumable, "
+                   "shardable sweeps); writes paper_tables.md/.json and paper_distributions.png.");
+  reproduce->add_option("what", reproduce_args.what, "What to reproduce (paper)")
+      ->required()
+      ->check(CLI::IsMember({"paper"}));
+  reproduce->add_option("--seeds", reproduce_args.seeds, "Seeds (runs) per test (default 50)")->check(CLI::Range(2, 100000));
+  reproduce->add_option("--out", reproduce_args.out_dir, "Output directory (default: results/reproduce_paper)");
+  reproduce->add_option("--scenarios", reproduce_args.scenario_dir,
+                        "Directory with figure8.yaml and static.yaml (default: scenarios)");
+  reproduce->add_option("--set", reproduce_args.overrides,
+                        "Override a scenario key in every run (repeatable), e.g. --set duration_sec=5");
+  reproduce->add_option("-j,--jobs", reproduce_args.jobs, "Runs in parallel, each in its own process")
+      ->check(CLI::PositiveNumber);
+  reproduce->add_option("--shard", reproduce_args.shard,
+                        "Run only shard k/N of each test's runs (or 'auto', as `sweep --shard`); the report is "
+                        "written by a later call once every run has finished");
+  reproduce->add_flag("-q,--quiet", reproduce_args.quiet, "No progress or summary");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -207,6 +228,8 @@ int main(int argc, char** argv) {
       code = WithReport(adt::bench::CommandRegress(regress_args, &g_interrupted), regress_args.out_dir);
     } else if (*study) {
       code = WithReport(adt::bench::CommandStudy(study_args, &g_interrupted), study_args.out_dir);
+    } else if (*reproduce) {
+      code = adt::bench::CommandReproduce(reproduce_args, &g_interrupted);
     } else if (*calibrate) {
       code = adt::bench::CommandCalibrateObs(calibrate_args);
     }

@@ -16,6 +16,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Eigen::Vector3d HV(double h, double v) { return {h, h, v}; }
 Eigen::Vector3d ToVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+// Per-axis factors of a horizontal sigma given as the RMS of E and N with N / E = ratio.
+Eigen::Vector3d NorthEastAxes(double ratio) {
+  const double e = std::sqrt(2.0 / (1.0 + ratio * ratio));
+  return {e, ratio * e, 1.0};
+}
 std::string AntennaName(int i) { return std::to_string(i + 1); }
 std::string PairName(int m) {
   return std::to_string(kPairs[m].base + 1) + "-" + std::to_string(kPairs[m].rover + 1);
@@ -209,19 +214,27 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   // ---- CLAS ------------------------------------------------------------------------------
   const double speed_mps = truth.v_WF_W.norm();
   const double moving = std::min(speed_mps / c.moving_speed_mps, 1.0);
-  const double k_common = 1.0 + (c.moving_common_factor - 1.0) * moving;
-  const double k_antenna = 1.0 + (c.moving_independent_factor - 1.0) * moving;
+  const Eigen::Vector3d k_common = HV(1.0 + (c.moving_common_factor_h - 1.0) * moving,
+                                      1.0 + (c.moving_common_factor_v - 1.0) * moving);
+  const Eigen::Vector3d k_antenna = HV(1.0 + (c.moving_independent_factor_h - 1.0) * moving,
+                                       1.0 + (c.moving_independent_factor_v - 1.0) * moving);
   const double f = c.shared_fraction;
-  const Eigen::Vector3d sigma_corr = HV(c.correlated_sigma_h_m, c.correlated_sigma_v_m);
-  const Eigen::Vector3d sigma_common = ns * k_common * std::sqrt(f) * sigma_corr;
-  const Eigen::Vector3d sigma_white = ns * k_antenna * HV(c.white_sigma_h_m, c.white_sigma_v_m);
+  const Eigen::Vector3d axes = NorthEastAxes(c.north_east_ratio);
+  const Eigen::Vector3d sigma_corr = HV(c.correlated_sigma_h_m, c.correlated_sigma_v_m).cwiseProduct(axes);
+  const Eigen::Vector3d sigma_common = ns * std::sqrt(f) * k_common.cwiseProduct(sigma_corr);
+  // White (receiver) noise does not grow with speed.
+  const Eigen::Vector3d sigma_white = ns * HV(c.white_sigma_h_m, c.white_sigma_v_m).cwiseProduct(axes);
   const Eigen::Vector3d common_W = clas_common_.Scaled(sigma_common);
   const Eigen::Vector3d datum_W = ToVector(c.datum_offset_W_m);
   for (int i = 0; i < kNumAntennas; ++i) {
     ClasAntenna& a = clas_[i];
     InjectedError& e = err.clas[i];
     PositionSolution& out = epoch->clas[i];
-    const Eigen::Vector3d sigma_ind = ns * k_antenna * std::sqrt(1.0 - f) * c.multipath_scale[i] * sigma_corr;
+    // The site multipath of a standing truck (multipath_scale) plus the growth when moving, which
+    // is the same for every antenna: var = sigma^2 (scale^2 + k^2 - 1).
+    const double scale2 = c.multipath_scale[i] * c.multipath_scale[i];
+    const Eigen::Vector3d growth = (k_antenna.cwiseAbs2().array() - 1.0 + scale2).cwiseMax(0.0).sqrt().matrix();
+    const Eigen::Vector3d sigma_ind = ns * std::sqrt(1.0 - f) * growth.cwiseProduct(sigma_corr);
     const FixStatus status = a.state.Update(t, sky[i]);
     e = InjectedError{};
     e.true_value = truth.p_WA_W[i];
@@ -345,7 +358,7 @@ void GnssEmulator::Measure(const TruthSample& truth, GnssEpoch* epoch, GnssError
   // ---- Reference-station RTK ---------------------------------------------------------------
   const Eigen::Vector3d base_W = ToVector(r.base_position_W_m);
   const double wr = r.white_variance_fraction;
-  const Eigen::Vector3d sigma_rtk = ns * HV(r.sigma_h_m, r.sigma_v_m);
+  const Eigen::Vector3d sigma_rtk = ns * HV(r.sigma_h_m, r.sigma_v_m).cwiseProduct(NorthEastAxes(r.north_east_ratio));
   for (int i = 0; i < kNumAntennas; ++i) {
     RtkAntenna& a = rtk_[i];
     InjectedError& e = err.rtk[i];

@@ -4,10 +4,11 @@
 // unit, doc with the default's source, range) so YAML loading, schema docs and IsValid share it.
 //
 // Error model (per axis, E/N use the horizontal values, U the vertical ones):
-//   CLAS error of antenna i = k_c(speed) common GM + k_i(speed) (independent GM_i + white_i)
+//   CLAS error of antenna i = k_c(speed) common GM + independent GM_i + white_i
 //                             + status error (float / single GM_i) + faults + datum offset,
-//   with var(common) = shared_fraction * correlated_sigma^2 and
-//        var(independent) = (1 - shared_fraction) * correlated_sigma^2 * multipath_scale[i]^2.
+//   with var(common) = shared_fraction * correlated_sigma^2 (static) and
+//        var(independent) = (1 - shared_fraction) * correlated_sigma^2 * (multipath_scale[i]^2
+//                           + k_i(speed)^2 - 1), separate factors for H and V; white never grows.
 //   Moving-base baseline error of pair (a, b) = e_b - e_a (one error per antenna, so those parts
 //   close the triangles) + per-pair white noise (so correct baselines do not close exactly)
 //   + per-pair float error while float + fault offsets (see sim/gnss/fault_model.h).
@@ -88,12 +89,15 @@ struct FixStateOptions {
 };
 
 struct ClasOptions {
-  // Calibration (per axis; H = E and N each). Static totals 2.45 cm H / 6.1 cm V reproduce the
-  // CLAS spec static 95% H 6 cm (radial = 2.448 sigma) / V 12 cm (1.96 sigma). The per-antenna
-  // part (independent + white, 4 mm H) reproduces the paper's CLAS-only static heading std
-  // 0.112 deg over the 2.8 m baseline (sqrt(2) * 4 mm / 2.8 m = 0.115 deg), hence the high shared
-  // fraction. Moving: the per-antenna part grows 8x (paper CLAS-only moving heading RMS 0.936 deg
-  // -> 3.2 cm per antenna) and the common part 1.55x, so the totals double (spec moving 12/24 cm).
+  // Calibration (per axis; H = E and N each, split by north_east_ratio). Static totals 2.45 cm H /
+  // 6.1 cm V reproduce the CLAS spec static 95% H 6 cm (radial = 2.448 sigma) / V 12 cm (1.96
+  // sigma). The per-antenna part (independent + white, 4 mm H) reproduces the paper's CLAS-only
+  // static heading std 0.112 deg over the 2.8 m baseline (sqrt(2) * 4 mm / 2.8 m = 0.115 deg),
+  // hence the high shared fraction. Moving: the correlated parts grow, the white noise does not
+  // (receiver noise does not depend on speed): the independent part by 9.35 H (paper CLAS-only
+  // moving heading RMS 0.936 deg -> 3.2 cm per antenna) and the common part by 1.55, so the totals
+  // double (spec moving 12/24 cm; the vertical independent growth is 8.8 for the spec's 24 cm).
+  // The paper's scenarios set their own factors (scenarios/README.md, "Calibration").
   // The common tau of 2 min makes a 5-minute std ~0.7 sigma (paper static E 1.8 / N 2.3 cm).
   double correlated_sigma_h_m = 0.02442;
   double correlated_sigma_v_m = 0.06107;
@@ -104,10 +108,16 @@ struct ClasOptions {
   std::array<double, 4> multipath_scale = {1.0, 1.0, 1.0, 1.0};
   double white_sigma_h_m = 0.002;
   double white_sigma_v_m = 0.004;
-  // Moving antennas: the common part grows by moving_common_factor and the per-antenna part
-  // (independent + white) by moving_independent_factor, linearly in speed up to moving_speed_mps.
-  double moving_common_factor = 1.55;
-  double moving_independent_factor = 8.0;
+  double north_east_ratio = 1.0;
+  // Moving antennas: the common sigma grows by k_c = 1 + (moving_common_factor_* - 1) m and the
+  // independent variance becomes sigma_ind^2 (multipath_scale_i^2 + k_i^2 - 1) with
+  // k_i = 1 + (moving_independent_factor_* - 1) m, m = min(speed / moving_speed_mps, 1): the
+  // growth is the same for every antenna (multipath_scale is the site multipath of a standing
+  // truck), and the white noise does not grow.
+  double moving_common_factor_h = 1.55;
+  double moving_common_factor_v = 1.55;
+  double moving_independent_factor_h = 9.35;
+  double moving_independent_factor_v = 8.8;
   double moving_speed_mps = 1.0;
   // Status-dependent errors (per antenna GM) and the reported covariance.
   double float_sigma_h_m = 0.20;
@@ -148,17 +158,25 @@ struct ClasOptions {
     v("common_tau_v_sec", common_tau_v_sec, Field("s", "correlation time of the common vertical error (assumption)").Positive());
     v("independent_tau_sec", independent_tau_sec, Field("s", "correlation time of the per-antenna (multipath) error (assumption)").Positive());
     v("multipath_scale", multipath_scale,
-      Field("-", "per-antenna factor on the independent sigma (antennas 1..4), e.g. a rear antenna near the body"));
-    v("white_sigma_h_m", white_sigma_h_m, Field("m", "white noise per horizontal axis (assumption)").NonNegative());
-    v("white_sigma_v_m", white_sigma_v_m, Field("m", "white noise vertical (assumption)").NonNegative());
-    v("moving_common_factor", moving_common_factor,
-      Field("-", "common-error growth when moving; with the per-antenna growth the totals double (spec moving 12/24 "
-                 "cm vs static 6/12 cm)")
+      Field("-", "per-antenna factor on the static independent sigma (antennas 1..4), the site multipath of a "
+                 "standing truck, e.g. rear antennas near the dump body; the moving growth adds the same for all"));
+    v("white_sigma_h_m", white_sigma_h_m, Field("m", "white noise per horizontal axis, not growing when moving (assumption)").NonNegative());
+    v("white_sigma_v_m", white_sigma_v_m, Field("m", "white noise vertical, not growing when moving (assumption)").NonNegative());
+    v("north_east_ratio", north_east_ratio,
+      Field("-", "north / east sigma of every horizontal part (the *_h sigmas are the RMS of E and N); 1 = equal")
+          .Positive());
+    v("moving_common_factor_h", moving_common_factor_h,
+      Field("-", "horizontal common-sigma growth when moving; with the per-antenna growth the totals double (spec "
+                 "moving 12 cm vs static 6 cm)")
           .Min(0.0));
-    v("moving_independent_factor", moving_independent_factor,
-      Field("-", "per-antenna (independent + white) error growth when moving: paper CLAS-only moving heading RMS "
-                 "0.936 deg vs static 0.112 deg")
-          .Min(0.0));
+    v("moving_common_factor_v", moving_common_factor_v,
+      Field("-", "vertical common-sigma growth when moving (spec moving 24 cm vs static 12 cm)").Min(0.0));
+    v("moving_independent_factor_h", moving_independent_factor_h,
+      Field("-", "horizontal growth k of the independent (correlated, per-antenna) sigma when moving, the same for "
+                 "every antenna: paper CLAS-only moving heading RMS 0.936 deg; white noise does not grow")
+          .Min(1.0));
+    v("moving_independent_factor_v", moving_independent_factor_v,
+      Field("-", "vertical growth of the independent sigma when moving (spec moving 24 cm)").Min(1.0));
     v("moving_speed_mps", moving_speed_mps, Field("m/s", "speed at which the full moving factor applies (assumption)").Positive());
     v("float_sigma_h_m", float_sigma_h_m, Field("m", "extra error per horizontal axis while float (decimetre level, FACTS.md)").NonNegative());
     v("float_sigma_v_m", float_sigma_v_m, Field("m", "extra vertical error while float").NonNegative());
@@ -258,6 +276,7 @@ struct RtkOptions {
   double sigma_h_m = 0.010;
   double shared_fraction = 0.94;
   double sigma_v_m = 0.020;
+  double north_east_ratio = 1.0;
   double ppm_h = 1.0;
   double ppm_v = 2.0;
   double tau_sec = 10.0;
@@ -287,6 +306,8 @@ struct RtkOptions {
     v("sigma_v_m", sigma_v_m, Field("m", "constant part, vertical 1-sigma (assumption: twice horizontal)").NonNegative());
     v("shared_fraction", shared_fraction,
       Field("-", "common fraction of the constant variance (paper: RTK static heading std 0.072 deg -> 0.94)").Fraction());
+    v("north_east_ratio", north_east_ratio,
+      Field("-", "north / east sigma of the constant part (sigma_h_m is the RMS of E and N); 1 = equal").Positive());
     v("ppm_h", ppm_h, Field("ppm", "distance-dependent horizontal sigma per axis, parts per million").NonNegative());
     v("ppm_v", ppm_v, Field("ppm", "distance-dependent vertical sigma").NonNegative());
     v("tau_sec", tau_sec, Field("s", "correlation time of the per-antenna part (assumption)").Positive());

@@ -5,6 +5,7 @@ if(TARGET adt::bench)
   adt_add_test(antenna_layout_runs_test SOURCES antenna_layout_runs_test.cc DEPS adt::bench)
   adt_add_test(regress_test SOURCES regress_test.cc DEPS adt::bench)
   adt_add_test(sweep_test SOURCES sweep_test.cc DEPS adt::bench)
+  adt_add_test(reproduce_test SOURCES reproduce_test.cc DEPS adt::bench nlohmann_json::nlohmann_json)
   adt_add_test(html_report_browser_test SOURCES html_report_browser_test.cc
     DEPS adt::bench nlohmann_json::nlohmann_json LABELS browser)
   adt_add_test(observation_source_test SOURCES observation_source_test.cc DEPS adt::bench)

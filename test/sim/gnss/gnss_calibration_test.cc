@@ -249,9 +249,10 @@ void CheckHeading(double speed_mps, double paper_deg) {
     const Eigen::Vector3d d = epoch.clas[1].p_W - epoch.clas[0].p_W;
     heading_deg.push_back(std::atan2(d.y(), d.x()) * 180.0 / M_PI);
   }
-  const double k = speed_mps >= o.clas.moving_speed_mps ? o.clas.moving_independent_factor : 1.0;
+  // The independent part grows when moving, the white noise does not.
+  const double k = speed_mps >= o.clas.moving_speed_mps ? o.clas.moving_independent_factor_h : 1.0;
   const double sigma_ind = std::sqrt(1.0 - o.clas.shared_fraction) * o.clas.correlated_sigma_h_m;
-  const double per_antenna = k * std::hypot(sigma_ind, o.clas.white_sigma_h_m);
+  const double per_antenna = std::hypot(k * sigma_ind, o.clas.white_sigma_h_m);
   const double expected_deg = std::sqrt(2.0) * per_antenna / 2.8 * 180.0 / M_PI;
   const double phi = std::exp(-1.0 / o.clas.independent_tau_sec);
   const double se = testing::SigmaStdErrorAr1(expected_deg, phi, heading_deg.size());

@@ -495,5 +495,113 @@ TEST(GnssOptionsTest, IsValidNamesTheBadKey) {
   EXPECT_EQ(EnumToString(adt::FaultKind::kDropout), "dropout");
 }
 
+
+// ---- Moving growth, white noise, multipath scale, north/east split --------------------------
+// The scaling laws of the CLAS model, each on its own side-stream part. Correlation times are
+// set to ~0 so that the 20000 epochs are independent draws: the sample sigma of one axis then
+// has a relative standard error of 1 / sqrt(2 n) = 0.5 %, and every tolerance below (3 %) is
+// six of them.
+namespace growth {
+
+constexpr int kEpochs = 20000;
+constexpr double kTolerance = 0.03;
+
+GnssOptions WhiteOptions() {
+  GnssOptions o;
+  o.rate_hz = 1.0;
+  o.clas.common_tau_h_sec = o.clas.common_tau_v_sec = 1e-3;
+  o.clas.independent_tau_sec = 1e-3;
+  o.clas.moving_common_factor_h = 1.3;
+  o.clas.moving_common_factor_v = 0.7;
+  o.clas.moving_independent_factor_h = 5.0;
+  o.clas.moving_independent_factor_v = 2.0;
+  o.clas.multipath_scale = {1.0, 1.0, 2.5, 1.0};
+  o.clas.north_east_ratio = 1.6;
+  o.clas.environment = Environment::kCustom;
+  o.clas.status.float_episode_rate_per_hour = 0.0;
+  o.rtk.north_east_ratio = 2.2;
+  return o;
+}
+
+// Per-axis sample sigma of one part of antenna i's CLAS error (or RTK's), fixed epochs only.
+Eigen::Vector3d PartSigma(const GnssOptions& o, double speed_mps, int antenna,
+                          Eigen::Vector3d InjectedError::*part, bool rtk = false) {
+  GnssEmulator emulator(o, 91);
+  std::array<std::vector<double>, 3> axis;
+  GnssEpoch epoch;
+  GnssErrorTruth errors;
+  for (int k = 0; k < kEpochs + 100; ++k) {
+    emulator.Measure(StraightTruth(k * 1.0, speed_mps), &epoch, &errors);
+    if (k < 100) continue;
+    const InjectedError& e = rtk ? errors.rtk[antenna] : errors.clas[antenna];
+    for (int a = 0; a < 3; ++a) axis[a].push_back((e.*part)[a]);
+  }
+  return {StdDev(axis[0]), StdDev(axis[1]), StdDev(axis[2])};
+}
+
+void ExpectRatio(double measured, double expected, const char* what) {
+  std::printf("[measured] %s: %.4f (expected %.4f)\n", what, measured, expected);
+  EXPECT_NEAR(measured / expected, 1.0, kTolerance) << what;
+}
+
+TEST(GnssEmulatorGrowthTest, CommonPartGrowsByItsHorizontalAndVerticalFactors) {
+  const GnssOptions o = WhiteOptions();
+  const Eigen::Vector3d s0 = PartSigma(o, 0.0, 0, &InjectedError::common);
+  const Eigen::Vector3d s1 = PartSigma(o, 3.0, 0, &InjectedError::common);
+  ExpectRatio(s1.x() / s0.x(), 1.3, "common E growth");
+  ExpectRatio(s1.y() / s0.y(), 1.3, "common N growth");
+  ExpectRatio(s1.z() / s0.z(), 0.7, "common U growth");
+  // Half speed of moving_speed_mps = 1: halfway, k = 1 + (K - 1) / 2.
+  const Eigen::Vector3d sh = PartSigma(o, 0.5, 0, &InjectedError::common);
+  ExpectRatio(sh.z() / s0.z(), 0.85, "common U growth at half the moving speed");
+}
+
+TEST(GnssEmulatorGrowthTest, IndependentPartGrowsAndWhiteNoiseDoesNot) {
+  const GnssOptions o = WhiteOptions();
+  const Eigen::Vector3d i0 = PartSigma(o, 0.0, 0, &InjectedError::independent);
+  const Eigen::Vector3d i1 = PartSigma(o, 3.0, 0, &InjectedError::independent);
+  ExpectRatio(i1.x() / i0.x(), 5.0, "independent E growth");
+  ExpectRatio(i1.z() / i0.z(), 2.0, "independent U growth");
+  const Eigen::Vector3d w0 = PartSigma(o, 0.0, 0, &InjectedError::white);
+  const Eigen::Vector3d w1 = PartSigma(o, 3.0, 0, &InjectedError::white);
+  ExpectRatio(w1.x() / w0.x(), 1.0, "white E when moving / static");
+  ExpectRatio(w1.z() / w0.z(), 1.0, "white U when moving / static");
+  // Absolute: the white sigma is the configured one (E share of the RMS-of-E-and-N value).
+  const double e_share = std::sqrt(2.0 / (1.0 + 1.6 * 1.6));
+  ExpectRatio(w0.x(), o.clas.white_sigma_h_m * e_share, "white E sigma");
+  ExpectRatio(w0.z(), o.clas.white_sigma_v_m, "white U sigma");
+}
+
+TEST(GnssEmulatorGrowthTest, MultipathScaleIsStaticSiteMultipathAndGrowthIsCommonToAll) {
+  const GnssOptions o = WhiteOptions();
+  const Eigen::Vector3d a1_static = PartSigma(o, 0.0, 0, &InjectedError::independent);
+  const Eigen::Vector3d a3_static = PartSigma(o, 0.0, 2, &InjectedError::independent);
+  ExpectRatio(a3_static.x() / a1_static.x(), 2.5, "antenna 3 / antenna 1 static");
+  // Moving: variance sigma^2 (s^2 + k^2 - 1) -> antenna 3 / antenna 1 = sqrt(6.25 + 24) / 5.
+  const Eigen::Vector3d a1_moving = PartSigma(o, 3.0, 0, &InjectedError::independent);
+  const Eigen::Vector3d a3_moving = PartSigma(o, 3.0, 2, &InjectedError::independent);
+  ExpectRatio(a3_moving.x() / a1_moving.x(), std::sqrt(6.25 + 24.0) / 5.0, "antenna 3 / antenna 1 moving, E");
+  ExpectRatio(a3_moving.z() / a1_moving.z(), std::sqrt(6.25 + 3.0) / 2.0, "antenna 3 / antenna 1 moving, U");
+  // Absolute static sigma of antenna 1: sqrt(1 - f) sigma_corr, E share.
+  const double e_share = std::sqrt(2.0 / (1.0 + 1.6 * 1.6));
+  ExpectRatio(a1_static.x(), std::sqrt(1.0 - o.clas.shared_fraction) * o.clas.correlated_sigma_h_m * e_share,
+              "antenna 1 independent E sigma");
+}
+
+TEST(GnssEmulatorGrowthTest, NorthEastRatioSplitsTheHorizontalSigma) {
+  const GnssOptions o = WhiteOptions();
+  const Eigen::Vector3d c = PartSigma(o, 0.0, 0, &InjectedError::common);
+  ExpectRatio(c.y() / c.x(), 1.6, "CLAS common N / E");
+  // The RMS of E and N stays the configured horizontal sigma.
+  ExpectRatio(std::sqrt(0.5 * (c.x() * c.x() + c.y() * c.y())),
+              std::sqrt(o.clas.shared_fraction) * o.clas.correlated_sigma_h_m, "CLAS common RMS of E and N");
+  GnssOptions r = o;
+  r.rtk.tau_sec = r.rtk.common_tau_sec = 1e-3;
+  const Eigen::Vector3d rtk = PartSigma(r, 0.0, 0, &InjectedError::independent, true);
+  ExpectRatio(rtk.y() / rtk.x(), 2.2, "RTK independent N / E");
+}
+
+}  // namespace growth
+
 }  // namespace
 }  // namespace adt::gnss
