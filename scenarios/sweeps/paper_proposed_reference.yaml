@@ -9,8 +9,10 @@ repetitions: 8
 set:
   output: {plots: false, write_gnss: false, write_truth: false, write_estimates: false}
 parameters:
-  - key: estimator.methods[rtk_reference].use_moving_base
-    values: [true, false]
+  - key: estimator.methods
+    values:
+      - [{name: clas_only, use_clas: true}, {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}, {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}]
+      - [{name: clas_only, use_clas: true}, {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}, {name: rtk_reference, use_rtk: true, use_baseline_length: true}]
 metrics:
   - ref.proposed.heading_deg.rms
   - ref.proposed.articulation_deg.rms
