@@ -1,8 +1,10 @@
 #include "core/truck_state.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
+#include <unsupported/Eigen/AutoDiff>
 
 #include "core/angles.h"
 
@@ -46,6 +48,127 @@ Eigen::Matrix<double, 1, 12> PairRow(int section, const Eigen::Vector3d& grad) {
   return row;
 }
 
+
+// ---- kAttitude: the closed form, templated so forward-mode differentiation gives its Jacobian.
+
+template <class T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Mat3 = Eigen::Matrix<T, 3, 3>;
+
+// Rotation by angle about a unit axis (Rodrigues).
+template <class T>
+Mat3<T> AxisAngle(const Vec3<T>& u, const T& angle) {
+  using std::cos;
+  using std::sin;
+  Mat3<T> k;
+  k << T(0), -u.z(), u.y(), u.z(), T(0), -u.x(), -u.y(), u.x(), T(0);
+  const T s = sin(angle);
+  const T c1 = T(1) - cos(angle);
+  return Mat3<T>::Identity() + k * s + (k * k) * c1;
+}
+
+template <class T>
+struct SectionAttitude {
+  Mat3<T> R;        // section -> W
+  Vec3<T> p_WJ;     // the joint from this section's antennas
+  Vec3<T> u;        // measured pair direction (unit)
+};
+
+// Section s's rotation with roll phi about its measured pair, and the joint it puts.
+template <class T>
+SectionAttitude<T> SectionWithRoll(const Vec3<T>& pa, const Vec3<T>& pb, const T& phi, const AntennaLayout& layout,
+                                   int s) {
+  using std::atan2;
+  using std::sqrt;
+  const Eigen::Vector3d delta = SurveyedPair(layout, s);
+  const Vec3<T> d = pb - pa;
+  const T h = sqrt(d.x() * d.x() + d.y() * d.y());
+  const T len = sqrt(d.x() * d.x() + d.y() * d.y() + d.z() * d.z());
+  const T psi = atan2(d.y(), d.x()) - T(std::atan2(delta.y(), delta.x()));
+  const T tau = atan2(d.z(), h) - T(std::atan2(delta.z(), delta.head<2>().norm()));
+  const Vec3<T> n = Eigen::Vector3d(-delta.y(), delta.x(), 0.0).normalized().cast<T>();
+  SectionAttitude<T> out;
+  out.u = d / len;
+  out.R = AxisAngle<T>(out.u, phi) * AxisAngle<T>(Vec3<T>(T(0), T(0), T(1)), psi) * AxisAngle<T>(n, -tau);
+  const Vec3<T> a = layout.p_JA(2 * s).cast<T>();
+  const Vec3<T> b = layout.p_JA(2 * s + 1).cast<T>();
+  out.p_WJ = ((pa - out.R * a) + (pb - out.R * b)) * T(0.5);
+  return out;
+}
+
+// Outputs of the attitude form as one vector: heading, heading_rear, C (3), residual r (3).
+template <class T>
+Eigen::Matrix<T, 8, 1> AttitudeOutputs(const std::array<Vec3<T>, kNumAntennas>& p, const T& phi_f, const T& phi_r,
+                                       const AntennaLayout& layout, SectionAttitude<T>* front = nullptr,
+                                       SectionAttitude<T>* rear = nullptr) {
+  using std::atan2;
+  const SectionAttitude<T> f = SectionWithRoll<T>(p[0], p[1], phi_f, layout, 0);
+  const SectionAttitude<T> r = SectionWithRoll<T>(p[2], p[3], phi_r, layout, 1);
+  Eigen::Matrix<T, 8, 1> y;
+  y(0) = atan2(f.R(1, 0), f.R(0, 0));
+  y(1) = atan2(r.R(1, 0), r.R(0, 0));
+  y.template segment<3>(2) = (f.p_WJ + r.p_WJ) * T(0.5);
+  y.template segment<3>(5) = f.p_WJ - r.p_WJ;
+  if (front != nullptr) *front = f;
+  if (rear != nullptr) *rear = r;
+  return y;
+}
+
+// Solves the two rolls and fills the attitude outputs and (optionally) their Jacobian.
+void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const AntennaLayout& layout,
+                   const AttitudeOptions& opt, TruckState* out, TruckStateJacobian* j) {
+  const double mu = opt.joint_mismatch_sigma_m / opt.roll_prior_sigma_rad;
+  const Eigen::Vector3d m[2] = {0.5 * (layout.p_JA(0) + layout.p_JA(1)), 0.5 * (layout.p_JA(2) + layout.p_JA(3))};
+  Eigen::Vector2d phi = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 3, 2> j_phi;
+  SectionAttitude<double> f, r;
+  Eigen::Matrix<double, 8, 1> y;
+  // Gauss-Newton on two unknowns; from the least tilt (phi = 0) a rigid truck's rolls converge
+  // quadratically where they are seen. 30 iterations bound the weakly seen cases.
+  for (int it = 0; it < 30; ++it) {
+    y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
+    j_phi.col(0) = -f.u.cross(f.R * m[0]);
+    j_phi.col(1) = r.u.cross(r.R * m[1]);
+    const Eigen::Matrix2d h = j_phi.transpose() * j_phi + mu * mu * Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d g = j_phi.transpose() * y.segment<3>(5) + mu * mu * phi;
+    const Eigen::Vector2d step = -h.ldlt().solve(g);
+    phi += step;
+    if (step.norm() < 1e-14) break;
+  }
+  y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
+  j_phi.col(0) = -f.u.cross(f.R * m[0]);
+  j_phi.col(1) = r.u.cross(r.R * m[1]);
+  out->R_WF = f.R;
+  out->R_WR = r.R;
+  out->heading_rad = y(0);
+  out->heading_rear_rad = y(1);
+  out->articulation_rad = WrapToPi(y(0) - y(1));
+  out->p_WC_W = y.segment<3>(2);
+  out->joint_mismatch_m = y.segment<3>(5).norm();
+  out->roll_observability_m_per_rad = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(j_phi).singularValues()(1);
+
+  // Partials of the outputs in (p, phi) at the solution, then dphi/dp from the stationarity of
+  // the Gauss-Newton normal equations: (J_phi^T J_phi + mu^2) dphi = -J_phi^T dr/dp dp.
+  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 14, 1>>;
+  std::array<Vec3<Ad>, kNumAntennas> p_ad;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int k = 0; k < 3; ++k) p_ad[i](k) = Ad(p_A[i](k), 14, 3 * i + k);
+  }
+  const Ad phi_f(phi(0), 14, 12), phi_r(phi(1), 14, 13);
+  const Eigen::Matrix<Ad, 8, 1> y_ad = AttitudeOutputs<Ad>(p_ad, phi_f, phi_r, layout);
+  Eigen::Matrix<double, 8, 14> dy;
+  for (int k = 0; k < 8; ++k) dy.row(k) = y_ad(k).derivatives().transpose();
+  const Eigen::Matrix<double, 3, 2> dr_dphi = dy.block<3, 2>(5, 12);
+  const Eigen::Matrix2d h = dr_dphi.transpose() * dr_dphi + mu * mu * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 2, 12> dphi_dp = -h.ldlt().solve(dr_dphi.transpose() * dy.block<3, 12>(5, 0));
+  const Eigen::Matrix<double, 5, 12> total = dy.block<5, 12>(0, 0) + dy.block<5, 2>(0, 12) * dphi_dp;
+  j->heading = total.row(0);
+  j->heading_rear = total.row(1);
+  j->articulation = total.row(0) - total.row(1);
+  j->control_point = total.block<3, 12>(2, 0);
+}
+
 }  // namespace
 
 double InSectionAngle(const AntennaLayout& layout, int section) {
@@ -55,7 +178,7 @@ double InSectionAngle(const AntennaLayout& layout, int section) {
 
 TruckState TruckStateFromAntennas(const std::array<Eigen::Vector3d, kNumAntennas>& p_A,
                                   const AntennaLayout& layout, ControlPointRotation rotation,
-                                  TruckStateJacobian* jac) {
+                                  TruckStateJacobian* jac, const AttitudeOptions& attitude) {
   TruckState out;
   TruckStateJacobian local;
   TruckStateJacobian& j = jac != nullptr ? *jac : local;
@@ -90,6 +213,10 @@ TruckState TruckStateFromAntennas(const std::array<Eigen::Vector3d, kNumAntennas
   }
   out.articulation_rad = WrapToPi(out.heading_rad - out.heading_rear_rad);
   j.articulation = row_psi[0] - row_psi[1];
+  if (rotation == ControlPointRotation::kAttitude) {
+    SolveAttitude(p_A, layout, attitude, &out, &j);
+    return out;
+  }
 
   // Lever-arm rotation of each section: Rz(psi) then (kYawTilt) the tilt along the pair.
   const bool tilt = rotation == ControlPointRotation::kYawTilt;

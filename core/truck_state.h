@@ -22,6 +22,25 @@
 // the smallest tilt that carries the surveyed baseline onto the measured one (for a pair
 // along x, the section's pitch).
 //
+// kAttitude: each section's full rotation R_s = Rot(u_s, phi_s) * Rz(psi_s) * Rot(n_s, -tau_s),
+// u_s = d_s / |d_s|: two antennas fix all of it but the roll phi_s about their own baseline. The
+// joint J is a point of both sections, so the two rolls are found from the condition that both
+// sections put J at the same place: J_s(phi_s) = mean over the section's antennas of
+// p_WA(i) - R_s p_JA(i), residual r = J_F(phi_F) - J_R(phi_R), minimised (Gauss-Newton) together
+// with a weak prior on the rolls (AttitudeOptions: mu = mismatch sigma / roll prior sigma):
+//   min |r|^2 + mu^2 (phi_F^2 + phi_R^2).
+// dJ_s/dphi_s = -u_s x (R_s m_s) (m_s: mean lever arm of the section) is the direction J can
+// slide along for that section alone (the circle about its baseline); the rolls are observable
+// when the two directions are not parallel: roll_observability_m_per_rad is the smaller singular
+// value of [dJ_F/dphi_F, -dJ_R/dphi_R]. Centreline antennas on a straight truck give parallel
+// directions (every antenna on one line through the truck's length): only the combination
+// |m_F| phi_F - |m_R| phi_R is seen and the prior holds the rest at the least tilt, so there the
+// control point errs by about (joint depth below the baselines) x (the unseen roll). Heading and
+// articulation are then the yaws of the sections' x axes R_s e_x, C = (J_F + J_R) / 2.
+// Jacobian: forward-mode automatic differentiation of the closed form at the solved rolls, and the
+// implicit-function derivative of the rolls (Gauss-Newton: exact where r = 0, i.e. for antenna
+// positions of a rigid truck; within |r| / |dr/dphi| of it otherwise).
+//
 // Usage:
 //   TruckStateJacobian jac;
 //   const TruckState s = TruckStateFromAntennas(p_WA_W, layout, ControlPointRotation::kYaw, &jac);
@@ -40,6 +59,19 @@ namespace adt {
 enum class ControlPointRotation {
   kYaw,      // Rz(psi): the paper; exact on level ground, errs by |lever arm| x tilt otherwise
   kYawTilt,  // Rz(psi) and the tilt along each antenna pair (its pitch for a pair along x)
+  kAttitude, // full attitude of each section: tilt along the pair and roll about it via the joint
+};
+
+// The weak roll prior of kAttitude: the joint-mismatch residual (m) against the roll (rad). The
+// ratio mismatch / prior (m/rad) is the roll stiffness of the prior: too large biases a seen roll
+// (relative bias (mu / roll_observability)^2), too small lets noise through where the rolls are
+// barely seen. Defaults: geometric, 1e-5 m against 0.1 rad (mu = 1e-4 m/rad: a rigid truck's
+// antennas give its joint to < 1e-6 m down to an observability of 0.05 m/rad). With noisy
+// antennas pass the mismatch's real sigma (about the baselines' sigma, mm): with mu = 0.03 m/rad
+// noise gains at most 1 / (2 mu) rad per m where the rolls are barely seen.
+struct AttitudeOptions {
+  double joint_mismatch_sigma_m = 1e-5;
+  double roll_prior_sigma_rad = 0.1;
 };
 
 // Below this horizontal separation (m) of a section's two antenna positions its heading is not
@@ -57,6 +89,13 @@ struct TruckState {
   double antenna_azimuth_12_rad = 0.0;    // theta12 = atan2(dN, dE) of antenna 1 -> 2
   double antenna_azimuth_34_rad = 0.0;    // theta34
   double antenna_azimuth_diff_rad = 0.0;  // theta12 - theta34 wrapped
+  // kAttitude only (identity / 0 otherwise): the sections' rotations (x fwd, y left, z up in W),
+  // how well the joint sees the rolls (m of joint mismatch per rad, 0 = unseen) and the mismatch
+  // |J_F - J_R| left at the solution (0 for a rigid truck's antennas).
+  Eigen::Matrix3d R_WF = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R_WR = Eigen::Matrix3d::Identity();
+  double roll_observability_m_per_rad = 0.0;
+  double joint_mismatch_m = 0.0;
 };
 
 // Derivatives with respect to the stacked antenna positions (p_A1, p_A2, p_A3, p_A4), 12 entries.
@@ -72,7 +111,7 @@ struct TruckStateJacobian {
 // so is its Jacobian row; the control point needs both sections. `jac` may be null.
 TruckState TruckStateFromAntennas(const std::array<Eigen::Vector3d, kNumAntennas>& p_A,
                                   const AntennaLayout& layout, ControlPointRotation rotation,
-                                  TruckStateJacobian* jac = nullptr);
+                                  TruckStateJacobian* jac = nullptr, const AttitudeOptions& attitude = {});
 
 // In-section angle alpha of a section's pair (0: front 1->2, 1: rear 3->4), rad.
 double InSectionAngle(const AntennaLayout& layout, int section);

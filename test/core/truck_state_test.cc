@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 
 #include "core/angles.h"
 #include "core/rng.h"
@@ -175,6 +176,131 @@ TEST(TruckState, JacobianMatchesCentralDifferences) {
         EXPECT_NEAR(jac.articulation(k), WrapToPi(a.articulation_rad - b.articulation_rad) / (2 * h), 1e-7) << k;
         const Eigen::Vector3d dc = (a.p_WC_W - b.p_WC_W) / (2 * h);
         EXPECT_LT((jac.control_point.col(k) - dc).norm(), 1e-7) << k;
+      }
+    }
+  }
+}
+
+Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
+Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+
+// A section's attitude: yaw, then pitch and roll of its own axes.
+Eigen::Matrix3d Attitude(double yaw, double pitch, double roll) { return Rz(yaw) * Ry(pitch) * Rx(roll); }
+
+// Asymmetric layouts, sections pitched and rolled independently (a free oscillation joint): where
+// the joint sees both rolls the attitude form recovers the joint to 0.1 mm and the yaws of the x
+// axes to 0.001 deg with the default (geometric) prior, down to the least observability these
+// draws reach (~0.05 m/rad).
+TEST(TruckState, AttitudeRecoversJointAndHeadingOnAsymmetricLayouts) {
+  RandomStream rng(11, "truck_state_attitude");
+  double worst_c = 0.0, worst_h = 0.0, worst_yaw_tilt_c = 0.0, min_obs = 1e9;
+  for (const AntennaLayout& layout : AsymmetricLayouts()) {
+    for (int k = 0; k < 100; ++k) {
+      const double yaw_f = rng.Uniform(-kPi, kPi), gamma = rng.Uniform(-0.75, 0.75);
+      const double lim = DegToRad(6.0);  // 8 % slope ~ 4.6 deg plus body motion
+      Pose pose;
+      pose.R_WF = Attitude(yaw_f, rng.Uniform(-lim, lim), rng.Uniform(-lim, lim));
+      pose.R_WR = Attitude(yaw_f - gamma, rng.Uniform(-lim, lim), rng.Uniform(-lim, lim));
+      TruckStateJacobian jac;
+      const TruckState s = TruckStateFromAntennas(Antennas(layout, pose), layout, ControlPointRotation::kAttitude, &jac);
+      const double c_err = (s.p_WC_W - pose.p_WJ_W).norm();
+      min_obs = std::min(min_obs, s.roll_observability_m_per_rad);
+      const double h_err = std::abs(WrapToPi(s.heading_rad - YawOfXAxis(pose.R_WF)));
+      const double a_err = std::abs(WrapToPi(s.articulation_rad - (YawOfXAxis(pose.R_WF) - YawOfXAxis(pose.R_WR))));
+      EXPECT_LT(c_err, 1e-4);
+      EXPECT_LT(RadToDeg(h_err), 1e-3);
+      EXPECT_LT(RadToDeg(a_err), 1e-3);
+      EXPECT_LT((s.R_WF - pose.R_WF).norm(), 1e-4);
+      EXPECT_LT(s.joint_mismatch_m, 1e-4);
+      worst_c = std::max(worst_c, c_err);
+      worst_h = std::max(worst_h, h_err);
+      worst_yaw_tilt_c = std::max(
+          worst_yaw_tilt_c,
+          (TruckStateFromAntennas(Antennas(layout, pose), layout, ControlPointRotation::kYawTilt).p_WC_W - pose.p_WJ_W).norm());
+    }
+  }
+  std::printf("[measured] attitude: worst joint %.3g m, heading %.3g deg, least observability %.3g m/rad "
+              "(yaw_tilt joint %.3g m)\n", worst_c, RadToDeg(worst_h), min_obs, worst_yaw_tilt_c);
+  // The same draws through the tilt-only form err by centimetres: the test sees the roll.
+  EXPECT_GT(worst_yaw_tilt_c, 0.05);
+}
+
+// Centreline antennas, truck straight, both sections rolled by phi about x: every antenna lies in
+// the x-z plane, the joint sees only 2.5 phi_F - 2.3 phi_R to first order (J's depths below the
+// two baselines). With a prior stiffer than the second-order terms (3 mm against 0.1 rad) the
+// rolls are the least-norm ones on that line. Hand calculation, c = 0.2 phi:
+// phi_F = 2.5 c / (2.5^2 + 2.3^2), phi_R = -2.3 c / (2.5^2 + 2.3^2), so the joint errs sideways by
+// 2.5 (phi - phi_F) = 2.392 phi, what the tilt-only form errs (2.4 phi). The default geometric
+// prior lets the second-order (vertical) mismatch recover part of it at zero noise, never to
+// 0.1 mm: between 1e-4 m and the tilt-only error.
+TEST(TruckState, AttitudeCannotSeeRollOfAStraightCentrelineTruck) {
+  const AntennaLayout layout;
+  AttitudeOptions stiff;
+  stiff.joint_mismatch_sigma_m = 3e-3;
+  for (double phi_deg : {0.25, 0.5, 2.0}) {
+    const double phi = DegToRad(phi_deg);
+    Pose pose;
+    pose.R_WF = Rz(0.4) * Rx(phi);
+    pose.R_WR = Rz(0.4) * Rx(phi);
+    const Eigen::Vector3d y_w = Rz(0.4).col(1);
+    const TruckState s =
+        TruckStateFromAntennas(Antennas(layout, pose), layout, ControlPointRotation::kAttitude, nullptr, stiff);
+    EXPECT_LT(s.roll_observability_m_per_rad, 0.01);
+    const double lateral = (s.p_WC_W - pose.p_WJ_W).dot(y_w);
+    const double hand = 0.2 * 2.5 / (2.5 * 2.5 + 2.3 * 2.3);
+    EXPECT_NEAR(std::abs(lateral), 2.5 * (1.0 - hand) * phi, 0.03 * 2.5 * phi) << phi_deg;
+    // The heading is the pair's azimuth: untouched by a roll about the pair.
+    EXPECT_NEAR(WrapToPi(s.heading_rad - 0.4), 0.0, 1e-12);
+    const TruckState g = TruckStateFromAntennas(Antennas(layout, pose), layout, ControlPointRotation::kAttitude);
+    const double err = (g.p_WC_W - pose.p_WJ_W).norm();
+    std::printf("[measured] straight centreline truck rolled %.2f deg: joint error %.4f m (stiff prior), %.4f m "
+                "(geometric prior), tilt-only %.4f m\n", phi_deg, std::abs(lateral), err, 2.4 * phi);
+    EXPECT_GT(err, 1e-4);
+    EXPECT_LT(err, 1.05 * 2.4 * phi);
+  }
+  // Articulated by 19 deg (the figure-8 lobes) the same layout sees both rolls.
+  Pose pose;
+  pose.R_WF = Attitude(0.4, 0.02, DegToRad(2.0));
+  pose.R_WR = Attitude(0.4 - DegToRad(19.0), -0.01, DegToRad(-1.0));
+  const TruckState s = TruckStateFromAntennas(Antennas(layout, pose), layout, ControlPointRotation::kAttitude);
+  EXPECT_GT(s.roll_observability_m_per_rad, 0.5);
+  EXPECT_LT((s.p_WC_W - pose.p_WJ_W).norm(), 1e-4);
+}
+
+TEST(TruckState, AttitudeJacobianMatchesCentralDifferences) {
+  RandomStream rng(12, "truck_state_attitude_jacobian");
+  for (const AntennaLayout& layout : AsymmetricLayouts()) {
+    for (double off_rigid_m : {0.0, 1e-3}) {
+      Pose pose;
+      pose.R_WF = Attitude(rng.Uniform(-kPi, kPi), 0.05, -0.04);
+      pose.R_WR = Attitude(rng.Uniform(-kPi, kPi), -0.03, 0.06);
+      std::array<Eigen::Vector3d, kNumAntennas> p = Antennas(layout, pose);
+      for (auto& v : p) v += Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()) * off_rigid_m;
+      TruckStateJacobian jac;
+      TruckStateFromAntennas(p, layout, ControlPointRotation::kAttitude, &jac);
+      // Exact on a rigid truck; off it the Gauss-Newton derivative of the rolls drops terms of
+      // order |r| / observability (1 mm here against >= 0.3 m/rad: a few 1e-3 relative).
+      const double tol = off_rigid_m == 0.0 ? 1e-6 : 2e-2;
+      // With a stiff prior the rolls sit off r = 0 even for a rigid truck (the same dropped terms).
+      AttitudeOptions stiff;
+      stiff.joint_mismatch_sigma_m = 3e-3;
+      TruckStateJacobian jac_stiff;
+      TruckStateFromAntennas(p, layout, ControlPointRotation::kAttitude, &jac_stiff, stiff);
+      const double h = 1e-6;
+      for (int k = 0; k < 12; ++k) {
+        auto plus = p, minus = p;
+        plus[k / 3][k % 3] += h;
+        minus[k / 3][k % 3] -= h;
+        const TruckState a = TruckStateFromAntennas(plus, layout, ControlPointRotation::kAttitude);
+        const TruckState b = TruckStateFromAntennas(minus, layout, ControlPointRotation::kAttitude);
+        EXPECT_NEAR(jac.heading(k), WrapToPi(a.heading_rad - b.heading_rad) / (2 * h), tol) << k;
+        EXPECT_NEAR(jac.heading_rear(k), WrapToPi(a.heading_rear_rad - b.heading_rear_rad) / (2 * h), tol) << k;
+        EXPECT_NEAR(jac.articulation(k), WrapToPi(a.articulation_rad - b.articulation_rad) / (2 * h), tol) << k;
+        const Eigen::Vector3d dc = (a.p_WC_W - b.p_WC_W) / (2 * h);
+        EXPECT_LT((jac.control_point.col(k) - dc).norm(), tol) << k;
+        const TruckState as = TruckStateFromAntennas(plus, layout, ControlPointRotation::kAttitude, nullptr, stiff);
+        const TruckState bs = TruckStateFromAntennas(minus, layout, ControlPointRotation::kAttitude, nullptr, stiff);
+        EXPECT_LT((jac_stiff.control_point.col(k) - (as.p_WC_W - bs.p_WC_W) / (2 * h)).norm(), 2e-2) << k;
       }
     }
   }
