@@ -148,12 +148,14 @@ struct ArticulationOptions {
 };
 
 struct OscillationOptions {
-  // Roll joint between front and rear (the ADT's oscillation ring). Off: the hinge is rigid in
-  // roll. On: free roll within the stops with a spring-damper.
-  bool enabled = false;
+  // Roll joint between front and rear (the ADT's oscillation ring, free on a real ADT: the front
+  // and rear frames roll independently within stops). Off: the hinge is rigid in roll. On (the
+  // default): nearly free roll within the stops; the small spring-damper (far below the tyres'
+  // roll stiffness, ~3.6e6 N m/rad per axle) only damps the joint.
+  bool enabled = true;
   double limit_deg = 15.0;
-  double stiffness_nm_per_rad = 2.0e5;
-  double damping_nm_s_per_rad = 5.0e4;
+  double stiffness_nm_per_rad = 1.0e4;
+  double damping_nm_s_per_rad = 2.0e4;
 
   template <class V>
   void VisitFields(V& v) {
@@ -161,6 +163,26 @@ struct OscillationOptions {
     v("limit_deg", limit_deg, Field("deg", "roll stop, both directions").Range(0, 45).Min(0, true));
     v("stiffness_nm_per_rad", stiffness_nm_per_rad, Field("N m/rad", "roll spring").NonNegative());
     v("damping_nm_s_per_rad", damping_nm_s_per_rad, Field("N m s/rad", "roll damper").NonNegative());
+  }
+};
+
+struct SuspensionOptions {
+  // Rear tandem bogie as walking beams (one per side, pivoted midway between the axles): the two
+  // wheels of a side share its load equally whatever the ground does under them, so the bogie
+  // passes no pitch moment to the frame. Off: a rigid tandem (each wheel on its own contact).
+  bool walking_beam = true;
+  // Front axle suspension (struts between axle and frame) in series with the tyres: the front
+  // wheel's vertical stiffness is k_t k_s / (k_t + k_s). 0 = no suspension (the tyres alone).
+  double front_stiffness_n_per_m = 2.0e6;
+  double front_damping_n_s_per_m = 8.0e4;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("walking_beam", walking_beam, Field("", "rear bogie as walking beams (equal load on the two wheels of a side)"));
+    v("front_stiffness_n_per_m", front_stiffness_n_per_m,
+      Field("N/m", "front suspension stiffness per wheel, in series with the tyre (0 = none)").NonNegative());
+    v("front_damping_n_s_per_m", front_damping_n_s_per_m,
+      Field("N s/m", "front suspension damping per wheel, in series with the tyre's").NonNegative());
   }
 };
 
@@ -200,6 +222,7 @@ struct TruckOptions {
   DriveOptions drive;
   ArticulationOptions articulation;
   OscillationOptions oscillation;
+  SuspensionOptions suspension;
   PhysicsOptions physics;
   AntennaLayout antennas;
 
@@ -210,7 +233,8 @@ struct TruckOptions {
     v("tyre", tyre, Field("", "tyre contact model"));
     v("drive", drive, Field("", "drive train, brakes, speed controller"));
     v("articulation", articulation, Field("", "steering hinge actuator"));
-    v("oscillation", oscillation, Field("", "optional roll joint between the sections"));
+    v("oscillation", oscillation, Field("", "roll (oscillation) joint between the sections"));
+    v("suspension", suspension, Field("", "rear walking-beam bogie and front axle suspension"));
     v("physics", physics, Field("", "ODE stepper and step"));
     v("antennas", antennas, Field("", "antenna lever arms relative to the joint"));
   }
@@ -230,10 +254,22 @@ struct TerrainOptions {
   double slope_direction_deg = 0.0;      // direction of ascent, counter-clockwise from east
   double heightfield_amplitude_m = 0.15; // h = A sin(2 pi x / L) sin(2 pi y / L)
   double heightfield_wavelength_m = 20.0;
+  // A raised block added to any kind: bump_height_m over the square of side bump_size_m centred
+  // at (bump_x_m, bump_y_m), with smooth (cubic) edges bump_ramp_m wide. 0 = none.
+  double bump_height_m = 0.0;
+  double bump_x_m = 0.0;
+  double bump_y_m = 0.0;
+  double bump_size_m = 1.0;
+  double bump_ramp_m = 0.3;
 
   template <class V>
   void VisitFields(V& v) {
     v("kind", kind, Field("", "flat, slope or heightfield"));
+    v("bump_height_m", bump_height_m, Field("m", "raised block on the terrain (0 = none)").Range(-1, 1));
+    v("bump_x_m", bump_x_m, Field("m", "block centre, east"));
+    v("bump_y_m", bump_y_m, Field("m", "block centre, north"));
+    v("bump_size_m", bump_size_m, Field("m", "block side (flat top)").Range(0.01, 100));
+    v("bump_ramp_m", bump_ramp_m, Field("m", "width of the block's smooth edges").Range(0.01, 10));
     v("slope_grade_pct", slope_grade_pct, Field("%", "slope grade (rise per run)").Range(-40, 40));
     v("slope_direction_deg", slope_direction_deg, Field("deg", "direction of ascent, CCW from east"));
     v("heightfield_amplitude_m", heightfield_amplitude_m, Field("m", "heightfield amplitude").Range(0, 2));

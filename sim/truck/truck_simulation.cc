@@ -436,23 +436,64 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
   std::array<Eigen::Vector3d, kNumWheels> drive_dir;  // rolling direction
   std::array<double, kNumWheels> traction{};          // mu N from the last step, 0 = no contact
   const double r = opt.geometry.wheel_radius_m;
-  const double soft_erp = h * t.vertical_stiffness_n_per_m / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
-  const double soft_cfm = 1.0 / (h * t.vertical_stiffness_n_per_m + t.vertical_damping_n_s_per_m);
-  for (Wheel& wheel : wheels) {
-    dBodyID b = body[wheel.section];
+  // Soft contact from the wheel's vertical stiffness and damping: the tyre's, in series with the
+  // front suspension on the front axle.
+  auto soft = [&](double k, double c, double* erp, double* cfm) {
+    *erp = h * k / (h * k + c);
+    *cfm = 1.0 / (h * k + c);
+  };
+  double soft_erp, soft_cfm, front_erp, front_cfm;
+  soft(t.vertical_stiffness_n_per_m, t.vertical_damping_n_s_per_m, &soft_erp, &soft_cfm);
+  const SuspensionOptions& sus = opt.suspension;
+  if (sus.front_stiffness_n_per_m > 0.0) {
+    const double k = t.vertical_stiffness_n_per_m * sus.front_stiffness_n_per_m /
+                     (t.vertical_stiffness_n_per_m + sus.front_stiffness_n_per_m);
+    const double c = sus.front_damping_n_s_per_m > 0.0
+                         ? t.vertical_damping_n_s_per_m * sus.front_damping_n_s_per_m /
+                               (t.vertical_damping_n_s_per_m + sus.front_damping_n_s_per_m)
+                         : t.vertical_damping_n_s_per_m;
+    soft(k, c, &front_erp, &front_cfm);
+  } else {
+    front_erp = soft_erp;
+    front_cfm = soft_cfm;
+  }
+  // Geometry of every wheel first: a walking beam gives the two wheels of a side the mean of
+  // their penetrations, so they carry equal loads whatever the ground does under them.
+  struct Geo {
+    Eigen::Vector3d axle, n, p;
+    double depth;
+  };
+  std::array<Geo, kNumWheels> geo;
+  for (int w = 0; w < kNumWheels; ++w) {
+    dBodyID b = body[wheels[w].section];
     dVector3 c_raw, a_raw;
-    dBodyGetRelPointPos(b, wheel.p_cm_local.x(), wheel.p_cm_local.y(), wheel.p_cm_local.z(), c_raw);
+    dBodyGetRelPointPos(b, wheels[w].p_cm_local.x(), wheels[w].p_cm_local.y(), wheels[w].p_cm_local.z(), c_raw);
     dBodyVectorToWorld(b, 0, 1, 0, a_raw);
     const Eigen::Vector3d c = ToEigen(c_raw);
-    const Eigen::Vector3d axle = ToEigen(a_raw);
-    const Eigen::Vector3d n = TerrainNormal(terrain, c.x(), c.y());
+    Geo& gw = geo[w];
+    gw.axle = ToEigen(a_raw);
+    gw.n = TerrainNormal(terrain, c.x(), c.y());
     // Lowest point of the wheel disc towards the ground.
-    const Eigen::Vector3d down = -(n - n.dot(axle) * axle).normalized();
-    const Eigen::Vector3d p = c + r * down;
-    const double depth = (TerrainHeight(terrain, p.x(), p.y()) - p.z()) * n.z();
+    const Eigen::Vector3d down = -(gw.n - gw.n.dot(gw.axle) * gw.axle).normalized();
+    gw.p = c + r * down;
+    gw.depth = (TerrainHeight(terrain, gw.p.x(), gw.p.y()) - gw.p.z()) * gw.n.z();
+  }
+  if (sus.walking_beam) {
+    for (int side = 0; side < 2; ++side) {
+      const double mean = 0.5 * (geo[2 + side].depth + geo[4 + side].depth);
+      geo[2 + side].depth = mean;
+      geo[4 + side].depth = mean;
+    }
+  }
+  for (Wheel& wheel : wheels) {
+    const int w = static_cast<int>(&wheel - wheels.data());
+    dBodyID b = body[wheel.section];
+    const Eigen::Vector3d& axle = geo[w].axle;
+    const Eigen::Vector3d& n = geo[w].n;
+    const Eigen::Vector3d& p = geo[w].p;
+    const double depth = geo[w].depth;
     wheel.normal_force_n = wheel.in_contact ? ToEigen(wheel.feedback.f1).dot(n) : 0.0;
     wheel.in_contact = depth > 0.0;
-    const int w = static_cast<int>(&wheel - wheels.data());
     traction[w] = 0.0;
     if (!wheel.in_contact) continue;
 
@@ -473,8 +514,8 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     // A tiny longitudinal creep (1e-4 m/s at the nominal load) regularises the six rolling-direction
     // friction rows, which are redundant on two bodies and made dWorldStep's LCP fail.
     contact.surface.slip1 = 1e-4 / nominal_wheel_load_n;
-    contact.surface.soft_erp = soft_erp;
-    contact.surface.soft_cfm = soft_cfm;
+    contact.surface.soft_erp = wheel.section == kFront ? front_erp : soft_erp;
+    contact.surface.soft_cfm = wheel.section == kFront ? front_cfm : soft_cfm;
     for (int k = 0; k < 3; ++k) {
       contact.geom.pos[k] = p[k];
       contact.geom.normal[k] = n[k];

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/angles.h"
@@ -34,8 +36,9 @@ TEST(TruckSimulationTest, StartsAtRestOnTheRouteStartWithConsistentTruth) {
   EXPECT_NEAR(t.heading_rad, 0.0, 1e-3);
   EXPECT_NEAR(t.articulation_rad, 0.0, 1e-3);
   EXPECT_NEAR(t.speed_mps, 0.0, 1e-9);
-  // Equilibrium: the joint sits at its height minus the static tyre deflection (~5 cm).
-  EXPECT_NEAR(t.p_WC_W.z(), 1.2 - 0.05, 0.02);
+  // Equilibrium: the joint sits at its height minus the static deflection: ~5 cm of tyre at the
+  // rear, ~8 cm of tyre and front suspension in series (0.67 MN/m) at the front.
+  EXPECT_NEAR(t.p_WC_W.z(), 1.2 - 0.065, 0.02);
   // The rear frame's origin is the same joint (hinge constraint error only).
   EXPECT_LT((t.X_WR.translation() - t.X_WF.translation()).norm(), 1e-3);
   const AntennaLayout layout;
@@ -265,8 +268,51 @@ TEST(TruckSimulationTest, HoldsStillOnASlopeAndTiltsWithIt) {
   sim.AdvanceTo(60.0);
   const TruthSample t1 = sim.Truth();
   EXPECT_LT((t1.p_WC_W - t0.p_WC_W).norm(), 0.01);
-  // Pitch of the front frame equals the grade: x axis rises by atan(0.1).
-  EXPECT_NEAR(std::asin(t1.X_WF.linear()(2, 0)), std::atan(0.1), DegToRad(0.3));
+  // Pitch of the front frame is the grade plus its static pitch on flat ground (the softer front
+  // axle sits lower): x axis rises by atan(0.1) more than when parked on the flat.
+  const TruthSample flat = TruckSimulation(TruckOptions{}, TerrainOptions{}, route).Truth();
+  const double pitch_flat = std::asin(flat.X_WF.linear()(2, 0));
+  EXPECT_NEAR(std::asin(t1.X_WF.linear()(2, 0)) - pitch_flat, std::atan(0.1), DegToRad(0.3));
+}
+
+// Driving slowly (1.5 m/s) straight with the front-left wheel on a 10 cm block (6 m long, its
+// edge between the front wheels; the rear wheels stay off it), sampled with the front axle in the
+// block's middle: rolling tyres creep sideways, so the front frame finds its free roll. Hand
+// calculation: the front axle is rigid with its frame, its two tyre-and-strut springs carry equal
+// loads (the oscillation joint passes no roll moment), so the front rolls by atan(0.1 / track) =
+// 2.12 deg, +- 15 % for the roll moment of its own weight and the joint's roll centre (1.2 m up)
+// making the wheels scrub. With the joint free the rear stays within 0.1 deg of level; locked, the
+// rear rolls with the front by more than 0.5 deg.
+double RollOf(const Eigen::Matrix3d& R) { return std::atan2(R(2, 1), R(2, 2)); }
+
+std::pair<double, double> RollsOnTheBlock(const TruckOptions& truck) {
+  TerrainOptions terrain;
+  terrain.bump_height_m = 0.10;
+  terrain.bump_size_m = 6.0;
+  terrain.bump_ramp_m = 0.2;
+  terrain.bump_x_m = 15.0;
+  terrain.bump_y_m = 0.3 + 0.2 + 3.0;  // inner foot of the ramp at y = 0.3 m, left wheel at +1.35
+  RouteOptions route = Straight(200.0);
+  route.speed_mps = 1.5;
+  TruckSimulation sim(truck, terrain, route);
+  double t = 0.0;
+  while (sim.FrontAxleCentre().x() < terrain.bump_x_m) sim.AdvanceTo(t += kEpochSec);
+  const TruthSample s = sim.Truth();
+  return {RollOf(s.X_WF.linear()), RollOf(s.X_WR.linear())};
+}
+
+TEST(TruckSimulationTest, ABumpUnderOneFrontWheelRollsTheFrontAndNotTheRear) {
+  TruckOptions truck;
+  const double hand = std::atan(0.10 / truck.geometry.track_m);
+  const auto [front, rear] = RollsOnTheBlock(truck);
+  truck.oscillation.enabled = false;
+  const auto [front_locked, rear_locked] = RollsOnTheBlock(truck);
+  std::printf("[measured] 10 cm block under the front-left wheel: front roll %.3f deg (hand %.3f), rear %.4f deg; "
+              "joint locked: front %.3f, rear %.3f deg\n", RadToDeg(front), RadToDeg(hand), RadToDeg(rear),
+              RadToDeg(front_locked), RadToDeg(rear_locked));
+  EXPECT_NEAR(front, hand, 0.15 * hand);  // left side up: positive roll about x
+  EXPECT_LT(std::abs(rear), DegToRad(0.1));
+  EXPECT_GT(std::abs(rear_locked), DegToRad(0.5));
 }
 
 // A straight up (grade > 0) or down (grade < 0) a uniform slope at the paper's 10 km/h.
