@@ -115,10 +115,32 @@ Eigen::Matrix<T, 8, 1> AttitudeOutputs(const std::array<Vec3<T>, kNumAntennas>& 
   return y;
 }
 
-// Solves the two rolls and fills the attitude outputs and (optionally) their Jacobian.
+// Outputs of the attitude form and their partials in (p, phi_F, phi_R), 8 x 14.
+Eigen::Matrix<double, 8, 14> AttitudePartials(const std::array<Eigen::Vector3d, kNumAntennas>& p_A,
+                                               const Eigen::Vector2d& phi, const AntennaLayout& layout) {
+  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 14, 1>>;
+  std::array<Vec3<Ad>, kNumAntennas> p_ad;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int k = 0; k < 3; ++k) p_ad[i](k) = Ad(p_A[i](k), 14, 3 * i + k);
+  }
+  const Ad phi_f(phi(0), 14, 12), phi_r(phi(1), 14, 13);
+  const Eigen::Matrix<Ad, 8, 1> y_ad = AttitudeOutputs<Ad>(p_ad, phi_f, phi_r, layout);
+  Eigen::Matrix<double, 8, 14> dy;
+  for (int k = 0; k < 8; ++k) dy.row(k) = y_ad(k).derivatives().transpose();
+  return dy;
+}
+
+// Solves the two rolls and fills the attitude outputs and their Jacobian.
 void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const AntennaLayout& layout,
                    const AttitudeOptions& opt, TruckState* out, TruckStateJacobian* j) {
-  const double mu = opt.joint_mismatch_sigma_m / opt.roll_prior_sigma_rad;
+  const double prior_w = 1.0 / (opt.roll_prior_sigma_rad * opt.roll_prior_sigma_rad);
+  const double s2 = opt.joint_mismatch_sigma_m * opt.joint_mismatch_sigma_m;
+  Eigen::Matrix3d w = Eigen::Matrix3d::Identity() / s2;  // information of the mismatch r
+  if (opt.antenna_covariance_m2 != nullptr) {
+    const Eigen::Matrix<double, 3, 12> dr_dp = AttitudePartials(p_A, Eigen::Vector2d::Zero(), layout).block<3, 12>(5, 0);
+    const Eigen::Matrix3d cov_r = dr_dp * (*opt.antenna_covariance_m2) * dr_dp.transpose() + s2 * Eigen::Matrix3d::Identity();
+    w = cov_r.ldlt().solve(Eigen::Matrix3d::Identity());
+  }
   const Eigen::Vector3d m[2] = {0.5 * (layout.p_JA(0) + layout.p_JA(1)), 0.5 * (layout.p_JA(2) + layout.p_JA(3))};
   Eigen::Vector2d phi = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> j_phi;
@@ -130,8 +152,8 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
     y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
     j_phi.col(0) = -f.u.cross(f.R * m[0]);
     j_phi.col(1) = r.u.cross(r.R * m[1]);
-    const Eigen::Matrix2d h = j_phi.transpose() * j_phi + mu * mu * Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d g = j_phi.transpose() * y.segment<3>(5) + mu * mu * phi;
+    const Eigen::Matrix2d h = j_phi.transpose() * w * j_phi + prior_w * Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d g = j_phi.transpose() * w * y.segment<3>(5) + prior_w * phi;
     const Eigen::Vector2d step = -h.ldlt().solve(g);
     phi += step;
     if (step.norm() < 1e-14) break;
@@ -149,19 +171,11 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
   out->roll_observability_m_per_rad = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(j_phi).singularValues()(1);
 
   // Partials of the outputs in (p, phi) at the solution, then dphi/dp from the stationarity of
-  // the Gauss-Newton normal equations: (J_phi^T J_phi + mu^2) dphi = -J_phi^T dr/dp dp.
-  using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 14, 1>>;
-  std::array<Vec3<Ad>, kNumAntennas> p_ad;
-  for (int i = 0; i < kNumAntennas; ++i) {
-    for (int k = 0; k < 3; ++k) p_ad[i](k) = Ad(p_A[i](k), 14, 3 * i + k);
-  }
-  const Ad phi_f(phi(0), 14, 12), phi_r(phi(1), 14, 13);
-  const Eigen::Matrix<Ad, 8, 1> y_ad = AttitudeOutputs<Ad>(p_ad, phi_f, phi_r, layout);
-  Eigen::Matrix<double, 8, 14> dy;
-  for (int k = 0; k < 8; ++k) dy.row(k) = y_ad(k).derivatives().transpose();
+  // the Gauss-Newton normal equations: (J_phi^T W J_phi + prior) dphi = -J_phi^T W dr/dp dp.
+  const Eigen::Matrix<double, 8, 14> dy = AttitudePartials(p_A, phi, layout);
   const Eigen::Matrix<double, 3, 2> dr_dphi = dy.block<3, 2>(5, 12);
-  const Eigen::Matrix2d h = dr_dphi.transpose() * dr_dphi + mu * mu * Eigen::Matrix2d::Identity();
-  const Eigen::Matrix<double, 2, 12> dphi_dp = -h.ldlt().solve(dr_dphi.transpose() * dy.block<3, 12>(5, 0));
+  const Eigen::Matrix2d h = dr_dphi.transpose() * w * dr_dphi + prior_w * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 2, 12> dphi_dp = -h.ldlt().solve(dr_dphi.transpose() * w * dy.block<3, 12>(5, 0));
   const Eigen::Matrix<double, 5, 12> total = dy.block<5, 12>(0, 0) + dy.block<5, 2>(0, 12) * dphi_dp;
   j->heading = total.row(0);
   j->heading_rear = total.row(1);

@@ -69,9 +69,14 @@ enum class ControlPointRotation {
 // antennas give its joint to < 1e-6 m down to an observability of 0.05 m/rad). With noisy
 // antennas pass the mismatch's real sigma (about the baselines' sigma, mm): with mu = 0.03 m/rad
 // noise gains at most 1 / (2 mu) rad per m where the rolls are barely seen.
+// With antenna_covariance_m2 set (the solution's 12x12 covariance of the stacked antennas, as the
+// estimator has it), the mismatch is weighted by (J_p S J_p^T + joint_mismatch_sigma_m^2 I)^-1,
+// J_p = dr/dp at the least tilt: its noise then sets the balance with the roll prior per epoch
+// (the weight is held fixed in the Jacobian's implicit derivative).
 struct AttitudeOptions {
   double joint_mismatch_sigma_m = 1e-5;
   double roll_prior_sigma_rad = 0.1;
+  const Eigen::Matrix<double, 12, 12>* antenna_covariance_m2 = nullptr;  // not owned; may be null
 };
 
 // Below this horizontal separation (m) of a section's two antenna positions its heading is not

@@ -267,6 +267,29 @@ TEST(TruckState, AttitudeCannotSeeRollOfAStraightCentrelineTruck) {
   EXPECT_LT((s.p_WC_W - pose.p_WJ_W).norm(), 1e-4);
 }
 
+// The antenna covariance sets the balance with the roll prior: antennas known to 1e-7 m give the
+// geometric solution (the truck's joint), antennas known to 10 m leave the rolls at the prior
+// (the least tilt, kYawTilt's joint) - to within the prior's share of each.
+TEST(TruckState, AttitudeWeightsTheMismatchByTheAntennaCovariance) {
+  const AntennaLayout layout = AsymmetricLayouts()[0];
+  Pose pose;
+  pose.R_WF = Attitude(0.3, 0.04, DegToRad(3.0));
+  pose.R_WR = Attitude(0.3 - 0.4, -0.02, DegToRad(-2.0));
+  const auto p = Antennas(layout, pose);
+  const Eigen::Matrix<double, 12, 12> tight = 1e-14 * Eigen::Matrix<double, 12, 12>::Identity();
+  const Eigen::Matrix<double, 12, 12> loose = 100.0 * Eigen::Matrix<double, 12, 12>::Identity();
+  AttitudeOptions opt;
+  opt.joint_mismatch_sigma_m = 1e-9;
+  opt.antenna_covariance_m2 = &tight;
+  const TruckState a = TruckStateFromAntennas(p, layout, ControlPointRotation::kAttitude, nullptr, opt);
+  EXPECT_LT((a.p_WC_W - pose.p_WJ_W).norm(), 1e-6);
+  opt.antenna_covariance_m2 = &loose;
+  const TruckState b = TruckStateFromAntennas(p, layout, ControlPointRotation::kAttitude, nullptr, opt);
+  const TruckState tilt = TruckStateFromAntennas(p, layout, ControlPointRotation::kYawTilt);
+  EXPECT_GT((tilt.p_WC_W - pose.p_WJ_W).norm(), 0.04);
+  EXPECT_LT((b.p_WC_W - tilt.p_WC_W).norm(), 0.01 * (tilt.p_WC_W - pose.p_WJ_W).norm());
+}
+
 TEST(TruckState, AttitudeJacobianMatchesCentralDifferences) {
   RandomStream rng(12, "truck_state_attitude_jacobian");
   for (const AntennaLayout& layout : AsymmetricLayouts()) {
