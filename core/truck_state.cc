@@ -97,26 +97,29 @@ SectionAttitude<T> SectionWithRoll(const Vec3<T>& pa, const Vec3<T>& pb, const T
   return out;
 }
 
-// Outputs of the attitude form as one vector: heading, heading_rear, C (3), residual r (3).
+// Outputs of the attitude form as one vector: heading, heading_rear, C (3), residual r (3), the
+// sections' rolls atan2(R21, R22) (what an inclinometer reads).
 template <class T>
-Eigen::Matrix<T, 8, 1> AttitudeOutputs(const std::array<Vec3<T>, kNumAntennas>& p, const T& phi_f, const T& phi_r,
+Eigen::Matrix<T, 10, 1> AttitudeOutputs(const std::array<Vec3<T>, kNumAntennas>& p, const T& phi_f, const T& phi_r,
                                        const AntennaLayout& layout, SectionAttitude<T>* front = nullptr,
                                        SectionAttitude<T>* rear = nullptr) {
   using std::atan2;
   const SectionAttitude<T> f = SectionWithRoll<T>(p[0], p[1], phi_f, layout, 0);
   const SectionAttitude<T> r = SectionWithRoll<T>(p[2], p[3], phi_r, layout, 1);
-  Eigen::Matrix<T, 8, 1> y;
+  Eigen::Matrix<T, 10, 1> y;
   y(0) = atan2(f.R(1, 0), f.R(0, 0));
   y(1) = atan2(r.R(1, 0), r.R(0, 0));
   y.template segment<3>(2) = (f.p_WJ + r.p_WJ) * T(0.5);
   y.template segment<3>(5) = f.p_WJ - r.p_WJ;
+  y(8) = atan2(f.R(2, 1), f.R(2, 2));
+  y(9) = atan2(r.R(2, 1), r.R(2, 2));
   if (front != nullptr) *front = f;
   if (rear != nullptr) *rear = r;
   return y;
 }
 
-// Outputs of the attitude form and their partials in (p, phi_F, phi_R), 8 x 14.
-Eigen::Matrix<double, 8, 14> AttitudePartials(const std::array<Eigen::Vector3d, kNumAntennas>& p_A,
+// Outputs of the attitude form and their partials in (p, phi_F, phi_R), 10 x 14.
+Eigen::Matrix<double, 10, 14> AttitudePartials(const std::array<Eigen::Vector3d, kNumAntennas>& p_A,
                                                const Eigen::Vector2d& phi, const AntennaLayout& layout) {
   using Ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 14, 1>>;
   std::array<Vec3<Ad>, kNumAntennas> p_ad;
@@ -124,9 +127,9 @@ Eigen::Matrix<double, 8, 14> AttitudePartials(const std::array<Eigen::Vector3d, 
     for (int k = 0; k < 3; ++k) p_ad[i](k) = Ad(p_A[i](k), 14, 3 * i + k);
   }
   const Ad phi_f(phi(0), 14, 12), phi_r(phi(1), 14, 13);
-  const Eigen::Matrix<Ad, 8, 1> y_ad = AttitudeOutputs<Ad>(p_ad, phi_f, phi_r, layout);
-  Eigen::Matrix<double, 8, 14> dy;
-  for (int k = 0; k < 8; ++k) dy.row(k) = y_ad(k).derivatives().transpose();
+  const Eigen::Matrix<Ad, 10, 1> y_ad = AttitudeOutputs<Ad>(p_ad, phi_f, phi_r, layout);
+  Eigen::Matrix<double, 10, 14> dy;
+  for (int k = 0; k < 10; ++k) dy.row(k) = y_ad(k).derivatives().transpose();
   return dy;
 }
 
@@ -145,15 +148,35 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
   Eigen::Vector2d phi = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 3, 2> j_phi;
   SectionAttitude<double> f, r;
-  Eigen::Matrix<double, 8, 1> y;
+  Eigen::Matrix<double, 10, 1> y;
+  // Inclinometers: a residual (roll_s - reading) / sigma per section that has one.
+  const double reading[2] = {opt.inclinometer_roll_front_rad, opt.inclinometer_roll_rear_rad};
+  const double incl_w = 1.0 / (opt.inclinometer_sigma_rad * opt.inclinometer_sigma_rad);
+  // d roll_s / d phi_s (a central difference: smooth, and only the solver's step depends on it).
+  auto droll = [&](int s) {
+    const double hh = 1e-7;
+    const int a = 2 * s;
+    const Eigen::Matrix3d rp = SectionWithRoll<double>(p_A[a], p_A[a + 1], phi(s) + hh, layout, s).R;
+    const Eigen::Matrix3d rm = SectionWithRoll<double>(p_A[a], p_A[a + 1], phi(s) - hh, layout, s).R;
+    return WrapToPi(std::atan2(rp(2, 1), rp(2, 2)) - std::atan2(rm(2, 1), rm(2, 2))) / (2 * hh);
+  };
+  auto add_inclinometers = [&](Eigen::Matrix2d* h, Eigen::Vector2d* g) {
+    for (int s = 0; s < 2; ++s) {
+      if (!std::isfinite(reading[s])) continue;
+      const double d = droll(s);
+      (*h)(s, s) += incl_w * d * d;
+      if (g != nullptr) (*g)(s) += incl_w * d * WrapToPi(y(8 + s) - reading[s]);
+    }
+  };
   // Gauss-Newton on two unknowns; from the least tilt (phi = 0) a rigid truck's rolls converge
   // quadratically where they are seen. 30 iterations bound the weakly seen cases.
   for (int it = 0; it < 30; ++it) {
     y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
     j_phi.col(0) = -f.u.cross(f.R * m[0]);
     j_phi.col(1) = r.u.cross(r.R * m[1]);
-    const Eigen::Matrix2d h = j_phi.transpose() * w * j_phi + prior_w * Eigen::Matrix2d::Identity();
-    const Eigen::Vector2d g = j_phi.transpose() * w * y.segment<3>(5) + prior_w * phi;
+    Eigen::Matrix2d h = j_phi.transpose() * w * j_phi + prior_w * Eigen::Matrix2d::Identity();
+    Eigen::Vector2d g = j_phi.transpose() * w * y.segment<3>(5) + prior_w * phi;
+    add_inclinometers(&h, &g);
     const Eigen::Vector2d step = -h.ldlt().solve(g);
     phi += step;
     if (step.norm() < 1e-14) break;
@@ -172,10 +195,17 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
 
   // Partials of the outputs in (p, phi) at the solution, then dphi/dp from the stationarity of
   // the Gauss-Newton normal equations: (J_phi^T W J_phi + prior) dphi = -J_phi^T W dr/dp dp.
-  const Eigen::Matrix<double, 8, 14> dy = AttitudePartials(p_A, phi, layout);
+  const Eigen::Matrix<double, 10, 14> dy = AttitudePartials(p_A, phi, layout);
   const Eigen::Matrix<double, 3, 2> dr_dphi = dy.block<3, 2>(5, 12);
-  const Eigen::Matrix2d h = dr_dphi.transpose() * w * dr_dphi + prior_w * Eigen::Matrix2d::Identity();
-  const Eigen::Matrix<double, 2, 12> dphi_dp = -h.ldlt().solve(dr_dphi.transpose() * w * dy.block<3, 12>(5, 0));
+  Eigen::Matrix2d h = dr_dphi.transpose() * w * dr_dphi + prior_w * Eigen::Matrix2d::Identity();
+  Eigen::Matrix<double, 2, 12> rhs = dr_dphi.transpose() * w * dy.block<3, 12>(5, 0);
+  for (int s = 0; s < 2; ++s) {
+    if (!std::isfinite(reading[s])) continue;
+    const double d = dy(8 + s, 12 + s);
+    h(s, s) += incl_w * d * d;
+    rhs.row(s) += incl_w * d * dy.block<1, 12>(8 + s, 0);
+  }
+  const Eigen::Matrix<double, 2, 12> dphi_dp = -h.ldlt().solve(rhs);
   const Eigen::Matrix<double, 5, 12> total = dy.block<5, 12>(0, 0) + dy.block<5, 2>(0, 12) * dphi_dp;
   j->heading = total.row(0);
   j->heading_rear = total.row(1);

@@ -49,6 +49,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 
 #include "core/antenna_layout.h"
 #include "core/types.h"
@@ -77,6 +78,12 @@ struct AttitudeOptions {
   double joint_mismatch_sigma_m = 1e-5;
   double roll_prior_sigma_rad = 0.1;
   const Eigen::Matrix<double, 12, 12>* antenna_covariance_m2 = nullptr;  // not owned; may be null
+  // Optional inclinometer on either section: its roll reading atan2(R21, R22) of the section's
+  // rotation (rad; NaN = none) with this sigma. Where the joint cannot see the rolls (centreline
+  // antennas on a straight truck: a crossfall's roll) it is what makes them observable.
+  double inclinometer_roll_front_rad = std::numeric_limits<double>::quiet_NaN();
+  double inclinometer_roll_rear_rad = std::numeric_limits<double>::quiet_NaN();
+  double inclinometer_sigma_rad = 1e-3;
 };
 
 // Below this horizontal separation (m) of a section's two antenna positions its heading is not

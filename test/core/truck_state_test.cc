@@ -290,6 +290,40 @@ TEST(TruckState, AttitudeWeightsTheMismatchByTheAntennaCovariance) {
   EXPECT_LT((b.p_WC_W - tilt.p_WC_W).norm(), 0.01 * (tilt.p_WC_W - pose.p_WJ_W).norm());
 }
 
+// A straight centreline truck on a crossfall rolled 4.6 deg (8 %): the joint cannot see it, an
+// inclinometer on each section can. With readings off by +-0.05 deg and that sigma the joint is
+// found to about depth x reading error (2.5 m x 0.05 deg = 2.2 mm; 3 mm allowed), against
+// 2.4 m x 0.08 rad = 19 cm without them. The Jacobian with inclinometers matches differences.
+TEST(TruckState, InclinometersMakeTheUnseenRollObservable) {
+  const AntennaLayout layout;
+  const double phi = std::atan(0.08);
+  Pose pose;
+  pose.R_WF = Rz(0.4) * Rx(phi);
+  pose.R_WR = Rz(0.4) * Rx(phi);
+  const auto p = Antennas(layout, pose);
+  AttitudeOptions opt;
+  opt.inclinometer_sigma_rad = DegToRad(0.05);
+  opt.inclinometer_roll_front_rad = phi + DegToRad(0.05);
+  opt.inclinometer_roll_rear_rad = phi - DegToRad(0.05);
+  TruckStateJacobian jac;
+  const TruckState s = TruckStateFromAntennas(p, layout, ControlPointRotation::kAttitude, &jac, opt);
+  const TruckState blind = TruckStateFromAntennas(p, layout, ControlPointRotation::kYawTilt);
+  std::printf("[measured] 8 %% crossfall, straight centreline truck: joint error %.4f m with inclinometers, %.4f m "
+              "tilt-only\n", (s.p_WC_W - pose.p_WJ_W).norm(), (blind.p_WC_W - pose.p_WJ_W).norm());
+  EXPECT_LT((s.p_WC_W - pose.p_WJ_W).norm(), 3e-3);
+  EXPECT_GT((blind.p_WC_W - pose.p_WJ_W).norm(), 0.15);
+  const double h = 1e-6;
+  for (int k = 0; k < 12; ++k) {
+    auto plus = p, minus = p;
+    plus[k / 3][k % 3] += h;
+    minus[k / 3][k % 3] -= h;
+    const TruckState a = TruckStateFromAntennas(plus, layout, ControlPointRotation::kAttitude, nullptr, opt);
+    const TruckState b = TruckStateFromAntennas(minus, layout, ControlPointRotation::kAttitude, nullptr, opt);
+    // Off r = 0 (the readings disagree with the geometry by 0.05 deg): Gauss-Newton's dropped terms.
+    EXPECT_LT((jac.control_point.col(k) - (a.p_WC_W - b.p_WC_W) / (2 * h)).norm(), 2e-2) << k;
+  }
+}
+
 TEST(TruckState, AttitudeJacobianMatchesCentralDifferences) {
   RandomStream rng(12, "truck_state_attitude_jacobian");
   for (const AntennaLayout& layout : AsymmetricLayouts()) {
