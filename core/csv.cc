@@ -72,6 +72,20 @@ std::string FormatDouble(double x) {
   return std::string(buf, result.ptr);
 }
 
+void AppendDouble(std::string* line, double x) {
+  if (std::isnan(x)) {
+    line->append("nan");
+    return;
+  }
+  if (std::isinf(x)) {
+    line->append(x > 0 ? "inf" : "-inf");
+    return;
+  }
+  char buf[64];
+  auto result = std::to_chars(buf, buf + sizeof(buf), x);
+  line->append(buf, result.ptr);
+}
+
 namespace {
 bool CsvCellNeedsQuotes(std::string_view cell) {
   if (cell.empty()) return false;
@@ -113,6 +127,12 @@ void CsvWriter::Row(const std::vector<double>& values) {
     if (i) line_ += ',';
     line_ += FormatDouble(values[i]);
   }
+  line_ += '\n';
+  file_.Write(line_);
+}
+
+void CsvWriter::EndRow(std::size_t cells) {
+  ADT_CHECK(cells == columns_);
   line_ += '\n';
   file_.Write(line_);
 }

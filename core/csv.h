@@ -57,6 +57,14 @@ class CsvWriter {
   void Row(const std::vector<double>& values);
   // A row with text cells (status names); numbers should be formatted with FormatDouble.
   void TextRow(const std::vector<std::string>& cells);
+  // A row built in place (no string per cell): append cells to BeginRow()'s buffer with
+  // AppendCsvCell / AppendDouble, a ',' between them, then EndRow(number of cells). Same bytes as
+  // TextRow of the same cells.
+  std::string& BeginRow() {
+    line_.clear();
+    return line_;
+  }
+  void EndRow(std::size_t cells);
   void Commit() { file_.Commit(); }
   std::size_t columns() const { return columns_; }
 
@@ -68,6 +76,8 @@ class CsvWriter {
 
 // Shortest text that reads back to the same double ("nan" for NaN).
 std::string FormatDouble(double x);
+// FormatDouble(x) appended to *line (no temporary string).
+void AppendDouble(std::string* line, double x);
 
 // A CSV file read whole, with named-column access and errors that name file, line and column.
 class CsvTable {

@@ -113,14 +113,35 @@ struct NameCollector {
   }
 };
 
-struct CellFormatter {
-  std::vector<std::string>* cells;
-  void operator()(const std::string&, double& x) { cells->push_back(FormatDouble(x)); }
-  void operator()(const std::string&, bool& b) { cells->push_back(b ? "1" : "0"); }
-  void operator()(const std::string&, int& n) { cells->push_back(std::to_string(n)); }
-  void operator()(const std::string&, FactorVerdict& v) { cells->emplace_back(ToString(v)); }
-  void operator()(const std::string&, SolveTermination& t) { cells->emplace_back(ToString(t)); }
-  void operator()(const std::string&, FactorReason& r) { cells->emplace_back(ToString(r)); }
+
+// Appends the visited fields as CSV cells to a row buffer, counting them (no string per cell:
+// the same bytes CsvWriter::TextRow writes for the cells one by one).
+struct LineFormatter {
+  std::string* line;
+  std::size_t count = 0;
+  void Sep() {
+    if (count++ != 0) line->push_back(',');
+  }
+  void operator()(const std::string&, double& x) {
+    Sep();
+    AppendDouble(line, x);
+  }
+  void operator()(const std::string&, bool& b) {
+    Sep();
+    line->push_back(b ? '1' : '0');
+  }
+  void operator()(const std::string&, int& n) {
+    Sep();
+    char buf[16];
+    line->append(buf, std::to_chars(buf, buf + sizeof(buf), n).ptr);
+  }
+  void Text(std::string_view s) {
+    Sep();
+    AppendCsvCell(line, s);
+  }
+  void operator()(const std::string&, FactorVerdict& v) { Text(ToString(v)); }
+  void operator()(const std::string&, SolveTermination& t) { Text(ToString(t)); }
+  void operator()(const std::string&, FactorReason& r) { Text(ToString(r)); }
 };
 
 // Parses one row of a CsvTable into the visited fields, with errors naming file, line, column.
@@ -205,27 +226,28 @@ std::vector<std::string> EstimatesColumns() {
 TruthCsvWriter::TruthCsvWriter(std::string path) : csv_(std::move(path), TruthColumns()) {}
 
 void TruthCsvWriter::Write(const TruthSample& sample) {
-  cells_.clear();
   TruthSample copy = sample;
-  CellFormatter format{&cells_};
+  LineFormatter format{&csv_.BeginRow()};
   VisitTruth(copy, format);
   for (const Eigen::Isometry3d* X : {&sample.X_WF, &sample.X_WR}) {
     const Eigen::Vector3d ypr = YawPitchRoll(X->linear());
-    for (int k = 0; k < 3; ++k) cells_.push_back(FormatDouble(ypr[k]));
+    for (int k = 0; k < 3; ++k) {
+      format.Sep();
+      AppendDouble(format.line, ypr[k]);
+    }
   }
-  csv_.TextRow(cells_);
+  csv_.EndRow(format.count);
 }
 
 EstimatesCsvWriter::EstimatesCsvWriter(std::string path) : csv_(std::move(path), EstimatesColumns()) {}
 
 void EstimatesCsvWriter::Write(std::string_view method, const StateEstimate& estimate) {
   ADT_CHECK(!method.empty() && method.find_first_of(",\"\r\n #") == std::string_view::npos);
-  cells_.clear();
-  cells_.emplace_back(method);
   StateEstimate copy = estimate;
-  CellFormatter format{&cells_};
+  LineFormatter format{&csv_.BeginRow()};
+  format.Text(method);
   VisitEstimate(copy, format);
-  csv_.TextRow(cells_);
+  csv_.EndRow(format.count);
 }
 
 namespace {

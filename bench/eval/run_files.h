@@ -58,7 +58,6 @@ class TruthCsvWriter {
 
  private:
   CsvWriter csv_;
-  std::vector<std::string> cells_;
 };
 
 class EstimatesCsvWriter {
@@ -70,7 +69,6 @@ class EstimatesCsvWriter {
 
  private:
   CsvWriter csv_;
-  std::vector<std::string> cells_;
 };
 
 // All estimates of one file, grouped by method in order of first appearance.

@@ -183,6 +183,37 @@ TEST(Csv, TextCellsRoundTripWithQuoting) {
   EXPECT_EQ(t.LineOf(3), 6u);
 }
 
+// A row built in place writes the bytes TextRow writes for the same cells (numbers through
+// AppendDouble = FormatDouble, text through AppendCsvCell), tricky values included.
+TEST(Csv, RowsBuiltInPlaceMatchTextRowsByteForByte) {
+  const std::string dir = adt::test::FreshTempDir("adt_core_csv_in_place");
+  RandomStream rng(3, "csv_in_place");
+  std::vector<double> values = {0.0, -0.0, 1e-310, std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(), 0.1, 1.0 / 3.0};
+  for (int k = 0; k < 200; ++k) values.push_back(rng.Normal() * std::pow(10.0, rng.Uniform(-12, 12)));
+  const std::vector<std::string> text = {"a,b", "say \"hi\"", "#hash", "plain", ""};
+  {
+    CsvWriter a(dir + "/a.csv", {"x", "t"});
+    CsvWriter b(dir + "/b.csv", {"x", "t"});
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::string& cell = text[i % text.size()];
+      a.TextRow({FormatDouble(values[i]), cell});
+      std::string& line = b.BeginRow();
+      AppendDouble(&line, values[i]);
+      line.push_back(',');
+      AppendCsvCell(&line, cell);
+      b.EndRow(2);
+      std::string single;
+      AppendDouble(&single, values[i]);
+      EXPECT_EQ(single, FormatDouble(values[i]));
+    }
+    a.Commit();
+    b.Commit();
+  }
+  EXPECT_EQ(ReadFileText(dir + "/a.csv"), ReadFileText(dir + "/b.csv"));
+}
+
 TEST(Csv, UnclosedQuoteIsAnErrorNamingTheLine) {
   try {
     CsvTable::Parse("a,b\n1,\"open\n2,3\n", "mem.csv");
