@@ -101,7 +101,8 @@ TEST(AntennaLayoutRuns, ZeroNoiseRecoversTheTruckForEveryLayoutAndMethod) {
     EXPECT_LT(worst_heading_deg, 1e-3);
     EXPECT_LT(worst_articulation_deg, 1e-3);
     EXPECT_LT(worst_cp_m, 1e-4);
-    EXPECT_LT(worst_cp_model_m, 0.03);  // |lever arm| <= 6 m x tilt <= 0.4 deg, averaged
+    // |lever arm| <= 6 m x tilt (compliant truck: front roll <= 1.4 deg, pitch <= 0.75 deg), averaged.
+    EXPECT_LT(worst_cp_model_m, 0.06);
     std::printf("[measured] %-30s zero noise, 4 methods: max |heading err| %.2e deg, |articulation err| %.2e deg, "
                 "|control point - formula| %.2e m; formula model error %.4f m\n",
                 nl.name, worst_heading_deg, worst_articulation_deg, worst_cp_m, worst_cp_model_m);

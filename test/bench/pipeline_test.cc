@@ -74,8 +74,10 @@ TEST_F(PipelineTest, ZeroNoiseRecoversTruthForEveryMethod) {
         worst_formula_error_m = std::max(worst_formula_error_m, (e.p_WC_W - t.p_WC_W).norm());
       }
     }
-    // The yaw-only lever-arm formula errs by lever arm x tilt: ~2.5 m x 0.4 deg at most.
-    EXPECT_LT(worst_formula_error_m, 0.025) << name;
+    // The yaw-only lever-arm formula errs by lever arm x tilt: the compliant truck (free
+    // oscillation joint, front suspension) rolls its front up to 1.4 deg and pitches up to 0.75 deg
+    // on the figure-8, ~2.5 m x 1 deg averaged over the four antennas.
+    EXPECT_LT(worst_formula_error_m, 0.05) << name;
     std::printf("[measured] %s: control-point formula model error (yaw-only lever arms) max %.4f m\n", name,
                 worst_formula_error_m);
   }
