@@ -2,6 +2,7 @@
 # truth (sim/). The synthetic-epoch helper is a separate library for tests and the benchmark.
 adt_add_library(estimator
   SOURCES estimator_options.cc robust_kernel.cc factors.cc epoch_problem.cc consistency.cc covariance.cc fault_search.cc epoch_estimator.cc
+    smoother_options.cc smoother_factors.cc smoother_chain.cc smoother.cc
   PUBLIC_DEPS adt::core Ceres::ceres)
 
 adt_add_library(estimator_synthetic

@@ -7,3 +7,5 @@ adt_add_test(estimator_solver_test SOURCES solver_test.cc DEPS adt::estimator ad
 adt_add_test(estimator_defences_test SOURCES defences_test.cc DEPS adt::estimator adt::estimator_synthetic)
 adt_add_test(estimator_covariance_test SOURCES covariance_test.cc DEPS adt::estimator adt::estimator_synthetic)
 adt_add_test(estimator_fault_search_test SOURCES fault_search_test.cc DEPS adt::estimator adt::estimator_synthetic)
+adt_add_test(estimator_smoother_factors_test SOURCES smoother_factors_test.cc DEPS adt::estimator)
+adt_add_test(estimator_smoother_chain_test SOURCES smoother_chain_test.cc DEPS adt::estimator)

@@ -1,0 +1,295 @@
+#include "estimator/smoother.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/truck_state.h"
+#include "estimator/cpu_clock.h"
+
+namespace adt::est {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Per-axis model variances (E, N, U) of the bias processes when no fixed CLAS has been seen: the
+// options' calibration at standstill.
+void DefaultSigmas(const SmootherOptions& o, TransitionSigmas* s) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double corr = axis < 2 ? o.clas_correlated_sigma_h_m : o.clas_correlated_sigma_v_m;
+    s->common_sigma(axis) = std::sqrt(o.clas_shared_fraction) * corr;
+    for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - o.clas_shared_fraction) * corr;
+  }
+}
+
+void InvalidateOutputs(adt::StateEstimate* e) {
+  e->antenna_valid.fill(false);
+  for (auto& p : e->p_WA_W) p = Eigen::Vector3d::Constant(kNaN);
+  e->heading_valid = e->articulation_valid = e->control_point_valid = false;
+  e->heading_rad = e->articulation_rad = e->heading_var_rad2 = e->articulation_var_rad2 = kNaN;
+  e->p_WC_W = Eigen::Vector3d::Constant(kNaN);
+  e->cov_WC_W = Eigen::Matrix3d::Constant(kNaN);
+}
+
+}  // namespace
+
+SmootherKind SmootherKindOf(std::string_view name) {
+  if (name.starts_with("smoother_batch")) return SmootherKind::kBatch;
+  if (name.starts_with("smoother_fixed_lag")) return SmootherKind::kFixedLag;
+  return SmootherKind::kNone;
+}
+
+MethodOptions SmootherBatchMethod() {
+  MethodOptions m = ProposedMethod();
+  m.name = "smoother_batch";
+  m.moving_base_loss = RobustLoss::kHuber;
+  return m;
+}
+
+MethodOptions SmootherFixedLagMethod() {
+  MethodOptions m = SmootherBatchMethod();
+  m.name = "smoother_fixed_lag";
+  return m;
+}
+
+std::string SmootherReport::BriefReport() const {
+  std::ostringstream os;
+  os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
+     << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU";
+  return os.str();
+}
+
+Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const EstimatorOptions& options,
+                   const SmootherOptions& smoother, const adt::AntennaLayout& layout)
+    : kind_(kind), method_(method), options_(options), smoother_(smoother), layout_(layout),
+      per_epoch_(method, options, layout) {
+  DefaultSigmas(smoother_, &sigmas_);
+  sigmas_.accel_psd = Eigen::Vector3d(smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_v_m2ps3);
+  sigmas_.common_tau = Eigen::Vector3d(smoother_.clas_common_tau_h_sec, smoother_.clas_common_tau_h_sec,
+                                       smoother_.clas_common_tau_v_sec);
+  sigmas_.antenna_tau = smoother_.clas_antenna_tau_sec;
+}
+
+double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid) {
+  // The speed over the last speed_window_sec of the per-epoch solution's mean antenna position
+  // (over one epoch its noise would look like motion). Unknown: the last value.
+  if (!valid) return speed_mps_;
+  const double window = smoother_.speed_window_sec;
+  while (speed_history_.size() >= 2 && t_sec - speed_history_[1].first >= window) speed_history_.pop_front();
+  if (!speed_history_.empty() && t_sec - speed_history_.front().first >= window - 1e-9) {
+    speed_mps_ = (mean_W - speed_history_.front().second).norm() / (t_sec - speed_history_.front().first);
+  }
+  speed_history_.emplace_back(t_sec, mean_W);
+  return speed_mps_;
+}
+
+void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
+  const adt::StateEstimate e0 = per_epoch_.Solve(epoch);
+  EpochProblem p;
+  StateVector x0;
+  EpochRecord record;
+  record.verdicts.t_sec = epoch.t_sec;
+  record.any_factor = per_epoch_.BuildProblem(epoch, &p, &x0, &record.verdicts);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  bool all = true;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    all = all && e0.antenna_valid[i];
+    if (e0.antenna_valid[i]) mean += e0.p_WA_W[i];
+  }
+  const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
+  const ClasFractions fractions = ClasErrorFractions(smoother_, speed);
+  if (!have_origin_) {
+    if (!record.any_factor) {
+      records_.push_back(record);  // before the first measurement: no state, output invalid
+      return;
+    }
+    origin_W_ = p.origin_W;
+    have_origin_ = true;
+  }
+
+  // Bias process sigmas from the fixed CLAS solutions' reported covariances (held otherwise).
+  Eigen::Vector3d common_var = Eigen::Vector3d::Zero();
+  int fixed = 0;
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    if (f.id.kind != FactorKind::kClas || epoch.clas[f.id.index].status != FixStatus::kFix) continue;
+    const Eigen::Vector3d var = epoch.clas[f.id.index].cov_W.diagonal();
+    common_var += fractions.common.cwiseProduct(var);
+    sigmas_.antenna_sigma[f.id.index] = fractions.antenna.cwiseProduct(var).cwiseSqrt();
+    ++fixed;
+  }
+  if (fixed > 0) sigmas_.common_sigma = (common_var / fixed).cwiseSqrt();
+
+  // The state guess: the per-epoch solution, else the motion prediction.
+  SmootherState x = SmootherState::Zero();
+  const bool first = chain_.size() == 0 && !chain_.prior().active;
+  double dt = 0.0;
+  if (chain_.size() > 0) {
+    const ChainEpoch& prev = chain_.epoch(chain_.size() - 1);
+    dt = std::max(epoch.t_sec - prev.t_sec, 1e-3);
+    x = prev.x;
+    x.segment<12>(kPosOffset) += dt * prev.x.segment<12>(kVelOffset);
+    x.segment<3>(kCommonBiasOffset) = prev.x.segment<3>(kCommonBiasOffset).cwiseProduct(
+        Eigen::Vector3d(GaussMarkovPhi(dt, sigmas_.common_tau(0)), GaussMarkovPhi(dt, sigmas_.common_tau(1)),
+                        GaussMarkovPhi(dt, sigmas_.common_tau(2))));
+    x.segment<12>(kAntennaBiasOffset) *= GaussMarkovPhi(dt, sigmas_.antenna_tau);
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    if (e0.antenna_valid[i]) x.segment<3>(kPosOffset + 3 * i) = e0.p_WA_W[i] - origin_W_;
+  }
+  chain_.PushEpoch(epoch.t_sec, x);
+  const int k = chain_.size() - 1;
+  if (k > 0) chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
+  if (first) {
+    ChainUnary prior;
+    prior.prior = std::make_shared<StatePriorCost>(smoother_.initial_velocity_sigma_mps, sigmas_);
+    chain_.AddUnary(k, prior);
+  }
+
+  const Eigen::Vector3d shift = p.origin_W - origin_W_;
+  for (int n = 0; record.any_factor && n < p.num_factors; ++n) {
+    Factor f = p.factors[n];
+    const bool clas = f.id.kind == FactorKind::kClas;
+    if (clas || f.id.kind == FactorKind::kRtk) f.z += shift;
+    if (clas) {
+      // The CLAS factor keeps only the white part of the reported covariance: the rest is the
+      // bias states' (never less than the white fraction of the reported variance).
+      const Eigen::Matrix3d r = epoch.clas[f.id.index].cov_W;
+      Eigen::Matrix3d white = r;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double biases = sigmas_.common_sigma(axis) * sigmas_.common_sigma(axis) +
+                              sigmas_.antenna_sigma[f.id.index](axis) * sigmas_.antenna_sigma[f.id.index](axis);
+        white(axis, axis) = std::max(r(axis, axis) - biases, fractions.white(axis) * r(axis, axis));
+      }
+      Eigen::Matrix3d w;
+      if (!Usable(SqrtInformation(white, options_, &w))) {
+        w = fractions.white.cwiseProduct(r.diagonal()).cwiseSqrt().cwiseInverse().asDiagonal();
+      }
+      f.sqrt_info = w;
+    }
+    ChainUnary u;
+    u.measurement = std::make_shared<EpochFactorCost>(f, clas);
+    u.kernel = f.kernel;
+    chain_.AddUnary(k, u);
+  }
+  records_.push_back(record);
+}
+
+adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const EpochRecord& record) const {
+  adt::StateEstimate est = record.verdicts;
+  const ChainEpoch& e = chain_.epoch(k);
+  est.t_sec = e.t_sec;
+  // Verdicts at the smoothed state: down-weighted where the kernel is active.
+  for (const ChainUnary& u : e.unary) {
+    if (!u.measurement) continue;
+    double r[kMaxFactorDim];
+    const double* params[1] = {e.x.data()};
+    u.measurement->Evaluate(params, r, nullptr);
+    double s = 0.0;
+    for (int i = 0; i < u.measurement->num_residuals(); ++i) s += r[i] * r[i];
+    const FactorId id = u.measurement->factor().id;
+    if (u.kernel.IsDownWeighting(s)) {
+      VerdictOf(&est, id) = FactorVerdict::kDownWeighted;
+      ReasonOf(&est, id) = FactorReason::kKernel;
+    }
+  }
+  if (!cov.allFinite()) {
+    InvalidateOutputs(&est);
+    return est;
+  }
+  std::array<Eigen::Vector3d, kNumAntennas> p_A;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    p_A[i] = e.x.segment<3>(kPosOffset + 3 * i);
+    est.antenna_valid[i] = true;
+    est.p_WA_W[i] = p_A[i] + origin_W_;
+  }
+  const adt::ControlPointRotation rotation = options_.control_point_model == ControlPointModel::kYawPitch
+                                                 ? adt::ControlPointRotation::kYawTilt
+                                                 : adt::ControlPointRotation::kYaw;
+  adt::TruckStateJacobian jac;
+  const adt::TruckState state = adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac);
+  est.heading_valid = state.front_valid;
+  est.heading_rad = state.front_valid ? state.heading_rad : kNaN;
+  est.heading_var_rad2 = state.front_valid ? (jac.heading * cov * jac.heading.transpose())(0, 0) : kNaN;
+  est.antenna_azimuth_12_rad = state.front_valid ? state.antenna_azimuth_12_rad : kNaN;
+  est.articulation_valid = state.front_valid && state.rear_valid;
+  est.articulation_rad = est.articulation_valid ? state.articulation_rad : kNaN;
+  est.articulation_var_rad2 =
+      est.articulation_valid ? (jac.articulation * cov * jac.articulation.transpose())(0, 0) : kNaN;
+  est.antenna_azimuth_diff_rad = est.articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
+  est.control_point_valid = est.articulation_valid;
+  est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
+  est.cov_WC_W = est.control_point_valid ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose())
+                                         : Eigen::Matrix3d::Constant(kNaN);
+  return est;
+}
+
+adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
+  const auto wall = std::chrono::steady_clock::now();
+  const auto cpu = ThreadCpuClock::now();
+  const int before = chain_.size();
+  AddEpoch(epoch);
+  ++report_.epochs;
+  adt::StateEstimate out;
+  if (kind_ == SmootherKind::kBatch || chain_.size() == before) {
+    out = records_.back().verdicts;
+    InvalidateOutputs(&out);
+    if (kind_ == SmootherKind::kFixedLag) records_.pop_back();
+    return out;
+  }
+  const ChainSolveReport r = chain_.Solve(smoother_.fixed_lag_iterations, smoother_.step_tolerance_m, false);
+  report_.iterations += r.iterations;
+  report_.failed = report_.failed || r.failed;
+  SmootherMatrix cov;
+  const bool cov_ok = !r.failed && chain_.NewestMarginal(&cov);
+  const PositionCovariance pos =
+      cov_ok ? PositionCovariance(cov.topLeftCorner<12, 12>()) : PositionCovariance::Constant(kNaN);
+  out = Output(chain_.size() - 1, pos, records_.back());
+  out.report.iterations = r.iterations;
+  out.report.initial_cost = r.initial_cost;
+  out.report.final_cost = r.final_cost;
+  out.report.termination = r.failed ? SolveTermination::kFailed
+                           : r.converged ? SolveTermination::kConverged
+                                         : SolveTermination::kMaxIterations;
+  // Keep the window: marginalise states older than window_sec before the newest.
+  while (chain_.size() > 2 && chain_.epoch(chain_.size() - 1).t_sec - chain_.epoch(0).t_sec > smoother_.window_sec + 1e-9) {
+    if (!chain_.MarginalizeFront()) break;
+    records_.pop_front();
+  }
+  while (static_cast<int>(records_.size()) > chain_.size()) records_.pop_front();
+  report_.solve_sec += std::chrono::duration<double>(ThreadCpuClock::now() - cpu).count();
+  out.report.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall).count();
+  return out;
+}
+
+std::vector<adt::StateEstimate> Smoother::Finish() {
+  std::vector<adt::StateEstimate> out;
+  if (kind_ != SmootherKind::kBatch) return out;
+  const auto cpu = ThreadCpuClock::now();
+  const ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, true);
+  report_.iterations = r.iterations;
+  report_.converged = r.converged;
+  report_.failed = r.failed;
+  std::vector<PositionCovariance> cov;
+  if (r.failed || !chain_.PositionMarginals(&cov)) cov.assign(chain_.size(), PositionCovariance::Constant(kNaN));
+  const int leading = static_cast<int>(records_.size()) - chain_.size();
+  out.reserve(records_.size());
+  for (int k = 0; k < leading; ++k) {
+    out.push_back(records_[k].verdicts);
+    InvalidateOutputs(&out.back());
+  }
+  for (int k = 0; k < chain_.size(); ++k) {
+    out.push_back(Output(k, cov[k], records_[leading + k]));
+    out.back().report.iterations = r.iterations;
+    out.back().report.final_cost = r.final_cost;
+    out.back().report.termination = r.failed      ? SolveTermination::kFailed
+                                    : r.converged ? SolveTermination::kConverged
+                                                  : SolveTermination::kMaxIterations;
+  }
+  report_.solve_sec += std::chrono::duration<double>(ThreadCpuClock::now() - cpu).count();
+  return out;
+}
+
+}  // namespace adt::est

@@ -1,0 +1,95 @@
+// The smoothers: the per-epoch factors of a method (CLAS, moving base, baseline length, built by
+// EpochEstimator::BuildProblem, so validation and weights are the per-epoch method's) over many
+// epochs, tied by a constant-velocity motion prior per antenna and by CLAS bias states (common
+// 3-D + per antenna, first-order Gauss-Markov; smoother_factors.h). Without the bias states a
+// smoother would shrink the reported variance by the number of epochs while the slowly varying
+// CLAS error stays; with them the output covariance keeps it (honest NEES).
+//
+//   smoother_batch       every epoch in one problem (block-tridiagonal Gauss-Newton,
+//                        smoother_chain.h), marginal covariances of every epoch; post-processing.
+//   smoother_fixed_lag   a window of SmootherOptions::window_sec; older states are marginalised
+//                        into a Gaussian prior (Schur complement); output at the newest epoch.
+//
+// A method is a smoother by its name: "smoother_batch..." or "smoother_fixed_lag..." (prefix, so
+// variants can be named, e.g. smoother_batch_no_huber). Its MethodOptions choose the factors and
+// kernels as for a per-epoch method (defences other than the kernels are not applied).
+//
+// Usage:
+//   Smoother s(SmootherKind::kFixedLag, SmootherFixedLagMethod(), options, smoother_options, layout);
+//   for (const GnssEpoch& e : epochs) use(s.Push(e));          // fixed lag: newest epoch
+//   Smoother b(SmootherKind::kBatch, SmootherBatchMethod(), ...);
+//   for (const GnssEpoch& e : epochs) b.Push(e);               // batch: placeholders
+//   std::vector<StateEstimate> all = b.Finish();                // batch: one per epoch, in order
+#pragma once
+
+#include <deque>
+#include <string_view>
+#include <vector>
+
+#include "core/antenna_layout.h"
+#include "core/types.h"
+#include "estimator/epoch_estimator.h"
+#include "estimator/smoother_chain.h"
+#include "estimator/smoother_options.h"
+
+namespace adt::est {
+
+enum class SmootherKind { kNone, kBatch, kFixedLag };
+SmootherKind SmootherKindOf(std::string_view method_name);
+
+// proposed's factors with Huber on the moving-base blocks too (a wrong fix held for minutes
+// is down-weighted inside the window).
+MethodOptions SmootherBatchMethod();     // "smoother_batch"
+MethodOptions SmootherFixedLagMethod();  // "smoother_fixed_lag"
+
+struct SmootherReport {
+  int epochs = 0;
+  int iterations = 0;
+  bool converged = false;
+  bool failed = false;
+  double solve_sec = 0.0;  // CPU
+  std::string BriefReport() const;
+};
+
+class Smoother {
+ public:
+  Smoother(SmootherKind kind, const MethodOptions& method, const EstimatorOptions& options,
+           const SmootherOptions& smoother, const adt::AntennaLayout& layout);
+
+  // Fixed lag: the estimate of this (the newest) epoch. Batch: an estimate with nothing valid;
+  // the real ones come from Finish().
+  adt::StateEstimate Push(const adt::GnssEpoch& epoch);
+  // Batch: every pushed epoch's estimate, in order (empty for fixed lag).
+  std::vector<adt::StateEstimate> Finish();
+  bool buffers() const { return kind_ == SmootherKind::kBatch; }
+  const std::string& name() const { return method_.name; }
+  const SmootherReport& report() const { return report_; }
+  int window_epochs() const { return chain_.size(); }
+
+ private:
+  struct EpochRecord {  // what the output of an epoch needs besides the chain's state
+    adt::StateEstimate verdicts;  // verdicts/reasons from BuildProblem
+    bool any_factor = false;
+  };
+  void AddEpoch(const adt::GnssEpoch& epoch);
+  adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
+  double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
+
+  SmootherKind kind_;
+  MethodOptions method_;
+  EstimatorOptions options_;
+  SmootherOptions smoother_;
+  adt::AntennaLayout layout_;
+  EpochEstimator per_epoch_;
+  SmootherChain chain_;
+  std::deque<EpochRecord> records_;  // parallel to the chain's epochs
+  bool have_origin_ = false;
+  Eigen::Vector3d origin_W_ = Eigen::Vector3d::Zero();
+  TransitionSigmas sigmas_;          // last process sigmas (held while no fixed CLAS)
+  bool sigmas_set_ = false;
+  std::deque<std::pair<double, Eigen::Vector3d>> speed_history_;
+  double speed_mps_ = 0.0;
+  SmootherReport report_;
+};
+
+}  // namespace adt::est

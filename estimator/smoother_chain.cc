@@ -1,0 +1,232 @@
+#include "estimator/smoother_chain.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace adt::est {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool InvertSpd(const SmootherMatrix& s, SmootherMatrix* inv) {
+  const Eigen::LLT<SmootherMatrix> llt(s);
+  if (llt.info() != Eigen::Success) return false;
+  const auto d = llt.matrixLLT().diagonal();
+  if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
+  *inv = llt.solve(SmootherMatrix::Identity());
+  *inv = 0.5 * (*inv + inv->transpose()).eval();
+  return true;
+}
+
+// 0.5 rho(|r|^2) of one measurement at state s; with a, g: its normal-equation blocks.
+double AddMeasurement(const ChainUnary& u, const SmootherState& s, bool exact, SmootherMatrix* a, SmootherState* g) {
+  const EpochFactorCost& c = *u.measurement;
+  const int dim = c.num_residuals();
+  double r[kMaxFactorDim];
+  double jac[kMaxFactorDim * kStateDim];
+  const double* params[1] = {s.data()};
+  double* jacs[1] = {jac};
+  c.Evaluate(params, r, a != nullptr ? jacs : nullptr);
+  double sq = 0.0;
+  for (int i = 0; i < dim; ++i) sq += r[i] * r[i];
+  double rho[3];
+  u.kernel.Evaluate(sq, rho);
+  if (a == nullptr) return 0.5 * rho[0];
+  const double w = rho[1];
+  const double curv = exact && sq > 0.0 ? std::max(2.0 * rho[2] * sq, -rho[1]) / sq : 0.0;
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kStateDim, Eigen::RowMajor>> j(jac, dim, kStateDim);
+  const Eigen::Map<const Eigen::VectorXd> rv(r, dim);
+  Eigen::Vector3d jr[3];
+  for (int p = 0; p < c.num_groups(); ++p) {
+    jr[p] = j.middleCols<3>(c.group(p)).transpose() * rv;
+    g->segment<3>(c.group(p)) += w * jr[p];
+  }
+  for (int p = 0; p < c.num_groups(); ++p) {
+    for (int q = 0; q < c.num_groups(); ++q) {
+      a->block<3, 3>(c.group(p), c.group(q)) +=
+          w * (j.middleCols<3>(c.group(p)).transpose() * j.middleCols<3>(c.group(q))) + curv * jr[p] * jr[q].transpose();
+    }
+  }
+  return 0.5 * rho[0];
+}
+
+double AddPrior(const StatePriorCost& c, const SmootherState& s, SmootherMatrix* a, SmootherState* g) {
+  Eigen::Matrix<double, kStatePriorDim, 1> r;
+  Eigen::Matrix<double, kStatePriorDim, kStateDim, Eigen::RowMajor> j;
+  const double* params[1] = {s.data()};
+  double* jacs[1] = {j.data()};
+  c.Evaluate(params, r.data(), a != nullptr ? jacs : nullptr);
+  if (a != nullptr) {
+    a->noalias() += j.transpose() * j;
+    g->noalias() += j.transpose() * r;
+  }
+  return 0.5 * r.squaredNorm();
+}
+
+}  // namespace
+
+void SmootherChain::PushEpoch(double t_sec, const SmootherState& x) {
+  ChainEpoch e;
+  e.t_sec = t_sec;
+  e.x = x;
+  epochs_.push_back(std::move(e));
+}
+
+double SmootherChain::AddUnaryNormal(int k, bool exact, SmootherMatrix* a, SmootherState* g) const {
+  const ChainEpoch& e = epochs_[k];
+  double cost = 0.0;
+  if (k == 0 && prior_.active) {
+    const SmootherState d = e.x - prior_.x_lin;
+    const SmootherState hd = prior_.h * d;
+    cost += 0.5 * d.dot(hd) + prior_.g.dot(d);
+    if (a != nullptr) {
+      *a += prior_.h;
+      *g += hd + prior_.g;
+    }
+  }
+  for (const ChainUnary& u : e.unary) {
+    cost += u.measurement ? AddMeasurement(u, e.x, exact, a, g) : AddPrior(*u.prior, e.x, a, g);
+  }
+  return cost;
+}
+
+double SmootherChain::Cost() const {
+  double cost = 0.0;
+  for (int k = 0; k < size(); ++k) {
+    cost += AddUnaryNormal(k, false, nullptr, nullptr);
+    if (k + 1 < size() && epochs_[k].to_next) {
+      cost += epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, nullptr, nullptr, nullptr, nullptr, nullptr);
+    }
+  }
+  return cost;
+}
+
+double SmootherChain::Forward(bool exact, std::vector<SmootherMatrix>* s_inv, std::vector<SmootherState>* u) const {
+  const int n = size();
+  s_inv->resize(n);
+  u->resize(n);
+  SmootherMatrix carry_a = SmootherMatrix::Zero(), b_prev = SmootherMatrix::Zero(), a, b;
+  SmootherState carry_g = SmootherState::Zero(), g;
+  double cost = 0.0;
+  for (int k = 0; k < n; ++k) {
+    a = carry_a;
+    g = carry_g;
+    cost += AddUnaryNormal(k, exact, &a, &g);
+    b.setZero();
+    carry_a.setZero();
+    carry_g.setZero();
+    if (k + 1 < n && epochs_[k].to_next) {
+      cost += epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, &b, &carry_a, &g, &carry_g);
+    }
+    if (k > 0) {
+      a.noalias() -= b_prev.transpose() * ((*s_inv)[k - 1] * b_prev);
+      g.noalias() -= b_prev.transpose() * (*u)[k - 1];
+    }
+    if (!InvertSpd(a, &(*s_inv)[k])) return kNaN;
+    (*u)[k].noalias() = (*s_inv)[k] * g;
+    b_prev = b;
+  }
+  return cost;
+}
+
+ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance, bool exact) {
+  ChainSolveReport report;
+  const int n = size();
+  if (n == 0) return report;
+  std::vector<SmootherMatrix> s_inv;
+  std::vector<SmootherState> u, delta(n), saved(n);
+  report.initial_cost = report.final_cost = Cost();
+  for (int it = 0; it < max_iterations; ++it) {
+    const double cost = Forward(exact, &s_inv, &u);
+    if (!std::isfinite(cost)) {
+      report.failed = true;
+      break;
+    }
+    // Back substitution: delta_k = u_k - S_k^-1 B_k delta_(k+1); the step is -delta.
+    delta[n - 1] = u[n - 1];
+    SmootherMatrix b;
+    for (int k = n - 2; k >= 0; --k) {
+      b.setZero();
+      if (epochs_[k].to_next) {
+        epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, nullptr, &b, nullptr, nullptr, nullptr);
+      }
+      delta[k] = u[k] - s_inv[k] * (b * delta[k + 1]);
+    }
+    double largest = 0.0;
+    for (int k = 0; k < n; ++k) {
+      largest = std::max(largest, delta[k].cwiseAbs().maxCoeff());
+      saved[k] = epochs_[k].x;
+    }
+    // Backtracking: the robust and length terms make the cost non-quadratic.
+    double step = 1.0, new_cost = cost;
+    for (int tries = 0; tries < 6; ++tries) {
+      for (int k = 0; k < n; ++k) epochs_[k].x = saved[k] - step * delta[k];
+      new_cost = Cost();
+      if (new_cost <= cost + 1e-12 * std::abs(cost)) break;
+      step *= 0.5;
+    }
+    if (!(new_cost <= cost + 1e-12 * std::abs(cost))) {
+      for (int k = 0; k < n; ++k) epochs_[k].x = saved[k];
+      new_cost = cost;
+      largest = 0.0;
+    }
+    report.iterations = it + 1;
+    report.final_cost = new_cost;
+    report.last_step = step * largest;
+    if (step * largest < step_tolerance) {
+      report.converged = true;
+      break;
+    }
+  }
+  return report;
+}
+
+bool SmootherChain::PositionMarginals(std::vector<PositionCovariance>* cov) const {
+  const int n = size();
+  std::vector<SmootherMatrix> s_inv;
+  std::vector<SmootherState> u;
+  cov->assign(n, PositionCovariance::Constant(kNaN));
+  if (n == 0) return true;
+  if (!std::isfinite(Forward(false, &s_inv, &u))) return false;
+  SmootherMatrix sigma = s_inv[n - 1], b, gk;
+  (*cov)[n - 1] = sigma.topLeftCorner<12, 12>();
+  for (int k = n - 2; k >= 0; --k) {
+    b.setZero();
+    if (epochs_[k].to_next) epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, nullptr, &b, nullptr, nullptr, nullptr);
+    gk.noalias() = s_inv[k] * b;
+    sigma = s_inv[k] + gk * sigma * gk.transpose();
+    (*cov)[k] = sigma.topLeftCorner<12, 12>();
+  }
+  return true;
+}
+
+bool SmootherChain::NewestMarginal(SmootherMatrix* cov) const {
+  std::vector<SmootherMatrix> s_inv;
+  std::vector<SmootherState> u;
+  if (size() == 0 || !std::isfinite(Forward(false, &s_inv, &u))) return false;
+  *cov = s_inv.back();
+  return true;
+}
+
+bool SmootherChain::MarginalizeFront() {
+  if (size() < 2) return false;
+  SmootherMatrix a00 = SmootherMatrix::Zero(), a01 = SmootherMatrix::Zero(), a11 = SmootherMatrix::Zero();
+  SmootherState g0 = SmootherState::Zero(), g1 = SmootherState::Zero();
+  AddUnaryNormal(0, false, &a00, &g0);
+  if (epochs_[0].to_next) epochs_[0].to_next->AddNormal(epochs_[0].x, epochs_[1].x, &a00, &a01, &a11, &g0, &g1);
+  SmootherMatrix inv;
+  if (!InvertSpd(a00, &inv)) return false;
+  GaussianPrior p;
+  p.active = true;
+  p.h = a11 - a01.transpose() * inv * a01;
+  p.h = 0.5 * (p.h + p.h.transpose()).eval();
+  p.g = g1 - a01.transpose() * (inv * g0);
+  p.x_lin = epochs_[1].x;
+  epochs_.pop_front();
+  prior_ = p;
+  return true;
+}
+
+}  // namespace adt::est

@@ -1,0 +1,181 @@
+#include "estimator/smoother_factors.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace adt::est {
+
+using RowJacobian = Eigen::Matrix<double, Eigen::Dynamic, kStateDim, Eigen::RowMajor>;
+
+double GaussMarkovPhi(double dt_sec, double tau_sec) { return std::exp(-dt_sec / tau_sec); }
+
+double GaussMarkovStepSigma(double dt_sec, double tau_sec, double sigma) {
+  // 1 - exp(-2 dt / tau) without cancellation at small dt.
+  return sigma * std::sqrt(-std::expm1(-2.0 * dt_sec / tau_sec));
+}
+
+EpochFactorCost::EpochFactorCost(const Factor& factor, bool with_bias) : factor_(factor), with_bias_(with_bias) {
+  set_num_residuals(factor.dim);
+  for (int v = 0; v < factor.num_variables; ++v) groups_[num_groups_++] = kPosOffset + 3 * factor.variables[v];
+  if (with_bias_) {
+    groups_[num_groups_++] = kCommonBiasOffset;
+    groups_[num_groups_++] = kAntennaBiasOffset + 3 * factor.variables[0];
+  }
+}
+
+bool EpochFactorCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const SmootherState> s(parameters[0]);
+  StateVector x = s.segment<12>(kPosOffset);
+  const int a = factor_.variables[0];
+  if (with_bias_) x.segment<3>(3 * a) += s.segment<3>(kCommonBiasOffset) + s.segment<3>(kAntennaBiasOffset + 3 * a);
+  Eigen::Matrix3d j[kMaxFactorVariables];
+  factor_.Evaluate(x, residuals, jacobians != nullptr && jacobians[0] != nullptr ? j : nullptr);
+  if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+  Eigen::Map<RowJacobian> out(jacobians[0], factor_.dim, kStateDim);
+  out.setZero();
+  for (int v = 0; v < factor_.num_variables; ++v) {
+    out.block(0, kPosOffset + 3 * factor_.variables[v], factor_.dim, 3) += j[v].topRows(factor_.dim);
+  }
+  if (with_bias_) {
+    out.block(0, kCommonBiasOffset, factor_.dim, 3) = j[0].topRows(factor_.dim);
+    out.block(0, kAntennaBiasOffset + 3 * a, factor_.dim, 3) = j[0].topRows(factor_.dim);
+  }
+  return true;
+}
+
+TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(dt_sec) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const double q = s.accel_psd(axis);
+    Eigen::Matrix2d cov;
+    cov << q * dt_ * dt_ * dt_ / 3.0, q * dt_ * dt_ / 2.0, q * dt_ * dt_ / 2.0, q * dt_;
+    const Eigen::Matrix2d l = cov.llt().matrixL();
+    motion_sqrt_info_[axis] = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix2d::Identity());
+    common_phi_(axis) = GaussMarkovPhi(dt_, s.common_tau(axis));
+    common_inv_sigma_(axis) = 1.0 / GaussMarkovStepSigma(dt_, s.common_tau(axis), s.common_sigma(axis));
+  }
+  antenna_phi_ = GaussMarkovPhi(dt_, s.antenna_tau);
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      antenna_inv_sigma_[i](axis) = 1.0 / GaussMarkovStepSigma(dt_, s.antenna_tau, s.antenna_sigma[i](axis));
+    }
+  }
+}
+
+bool TransitionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const SmootherState> s0(parameters[0]);
+  const Eigen::Map<const SmootherState> s1(parameters[1]);
+  Eigen::Map<Eigen::Matrix<double, kTransitionDim, 1>> r(residuals);
+  using Jac = Eigen::Matrix<double, kTransitionDim, kStateDim, Eigen::RowMajor>;
+  const bool j0 = jacobians != nullptr && jacobians[0] != nullptr;
+  const bool j1 = jacobians != nullptr && jacobians[1] != nullptr;
+  if (j0) Eigen::Map<Jac>(jacobians[0]).setZero();
+  if (j1) Eigen::Map<Jac>(jacobians[1]).setZero();
+  // Rows 6 i + 2 axis + {0, 1}: antenna i's (position, velocity) error of that axis.
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
+      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
+      const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
+      const int row = 6 * i + 2 * axis;
+      r.segment<2>(row) = w * e;
+      // d e / d (p0, v0) = [[-1, -dt], [0, -1]]; d e / d (p1, v1) = I.
+      if (j0) {
+        Eigen::Map<Jac> j(jacobians[0]);
+        j.block<2, 1>(row, p) = -w.col(0);
+        j.block<2, 1>(row, v) = -dt_ * w.col(0) - w.col(1);
+      }
+      if (j1) {
+        Eigen::Map<Jac> j(jacobians[1]);
+        j.block<2, 1>(row, p) = w.col(0);
+        j.block<2, 1>(row, v) = w.col(1);
+      }
+    }
+  }
+  const int bias_row = 6 * kNumAntennas;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int c = kCommonBiasOffset + axis;
+    const int row = bias_row + axis;
+    r(row) = (s1(c) - common_phi_(axis) * s0(c)) * common_inv_sigma_(axis);
+    if (j0) jacobians[0][row * kStateDim + c] = -common_phi_(axis) * common_inv_sigma_(axis);
+    if (j1) jacobians[1][row * kStateDim + c] = common_inv_sigma_(axis);
+  }
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int c = kAntennaBiasOffset + 3 * i + axis;
+      const int row = bias_row + 3 + 3 * i + axis;
+      const double w = antenna_inv_sigma_[i](axis);
+      r(row) = (s1(c) - antenna_phi_ * s0(c)) * w;
+      if (j0) jacobians[0][row * kStateDim + c] = -antenna_phi_ * w;
+      if (j1) jacobians[1][row * kStateDim + c] = w;
+    }
+  }
+  return true;
+}
+
+double TransitionCost::AddNormal(const SmootherState& s0, const SmootherState& s1, SmootherMatrix* h00,
+                                 SmootherMatrix* h01, SmootherMatrix* h11, SmootherState* g0, SmootherState* g1) const {
+  double cost = 0.0;
+  // e = [p1 - p0 - v0 dt; v1 - v0] = M1 [p1; v1] - M0 [p0; v0], M0 = [[1, dt], [0, 1]], M1 = I.
+  Eigen::Matrix2d m0;
+  m0 << 1.0, dt_, 0.0, 1.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
+    const Eigen::Matrix2d info = w.transpose() * w;
+    const Eigen::Matrix2d info_m0 = info * m0;
+    const Eigen::Matrix2d m0_info_m0 = m0.transpose() * info_m0;
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
+      const int idx[2] = {p, v};
+      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
+      const Eigen::Vector2d info_e = info * e;
+      cost += 0.5 * e.dot(info_e);
+      for (int a = 0; a < 2; ++a) {
+        if (g0 != nullptr) (*g0)(idx[a]) -= (m0.transpose() * info_e)(a);
+        if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);
+        for (int b = 0; b < 2; ++b) {
+          if (h00 != nullptr) (*h00)(idx[a], idx[b]) += m0_info_m0(a, b);
+          if (h01 != nullptr) (*h01)(idx[a], idx[b]) -= info_m0(b, a);  // (-M0)^T info
+          if (h11 != nullptr) (*h11)(idx[a], idx[b]) += info(a, b);
+        }
+      }
+    }
+  }
+  auto scalar = [&](int c, double phi, double w) {
+    const double r = (s1(c) - phi * s0(c)) * w;
+    cost += 0.5 * r * r;
+    if (g0 != nullptr) (*g0)(c) -= phi * w * r;
+    if (g1 != nullptr) (*g1)(c) += w * r;
+    if (h00 != nullptr) (*h00)(c, c) += phi * phi * w * w;
+    if (h01 != nullptr) (*h01)(c, c) -= phi * w * w;
+    if (h11 != nullptr) (*h11)(c, c) += w * w;
+  };
+  for (int axis = 0; axis < 3; ++axis) scalar(kCommonBiasOffset + axis, common_phi_(axis), common_inv_sigma_(axis));
+  for (int i = 0; i < kNumAntennas; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      scalar(kAntennaBiasOffset + 3 * i + axis, antenna_phi_, antenna_inv_sigma_[i](axis));
+    }
+  }
+  return cost;
+}
+
+StatePriorCost::StatePriorCost(double velocity_sigma_mps, const TransitionSigmas& s)
+    : inv_velocity_sigma_(1.0 / velocity_sigma_mps) {
+  inv_bias_sigma_.head<3>() = s.common_sigma.cwiseInverse();
+  for (int i = 0; i < kNumAntennas; ++i) inv_bias_sigma_.segment<3>(3 + 3 * i) = s.antenna_sigma[i].cwiseInverse();
+}
+
+bool StatePriorCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const SmootherState> s(parameters[0]);
+  Eigen::Map<Eigen::Matrix<double, kStatePriorDim, 1>> r(residuals);
+  r.head<12>() = inv_velocity_sigma_ * s.segment<12>(kVelOffset);
+  r.tail<15>() = inv_bias_sigma_.cwiseProduct(s.segment<15>(kCommonBiasOffset));
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    Eigen::Map<Eigen::Matrix<double, kStatePriorDim, kStateDim, Eigen::RowMajor>> j(jacobians[0]);
+    j.setZero();
+    for (int k = 0; k < 12; ++k) j(k, kVelOffset + k) = inv_velocity_sigma_;
+    for (int k = 0; k < 15; ++k) j(12 + k, kCommonBiasOffset + k) = inv_bias_sigma_(k);
+  }
+  return true;
+}
+
+}  // namespace adt::est

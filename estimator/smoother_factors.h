@@ -1,0 +1,113 @@
+// The smoothers' state over time and the factors that only they add. The measurement factors
+// (CLAS, moving base, baseline length) are the per-epoch estimator's, through EpochFactorCost:
+// nothing here writes those residuals again.
+//
+// State of one epoch (kStateDim = 39, all in W, relative to the smoother's origin):
+//   [ 0,12)  x_i   antenna positions 1..4 (m)
+//   [12,24)  v_i   antenna velocities (m/s)
+//   [24,27)  b_c   common CLAS bias (m)
+//   [27,39)  b_i   per-antenna CLAS biases (m)
+// Why antenna positions and not a truck state (control point, heading, articulation, rates):
+// the per-epoch factors are defined on antenna positions, so they enter unchanged, and the output
+// quantities come from the one definition in core/truck_state.h like every other method's; the
+// articulated geometry enters through the moving-base baselines and the rigid lengths of every
+// epoch (mm level), which tie the four antennas much tighter than any kinematic prior would.
+//
+// Factors (each a ceres::CostFunction on one 39-block per epoch; whitened residuals):
+//   EpochFactorCost   a per-epoch Factor (factors.h); a CLAS factor reads x_i + b_c + b_i
+//   TransitionCost    epochs k, k+1: per antenna constant velocity with white acceleration
+//                     (6 rows), common and per-antenna Gauss-Markov bias between-factors
+//                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows)
+//   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
+//
+// Usage:
+//   auto c = std::make_shared<EpochFactorCost>(factor, /*with_bias=*/true);
+//   TransitionSigmas s = ...;  auto t = std::make_shared<TransitionCost>(dt, s);
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+#include <array>
+
+#include "core/types.h"
+#include "estimator/factors.h"
+
+namespace adt::est {
+
+inline constexpr int kStateDim = 39;
+inline constexpr int kPosOffset = 0;
+inline constexpr int kVelOffset = 12;
+inline constexpr int kCommonBiasOffset = 24;
+inline constexpr int kAntennaBiasOffset = 27;
+using SmootherState = Eigen::Matrix<double, kStateDim, 1>;
+using SmootherMatrix = Eigen::Matrix<double, kStateDim, kStateDim>;
+
+// phi = exp(-dt / tau) and the between-factor sigma sqrt(1 - phi^2) * sigma of a first-order
+// Gauss-Markov process with stationary sigma `sigma` (exact discretisation).
+double GaussMarkovPhi(double dt_sec, double tau_sec);
+double GaussMarkovStepSigma(double dt_sec, double tau_sec, double sigma);
+
+// A per-epoch factor on the epoch's 39-block. With `with_bias` (CLAS only) the factor's antenna
+// reads x_i + b_c + b_i: the CLAS solution measures the antenna plus both biases.
+class EpochFactorCost final : public ceres::SizedCostFunction<ceres::DYNAMIC, kStateDim> {
+ public:
+  EpochFactorCost(const Factor& factor, bool with_bias);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const Factor& factor() const { return factor_; }
+  bool with_bias() const { return with_bias_; }
+  // The 3-column groups of the state the Jacobian is non-zero in (offsets into the 39-block).
+  int num_groups() const { return num_groups_; }
+  int group(int g) const { return groups_[g]; }
+
+ private:
+  Factor factor_;
+  bool with_bias_;
+  int num_groups_ = 0;
+  std::array<int, 3> groups_{};
+};
+
+// Per-axis process sigmas of one transition (E, N, U).
+struct TransitionSigmas {
+  Eigen::Vector3d accel_psd = Eigen::Vector3d::Constant(0.1);  // m^2/s^3
+  Eigen::Vector3d common_sigma = Eigen::Vector3d::Constant(0.02);  // stationary, m
+  Eigen::Vector3d common_tau = Eigen::Vector3d::Constant(120.0);   // s
+  std::array<Eigen::Vector3d, kNumAntennas> antenna_sigma{
+      Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003),
+      Eigen::Vector3d::Constant(0.003)};
+  double antenna_tau = 30.0;
+};
+
+inline constexpr int kTransitionDim = 6 * kNumAntennas + 3 + 3 * kNumAntennas;  // 39
+
+class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kStateDim, kStateDim> {
+ public:
+  TransitionCost(double dt_sec, const TransitionSigmas& sigmas);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  // The factor's contribution to the normal equations, exploiting its structure (it is linear):
+  // h00 += J0^T J0, h01 += J0^T J1, h11 += J1^T J1, g0 += J0^T r, g1 += J1^T r (any of them may
+  // be null). Returns 0.5 |r|^2.
+  double AddNormal(const SmootherState& s0, const SmootherState& s1, SmootherMatrix* h00, SmootherMatrix* h01,
+                   SmootherMatrix* h11, SmootherState* g0, SmootherState* g1) const;
+
+ private:
+  double dt_;
+  // Per axis: 2x2 square-root information of the (position, velocity) process noise.
+  std::array<Eigen::Matrix2d, 3> motion_sqrt_info_;
+  Eigen::Vector3d common_phi_, common_inv_sigma_;
+  std::array<Eigen::Vector3d, kNumAntennas> antenna_inv_sigma_;
+  double antenna_phi_;
+};
+
+inline constexpr int kStatePriorDim = 12 + 15;
+class StatePriorCost final : public ceres::SizedCostFunction<kStatePriorDim, kStateDim> {
+ public:
+  StatePriorCost(double velocity_sigma_mps, const TransitionSigmas& sigmas);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  double inv_velocity_sigma_;
+  Eigen::Matrix<double, 15, 1> inv_bias_sigma_;
+};
+
+}  // namespace adt::est

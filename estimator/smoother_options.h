@@ -1,0 +1,100 @@
+// Options of the smoothers (smoother.h): the motion prior, the CLAS bias processes, the window of
+// the fixed-lag smoother and the solver tolerances.
+//
+// CLAS error model of the smoother (per axis, H = E and N, V = U), the emulator's own structure:
+//   CLAS_i = x_i + b_common + b_i + white_i,
+// b_common and b_i first-order Gauss-Markov processes (b[k+1] = phi b[k] + w, phi = exp(-dt/tau),
+// var(w) = (1 - phi^2) sigma^2). The split of the reported variance into common / per-antenna /
+// white follows the emulator's calibration (sim/gnss/gnss_options.h, ClasOptions), copied here
+// because the estimator never links the simulator: correlated sigma 2.442 cm H / 6.107 cm V, 98 %
+// of it common, white 2 / 4 mm, moving: common x1.55, per-antenna (independent + white) x8 at
+// 1 m/s and above; taus 120 s common, 30 s per antenna. Only the fractions are used: the sigmas
+// of each epoch are those fractions of the reported covariance, so a scenario that scales CLAS
+// (e.g. figure8's vertical 3.8 cm) keeps the bias states honest up to the changed fractions;
+// set the keys to the scenario's numbers to match them exactly.
+//
+// Usage:
+//   adt::est::SmootherOptions s;            // defaults: the emulator's calibration
+//   s.window_sec = 2.0;
+//   std::string why;
+//   if (!s.IsValid(&why)) throw adt::InputError(why);
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "core/fields.h"
+
+namespace adt::est {
+
+struct SmootherOptions {
+  // Motion prior: each antenna at constant velocity driven by white acceleration of this power
+  // spectral density (m^2/s^3). An ADT on a 20 m figure-8 at 2.8 m/s turns with 0.4 m/s^2 and
+  // reverses it within ~3 s: q ~ (0.8 m/s^2)^2 / 3 s ~ 0.2 horizontally; the ground is flat-ish.
+  double accel_psd_h_m2ps3 = 0.2;
+  double accel_psd_v_m2ps3 = 0.02;
+  double initial_velocity_sigma_mps = 20.0;  // weak prior on the first state's velocity
+  // CLAS bias processes (the emulator's calibration, see above).
+  double clas_correlated_sigma_h_m = 0.02442;
+  double clas_correlated_sigma_v_m = 0.06107;
+  double clas_shared_fraction = 0.98;
+  double clas_white_sigma_h_m = 0.002;
+  double clas_white_sigma_v_m = 0.004;
+  double clas_moving_common_factor = 1.55;
+  double clas_moving_independent_factor = 8.0;
+  double clas_moving_speed_mps = 1.0;
+  double clas_common_tau_h_sec = 120.0;
+  double clas_common_tau_v_sec = 120.0;
+  double clas_antenna_tau_sec = 30.0;
+  // Speed used for the moving fractions: the per-epoch solution's mean antenna position over
+  // this span (causal, so batch and fixed-lag see the same weights).
+  double speed_window_sec = 1.0;
+  // Fixed-lag smoother.
+  double window_sec = 2.0;
+  int fixed_lag_iterations = 2;  // Gauss-Newton iterations per new epoch (warm started)
+  // Batch: Gauss-Newton iterations and convergence on the largest update.
+  int max_iterations = 20;
+  double step_tolerance_m = 1e-9;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("accel_psd_h_m2ps3", accel_psd_h_m2ps3,
+      Field("m^2/s^3", "motion prior: white-acceleration PSD per horizontal axis of each antenna").Positive());
+    v("accel_psd_v_m2ps3", accel_psd_v_m2ps3, Field("m^2/s^3", "motion prior: vertical PSD").Positive());
+    v("initial_velocity_sigma_mps", initial_velocity_sigma_mps,
+      Field("m/s", "weak prior on the first epoch's antenna velocities").Positive());
+    v("clas_correlated_sigma_h_m", clas_correlated_sigma_h_m,
+      Field("m", "CLAS correlated sigma per horizontal axis (emulator default 0.02442)").Positive());
+    v("clas_correlated_sigma_v_m", clas_correlated_sigma_v_m,
+      Field("m", "CLAS correlated sigma vertical (emulator default 0.06107)").Positive());
+    v("clas_shared_fraction", clas_shared_fraction,
+      Field("-", "common part of the correlated CLAS variance (emulator default 0.98)").Range(0.0, 1.0, true));
+    v("clas_white_sigma_h_m", clas_white_sigma_h_m, Field("m", "CLAS white noise per horizontal axis (emulator 0.002)").Positive());
+    v("clas_white_sigma_v_m", clas_white_sigma_v_m, Field("m", "CLAS white noise vertical (emulator 0.004)").Positive());
+    v("clas_moving_common_factor", clas_moving_common_factor,
+      Field("-", "common CLAS error growth when moving (emulator 1.55)").Positive());
+    v("clas_moving_independent_factor", clas_moving_independent_factor,
+      Field("-", "per-antenna CLAS error growth when moving (emulator 8)").Positive());
+    v("clas_moving_speed_mps", clas_moving_speed_mps, Field("m/s", "speed of the full moving growth (emulator 1)").Positive());
+    v("clas_common_tau_h_sec", clas_common_tau_h_sec, Field("s", "common bias correlation time, horizontal (emulator 120)").Positive());
+    v("clas_common_tau_v_sec", clas_common_tau_v_sec, Field("s", "common bias correlation time, vertical (emulator 120)").Positive());
+    v("clas_antenna_tau_sec", clas_antenna_tau_sec, Field("s", "per-antenna bias correlation time (emulator 30)").Positive());
+    v("speed_window_sec", speed_window_sec, Field("s", "span of the speed that selects the moving fractions").Positive());
+    v("window_sec", window_sec, Field("s", "fixed-lag smoother: window length (older states are marginalised)").Positive());
+    v("fixed_lag_iterations", fixed_lag_iterations, Field("-", "fixed-lag: Gauss-Newton iterations per epoch").Min(1));
+    v("max_iterations", max_iterations, Field("-", "batch: Gauss-Newton iteration limit").Min(1));
+    v("step_tolerance_m", step_tolerance_m, Field("m", "batch: convergence on the largest update").Positive());
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// Fractions of a fixed CLAS solution's variance per axis (E, N, U) at a speed (m/s): common
+// bias, per-antenna bias, white. Each column sums to 1.
+struct ClasFractions {
+  Eigen::Vector3d common = Eigen::Vector3d::Zero();
+  Eigen::Vector3d antenna = Eigen::Vector3d::Zero();
+  Eigen::Vector3d white = Eigen::Vector3d::Ones();
+};
+ClasFractions ClasErrorFractions(const SmootherOptions& options, double speed_mps);
+
+}  // namespace adt::est

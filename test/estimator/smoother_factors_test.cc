@@ -1,0 +1,145 @@
+// The smoother's own factors: analytic Jacobians against central differences, the structured
+// normal equations of the transition against J^T J, and the Gauss-Markov discretisation the bias
+// between-factors encode (stationary variance and correlation at lag tau, statistically).
+#include "estimator/smoother_factors.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/rng.h"
+
+namespace adt::est {
+namespace {
+
+using RowJac = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+SmootherState RandomState(RandomStream* rng) {
+  SmootherState s;
+  for (int i = 0; i < kStateDim; ++i) s(i) = rng->Normal(0.0, 2.0);
+  return s;
+}
+
+TransitionSigmas SomeSigmas() {
+  TransitionSigmas s;
+  s.accel_psd = Eigen::Vector3d(0.2, 0.3, 0.02);
+  s.common_sigma = Eigen::Vector3d(0.024, 0.025, 0.06);
+  s.common_tau = Eigen::Vector3d(120, 100, 150);
+  for (int i = 0; i < kNumAntennas; ++i) s.antenna_sigma[i] = Eigen::Vector3d(0.003 + 0.001 * i, 0.004, 0.009);
+  s.antenna_tau = 30.0;
+  return s;
+}
+
+// Max |analytic - numeric| over every parameter block (central differences, h = 1e-6).
+double JacobianError(const ceres::CostFunction& cost, std::vector<SmootherState> blocks) {
+  const int nr = cost.num_residuals();
+  const int nb = static_cast<int>(blocks.size());
+  std::vector<const double*> params(nb);
+  for (int b = 0; b < nb; ++b) params[b] = blocks[b].data();
+  std::vector<RowJac> jac(nb, RowJac(nr, kStateDim));
+  std::vector<double*> jp(nb);
+  for (int b = 0; b < nb; ++b) jp[b] = jac[b].data();
+  Eigen::VectorXd r(nr), rp(nr), rm(nr);
+  cost.Evaluate(params.data(), r.data(), jp.data());
+  double worst = 0.0;
+  const double h = 1e-6;
+  for (int b = 0; b < nb; ++b) {
+    for (int c = 0; c < kStateDim; ++c) {
+      const double x = blocks[b](c);
+      blocks[b](c) = x + h;
+      cost.Evaluate(params.data(), rp.data(), nullptr);
+      blocks[b](c) = x - h;
+      cost.Evaluate(params.data(), rm.data(), nullptr);
+      blocks[b](c) = x;
+      worst = std::max(worst, ((rp - rm) / (2 * h) - jac[b].col(c)).cwiseAbs().maxCoeff());
+    }
+  }
+  return worst;
+}
+
+TEST(SmootherFactors, TransitionJacobianMatchesNumeric) {
+  RandomStream rng(1, "smoother/jac/transition");
+  const TransitionCost cost(0.05, SomeSigmas());
+  // Whitened residuals reach ~1e4 per metre at 20 Hz: relative to that the error is tiny.
+  EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-4);
+}
+
+TEST(SmootherFactors, StatePriorJacobianMatchesNumeric) {
+  RandomStream rng(2, "smoother/jac/prior");
+  const StatePriorCost cost(20.0, SomeSigmas());
+  EXPECT_LT(JacobianError(cost, {RandomState(&rng)}), 1e-6);
+}
+
+TEST(SmootherFactors, EpochFactorJacobiansMatchNumeric) {
+  RandomStream rng(3, "smoother/jac/epoch");
+  Eigen::Matrix3d w;
+  w << 40, 0, 0, 3, 50, 0, -2, 1, 20;
+  const Factor clas = PositionFactor(FactorKind::kClas, 2, Eigen::Vector3d(1, 2, 3), w, RobustKernel{});
+  const Factor mb = MovingBaseFactor(4, Eigen::Vector3d(0.5, 2.0, 0.1), 10 * w, RobustKernel{});
+  const Factor len = LengthFactor(1, 2, 3, 2.5, 0.01, RobustKernel{});
+  for (const auto& [f, bias] : {std::pair{clas, true}, std::pair{clas, false}, std::pair{mb, false}, std::pair{len, false}}) {
+    const EpochFactorCost cost(f, bias);
+    EXPECT_LT(JacobianError(cost, {RandomState(&rng)}), 1e-5) << ToString(f.id.kind) << " bias " << bias;
+  }
+}
+
+TEST(SmootherFactors, ClasWithBiasReadsAntennaPlusBiases) {
+  const Factor clas = PositionFactor(FactorKind::kClas, 1, Eigen::Vector3d(1, 2, 3), Eigen::Matrix3d::Identity(), RobustKernel{});
+  const EpochFactorCost cost(clas, true);
+  SmootherState s = SmootherState::Zero();
+  s.segment<3>(kPosOffset + 3) = Eigen::Vector3d(0.9, 2.0, 3.0);
+  s.segment<3>(kCommonBiasOffset) = Eigen::Vector3d(0.05, 0.0, 0.0);
+  s.segment<3>(kAntennaBiasOffset + 3) = Eigen::Vector3d(0.05, 0.0, 0.0);
+  const double* p[1] = {s.data()};
+  double r[3];
+  cost.Evaluate(p, r, nullptr);
+  EXPECT_NEAR(r[0], 0.0, 1e-15);
+  EXPECT_NEAR(r[1], 0.0, 1e-15);
+}
+
+TEST(SmootherFactors, TransitionNormalEquationsEqualJtJ) {
+  RandomStream rng(4, "smoother/normal");
+  const TransitionCost cost(0.05, SomeSigmas());
+  const SmootherState s0 = RandomState(&rng), s1 = RandomState(&rng);
+  Eigen::Matrix<double, kTransitionDim, kStateDim, Eigen::RowMajor> j0, j1;
+  Eigen::Matrix<double, kTransitionDim, 1> r;
+  const double* p[2] = {s0.data(), s1.data()};
+  double* jp[2] = {j0.data(), j1.data()};
+  cost.Evaluate(p, r.data(), jp);
+  SmootherMatrix h00 = SmootherMatrix::Zero(), h01 = SmootherMatrix::Zero(), h11 = SmootherMatrix::Zero();
+  SmootherState g0 = SmootherState::Zero(), g1 = SmootherState::Zero();
+  const double c = cost.AddNormal(s0, s1, &h00, &h01, &h11, &g0, &g1);
+  const double scale = (j0.transpose() * j0).cwiseAbs().maxCoeff();
+  EXPECT_NEAR(c, 0.5 * r.squaredNorm(), 1e-9 * c);
+  EXPECT_LT((h00 - j0.transpose() * j0).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_LT((h01 - j0.transpose() * j1).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_LT((h11 - j1.transpose() * j1).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_LT((g0 - j0.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (j0.transpose() * r).cwiseAbs().maxCoeff());
+  EXPECT_LT((g1 - j1.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (j1.transpose() * r).cwiseAbs().maxCoeff());
+}
+
+// The process the between-factors define, b' = phi b + step_sigma w, sampled at dt = tau / 10:
+// 400k steps hold ~20k independent samples (correlation time tau = 10 steps, 2 tau per sample),
+// so the sample variance has relative standard error ~1 % and the lag-tau correlation ~0.007.
+// Tolerances 4 % and 0.03 (4 standard errors). A driving noise of sigma sqrt(dt) or a decay per
+// step of exp(-dt) with dt in the wrong unit would miss both by far.
+TEST(SmootherFactors, GaussMarkovReproducesStationaryVarianceAndCorrelation) {
+  const double tau = 30.0, sigma = 0.02, dt = 3.0;
+  const double phi = GaussMarkovPhi(dt, tau), q = GaussMarkovStepSigma(dt, tau, sigma);
+  RandomStream rng(5, "smoother/gauss_markov");
+  const int n = 400000, lag = 10;
+  std::vector<double> b(n);
+  b[0] = sigma * rng.Normal();
+  for (int k = 1; k < n; ++k) b[k] = phi * b[k - 1] + q * rng.Normal();
+  double var = 0.0, cov = 0.0;
+  for (int k = 0; k < n; ++k) var += b[k] * b[k];
+  for (int k = 0; k + lag < n; ++k) cov += b[k] * b[k + lag];
+  var /= n;
+  cov /= (n - lag);
+  EXPECT_NEAR(var / (sigma * sigma), 1.0, 0.04);
+  EXPECT_NEAR(cov / var, std::exp(-1.0), 0.03);
+}
+
+}  // namespace
+}  // namespace adt::est
