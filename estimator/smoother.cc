@@ -239,11 +239,13 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
     if (kind_ == SmootherKind::kFixedLag) records_.pop_back();
     return out;
   }
-  const ChainSolveReport r = chain_.Solve(smoother_.fixed_lag_iterations, smoother_.step_tolerance_m, false);
+  // Gauss-Newton on the rho'-weighted information: the last iteration's S_N^-1 is the newest
+  // state's marginal (at the linearisation point before the last, small, step).
+  SmootherMatrix cov;
+  const ChainSolveReport r = chain_.Solve(smoother_.fixed_lag_iterations, smoother_.step_tolerance_m, false, &cov);
   report_.iterations += r.iterations;
   report_.failed = report_.failed || r.failed;
-  SmootherMatrix cov;
-  const bool cov_ok = !r.failed && chain_.NewestMarginal(&cov);
+  const bool cov_ok = !r.failed && r.iterations > 0;
   const PositionCovariance pos =
       cov_ok ? PositionCovariance(cov.topLeftCorner<12, 12>()) : PositionCovariance::Constant(kNaN);
   out = Output(chain_.size() - 1, pos, records_.back());

@@ -65,6 +65,26 @@ double AddPrior(const StatePriorCost& c, const SmootherState& s, SmootherMatrix*
   return 0.5 * r.squaredNorm();
 }
 
+// G = S^-1 B and B^T G for the sparse coupling B of a transition.
+void SparseRight(const SmootherMatrix& s_inv, const TransitionCost& t, SmootherMatrix* g) {
+  g->setZero();
+  for (const auto& e : t.coupling()) g->col(e.col) += e.value * s_inv.col(e.row);
+}
+void SparseLeftTransposed(const TransitionCost& t, const SmootherMatrix& g, SmootherMatrix* out) {
+  out->setZero();
+  for (const auto& e : t.coupling()) out->row(e.col) += e.value * g.row(e.row);
+}
+SmootherState SparseTimes(const TransitionCost& t, const SmootherState& x) {  // B x
+  SmootherState y = SmootherState::Zero();
+  for (const auto& e : t.coupling()) y(e.row) += e.value * x(e.col);
+  return y;
+}
+SmootherState SparseTransposedTimes(const TransitionCost& t, const SmootherState& x) {  // B^T x
+  SmootherState y = SmootherState::Zero();
+  for (const auto& e : t.coupling()) y(e.col) += e.value * x(e.row);
+  return y;
+}
+
 }  // namespace
 
 void SmootherChain::PushEpoch(double t_sec, const SmootherState& x) {
@@ -107,31 +127,33 @@ double SmootherChain::Forward(bool exact, std::vector<SmootherMatrix>* s_inv, st
   const int n = size();
   s_inv->resize(n);
   u->resize(n);
-  SmootherMatrix carry_a = SmootherMatrix::Zero(), b_prev = SmootherMatrix::Zero(), a, b;
+  SmootherMatrix carry_a = SmootherMatrix::Zero(), a, gk, btg;
   SmootherState carry_g = SmootherState::Zero(), g;
   double cost = 0.0;
   for (int k = 0; k < n; ++k) {
     a = carry_a;
     g = carry_g;
     cost += AddUnaryNormal(k, exact, &a, &g);
-    b.setZero();
     carry_a.setZero();
     carry_g.setZero();
-    if (k + 1 < n && epochs_[k].to_next) {
-      cost += epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, &b, &carry_a, &g, &carry_g);
-    }
-    if (k > 0) {
-      a.noalias() -= b_prev.transpose() * ((*s_inv)[k - 1] * b_prev);
-      g.noalias() -= b_prev.transpose() * (*u)[k - 1];
+    const TransitionCost* t = k + 1 < n ? epochs_[k].to_next.get() : nullptr;
+    if (t != nullptr) cost += t->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, nullptr, &carry_a, &g, &carry_g);
+    const TransitionCost* t_prev = k > 0 ? epochs_[k - 1].to_next.get() : nullptr;
+    if (t_prev != nullptr) {
+      // S_k = A_k - B^T S_(k-1)^-1 B, y_k = g_k - B^T u_(k-1), B the (k-1, k) coupling.
+      SparseRight((*s_inv)[k - 1], *t_prev, &gk);
+      SparseLeftTransposed(*t_prev, gk, &btg);
+      a -= btg;
+      g -= SparseTransposedTimes(*t_prev, (*u)[k - 1]);
     }
     if (!InvertSpd(a, &(*s_inv)[k])) return kNaN;
     (*u)[k].noalias() = (*s_inv)[k] * g;
-    b_prev = b;
   }
   return cost;
 }
 
-ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance, bool exact) {
+ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance, bool exact,
+                                     SmootherMatrix* newest_info_inverse) {
   ChainSolveReport report;
   const int n = size();
   if (n == 0) return report;
@@ -146,14 +168,11 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
     }
     // Back substitution: delta_k = u_k - S_k^-1 B_k delta_(k+1); the step is -delta.
     delta[n - 1] = u[n - 1];
-    SmootherMatrix b;
     for (int k = n - 2; k >= 0; --k) {
-      b.setZero();
-      if (epochs_[k].to_next) {
-        epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, nullptr, &b, nullptr, nullptr, nullptr);
-      }
-      delta[k] = u[k] - s_inv[k] * (b * delta[k + 1]);
+      delta[k] = epochs_[k].to_next ? SmootherState(u[k] - s_inv[k] * SparseTimes(*epochs_[k].to_next, delta[k + 1]))
+                                    : u[k];
     }
+    if (newest_info_inverse != nullptr) *newest_info_inverse = s_inv[n - 1];
     double largest = 0.0;
     for (int k = 0; k < n; ++k) {
       largest = std::max(largest, delta[k].cwiseAbs().maxCoeff());
@@ -190,12 +209,14 @@ bool SmootherChain::PositionMarginals(std::vector<PositionCovariance>* cov) cons
   cov->assign(n, PositionCovariance::Constant(kNaN));
   if (n == 0) return true;
   if (!std::isfinite(Forward(false, &s_inv, &u))) return false;
-  SmootherMatrix sigma = s_inv[n - 1], b, gk;
+  SmootherMatrix sigma = s_inv[n - 1], gk;
   (*cov)[n - 1] = sigma.topLeftCorner<12, 12>();
   for (int k = n - 2; k >= 0; --k) {
-    b.setZero();
-    if (epochs_[k].to_next) epochs_[k].to_next->AddNormal(epochs_[k].x, epochs_[k + 1].x, nullptr, &b, nullptr, nullptr, nullptr);
-    gk.noalias() = s_inv[k] * b;
+    if (epochs_[k].to_next) {
+      SparseRight(s_inv[k], *epochs_[k].to_next, &gk);
+    } else {
+      gk.setZero();
+    }
     sigma = s_inv[k] + gk * sigma * gk.transpose();
     (*cov)[k] = sigma.topLeftCorner<12, 12>();
   }

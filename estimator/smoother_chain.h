@@ -76,8 +76,11 @@ class SmootherChain {
 
   double Cost() const;
   // Gauss-Newton (exact robust Hessian if `exact`, else rho'-weighted) with a backtracking line
-  // search, until the largest update is below step_tolerance or max_iterations.
-  ChainSolveReport Solve(int max_iterations, double step_tolerance, bool exact);
+  // search, until the largest update is below step_tolerance or max_iterations. With
+  // `newest_info_inverse`: S_N^-1 of the last iteration's linearisation (for !exact, the
+  // newest state's marginal covariance there, saving NewestMarginal's pass).
+  ChainSolveReport Solve(int max_iterations, double step_tolerance, bool exact,
+                         SmootherMatrix* newest_info_inverse = nullptr);
   // Marginal covariance of each epoch's antenna positions (rho'-weighted information at the
   // current estimate). False if the information is singular.
   bool PositionMarginals(std::vector<PositionCovariance>* cov) const;

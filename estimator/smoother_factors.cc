@@ -59,6 +59,13 @@ TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(d
       antenna_inv_sigma_[i](axis) = 1.0 / GaussMarkovStepSigma(dt_, s.antenna_tau, s.antenna_sigma[i](axis));
     }
   }
+  SmootherMatrix h01 = SmootherMatrix::Zero();
+  AddNormal(SmootherState::Zero(), SmootherState::Zero(), nullptr, &h01, nullptr, nullptr, nullptr);
+  for (int c = 0; c < kStateDim; ++c) {
+    for (int r = 0; r < kStateDim; ++r) {
+      if (h01(r, c) != 0.0) coupling_.push_back(Entry{r, c, h01(r, c)});
+    }
+  }
 }
 
 bool TransitionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {

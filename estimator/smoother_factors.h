@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "core/types.h"
 #include "estimator/factors.h"
@@ -89,8 +90,15 @@ class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kSt
   // be null). Returns 0.5 |r|^2.
   double AddNormal(const SmootherState& s0, const SmootherState& s1, SmootherMatrix* h00, SmootherMatrix* h01,
                    SmootherMatrix* h11, SmootherState* g0, SmootherState* g1) const;
+  // The coupling block J0^T J1 (constant: the factor is linear) as its non-zero entries.
+  struct Entry {
+    int row, col;
+    double value;
+  };
+  const std::vector<Entry>& coupling() const { return coupling_; }
 
  private:
+  std::vector<Entry> coupling_;
   double dt_;
   // Per axis: 2x2 square-root information of the (position, velocity) process noise.
   std::array<Eigen::Matrix2d, 3> motion_sqrt_info_;

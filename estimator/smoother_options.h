@@ -51,7 +51,7 @@ struct SmootherOptions {
   double speed_window_sec = 1.0;
   // Fixed-lag smoother.
   double window_sec = 2.0;
-  int fixed_lag_iterations = 2;  // Gauss-Newton iterations per new epoch (warm started)
+  int fixed_lag_iterations = 1;  // Gauss-Newton iterations per new epoch (warm started; nearly linear)
   // Batch: Gauss-Newton iterations and convergence on the largest update.
   int max_iterations = 20;
   double step_tolerance_m = 1e-9;
