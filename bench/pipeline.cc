@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "estimator/epoch_estimator.h"
+#include "estimator/smoother_method_set.h"
 #include "io/gnss_csv.h"
 #include "render/figures.h"
 #include "sim/gnss/gnss_emulator.h"
@@ -53,15 +54,6 @@ class ScopedTimer {
   double* sink_;
   Clock::time_point start_;
 };
-
-std::vector<est::EpochEstimator> MakeEstimators(const Scenario& scenario) {
-  std::vector<est::EpochEstimator> estimators;
-  estimators.reserve(scenario.estimator.methods.size());
-  for (const auto& method : scenario.estimator.methods) {
-    estimators.emplace_back(method, scenario.estimator, scenario.truck.antennas);
-  }
-  return estimators;
-}
 
 std::vector<std::string> MethodNames(const Scenario& scenario) {
   std::vector<std::string> names;
@@ -192,7 +184,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
 
   sim::TruckSimulation truck(scenario.truck, scenario.terrain, scenario.route);
   gnss::GnssEmulator emulator(scenario.gnss, scenario.seed);
-  std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
+  est::MethodSet estimators(scenario.estimator, scenario.truck.antennas);
   const std::vector<std::string> methods = MethodNames(scenario);
   eval::MetricsAccumulator metrics(methods);
   eval::FaultMetricsAccumulator fault_metrics(methods);
@@ -257,22 +249,16 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     timing.obs_parse_sec = moving_base.timing.parse_sec;
     result.observation_report = moving_base.BriefReport();
   }
-  for (std::size_t k = 0; k < epochs; ++k) {
-    if (config.cancel != nullptr && config.cancel->load()) throw RunError("run '" + scenario.name + "' interrupted");
-    const double t_sec = static_cast<double>(k) / rate_hz;
-    const TruthSample truth = observation_level ? truths[k] : simulate(k);
-    {
-      ScopedTimer timer(&timing.gnss_sec);
-      emulator.Measure(truth, &epoch, &errors);
-      if (observation_level) {
-        epoch.moving_base = moving_base.baselines[k];
-        errors.moving_base = moving_base.errors[k];
-      }
-    }
-    {
-      ScopedTimer timer(&timing.estimate_sec);
-      for (std::size_t m = 0; m < estimators.size(); ++m) estimates[m] = estimators[m].Solve(epoch);
-    }
+  // Where every epoch's estimates go: metrics, the callback, files, figures.
+  struct DeferredEpoch {
+    TruthSample truth;
+    GnssEpoch epoch;
+    GnssErrorTruth errors;
+    std::vector<StateEstimate> estimates;
+  };
+  std::vector<DeferredEpoch> deferred;
+  auto consume = [&](std::size_t k, const TruthSample& truth, const GnssEpoch& epoch, const GnssErrorTruth& errors,
+                     const std::vector<StateEstimate>& estimates) {
     metrics.Add(truth, epoch, estimates);
     fault_metrics.Add(truth, epoch, errors, estimates);
     if (config.on_epoch) config.on_epoch(truth, epoch, errors, estimates);
@@ -291,9 +277,43 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       run.gnss_errors.push_back(errors);
       for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);
     }
+  };
+  for (std::size_t k = 0; k < epochs; ++k) {
+    if (config.cancel != nullptr && config.cancel->load()) throw RunError("run '" + scenario.name + "' interrupted");
+    const double t_sec = static_cast<double>(k) / rate_hz;
+    const TruthSample truth = observation_level ? truths[k] : simulate(k);
+    {
+      ScopedTimer timer(&timing.gnss_sec);
+      emulator.Measure(truth, &epoch, &errors);
+      if (observation_level) {
+        epoch.moving_base = moving_base.baselines[k];
+        errors.moving_base = moving_base.errors[k];
+      }
+    }
+    {
+      ScopedTimer timer(&timing.estimate_sec);
+      estimators.Solve(epoch, &estimates);
+    }
+    // A batch smoother estimates at the end: its epochs wait (consumed after the loop).
+    if (estimators.defers()) {
+      deferred.push_back(DeferredEpoch{truth, epoch, errors, estimates});
+    } else {
+      consume(k, truth, epoch, errors, estimates);
+    }
     progress.Update(static_cast<double>(k + 1), static_cast<double>(epochs),
                     "t=" + std::to_string(static_cast<int>(t_sec)) + "/" +
                         std::to_string(static_cast<int>(scenario.duration_sec)) + " s");
+  }
+  if (estimators.defers()) {
+    {
+      ScopedTimer timer(&timing.estimate_sec);
+      for (auto& [m, rows] : estimators.Finish()) {
+        for (std::size_t k = 0; k < rows.size() && k < deferred.size(); ++k) deferred[k].estimates[m] = rows[k];
+      }
+    }
+    for (std::size_t k = 0; k < deferred.size(); ++k) {
+      consume(k, deferred[k].truth, deferred[k].epoch, deferred[k].errors, deferred[k].estimates);
+    }
   }
   progress.Finish();
   result.epochs = epochs;
@@ -347,7 +367,7 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
   std::vector<GnssEpoch> log = io::ReadGnssCsv(gnss_csv_path);
   PrepareOutputDirectory(out_dir);
   const RunDirLock lock(out_dir);
-  std::vector<est::EpochEstimator> estimators = MakeEstimators(scenario);
+  est::MethodSet estimators(scenario.estimator, scenario.truck.antennas);
   const std::vector<std::string> methods = MethodNames(scenario);
   const fs::path dir(out_dir);
   auto path = [&](const char* name) { return (dir / name).string(); };
@@ -379,12 +399,15 @@ std::size_t EstimateFromLog(const std::string& gnss_csv_path, const Scenario& sc
   run.antennas = scenario.truck.antennas;
   run.shape = TruckShapeOf(scenario.truck);
   run.estimates.resize(methods.size());
-  std::vector<StateEstimate> estimates(methods.size());
+  // Every epoch's estimates first (a batch smoother's come at the end), then files and metrics.
+  std::vector<std::vector<StateEstimate>> rows(log.size());
+  for (std::size_t k = 0; k < log.size(); ++k) estimators.Solve(log[k], &rows[k]);
+  for (auto& [m, batch] : estimators.Finish()) {
+    for (std::size_t k = 0; k < batch.size() && k < rows.size(); ++k) rows[k][m] = batch[k];
+  }
   for (std::size_t k = 0; k < log.size(); ++k) {
-    for (std::size_t m = 0; m < estimators.size(); ++m) {
-      estimates[m] = estimators[m].Solve(log[k]);
-      writer.Write(methods[m], estimates[m]);
-    }
+    const std::vector<StateEstimate>& estimates = rows[k];
+    for (std::size_t m = 0; m < estimators.size(); ++m) writer.Write(methods[m], estimates[m]);
     if (reference.empty()) continue;
     metrics.Add(reference[k], log[k], estimates);
     for (std::size_t m = 0; m < estimators.size(); ++m) run.estimates[m].push_back(estimates[m]);

@@ -127,6 +127,7 @@ bool EstimatorOptions::IsValid(std::string* why) const {
     *why = "symmetry_tolerance and max_abs_coordinate_m must be > 0";
     return false;
   }
+  if (!smoother.IsValid(why)) return false;
   return true;
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/fields.h"
+#include "estimator/smoother_options.h"
 
 namespace adt::est {
 
@@ -218,6 +219,8 @@ struct EstimatorOptions {
   // Fraction of a fixed baseline's variance that comes from its two antennas' carrier errors
   // (shared by every baseline through that antenna); the rest is per pair. The emulator: 1.
   double moving_base_antenna_fraction = 1.0;
+  // Motion prior, CLAS bias processes and window of the smoother methods (smoother.h).
+  SmootherOptions smoother;
 
   template <class V>
   void VisitFields(V& v) {
@@ -248,6 +251,7 @@ struct EstimatorOptions {
     v("moving_base_antenna_fraction", moving_base_antenna_fraction,
       Field("-", "output covariance model: fixed-baseline variance from the two antennas' errors, rest per pair")
           .Fraction());
+    v("smoother", smoother, Field("", "smoother methods (smoother_batch*, smoother_fixed_lag*): motion prior, CLAS biases, window"));
   }
   bool IsValid(std::string* why) const;
 };

@@ -270,7 +270,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   std::vector<adt::StateEstimate> out;
   if (kind_ != SmootherKind::kBatch) return out;
   const auto cpu = ThreadCpuClock::now();
-  const ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, true);
+  const ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
   report_.iterations = r.iterations;
   report_.converged = r.converged;
   report_.failed = r.failed;

@@ -1,0 +1,34 @@
+# The smoothers on the paper's kinematic test (copy of ../figure8.yaml plus the methods): fixed-lag
+# (2 s window, output at the newest epoch) and batch (the whole run) beside the per-epoch methods.
+# Run: adtbench run scenarios/smoother/figure8.yaml --out results/smoother_figure8
+name: smoother_figure8
+description: "figure8 with smoother_fixed_lag and smoother_batch beside clas_only and proposed"
+seed: 1
+route:
+  kind: figure8
+  speed_mps: 2.78
+  figure8_lobe_radius_m: 20
+gnss:
+  # Calibration to the paper's *Only CLAS* column (allowed: that column measures raw CLAS errors;
+  # the Proposed column is a prediction). See "Calibration" in scenarios/README.md.
+  clas:
+    correlated_sigma_v_m: 0.038   # paper's CLAS Up (2.9 cm std static) is ~2x better than the spec
+    environment: custom           # open sky without random float episodes: the paper's Only CLAS
+    status:                       # heading RMS (0.936 deg) leaves no room for them
+      float_episode_rate_per_hour: 0
+      acquire_single_sec: 0       # receivers converged before the test started
+      ttff_min_sec: 0
+      ttff_mean_extra_sec: 0
+  moving_base:
+    status: {ttff_min_sec: 0, ttff_mean_extra_sec: 0}
+  rtk:
+    status: {acquire_single_sec: 0, ttff_min_sec: 0, ttff_mean_extra_sec: 0}
+duration_sec: 600
+output:
+  table: kinematic
+estimator:
+  methods:
+    - {name: clas_only, use_clas: true}
+    - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
+    - {name: smoother_fixed_lag, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber}
+    - {name: smoother_batch, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber}
