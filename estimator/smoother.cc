@@ -242,7 +242,8 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   // Gauss-Newton on the rho'-weighted information: the last iteration's S_N^-1 is the newest
   // state's marginal (at the linearisation point before the last, small, step).
   SmootherMatrix cov;
-  const ChainSolveReport r = chain_.Solve(smoother_.fixed_lag_iterations, smoother_.step_tolerance_m, false, &cov);
+  const ChainSolveReport r = chain_.Solve(smoother_.fixed_lag_iterations, smoother_.step_tolerance_m, false, &cov,
+                                          /*line_search=*/false);
   report_.iterations += r.iterations;
   report_.failed = report_.failed || r.failed;
   const bool cov_ok = !r.failed && r.iterations > 0;

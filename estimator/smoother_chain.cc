@@ -153,19 +153,19 @@ double SmootherChain::Forward(bool exact, std::vector<SmootherMatrix>* s_inv, st
 }
 
 ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance, bool exact,
-                                     SmootherMatrix* newest_info_inverse) {
+                                     SmootherMatrix* newest_info_inverse, bool line_search) {
   ChainSolveReport report;
   const int n = size();
   if (n == 0) return report;
   std::vector<SmootherMatrix> s_inv;
   std::vector<SmootherState> u, delta(n), saved(n);
-  report.initial_cost = report.final_cost = Cost();
   for (int it = 0; it < max_iterations; ++it) {
     const double cost = Forward(exact, &s_inv, &u);
     if (!std::isfinite(cost)) {
       report.failed = true;
       break;
     }
+    if (it == 0) report.initial_cost = report.final_cost = cost;
     // Back substitution: delta_k = u_k - S_k^-1 B_k delta_(k+1); the step is -delta.
     delta[n - 1] = u[n - 1];
     for (int k = n - 2; k >= 0; --k) {
@@ -178,6 +178,16 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
       largest = std::max(largest, delta[k].cwiseAbs().maxCoeff());
       saved[k] = epochs_[k].x;
     }
+    if (!line_search) {  // warm-started fixed lag: the full step (its cost is the next pass's)
+      for (int k = 0; k < n; ++k) epochs_[k].x -= delta[k];
+      report.iterations = it + 1;
+      report.last_step = largest;
+      if (largest < step_tolerance) {
+        report.converged = true;
+        break;
+      }
+      continue;
+    }
     // Backtracking: the robust and length terms make the cost non-quadratic.
     double step = 1.0, new_cost = cost;
     for (int tries = 0; tries < 6; ++tries) {
@@ -187,9 +197,13 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
       step *= 0.5;
     }
     if (!(new_cost <= cost + 1e-12 * std::abs(cost))) {
+      // No descent along the step (rounding at the optimum, or a bad model): stop here; it
+      // counts as converged only if the step was already below the tolerance.
       for (int k = 0; k < n; ++k) epochs_[k].x = saved[k];
-      new_cost = cost;
-      largest = 0.0;
+      report.iterations = it + 1;
+      report.final_cost = cost;
+      report.converged = largest < step_tolerance;
+      break;
     }
     report.iterations = it + 1;
     report.final_cost = new_cost;

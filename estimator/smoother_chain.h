@@ -79,8 +79,10 @@ class SmootherChain {
   // search, until the largest update is below step_tolerance or max_iterations. With
   // `newest_info_inverse`: S_N^-1 of the last iteration's linearisation (for !exact, the
   // newest state's marginal covariance there, saving NewestMarginal's pass).
+  // Without `line_search` every step is taken in full (a warm-started fixed lag; saves the
+  // cost evaluations; final_cost is then the cost before the last step).
   ChainSolveReport Solve(int max_iterations, double step_tolerance, bool exact,
-                         SmootherMatrix* newest_info_inverse = nullptr);
+                         SmootherMatrix* newest_info_inverse = nullptr, bool line_search = true);
   // Marginal covariance of each epoch's antenna positions (rho'-weighted information at the
   // current estimate). False if the information is singular.
   bool PositionMarginals(std::vector<PositionCovariance>* cov) const;

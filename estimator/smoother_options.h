@@ -54,7 +54,7 @@ struct SmootherOptions {
   int fixed_lag_iterations = 1;  // Gauss-Newton iterations per new epoch (warm started; nearly linear)
   // Batch: Gauss-Newton iterations and convergence on the largest update.
   int max_iterations = 20;
-  double step_tolerance_m = 1e-9;
+  double step_tolerance_m = 1e-6;  // 1 um: far below the mm-level outputs
 
   template <class V>
   void VisitFields(V& v) {
