@@ -70,8 +70,8 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   EstimatorOptions options;
   KeyCollector c;
   options.VisitFields(c);
-  EXPECT_EQ(c.keys.size(), 16u);
-  EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m"));
+  EXPECT_EQ(c.keys.size(), 17u);  // + smoother (smoother_options.h)
+  EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m") && c.keys.count("smoother"));
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
