@@ -192,7 +192,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   return true;
 }
 
-void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::StateEstimate* est) const {
+void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::StateEstimate* est,
+                              StateMatrix* cov_out) const {
   // Verdicts at the solution: down-weighted when beyond the kernel's threshold.
   for (int k = 0; k < p.num_factors; ++k) {
     const Factor& f = p.factors[k];
@@ -205,6 +206,7 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   // Solution covariance under the error model (covariance.h).
   StateMatrix cov = StateMatrix::Identity();
   const bool cov_ok = EstimateCovariance(p, x, &cov);
+  if (cov_out != nullptr) *cov_out = cov;
 
   for (int i = 0; i < kNumAntennas; ++i) {
     est->antenna_valid[i] = p.active[i] && cov_ok;
@@ -290,15 +292,25 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   EpochProblem full;
   StateVector x0;
   if (!BuildProblem(epoch, &full, &x0, est, &mask)) return SolveMasked(epoch, mask, problem, x, est);
+  TemporalPrior temporal;
+  const bool predicted = method_.search_temporal && PredictGeometry(epoch.t_sec, full.origin_W, &temporal);
   const FaultSearchResult r = SearchFaults(full, x0, MakeFaultPriors(epoch, method_), search_chi2_, method_.search_cost_per_dim,
-                                              options_, problem, x);
+                                           options_, problem, x, predicted ? &temporal : nullptr);
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
   est->report.initial_cost = 0.5 * r.statistic;
   est->report.final_cost = Cost(*problem, *x);
   if (!x->allFinite()) return SolveMasked(epoch, mask, problem, x, est);
-  Evaluate(*problem, *x, est);
+  StateMatrix cov;
+  Evaluate(*problem, *x, est, &cov);
+  // The chosen solution joins the temporal memory when it has all four antennas.
+  bool all = true;
+  for (bool v : est->antenna_valid) all = all && v;
+  if (all) {
+    chosen_history_[0] = chosen_history_[1];
+    chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov};
+  }
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     const FactorId id = SlotId(slot);
     const bool dropped = r.excluded[slot] || (VerdictOf(est, id) == FactorVerdict::kUsed && problem->Find(id) < 0 &&
@@ -311,6 +323,23 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   }
   est->degraded = r.degraded;
   return true;
+}
+
+bool EpochEstimator::PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const {
+  const ChosenSolution& older = chosen_history_[0];
+  const ChosenSolution& last = chosen_history_[1];
+  const double gap = method_.search_temporal_max_gap_sec;
+  const double dt = t_sec - last.t_sec;
+  if (!older.valid || !last.valid || !(dt > 0.0) || dt > gap) return false;
+  const double dt_history = last.t_sec - older.t_sec;
+  if (!(dt_history > 0.0) || dt_history > gap) return false;
+  // Constant velocity of each antenna over the last two solutions. Their errors are mostly
+  // common in time (slow CLAS terms), so the prediction's covariance is the last one's.
+  std::array<Eigen::Vector3d, kNumAntennas> p_pred;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    p_pred[i] = last.p_WA_W[i] + (last.p_WA_W[i] - older.p_WA_W[i]) * (dt / dt_history) - origin_W;
+  }
+  return MakeTemporalPrior(p_pred, last.cov, method_.search_temporal_sigma_m, prior);
 }
 
 void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask) {

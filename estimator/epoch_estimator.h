@@ -112,7 +112,9 @@ class EpochEstimator {
                     adt::StateEstimate* estimate, const FactorMask* excluded = nullptr) const;
   // Fills positions, heading, articulation, control point, covariances and verdicts of *estimate
   // from the solution x (relative to problem.origin_W).
-  void Evaluate(const EpochProblem& problem, const StateVector& x, adt::StateEstimate* estimate) const;
+  // `cov` (optional): the solution covariance it used (12x12, m^2; identity if singular).
+  void Evaluate(const EpochProblem& problem, const StateVector& x, adt::StateEstimate* estimate,
+                StateMatrix* cov = nullptr) const;
 
  private:
   // One build + solve + evaluate with `mask`; false if nothing could be solved (est filled NaN).
@@ -149,6 +151,17 @@ class EpochEstimator {
   double speed_anchor_t_sec_ = 0.0;
   Eigen::Vector3d speed_anchor_p_W_ = Eigen::Vector3d::Zero();
   DefenceReport defence_;
+  // Temporal memory of the fault search: the last two chosen solutions with all four antennas
+  // (world positions, time, covariance), newest last.
+  struct ChosenSolution {
+    bool valid = false;
+    double t_sec = 0.0;
+    std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};
+    StateMatrix cov = StateMatrix::Identity();
+  };
+  std::array<ChosenSolution, 2> chosen_history_{};
+  // The prediction for time t_sec relative to origin_W; false if the history is too old.
+  bool PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const;
 };
 
 }  // namespace adt::est

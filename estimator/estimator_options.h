@@ -121,6 +121,15 @@ struct MethodOptions {
   int prior_few_satellites = 6;            // ns at most this ...
   double prior_few_satellites_factor = 10.0;  // ... multiplies the prior (FACTS.md: >= 97 % wrong)
   double prior_base_age_factor = 100.0;    // a fix against an old base epoch (age > 0)
+  // Temporal memory of the search: the relative geometry of the four antennas (rigid sections,
+  // a hinge) moves smoothly at 10 Hz, so the last two chosen solutions predict it to mm-cm. A
+  // wrong fix that starts shifts the geometry of the hypothesis that keeps it; the one that
+  // drops it stays continuous. The prediction's chi-square enters the test and the score (it
+  // tells a wrong CLAS across a rigid pair from three wrong baselines, which one epoch cannot);
+  // a prediction that no hypothesis matches is stale and ignored (fault_search.h).
+  bool search_temporal = true;
+  double search_temporal_max_gap_sec = 0.5;  // older solutions predict nothing
+  double search_temporal_sigma_m = 0.01;     // per antenna: motion + noise not in the covariance
 
   template <class V>
   void VisitFields(V& v) {
@@ -177,6 +186,12 @@ struct MethodOptions {
     v("prior_few_satellites_factor", prior_few_satellites_factor, Field("-", "fault search: that factor").Min(1.0));
     v("prior_base_age_factor", prior_base_age_factor,
       Field("-", "fault search: a fix with reported base age > 0 multiplies the pair prior").Min(1.0));
+    v("search_temporal", search_temporal,
+      Field("", "fault search: the last two chosen solutions predict the relative geometry (temporal memory)"));
+    v("search_temporal_max_gap_sec", search_temporal_max_gap_sec,
+      Field("s", "fault search: solutions older than this predict nothing").Positive());
+    v("search_temporal_sigma_m", search_temporal_sigma_m,
+      Field("m", "fault search: per-antenna sigma of the prediction beyond its covariance").Positive());
   }
   bool IsValid(std::string* why) const;
 };

@@ -97,27 +97,56 @@ double Statistic(const EpochProblem& p, const StateVector& x, int* dof) {
   return t;
 }
 
+bool MakeTemporalPrior(const std::array<Eigen::Vector3d, kNumAntennas>& p_pred, const StateMatrix& cov,
+                       double sigma_m, TemporalPrior* prior) {
+  // Differences to antenna 1: A = [-I I 0 0; -I 0 I 0; -I 0 0 I].
+  Eigen::Matrix<double, 9, 12> a = Eigen::Matrix<double, 9, 12>::Zero();
+  for (int i = 0; i < 3; ++i) {
+    a.block<3, 3>(3 * i, 0) = -Eigen::Matrix3d::Identity();
+    a.block<3, 3>(3 * i, 3 * (i + 1)) = Eigen::Matrix3d::Identity();
+  }
+  const StateMatrix c = cov + sigma_m * sigma_m * StateMatrix::Identity();
+  prior->p_pred = p_pred;
+  prior->llt.compute(a * c * a.transpose());
+  prior->valid = c.allFinite() && prior->llt.info() == Eigen::Success;
+  return prior->valid;
+}
+
+double TemporalStatistic(const TemporalPrior& prior, const StateVector& x) {
+  Eigen::Matrix<double, 9, 1> r;
+  for (int i = 0; i < 3; ++i) {
+    r.segment<3>(3 * i) = (x.segment<3>(3 * (i + 1)) - x.segment<3>(0)) - (prior.p_pred[i + 1] - prior.p_pred[0]);
+  }
+  return r.dot(prior.llt.solve(r));
+}
+
 FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, const FaultPriors& priors,
                                const ChiSquareTable& chi2, double cost_per_dim, const EstimatorOptions& options,
-                               EpochProblem* chosen, StateVector* x) {
+                               EpochProblem* chosen, StateVector* x, const TemporalPrior* temporal) {
   FaultSearchResult result;
   SlotMask present{};
   for (int k = 0; k < full.num_factors; ++k) present[SlotIndex(full.factors[k].id)] = true;
+  bool all_active = true;
+  for (bool a : full.active) all_active = all_active && a;
+  const bool use_temporal = temporal != nullptr && temporal->valid && all_active;
+  const double q_temporal = chi2.Quantile(9);
 
   // The no-fault solution; every hypothesis starts from it.
   EpochProblem trial;
   StateVector x_none = x0;
   SolveWith(options.solver, full, options, &x_none);
   ++result.solves;
-  struct Best {
-    bool found = false;
-    double score = std::numeric_limits<double>::infinity();
+  struct Trial {
+    SlotMask excluded{};
+    double score = 0.0;  // T + prior penalty + cost of the excluded dimensions (without D)
     double t = 0.0;
     int dof = 0;
-    SlotMask excluded{};
+    bool passes = false;  // T passes the chi-square test
+    double d = 0.0;       // temporal statistic (0 without a prior)
     StateVector x;
-  } best;
-  auto evaluate = [&](const SlotMask& excluded, double penalty) {
+  };
+  std::array<std::vector<Trial>, 3> stages;  // none; single events; two events
+  auto evaluate = [&](int stage, const SlotMask& excluded, double penalty) {
     Restrict(full, excluded, &trial);
     // A hypothesis may not leave an antenna undetermined that the epoch determines: the
     // fallback (CLAS only) keeps every antenna with a CLAS, so would be better.
@@ -128,28 +157,28 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
       ++result.solves;
     }
     if (!xt.allFinite()) return;
-    int dof = 0;
-    const double t = Statistic(trial, xt, &dof);
-    const bool passes = dof <= 0 || t <= chi2.Quantile(dof);
-    if (!passes) return;
+    Trial tr;
+    tr.excluded = excluded;
+    tr.t = Statistic(trial, xt, &tr.dof);
+    tr.passes = tr.dof <= 0 || tr.t <= chi2.Quantile(tr.dof);
     // Each excluded dimension costs search_cost_per_dim: without it dropping more (correct)
     // factors would always lower T (an outlier's density is flat, an inlier's is not).
     int excluded_dims = 0;
     for (int k = 0; k < full.num_factors; ++k) excluded_dims += excluded[SlotIndex(full.factors[k].id)] ? full.factors[k].dim : 0;
-    const double score = t + penalty + cost_per_dim * excluded_dims;
-    if (score < best.score) {
-      best = Best{true, score, t, dof, excluded, xt};
-    }
+    tr.score = tr.t + penalty + cost_per_dim * excluded_dims;
+    tr.d = use_temporal ? TemporalStatistic(*temporal, xt) : 0.0;
+    tr.x = xt;
+    stages[stage].push_back(tr);
   };
-
-  evaluate(SlotMask{}, 0.0);
-  result.stage = 0;
-  if (!best.found) {
-    std::vector<Event> events;
-    auto add_event = [&](SlotMask slots, double p) {
-      for (int k = 0; k < kNumFactorSlots; ++k) slots[k] = slots[k] && present[k];
-      if (Any(slots)) events.push_back(Event{slots, Penalty(p)});
-    };
+  std::vector<Event> events;
+  auto add_event = [&](SlotMask slots, double p) {
+    for (int k = 0; k < kNumFactorSlots; ++k) slots[k] = slots[k] && present[k];
+    if (Any(slots)) events.push_back(Event{slots, Penalty(p)});
+  };
+  bool ran1 = false, ran2 = false;
+  auto run_stage1 = [&]() {
+    if (ran1) return;
+    ran1 = true;
     for (int m = 0; m < kNumPairs; ++m) {
       SlotMask s{};
       s[SlotIndex(FactorId{FactorKind::kMovingBase, m})] = true;
@@ -167,8 +196,7 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
       s[SlotIndex(FactorId{FactorKind::kClas, i})] = true;
       add_event(s, priors.clas[i]);
     }
-    result.stage = 1;
-    for (const Event& e : events) evaluate(e.slots, e.penalty);
+    for (const Event& e : events) evaluate(1, e.slots, e.penalty);
     // Two of one antenna's three pairs (a stale base hits the pairs that used the old epoch):
     // single events too, with the two pairs' priors, so they compete with the whole antenna.
     for (int a = 0; a < kNumAntennas; ++a) {
@@ -180,22 +208,76 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
           if (!present[s1] || !present[s2]) continue;
           SlotMask s{};
           s[s1] = s[s2] = true;
-          evaluate(s, Penalty(priors.pair[m1]) + Penalty(priors.pair[m2]));
+          evaluate(1, s, Penalty(priors.pair[m1]) + Penalty(priors.pair[m2]));
         }
       }
     }
-    if (!best.found) {
-      result.stage = 2;
-      for (std::size_t a = 0; a < events.size(); ++a) {
-        for (std::size_t b = a + 1; b < events.size(); ++b) {
-          const SlotMask u = Union(events[a].slots, events[b].slots);
-          if (u == events[a].slots || u == events[b].slots) continue;  // one event already says it
-          evaluate(u, events[a].penalty + events[b].penalty);
-        }
+  };
+  auto run_stage2 = [&]() {
+    if (ran2) return;
+    ran2 = true;
+    for (std::size_t a = 0; a < events.size(); ++a) {
+      for (std::size_t b = a + 1; b < events.size(); ++b) {
+        const SlotMask u = Union(events[a].slots, events[b].slots);
+        if (u == events[a].slots || u == events[b].slots) continue;  // one event already says it
+        evaluate(2, u, events[a].penalty + events[b].penalty);
       }
+    }
+  };
+  // The best trial of a stage that passes T (and D <= d_max, with D in the score, when
+  // temporal); nullptr if none.
+  auto pick = [&](int stage, bool with_temporal, double d_max) -> const Trial* {
+    const Trial* best = nullptr;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (const Trial& tr : stages[stage]) {
+      if (!tr.passes || (with_temporal && tr.d > d_max)) continue;
+      const double score = tr.score + (with_temporal ? tr.d : 0.0);
+      if (score < best_score) {
+        best_score = score;
+        best = &tr;
+      }
+    }
+    return best;
+  };
+
+  evaluate(0, SlotMask{}, 0.0);
+  const Trial* none = stages[0].empty() ? nullptr : &stages[0][0];
+  const Trial* best = nullptr;
+  if (use_temporal) {
+    result.temporal = true;
+    // With the prediction: stages in order, each hypothesis passing both tests.
+    best = pick(0, true, q_temporal);
+    if (best == nullptr) {
+      run_stage1();
+      result.stage = 1;
+      best = pick(1, true, q_temporal);
+    }
+    if (best == nullptr) {
+      run_stage2();
+      result.stage = 2;
+      best = pick(2, true, q_temporal);
+    }
+    // None passes D: one that lowers D by more than its quantile still beats the prediction-free
+    // choice (the prediction explains the change); else the prediction is stale.
+    if (best == nullptr && none != nullptr) {
+      const double d_max = none->d - q_temporal;
+      for (int stage = 1; stage <= 2 && best == nullptr; ++stage) {
+        best = pick(stage, true, d_max);
+        if (best != nullptr) result.stage = stage;
+      }
+    }
+    if (best == nullptr) result.temporal = false;
+  }
+  if (best == nullptr) {
+    // Without the prediction: the first stage with a passing hypothesis, best score.
+    for (int stage = 0; stage <= 2 && best == nullptr; ++stage) {
+      if (stage == 1) run_stage1();
+      if (stage == 2) run_stage2();
+      result.stage = stage;
+      best = pick(stage, false, 0.0);
     }
   }
-  if (!best.found) {
+  if (best == nullptr) {
     // Nothing consistent: keep the absolute factors (and the exact length priors) only.
     result.stage = 3;
     result.degraded = true;
@@ -209,13 +291,15 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
     ++result.solves;
     result.excluded = all_baselines;
     result.statistic = Statistic(*chosen, *x, &result.dof);
+    result.temporal_statistic = use_temporal ? TemporalStatistic(*temporal, *x) : 0.0;
     return result;
   }
-  Restrict(full, best.excluded, chosen);
-  *x = best.x;
-  result.excluded = best.excluded;
-  result.statistic = best.t;
-  result.dof = best.dof;
+  Restrict(full, best->excluded, chosen);
+  *x = best->x;
+  result.excluded = best->excluded;
+  result.statistic = best->t;
+  result.dof = best->dof;
+  result.temporal_statistic = best->d;
   return result;
 }
 

@@ -15,6 +15,15 @@
 // hypothesis whose T passes the chi-square test at search_false_alarm; within it the best score
 // wins. If nothing passes, every baseline is dropped and the result is flagged degraded.
 //
+// Temporal memory (optional TemporalPrior): the relative geometry predicted from the last
+// chosen solutions. Its statistic D (9 dof: antennas 2-4 relative to antenna 1) must pass too,
+// and enters the score. A single epoch cannot tell a wrong CLAS across a rigid pair from three
+// wrong baselines of that antenna (both move one antenna against the rest); the onset can: the
+// hypothesis that keeps the wrong measurement jumps away from the prediction. When no
+// hypothesis of stages 1-2 passes both tests, one that lowers D by more than its 9-dof quantile
+// below the no-fault one is taken (the prediction is the better evidence); otherwise the
+// prediction is taken as stale and the search decides without it.
+//
 // Usage:
 //   FaultPriors priors = MakeFaultPriors(epoch, method);
 //   FaultSearchResult r = SearchFaults(problem, x0, priors, ChiSquareTable(1e-4), 4.0, options, &chosen, &x);
@@ -22,6 +31,8 @@
 #pragma once
 
 #include <array>
+
+#include <Eigen/Cholesky>
 
 #include "core/types.h"
 #include "estimator/consistency.h"
@@ -40,6 +51,21 @@ struct FaultPriors {
 // Priors of this epoch's measurements from what the receivers report (ratio, ns, base age).
 FaultPriors MakeFaultPriors(const adt::GnssEpoch& epoch, const MethodOptions& method);
 
+// The relative geometry predicted for this epoch from earlier chosen solutions.
+struct TemporalPrior {
+  bool valid = false;
+  // Predicted antenna positions (any common offset: only differences to antenna 1 are used).
+  std::array<Eigen::Vector3d, kNumAntennas> p_pred{};
+  // Cholesky factor of the covariance of the 9 differences (p_i - p_1, i = 2..4) of the prediction.
+  Eigen::LLT<Eigen::Matrix<double, 9, 9>> llt;
+};
+// The prior from the covariance `cov` (12x12, m^2) of the predicted positions plus sigma_m^2 per
+// antenna; false (prior invalid) if that covariance is not positive definite.
+bool MakeTemporalPrior(const std::array<Eigen::Vector3d, kNumAntennas>& p_pred, const StateMatrix& cov,
+                       double sigma_m, TemporalPrior* prior);
+// D of the solution x (all four antennas active) against the prior.
+double TemporalStatistic(const TemporalPrior& prior, const StateVector& x);
+
 struct FaultSearchResult {
   SlotMask excluded{};     // factors the chosen hypothesis drops
   bool degraded = false;   // nothing passed: all baselines dropped
@@ -47,6 +73,8 @@ struct FaultSearchResult {
   int solves = 0;
   double statistic = 0.0;  // T of the chosen set
   int dof = 0;
+  bool temporal = false;          // a temporal prior took part in the decision
+  double temporal_statistic = 0;  // its D at the chosen solution (0 without one)
 };
 
 // The factors of `full` without `excluded`, with antennas no longer tied to an absolute factor
@@ -62,6 +90,6 @@ double Statistic(const EpochProblem& problem, const StateVector& x, int* dof);
 // search_cost_per_dim.
 FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, const FaultPriors& priors,
                                const ChiSquareTable& chi2, double cost_per_dim, const EstimatorOptions& options,
-                               EpochProblem* chosen, StateVector* x);
+                               EpochProblem* chosen, StateVector* x, const TemporalPrior* temporal = nullptr);
 
 }  // namespace adt::est
