@@ -292,6 +292,38 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   EpochProblem full;
   StateVector x0;
   if (!BuildProblem(epoch, &full, &x0, est, &mask)) return SolveMasked(epoch, mask, problem, x, est);
+  // Held faults: excluded before the search while their memory lasts, unless that would leave
+  // an antenna undetermined that the epoch determines.
+  FactorMask held_mask = mask;
+  SlotMask held_now{};
+  if (method_.search_hold) {
+    for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+      HeldFault& h = held_[slot];
+      if (!h.active) continue;
+      const FactorId id = SlotId(slot);
+      const double age = epoch.t_sec - h.t_last_sec;
+      if (full.Find(id) < 0 || !(age >= 0.0) || age > method_.search_temporal_max_gap_sec) {
+        h.active = false;
+        continue;
+      }
+      held_mask.Set(id);
+      held_now[slot] = true;
+    }
+    bool any_held = false;
+    for (bool b : held_now) any_held = any_held || b;
+    if (any_held) {
+      EpochProblem held_problem;
+      StateVector held_x0;
+      adt::StateEstimate held_est = *est;
+      if (BuildProblem(epoch, &held_problem, &held_x0, &held_est, &held_mask) && held_problem.active == full.active) {
+        full = held_problem;
+        x0 = held_x0;
+        *est = held_est;
+      } else {
+        held_now = SlotMask{};
+      }
+    }
+  }
   TemporalPrior temporal;
   const bool predicted = method_.search_temporal && PredictGeometry(epoch.t_sec, full.origin_W, &temporal);
   const FaultSearchResult r = SearchFaults(full, x0, MakeFaultPriors(epoch, method_), search_chi2_, method_.search_cost_per_dim,
@@ -304,6 +336,7 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   if (!x->allFinite()) return SolveMasked(epoch, mask, problem, x, est);
   StateMatrix cov;
   Evaluate(*problem, *x, est, &cov);
+  if (method_.search_hold) UpdateHeldFaults(epoch, full, *x, r, held_now, *est);
   // The chosen solution joins the temporal memory when it has all four antennas.
   bool all = true;
   for (bool v : est->antenna_valid) all = all && v;
@@ -321,8 +354,50 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
                        epoch.moving_base[id.index].age_sec > 0.0;
     ReasonOf(est, id) = stale ? FactorReason::kBaseAge : FactorReason::kHypothesis;
   }
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    if (held_now[slot]) ReasonOf(est, SlotId(slot)) = FactorReason::kTemporal;
+  }
   est->degraded = r.degraded;
   return true;
+}
+
+void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
+                                      const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est) {
+  // The offset of a measurement against the chosen solution (world frame, m).
+  auto offset = [&](FactorId id) -> Eigen::Vector3d {
+    if (id.kind == FactorKind::kClas) return epoch.clas[id.index].p_W - est.p_WA_W[id.index];
+    const AntennaPair& pair = kPairs[id.index];
+    return epoch.moving_base[id.index].b_W - (est.p_WA_W[pair.rover] - est.p_WA_W[pair.base]);
+  };
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
+    if (id.kind != FactorKind::kClas && id.kind != FactorKind::kMovingBase) continue;
+    if (id.kind == FactorKind::kClas && !est.antenna_valid[id.index]) continue;
+    if (id.kind == FactorKind::kMovingBase &&
+        !(est.antenna_valid[kPairs[id.index].base] && est.antenna_valid[kPairs[id.index].rover])) {
+      continue;
+    }
+    HeldFault& h = held_[slot];
+    if (held_now[slot]) {
+      // Still the held offset, or back to none (nearest of the two: a wrong fix holds until a
+      // re-fix; the solution without it is only as good as what is left).
+      const Eigen::Vector3d d = offset(id);
+      if ((d - h.offset_W).norm() < d.norm()) {
+        h.t_last_sec = epoch.t_sec;
+        h.release_count = 0;
+      } else if (++h.release_count >= method_.search_hold_release_epochs) {
+        h.active = false;
+      } else {
+        h.t_last_sec = epoch.t_sec;
+      }
+      continue;
+    }
+    // A new exclusion by the search for an offset beyond the test is remembered.
+    if (!r.excluded[slot] || r.degraded || h.active) continue;
+    const int k = full.Find(id);
+    if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
+    h = HeldFault{true, offset(id), epoch.t_sec, 0};
+  }
 }
 
 bool EpochEstimator::PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const {

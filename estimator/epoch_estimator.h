@@ -160,6 +160,17 @@ class EpochEstimator {
     StateMatrix cov = StateMatrix::Identity();
   };
   std::array<ChosenSolution, 2> chosen_history_{};
+  // Held faults: a measurement the search excluded for an offset beyond its test stays excluded
+  // while it keeps being nearer that offset than none (method_.search_hold).
+  struct HeldFault {
+    bool active = false;
+    Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();  // measurement - solution when excluded
+    double t_last_sec = 0.0;
+    int release_count = 0;  // consecutive epochs nearer no offset
+  };
+  std::array<HeldFault, kNumFactorSlots> held_{};
+  void UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
+                        const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est);
   // The prediction for time t_sec relative to origin_W; false if the history is too old.
   bool PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const;
 };

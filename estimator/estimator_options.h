@@ -130,6 +130,11 @@ struct MethodOptions {
   bool search_temporal = true;
   double search_temporal_max_gap_sec = 0.5;  // older solutions predict nothing
   double search_temporal_sigma_m = 0.01;     // per antenna: motion + noise not in the covariance
+  // Held faults: a measurement the search excluded for an offset beyond its test is excluded
+  // before the search at the next epochs while it stays nearer that offset than no offset (a
+  // wrong fix holds until a re-fix); released after this many epochs nearer none.
+  bool search_hold = true;
+  int search_hold_release_epochs = 5;
 
   template <class V>
   void VisitFields(V& v) {
@@ -192,6 +197,10 @@ struct MethodOptions {
       Field("s", "fault search: solutions older than this predict nothing").Positive());
     v("search_temporal_sigma_m", search_temporal_sigma_m,
       Field("m", "fault search: per-antenna sigma of the prediction beyond its covariance").Positive());
+    v("search_hold", search_hold,
+      Field("", "fault search: a measurement excluded for an offset stays excluded while it keeps that offset"));
+    v("search_hold_release_epochs", search_hold_release_epochs,
+      Field("-", "fault search: a held fault is released after this many epochs nearer no offset").Min(1));
   }
   bool IsValid(std::string* why) const;
 };
