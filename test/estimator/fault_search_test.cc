@@ -254,6 +254,109 @@ TEST(FaultSearchTest, NothingConsistentFallsBackToClasAndFlagsDegraded) {
   }
 }
 
+// A sequence at 10 Hz: the truck drives east at 2.78 m/s while the articulation swings slowly.
+SyntheticPose DrivingPose(int k) {
+  const double t = 0.1 * k;
+  SyntheticPose pose;
+  pose.p_WJ_W = Eigen::Vector3d(2.78 * t, 0.0, 0.0);
+  pose.heading_front_rad = DegToRad(10.0);
+  pose.articulation_rad = DegToRad(15.0) * std::sin(0.2 * t);
+  return pose;
+}
+
+struct SequenceResult {
+  int clas_excluded = 0;       // fault epochs with the wrong CLAS excluded and its baselines kept
+  double worst_articulation_deg = 0.0;  // over the fault epochs
+};
+
+// 30 clean epochs, then `fault_epochs` with CLAS 3 one L1 wavelength off, horizontally across
+// the rigid pair 3-4: one epoch cannot tell that from three wrong baselines of antenna 3.
+SequenceResult WrongClasAcrossThePair(const MethodOptions& method, int fault_epochs) {
+  const AntennaLayout layout;
+  EpochEstimator est(method, ModelOptions(), layout);
+  RandomStream rng(43, "fs/sequence");
+  SequenceResult r;
+  for (int k = 0; k < 30 + fault_epochs; ++k) {
+    const SyntheticPose pose = DrivingPose(k);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, ModelNoise(), &rng);
+    epoch.t_sec = 0.1 * k;
+    const bool fault = k >= 30;
+    if (fault) {
+      const Eigen::Vector3d along = epoch.clas[3].p_W - epoch.clas[2].p_W;
+      epoch.clas[2].p_W += 0.1903 * Eigen::Vector3d::UnitZ().cross(along).normalized();
+    }
+    const StateEstimate e = est.Solve(epoch);
+    if (!fault) continue;
+    bool baselines_kept = true;
+    for (int m = 0; m < kNumPairs; ++m) baselines_kept = baselines_kept && e.moving_base_verdict[m] != FactorVerdict::kRejected;
+    r.clas_excluded += e.clas_verdict[2] == FactorVerdict::kRejected && baselines_kept;
+    EXPECT_TRUE(e.articulation_valid);
+    r.worst_articulation_deg =
+        std::max(r.worst_articulation_deg, std::abs(RadToDeg(WrapToPi(e.articulation_rad - pose.articulation_rad))));
+  }
+  return r;
+}
+
+TEST(FaultSearchTest, TemporalMemoryDropsAWrongClasAcrossTheRigidPairNotItsBaselines) {
+  const SequenceResult with = WrongClasAcrossThePair(ProposedRobustMethod(), 100);
+  MethodOptions single = ProposedRobustMethod();
+  single.search_temporal = false;
+  single.search_hold = false;
+  const SequenceResult without = WrongClasAcrossThePair(single, 100);
+  std::printf("wrong CLAS 3 across the pair: CLAS excluded on %d / 100 epochs, worst articulation %.3f deg "
+              "(without memory %d / 100, %.3f deg)\n",
+              with.clas_excluded, with.worst_articulation_deg, without.clas_excluded, without.worst_articulation_deg);
+  EXPECT_EQ(with.clas_excluded, 100);
+  EXPECT_LT(with.worst_articulation_deg, 0.5);
+  // The single-epoch search cannot tell: it drops the baselines (the case the memory is for).
+  EXPECT_LT(without.clas_excluded, 50);
+  EXPECT_GT(without.worst_articulation_deg, 2.0);
+}
+
+// Antenna 2's three baselines 19 cm off for 50 epochs; its CLAS turns float in the middle (20 cm
+// sigma: that epoch alone could not refute the baselines). The held fault keeps them excluded
+// (reason temporal) while they keep that offset, and releases them within the release epochs
+// once they are correct again.
+TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfter) {
+  const AntennaLayout layout;
+  const MethodOptions method = ProposedRobustMethod();
+  EpochEstimator est(method, ModelOptions(), layout);
+  RandomStream rng(44, "fs/held");
+  const Eigen::Vector3d v(0.0, 0.1903, 0.06);
+  int wrong_kept = 0, held = 0, released_at = -1;
+  for (int k = 0; k < 110; ++k) {
+    const SyntheticPose pose = DrivingPose(k);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, ModelNoise(), &rng);
+    epoch.t_sec = 0.1 * k;
+    const bool fault = k >= 30 && k < 80;
+    if (fault) {
+      for (int m = 0; m < kNumPairs; ++m) {
+        if (kPairs[m].rover == 1) epoch.moving_base[m].b_W += v;
+        if (kPairs[m].base == 1) epoch.moving_base[m].b_W -= v;
+      }
+    }
+    if (k >= 50 && k < 60) {
+      epoch.clas[1].status = FixStatus::kFloat;
+      epoch.clas[1].cov_W = Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.4 * 0.4).asDiagonal();
+    }
+    const StateEstimate e = est.Solve(epoch);
+    const int m12 = PairIndex(0, 1);
+    if (fault) {
+      wrong_kept += e.moving_base_verdict[m12] != FactorVerdict::kRejected;
+      held += e.moving_base_reason[m12] == FactorReason::kTemporal;
+      EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))), 1.0) << "epoch " << k;
+    } else if (k >= 80 && released_at < 0 && e.moving_base_verdict[m12] == FactorVerdict::kUsed) {
+      released_at = k;
+    }
+  }
+  std::printf("antenna 2 baselines wrong: kept on %d / 50 fault epochs, held on %d, released at epoch %d\n",
+              wrong_kept, held, released_at);
+  EXPECT_EQ(wrong_kept, 0);
+  EXPECT_GE(held, 40);  // all but the onset's
+  EXPECT_GE(released_at, 80);
+  EXPECT_LE(released_at, 80 + method.search_hold_release_epochs);
+}
+
 TEST(FaultSearchTest, ChiSquareAnyDofMatchesClosedForms) {
   EXPECT_NEAR(ChiSquareUpperTailAnyDof(2, 10.0), std::exp(-5.0), 1e-14);
   for (double s : {0.5, 3.0, 12.0}) {
