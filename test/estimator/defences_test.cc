@@ -193,14 +193,24 @@ TEST(DefencesTest, GateExcludesAWrongClasFixAndRestoresTheControlPoint) {
   EXPECT_EQ(gated.last_defence_report().clas[2], RejectReason::kGate);
   for (int i : {0, 1, 3}) EXPECT_EQ(e.clas_verdict[i], FactorVerdict::kUsed);
   EXPECT_LT((e.p_WC_W - Pose().p_WJ_W).norm(), 1e-6);
-  // Huber alone (the paper's proposed) still lets part of the fault through: Huber's bounded
-  // influence on a 76 cm / 2.5 cm = 30 sigma block leaves k * sigma / 4 ~ 1.75 cm at the control point.
-  EpochEstimator huber(ProposedMethod(), EstimatorOptions(), layout);
+  // Huber alone (the paper's proposed) still lets part of the fault through, with bounded
+  // influence. Closed form: baselines and lengths do not see a common translation, so at the
+  // optimum the inlier CLAS pulls balance the faulty one's Huber gradient k / sigma along its
+  // whitened residual: sum over the three inliers of (x_i - z_i) / sigma^2 = k / sigma * u / |u|.
+  const MethodOptions proposed = ProposedMethod();
+  EpochEstimator huber(proposed, EstimatorOptions(), layout);
   const StateEstimate h = huber.Solve(epoch);
   EXPECT_EQ(h.clas_verdict[2], FactorVerdict::kDownWeighted);
-  const double moved = (h.p_WC_W - Pose().p_WJ_W).norm();
-  EXPECT_GT(moved, 1e-3);
-  EXPECT_LT(moved, 0.76 / 4.0);
+  Eigen::Vector3d pull_W = Eigen::Vector3d::Zero();  // sum of whitened inlier displacements / sigma
+  for (int i : {0, 1, 3}) {
+    pull_W += epoch.clas[i].cov_W.inverse() * (h.p_WA_W[i] - epoch.clas[i].p_W);
+  }
+  const Eigen::Matrix3d w3 = epoch.clas[2].cov_W.inverse().llt().matrixL().transpose();  // W^T W = cov^-1
+  const Eigen::Vector3d u = w3 * (epoch.clas[2].p_W - h.p_WA_W[2]);
+  const Eigen::Vector3d expected_W = proposed.clas_loss_sigmas * w3.transpose() * u.normalized();
+  std::printf("Huber pull: %.6f %.6f %.6f, closed form %.6f %.6f %.6f (1/m)\n", pull_W.x(), pull_W.y(), pull_W.z(),
+              expected_W.x(), expected_W.y(), expected_W.z());
+  EXPECT_LT((pull_W - expected_W).norm(), 1e-3 * expected_W.norm());
 }
 
 TEST(DefencesTest, RobustKernelsOnTheMovingBaseDownWeightAWrongBaseline) {
