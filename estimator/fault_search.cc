@@ -15,6 +15,8 @@ struct Event {
   double penalty = 0.0;  // -2 ln(p / (1 - p))
 };
 
+constexpr int kTrialIterations = 3;
+
 double Penalty(double p) {
   p = std::min(std::max(p, 1e-12), 0.5);
   return -2.0 * std::log(p / (1.0 - p));
@@ -131,6 +133,11 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
   const bool use_temporal = temporal != nullptr && temporal->valid && all_active;
   const double q_temporal = chi2.Quantile(9);
 
+  // Hypotheses are scored after a few Newton steps from the no-fault solution (dropping factors
+  // of a nearly linear problem moves the optimum in about one step); the chosen one is then
+  // solved to convergence.
+  EstimatorOptions trial_options = options;
+  trial_options.max_iterations = std::min(options.max_iterations, kTrialIterations);
   // The no-fault solution; every hypothesis starts from it.
   EpochProblem trial;
   StateVector x_none = x0;
@@ -153,7 +160,18 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
     if (trial.active != full.active) return;
     StateVector xt = x_none;
     if (Any(excluded)) {
-      SolveWith(options.solver, trial, options, &xt);
+      // An antenna whose excluded baselines held it away restarts from its own CLAS (the
+      // no-fault solution may sit on the wrong offset, far into the CLAS kernel's linear region).
+      for (int k = 0; k < full.num_factors; ++k) {
+        const Factor& f = full.factors[k];
+        if (f.id.kind != FactorKind::kMovingBase || !excluded[SlotIndex(f.id)]) continue;
+        for (int v = 0; v < 2; ++v) {
+          const int a = f.variables[v];
+          const int c = full.Find(FactorId{FactorKind::kClas, a});
+          if (c >= 0 && !excluded[SlotIndex(FactorId{FactorKind::kClas, a})]) xt.segment<3>(3 * a) = full.factors[c].z;
+        }
+      }
+      SolveWith(options.solver, trial, trial_options, &xt);
       ++result.solves;
     }
     if (!xt.allFinite()) return;
@@ -296,6 +314,10 @@ FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, 
   }
   Restrict(full, best->excluded, chosen);
   *x = best->x;
+  if (Any(best->excluded)) {
+    SolveWith(options.solver, *chosen, options, x);
+    ++result.solves;
+  }
   result.excluded = best->excluded;
   result.statistic = best->t;
   result.dof = best->dof;
