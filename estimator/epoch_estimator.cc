@@ -296,6 +296,10 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   // an antenna undetermined that the epoch determines.
   FactorMask held_mask = mask;
   SlotMask held_now{};
+  // Copies of the problem without held faults, made only when some are held.
+  EpochProblem unheld;
+  StateVector unheld_x0;
+  adt::StateEstimate unheld_est;
   if (method_.search_hold) {
     for (int slot = 0; slot < kNumFactorSlots; ++slot) {
       HeldFault& h = held_[slot];
@@ -309,13 +313,16 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
       held_mask.Set(id);
       held_now[slot] = true;
     }
-    bool any_held = false;
-    for (bool b : held_now) any_held = any_held || b;
-    if (any_held) {
+    bool held_any = false;
+    for (bool b : held_now) held_any = held_any || b;
+    if (held_any) {
       EpochProblem held_problem;
       StateVector held_x0;
       adt::StateEstimate held_est = *est;
       if (BuildProblem(epoch, &held_problem, &held_x0, &held_est, &held_mask) && held_problem.active == full.active) {
+        unheld = full;
+        unheld_x0 = x0;
+        unheld_est = *est;
         full = held_problem;
         x0 = held_x0;
         *est = held_est;
@@ -326,8 +333,20 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   }
   TemporalPrior temporal;
   const bool predicted = method_.search_temporal && PredictGeometry(epoch.t_sec, full.origin_W, &temporal);
-  const FaultSearchResult r = SearchFaults(full, x0, MakeFaultPriors(epoch, method_), search_chi2_, method_.search_cost_per_dim,
-                                           options_, problem, x, predicted ? &temporal : nullptr);
+  const FaultPriors priors = MakeFaultPriors(epoch, method_);
+  FaultSearchResult r = SearchFaults(full, x0, priors, search_chi2_, method_.search_cost_per_dim, options_, problem, x,
+                                     predicted ? &temporal : nullptr);
+  bool any_held = false;
+  for (bool b : held_now) any_held = any_held || b;
+  if (any_held && (r.degraded || problem->active != unheld.active)) {
+    // The held faults left nothing consistent that determines every antenna: without them.
+    held_now = SlotMask{};
+    full = unheld;
+    x0 = unheld_x0;
+    *est = unheld_est;
+    r = SearchFaults(full, x0, priors, search_chi2_, method_.search_cost_per_dim, options_, problem, x,
+                     predicted ? &temporal : nullptr);
+  }
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
