@@ -75,7 +75,7 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
-  EXPECT_EQ(cm.keys.size(), 36u);
+  EXPECT_EQ(cm.keys.size(), 41u);
   EXPECT_TRUE(cm.keys.count("clas_loss_sigmas"));
 }
 
