@@ -192,7 +192,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   return true;
 }
 
-void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::StateEstimate* est) const {
+void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::StateEstimate* est,
+                              StateMatrix* cov_out) const {
   // Verdicts at the solution: down-weighted when beyond the kernel's threshold.
   for (int k = 0; k < p.num_factors; ++k) {
     const Factor& f = p.factors[k];
@@ -205,6 +206,7 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   // Solution covariance under the error model (covariance.h).
   StateMatrix cov = StateMatrix::Identity();
   const bool cov_ok = EstimateCovariance(p, x, &cov);
+  if (cov_out != nullptr) *cov_out = cov;
 
   for (int i = 0; i < kNumAntennas; ++i) {
     est->antenna_valid[i] = p.active[i] && cov_ok;
@@ -290,15 +292,77 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   EpochProblem full;
   StateVector x0;
   if (!BuildProblem(epoch, &full, &x0, est, &mask)) return SolveMasked(epoch, mask, problem, x, est);
-  const FaultSearchResult r = SearchFaults(full, x0, MakeFaultPriors(epoch, method_), search_chi2_, method_.search_cost_per_dim,
-                                              options_, problem, x);
+  // Held faults: excluded before the search while their memory lasts, unless that would leave
+  // an antenna undetermined that the epoch determines.
+  FactorMask held_mask = mask;
+  SlotMask held_now{};
+  // Copies of the problem without held faults, made only when some are held.
+  EpochProblem unheld;
+  StateVector unheld_x0;
+  adt::StateEstimate unheld_est;
+  if (method_.search_hold) {
+    for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+      HeldFault& h = held_[slot];
+      if (!h.active) continue;
+      const FactorId id = SlotId(slot);
+      const double age = epoch.t_sec - h.t_last_sec;
+      if (full.Find(id) < 0 || !(age >= 0.0) || age > method_.search_temporal_max_gap_sec) {
+        h.active = false;
+        continue;
+      }
+      held_mask.Set(id);
+      held_now[slot] = true;
+    }
+    bool held_any = false;
+    for (bool b : held_now) held_any = held_any || b;
+    if (held_any) {
+      EpochProblem held_problem;
+      StateVector held_x0;
+      adt::StateEstimate held_est = *est;
+      if (BuildProblem(epoch, &held_problem, &held_x0, &held_est, &held_mask) && held_problem.active == full.active) {
+        unheld = full;
+        unheld_x0 = x0;
+        unheld_est = *est;
+        full = held_problem;
+        x0 = held_x0;
+        *est = held_est;
+      } else {
+        held_now = SlotMask{};
+      }
+    }
+  }
+  TemporalPrior temporal;
+  const bool predicted = method_.search_temporal && PredictGeometry(epoch.t_sec, full.origin_W, &temporal);
+  const FaultPriors priors = MakeFaultPriors(epoch, method_);
+  FaultSearchResult r = SearchFaults(full, x0, priors, search_chi2_, method_.search_cost_per_dim, options_, problem, x,
+                                     predicted ? &temporal : nullptr);
+  bool any_held = false;
+  for (bool b : held_now) any_held = any_held || b;
+  if (any_held && (r.degraded || problem->active != unheld.active)) {
+    // The held faults left nothing consistent that determines every antenna: without them.
+    held_now = SlotMask{};
+    full = unheld;
+    x0 = unheld_x0;
+    *est = unheld_est;
+    r = SearchFaults(full, x0, priors, search_chi2_, method_.search_cost_per_dim, options_, problem, x,
+                     predicted ? &temporal : nullptr);
+  }
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
   est->report.initial_cost = 0.5 * r.statistic;
   est->report.final_cost = Cost(*problem, *x);
   if (!x->allFinite()) return SolveMasked(epoch, mask, problem, x, est);
-  Evaluate(*problem, *x, est);
+  StateMatrix cov;
+  Evaluate(*problem, *x, est, &cov);
+  if (method_.search_hold) UpdateHeldFaults(epoch, full, *x, r, held_now, *est);
+  // The chosen solution joins the temporal memory when it has all four antennas.
+  bool all = true;
+  for (bool v : est->antenna_valid) all = all && v;
+  if (all) {
+    chosen_history_[0] = chosen_history_[1];
+    chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov};
+  }
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     const FactorId id = SlotId(slot);
     const bool dropped = r.excluded[slot] || (VerdictOf(est, id) == FactorVerdict::kUsed && problem->Find(id) < 0 &&
@@ -309,8 +373,67 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
                        epoch.moving_base[id.index].age_sec > 0.0;
     ReasonOf(est, id) = stale ? FactorReason::kBaseAge : FactorReason::kHypothesis;
   }
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    if (held_now[slot]) ReasonOf(est, SlotId(slot)) = FactorReason::kTemporal;
+  }
   est->degraded = r.degraded;
   return true;
+}
+
+void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
+                                      const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est) {
+  // The offset of a measurement against the chosen solution (world frame, m).
+  auto offset = [&](FactorId id) -> Eigen::Vector3d {
+    if (id.kind == FactorKind::kClas) return epoch.clas[id.index].p_W - est.p_WA_W[id.index];
+    const AntennaPair& pair = kPairs[id.index];
+    return epoch.moving_base[id.index].b_W - (est.p_WA_W[pair.rover] - est.p_WA_W[pair.base]);
+  };
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
+    if (id.kind != FactorKind::kClas && id.kind != FactorKind::kMovingBase) continue;
+    if (id.kind == FactorKind::kClas && !est.antenna_valid[id.index]) continue;
+    if (id.kind == FactorKind::kMovingBase &&
+        !(est.antenna_valid[kPairs[id.index].base] && est.antenna_valid[kPairs[id.index].rover])) {
+      continue;
+    }
+    HeldFault& h = held_[slot];
+    if (held_now[slot]) {
+      // Still the held offset, or back to none (nearest of the two: a wrong fix holds until a
+      // re-fix; the solution without it is only as good as what is left).
+      const Eigen::Vector3d d = offset(id);
+      if ((d - h.offset_W).norm() < d.norm()) {
+        h.t_last_sec = epoch.t_sec;
+        h.release_count = 0;
+      } else if (++h.release_count >= method_.search_hold_release_epochs) {
+        h.active = false;
+      } else {
+        h.t_last_sec = epoch.t_sec;
+      }
+      continue;
+    }
+    // A new exclusion by the search for an offset beyond the test is remembered.
+    if (!r.excluded[slot] || r.degraded || h.active) continue;
+    const int k = full.Find(id);
+    if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
+    h = HeldFault{true, offset(id), epoch.t_sec, 0};
+  }
+}
+
+bool EpochEstimator::PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const {
+  const ChosenSolution& older = chosen_history_[0];
+  const ChosenSolution& last = chosen_history_[1];
+  const double gap = method_.search_temporal_max_gap_sec;
+  const double dt = t_sec - last.t_sec;
+  if (!older.valid || !last.valid || !(dt > 0.0) || dt > gap) return false;
+  const double dt_history = last.t_sec - older.t_sec;
+  if (!(dt_history > 0.0) || dt_history > gap) return false;
+  // Constant velocity of each antenna over the last two solutions. Their errors are mostly
+  // common in time (slow CLAS terms), so the prediction's covariance is the last one's.
+  std::array<Eigen::Vector3d, kNumAntennas> p_pred;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    p_pred[i] = last.p_WA_W[i] + (last.p_WA_W[i] - older.p_WA_W[i]) * (dt / dt_history) - origin_W;
+  }
+  return MakeTemporalPrior(p_pred, last.cov, method_.search_temporal_sigma_m, prior);
 }
 
 void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMask* mask) {
