@@ -89,12 +89,10 @@ void ValidateScenario(const Scenario& scenario) {
                   fig.width_px, fig.height_px, pixels / 1e6, kMaxFigurePixels / 1e6);
     throw InputError(buf);
   }
-  // The modules' own option checks (InputError). A RunError here is the physics' verdict on the
-  // initial state (a truck that flips at t = 0): that belongs to the run, which reports it (exit 1).
-  try {
-    sim::TruckSimulation truck(scenario.truck, scenario.terrain, scenario.route);
-  } catch (const RunError&) {
-  }
+  // The modules' own option checks (InputError). The truck's are run without building and settling
+  // its ODE world (seconds under a sanitizer); the physics' verdict on the initial state (a RunError:
+  // a truck that flips at t = 0) belongs to the run, which reports it (exit 1).
+  sim::TruckSimulation::CheckOptions(scenario.truck, scenario.terrain, scenario.route);
   gnss::GnssEmulator emulator(scenario.gnss, scenario.seed);
   for (const auto& method : methods) est::EpochEstimator estimator(method, scenario.estimator, scenario.truck.antennas);
 }

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
 
 namespace adt::bench {
 
@@ -173,11 +177,9 @@ namespace {
 // over the next lines and swallows their keys as text. Aliased nodes share a mark and are
 // visited once (billion-laughs documents stay linear).
 void CheckQuotesClose(const YAML::Node& node, const std::vector<std::string_view>& lines, const YamlSource& src,
-                      std::vector<std::pair<int, int>>* seen) {
+                      std::set<std::pair<int, int>>* seen) {
   const YAML::Mark mark = node.Mark();
-  const std::pair<int, int> at{mark.line, mark.column};
-  if (std::find(seen->begin(), seen->end(), at) != seen->end()) return;
-  seen->push_back(at);
+  if (!seen->emplace(mark.line, mark.column).second) return;
   if (node.IsScalar()) {
     if (mark.line < 0 || static_cast<std::size_t>(mark.line) >= lines.size()) return;
     const std::string_view line = lines[static_cast<std::size_t>(mark.line)];
@@ -209,18 +211,68 @@ void CheckQuotesClose(const YAML::Node& node, const std::vector<std::string_view
 
 }  // namespace
 
+namespace {
+
+// Where each document of a text starts and where its first node is, without building the nodes.
+// yaml-cpp's LoadAll cannot be used: on a stray token it cannot place (a ',' or '?' at top level)
+// its parser yields an empty document without consuming the token, and LoadAll then collects empty
+// documents until memory runs out.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  YAML::Mark start, first_node;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start = mark;
+    first_node = YAML::Mark::null_mark();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { Node(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (first_node.is_null()) first_node = mark;
+  }
+};
+
+std::string At(const YamlSource& src, const YAML::Mark& mark) {
+  if (mark.line < 0 || mark.column < 0) return src.file;
+  return src.file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+}  // namespace
+
 YAML::Node ParseYamlText(const std::string& text, const YamlSource& src) {
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    // First pass over the events: at most two documents, so a stuck parser cannot loop.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentMarks marks;
+    if (parser.HandleNextDocument(marks)) {
+      const YAML::Mark first_start = marks.start;
+      if (parser.HandleNextDocument(marks)) {
+        if (marks.start.pos == first_start.pos) {
+          throw InputError(At(src, marks.start) + ": invalid YAML: this character cannot start a value here");
+        }
+        throw InputError(At(src, marks.first_node.is_null() ? marks.start : marks.first_node) +
+                         ": (document): a second YAML document ('---'); a file holds one document, the rest would "
+                         "be ignored");
+      }
+      docs.push_back(YAML::Load(text));  // the one document (Load reads only the first)
+    }
   } catch (const YAML::Exception& e) {
     std::string where = src.file;
     if (e.mark.line >= 0) where += ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
     throw InputError(where + ": invalid YAML: " + e.msg);
-  }
-  if (docs.size() > 1) {
-    ThrowAt(src, docs[1], "(document)",
-            "a second YAML document ('---'); a file holds one document, the rest would be ignored");
   }
   if (docs.empty()) return YAML::Node();
   std::vector<std::string_view> lines;
@@ -230,7 +282,7 @@ YAML::Node ParseYamlText(const std::string& text, const YamlSource& src) {
     lines.emplace_back(text.data() + pos, end - pos);
     pos = end + 1;
   }
-  std::vector<std::pair<int, int>> seen;
+  std::set<std::pair<int, int>> seen;
   CheckQuotesClose(docs[0], lines, src, &seen);
   return docs[0];
 }

@@ -578,7 +578,7 @@ void TruckSimulation::Impl::CheckState() const {
   }
 }
 
-TruckSimulation::TruckSimulation(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route) {
+void TruckSimulation::CheckOptions(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route) {
   std::string why;
   if (!truck.IsValid(&why)) throw InputError("truck." + why);
   if (!terrain.IsValid(&why)) throw InputError("terrain." + why);
@@ -600,6 +600,10 @@ TruckSimulation::TruckSimulation(const TruckOptions& truck, const TerrainOptions
   };
   if (route.kind == RouteKind::kFigure8) check_radius("figure8_lobe_radius_m", route.figure8_lobe_radius_m);
   if (route.kind == RouteKind::kCircle) check_radius("circle_radius_m", route.circle_radius_m);
+}
+
+TruckSimulation::TruckSimulation(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route) {
+  CheckOptions(truck, terrain, route);
   impl_ = std::make_unique<Impl>(truck, terrain, route);
   impl_->CheckState();
 }

@@ -43,6 +43,9 @@ class TruckSimulation {
   // Throws adt::InputError naming the key if an option is invalid or the route is not drivable
   // (e.g. a lobe tighter than the articulation limit allows).
   TruckSimulation(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route);
+  // The constructor's option checks alone (same InputError), without building and settling the
+  // ODE world: what `validate` and every scenario load run.
+  static void CheckOptions(const TruckOptions& truck, const TerrainOptions& terrain, const RouteOptions& route);
   ~TruckSimulation();
   TruckSimulation(const TruckSimulation&) = delete;
   TruckSimulation& operator=(const TruckSimulation&) = delete;

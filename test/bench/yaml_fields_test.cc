@@ -125,6 +125,16 @@ TEST(YamlFields, ErrorsNameFileLineColumnAndKey) {
   EXPECT_EQ(ErrorOf("a: [1, 2\n").rfind("test.yaml:2:1: invalid YAML:", 0), 0u) << ErrorOf("a: [1, 2\n");
 }
 
+// yaml-cpp's parser yields empty documents forever on a token it cannot place at top level (',' or
+// '?'); LoadAll on such a text filled memory. It must be one error at the token, at once.
+TEST(YamlFields, StrayTopLevelTokenIsOneErrorNotEndlessDocuments) {
+  EXPECT_EQ(ErrorOf(",eamlk"), "test.yaml:1:1: invalid YAML: this character cannot start a value here");
+  EXPECT_EQ(ErrorOf("limit_deg: 1\n...\n,\n").rfind("test.yaml:3:1: (document): a second YAML document", 0), 0u)
+      << ErrorOf("limit_deg: 1\n...\n,\n");
+  EXPECT_EQ(ErrorOf("limit_deg: 1\n---\nname: b\n").rfind("test.yaml:3:1: (document): a second YAML document", 0), 0u)
+      << ErrorOf("limit_deg: 1\n---\nname: b\n");
+}
+
 TEST(YamlFields, WrittenFieldsReloadToTheSameValues) {
   Outer o = LoadText("limit_deg: 0.1\ninner: {sigma_m: 0.30000000000000004}\npoints: [{x_m: 1}, {y_m: -2.5}]\n");
   o.name = "quote\" and \\ back";
