@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "bench/eval/fault_metrics.h"
+#include "bench/eval/json.h"
 #include "bench/metric_keys.h"
 #include "bench/pipeline.h"
 #include "bench/progress.h"
@@ -580,21 +581,6 @@ void CheckManifest(const YamlSource& src, const YAML::Node& manifest) {
   }
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += ' ';
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string JsonNumber(double x) { return std::isfinite(x) ? FormatDouble(x) : "null"; }
-
 // Mean/min/max of each metric over the repetitions of each combination, as a Markdown table and
 // as figures: a metric against the parameter (one parameter) or a heat map (two parameters).
 void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>& params,
@@ -813,9 +799,10 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   }
   for (const auto& m : metric_keys) header.push_back(m);
   CsvWriter csv((out / "summary.csv").string(), header);
-  std::ostringstream json;
+  eval::Json json;
+  json["sweep"] = manifest["name"].Scalar();
+  json["runs"] = eval::Json::array();
   std::ostringstream md;
-  json << "{\n  \"sweep\": " << JsonString(manifest["name"].Scalar()) << ",\n  \"runs\": [\n";
   md << "# Sweep " << manifest["name"].Scalar() << "\n\n" << runs.size() << " runs.\n\n| index | status |";
   for (const auto& p : params) md << " " << p << " |";
   for (const auto& m : metric_keys) md << " " << m << " |";
@@ -826,36 +813,40 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const YAML::Node run = runs[i];
     std::vector<std::string> cells = {run["index"].Scalar(), run["seed"].Scalar(), merged[i].status};
-    json << "    {\"index\": " << run["index"].Scalar() << ", \"seed\": " << run["seed"].Scalar()
-         << ", \"status\": " << JsonString(merged[i].status);
-    if (!merged[i].error.empty()) json << ", \"error\": " << JsonString(merged[i].error);
+    eval::Json jrun;
+    jrun["index"] = run["index"].as<std::uint64_t>();
+    jrun["seed"] = run["seed"].as<std::uint64_t>();
+    jrun["status"] = merged[i].status;
+    if (!merged[i].error.empty()) jrun["error"] = merged[i].error;
     md << "| " << i << " | " << merged[i].status << " |";
-    json << ", \"parameters\": {";
+    eval::Json jparams = eval::Json::object();
     for (std::size_t p = 0; p < params.size(); ++p) {
       const std::string value = run["values"][p].Scalar();
       if (params[p] != "seed") cells.push_back(value);
-      json << (p ? ", " : "") << JsonString(params[p]) << ": " << JsonString(value);
+      jparams[params[p]] = value;
       md << " " << value << " |";
     }
-    json << "}, \"metrics\": {";
+    eval::Json jmetrics = eval::Json::object();
     for (std::size_t m = 0; m < metric_keys.size(); ++m) {
       double value = std::nan("");
       FindMetric(merged[i].metrics, metric_keys[m], &value);
       cells.push_back(FormatDouble(value));
-      json << (m ? ", " : "") << JsonString(metric_keys[m]) << ": " << JsonNumber(value);
+      jmetrics[metric_keys[m]] = value;
       char buf[32];
       std::snprintf(buf, sizeof(buf), "%.4g", value);
       md << " " << (std::isfinite(value) ? buf : "n/a") << " |";
     }
-    json << "}}" << (i + 1 < runs.size() ? "," : "") << "\n";
+    jrun["parameters"] = std::move(jparams);
+    jrun["metrics"] = std::move(jmetrics);
+    json["runs"].push_back(std::move(jrun));
     md << "\n";
     csv.TextRow(cells);
     ok += merged[i].status == "ok";
   }
-  json << "  ]\n}\n";
   WriteAggregates(manifest, params, metric_keys, merged, out, &md);
   csv.Commit();
-  WriteFileAtomic((out / "summary.json").string(), json.str());
+  // One run per line: a 1e6-run summary stays greppable and diffable.
+  WriteFileAtomic((out / "summary.json").string(), eval::JsonText(json, /*inline_depth=*/2));
   WriteFileAtomic((out / "summary.md").string(), md.str());
   std::cout << "merged " << runs.size() << " runs (" << ok << " ok, " << (runs.size() - ok)
             << " failed or missing) into " << out_dir << "\n";

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "bench/eval/json.h"
 #include "core/angles.h"
 #include "core/csv.h"
 #include "core/error.h"
@@ -316,15 +317,9 @@ void AppendFaultMetricKeys(const FaultMetrics& f, std::vector<std::pair<std::str
 std::string FaultMetricsJson(const FaultMetrics& f) {
   std::vector<std::pair<std::string, double>> flat;
   AppendFaultMetricKeys(f, &flat);
-  std::ostringstream os;
-  os << "{\n";
-  for (std::size_t i = 0; i < flat.size(); ++i) {
-    const double v = flat[i].second;
-    os << "  \"" << flat[i].first << "\": " << (std::isfinite(v) ? FormatDouble(v) : std::string("null"))
-       << (i + 1 < flat.size() ? ",\n" : "\n");
-  }
-  os << "}\n";
-  return os.str();
+  Json j = Json::object();
+  for (const auto& [key, value] : flat) j[key] = value;
+  return JsonText(j);
 }
 
 }  // namespace adt::eval

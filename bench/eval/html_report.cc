@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "bench/eval/json.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -249,14 +250,7 @@ void Flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std
   }
 }
 
-nlohmann::json ParseJsonFile(const fs::path& path) {
-  const std::string text = ReadTextFile(path.string());
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string() + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
-}
+nlohmann::json ParseJsonFile(const fs::path& path) { return ReadJsonFile(path.string()); }
 
 std::string XmlUnescape(std::string s) {
   static const std::pair<std::string_view, std::string_view> kEntities[] = {

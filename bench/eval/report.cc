@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "bench/eval/json.h"
 #include "core/csv.h"
 
 namespace adt::eval {
@@ -202,121 +203,52 @@ std::vector<Table> SummaryTables(const Metrics& metrics, PaperTable table) {
 
 // ---- JSON ----------------------------------------------------------------------------------
 
-class JsonWriter {
- public:
-  void BeginObject(std::string_view key = {}) { Open(key, '{'); }
-  void EndObject() { Close('}'); }
-  void BeginArray(std::string_view key = {}) { Open(key, '['); }
-  void EndArray() { Close(']'); }
-  void Number(std::string_view key, double x) { Value(key, std::isfinite(x) ? FormatDouble(x) : "null"); }
-  void Count(std::string_view key, std::size_t n) { Value(key, std::to_string(n)); }
-  void String(std::string_view key, std::string_view s) { Value(key, Quote(s)); }
-  std::string Take() { return out_ + "\n"; }
-
- private:
-  static std::string Quote(std::string_view s) {
-    std::string q = "\"";
-    for (char c : s) {
-      if (c == '"' || c == '\\') {
-        q += '\\';
-        q += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(c));
-        q += buf;
-      } else {
-        q += c;
-      }
-    }
-    return q + "\"";
-  }
-  void Prefix(std::string_view key) {
-    if (!first_.empty()) {
-      if (!first_.back()) out_ += ',';
-      first_.back() = false;
-      out_ += '\n' + std::string(2 * first_.size(), ' ');
-    }
-    if (!key.empty()) out_ += Quote(key) + ": ";
-  }
-  void Value(std::string_view key, const std::string& text) {
-    Prefix(key);
-    out_ += text;
-  }
-  void Open(std::string_view key, char bracket) {
-    Prefix(key);
-    out_ += bracket;
-    first_.push_back(true);
-  }
-  void Close(char bracket) {
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) out_ += '\n' + std::string(2 * first_.size(), ' ');
-    out_ += bracket;
-  }
-
-  std::string out_;
-  std::vector<bool> first_;  // per open container: no element written yet
-};
-
-void WriteQuantity(JsonWriter& j, std::string_view key, const QuantityMetrics& q) {
-  j.BeginObject(key);
-  j.Count("count", q.stats.count);
-  j.Count("epochs", q.epochs);
-  j.Number("availability_pct", q.availability_pct);
-  j.Number("mean", q.stats.mean);
-  j.Number("std", q.stats.std);
-  j.Number("rms", q.stats.rms);
-  j.Number("p50", q.stats.p50);
-  j.Number("p95", q.stats.p95);
-  j.Number("p95_abs", q.p95_abs);
-  j.Number("max_abs", q.stats.max_abs);
-  j.EndObject();
+Json Quantity(const QuantityMetrics& q) {
+  return Json{{"count", q.stats.count},    {"epochs", q.epochs},           {"availability_pct", q.availability_pct},
+              {"mean", q.stats.mean},      {"std", q.stats.std},           {"rms", q.stats.rms},
+              {"p50", q.stats.p50},        {"p95", q.stats.p95},           {"p95_abs", q.p95_abs},
+              {"max_abs", q.stats.max_abs}};
 }
 
-void WriteNees(JsonWriter& j, std::string_view key, const NeesMetrics& n) {
-  j.BeginObject(key);
-  j.Count("dof", static_cast<std::size_t>(n.dof));
-  j.Count("count", n.count);
-  j.Count("no_covariance", n.no_covariance);
-  j.Number("mean", n.mean);
-  j.Number("bound_95", n.bound_95);
-  j.Number("inside_95_pct", n.inside_95_pct);
-  j.EndObject();
+Json Nees(const NeesMetrics& n) {
+  return Json{{"dof", static_cast<std::size_t>(n.dof)}, {"count", n.count},       {"no_covariance", n.no_covariance},
+              {"mean", n.mean},                          {"bound_95", n.bound_95}, {"inside_95_pct", n.inside_95_pct}};
 }
 
-void WriteMethod(JsonWriter& j, const MethodMetrics& m) {
-  j.BeginObject();
-  j.String("method", m.method);
-  j.String("reference", m.reference);
-  WriteQuantity(j, "heading_deg", m.heading_deg);
-  WriteQuantity(j, "articulation_deg", m.articulation_deg);
-  WriteQuantity(j, "east_m", m.east_m);
-  WriteQuantity(j, "north_m", m.north_m);
-  WriteQuantity(j, "up_m", m.up_m);
-  WriteQuantity(j, "horizontal_m", m.horizontal_m);
-  WriteQuantity(j, "position_3d_m", m.position_3d_m);
-  WriteNees(j, "heading_nees", m.heading_nees);
-  WriteNees(j, "articulation_nees", m.articulation_nees);
-  WriteNees(j, "control_point_nees", m.control_point_nees);
+Json Method(const MethodMetrics& m) {
+  Json j;
+  j["method"] = m.method;
+  j["reference"] = m.reference;
+  j["heading_deg"] = Quantity(m.heading_deg);
+  j["articulation_deg"] = Quantity(m.articulation_deg);
+  j["east_m"] = Quantity(m.east_m);
+  j["north_m"] = Quantity(m.north_m);
+  j["up_m"] = Quantity(m.up_m);
+  j["horizontal_m"] = Quantity(m.horizontal_m);
+  j["position_3d_m"] = Quantity(m.position_3d_m);
+  j["heading_nees"] = Nees(m.heading_nees);
+  j["articulation_nees"] = Nees(m.articulation_nees);
+  j["control_point_nees"] = Nees(m.control_point_nees);
   if (m.reference == "truth") {
-    j.BeginObject("factor_reasons");  // factor-epochs per reason of exclusion / down-weighting
-    for (int r = 1; r < kNumFactorReasons; ++r) j.Count(ToString(static_cast<FactorReason>(r)), m.factor_reasons[r]);
-    j.EndObject();
-    j.Count("degraded_epochs", m.degraded_epochs);
+    Json reasons = Json::object();  // factor-epochs per reason of exclusion / down-weighting
+    for (int r = 1; r < kNumFactorReasons; ++r) {
+      reasons[std::string(ToString(static_cast<FactorReason>(r)))] = m.factor_reasons[r];
+    }
+    j["factor_reasons"] = std::move(reasons);
+    j["degraded_epochs"] = m.degraded_epochs;
   }
-  j.EndObject();
+  return j;
 }
 
-void WriteRates(JsonWriter& j, std::string_view key, const StatusRates& r, std::string_view name_key = {},
-                std::string_view name = {}) {
-  j.BeginObject(key);
-  if (!name_key.empty()) j.String(name_key, name);
-  j.Count("count", r.count);
-  j.Number("fix_pct", r.fix_pct);
-  j.Number("float_pct", r.float_pct);
-  j.Number("single_pct", r.single_pct);
-  j.Number("none_pct", r.none_pct);
-  j.EndObject();
+Json Rates(const StatusRates& r, std::string_view name_key = {}, const std::string& name = {}) {
+  Json j = Json::object();
+  if (!name_key.empty()) j[std::string(name_key)] = name;
+  j["count"] = r.count;
+  j["fix_pct"] = r.fix_pct;
+  j["float_pct"] = r.float_pct;
+  j["single_pct"] = r.single_pct;
+  j["none_pct"] = r.none_pct;
+  return j;
 }
 
 }  // namespace
@@ -369,34 +301,27 @@ std::optional<double> OurValue(const MethodMetrics& m, PaperTable table, PaperRo
 }
 
 std::string MetricsJson(const Metrics& metrics) {
-  JsonWriter j;
-  j.BeginObject();
-  j.Count("epochs", metrics.epochs);
-  j.BeginArray("methods");
-  for (const auto& m : metrics.methods) j.String({}, m);
-  j.EndArray();
-  j.BeginArray("vs_truth");
-  for (const auto& m : metrics.vs_truth) WriteMethod(j, m);
-  j.EndArray();
-  j.BeginArray("vs_reference");
-  for (const auto& m : metrics.vs_reference) WriteMethod(j, m);
-  j.EndArray();
-  j.BeginObject("inputs");
-  j.BeginArray("clas");
-  for (int i = 0; i < kNumAntennas; ++i) WriteRates(j, {}, metrics.inputs.clas[i], "antenna", std::to_string(i + 1));
-  j.EndArray();
-  WriteRates(j, "clas_all", metrics.inputs.clas_all);
-  j.BeginArray("moving_base");
-  for (int m = 0; m < kNumPairs; ++m) WriteRates(j, {}, metrics.inputs.moving_base[m], "pair", PairLabel(m));
-  j.EndArray();
-  WriteRates(j, "moving_base_all", metrics.inputs.moving_base_all);
-  j.BeginArray("rtk");
-  for (int i = 0; i < kNumAntennas; ++i) WriteRates(j, {}, metrics.inputs.rtk[i], "antenna", std::to_string(i + 1));
-  j.EndArray();
-  WriteRates(j, "rtk_all", metrics.inputs.rtk_all);
-  j.EndObject();
-  j.EndObject();
-  return j.Take();
+  Json j;
+  j["epochs"] = metrics.epochs;
+  j["methods"] = metrics.methods;
+  j["vs_truth"] = Json::array();
+  for (const auto& m : metrics.vs_truth) j["vs_truth"].push_back(Method(m));
+  j["vs_reference"] = Json::array();
+  for (const auto& m : metrics.vs_reference) j["vs_reference"].push_back(Method(m));
+  Json in;
+  in["clas"] = Json::array();
+  for (int i = 0; i < kNumAntennas; ++i) in["clas"].push_back(Rates(metrics.inputs.clas[i], "antenna", std::to_string(i + 1)));
+  in["clas_all"] = Rates(metrics.inputs.clas_all);
+  in["moving_base"] = Json::array();
+  for (int m = 0; m < kNumPairs; ++m) {
+    in["moving_base"].push_back(Rates(metrics.inputs.moving_base[m], "pair", std::string(PairLabel(m))));
+  }
+  in["moving_base_all"] = Rates(metrics.inputs.moving_base_all);
+  in["rtk"] = Json::array();
+  for (int i = 0; i < kNumAntennas; ++i) in["rtk"].push_back(Rates(metrics.inputs.rtk[i], "antenna", std::to_string(i + 1)));
+  in["rtk_all"] = Rates(metrics.inputs.rtk_all);
+  j["inputs"] = std::move(in);
+  return JsonText(j);
 }
 
 void WriteMetricsJson(const std::string& path, const Metrics& metrics) { WriteFileAtomic(path, MetricsJson(metrics)); }

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "bench/eval/fault_metrics.h"
+#include "bench/eval/json.h"
 #include "bench/metric_keys.h"
 #include "bench/pipeline.h"
 #include "bench/scenario.h"
@@ -263,7 +264,7 @@ int CommandStudy(const StudyArgs& args, const std::atomic<bool>* cancel) {
       s.seed += static_cast<std::uint64_t>(k);
       return s;
     };
-    std::ostringstream md, json, findings, worse;
+    std::ostringstream md, findings, worse;
     std::vector<std::pair<std::string, double>> flat;
     auto add_flat = [&](const std::string& key, const std::vector<double>& values) {
       std::vector<double> v;
@@ -563,16 +564,11 @@ int CommandStudy(const StudyArgs& args, const std::atomic<bool>* cancel) {
       md << "## Figures\n\n![error vs rate](plots/error_vs_wrong_fix_rate.png)\n\n![ROC](plots/roc.png)\n\n"
             "![timeline](plots/timeline_pair_12.png)\n";
     }
-    json << "{\n";
-    for (std::size_t i = 0; i < flat.size(); ++i) {
-      const double v = flat[i].second;
-      json << "  \"" << flat[i].first << "\": " << (std::isfinite(v) ? FormatDouble(v) : std::string("null"))
-           << (i + 1 < flat.size() ? ",\n" : "\n");
-    }
-    json << "}\n";
+    eval::Json json = eval::Json::object();
+    for (const auto& [key, value] : flat) json[key] = value;
     std::error_code ec;
     fs::remove_all(scratch, ec);
-    WriteFileAtomic((fs::path(args.out_dir) / "study.json").string(), json.str());
+    WriteFileAtomic((fs::path(args.out_dir) / "study.json").string(), eval::JsonText(json));
     const std::string worse_text = worse.str().empty()
                                        ? "- None: no defence is significantly worse than `" + none + "` anywhere.\n"
                                        : worse.str();

@@ -1,4 +1,5 @@
 # tests of bench/eval
+adt_add_test(eval_json_test SOURCES json_test.cc DEPS adt::eval)
 adt_add_test(eval_run_files_test SOURCES run_files_test.cc DEPS adt::eval)
 adt_add_test(eval_metrics_test SOURCES metrics_test.cc DEPS adt::eval)
 adt_add_test(eval_report_test SOURCES report_test.cc DEPS adt::eval)

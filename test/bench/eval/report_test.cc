@@ -69,102 +69,6 @@ std::map<std::string, MdTable> ParseMarkdown(const std::string& text) {
   return tables;
 }
 
-// ---- a tiny JSON reader ----------------------------------------------------------------------
-
-struct Json {
-  enum Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
-  double number = 0.0;
-  std::string text;
-  std::vector<Json> items;
-  // Object members in file order, as parallel lists: a std::pair of an incomplete Json is
-  // rejected by clang with libstdc++.
-  std::vector<std::string> member_keys;
-  std::vector<Json> member_values;
-  const Json& operator[](const std::string& key) const {
-    for (std::size_t i = 0; i < member_keys.size(); ++i) {
-      if (member_keys[i] == key) return member_values[i];
-    }
-    ADD_FAILURE() << "no key " << key;
-    static const Json kNone;
-    return kNone;
-  }
-  const Json& operator[](std::size_t i) const { return items.at(i); }
-};
-
-class JsonParser {
- public:
-  explicit JsonParser(const std::string& s) : s_(s) {}
-  Json ParseAll() {
-    Json j = Value();
-    Space();
-    EXPECT_EQ(pos_, s_.size()) << "trailing text";
-    return j;
-  }
-
- private:
-  void Space() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
-  bool Eat(char c) {
-    Space();
-    if (pos_ < s_.size() && s_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
-    return false;
-  }
-  std::string String() {
-    EXPECT_TRUE(Eat('"'));
-    std::string out;
-    while (pos_ < s_.size() && s_[pos_] != '"') {
-      if (s_[pos_] == '\\') ++pos_;
-      out += s_[pos_++];
-    }
-    ++pos_;
-    return out;
-  }
-  Json Value() {
-    Space();
-    Json j;
-    const char c = pos_ < s_.size() ? s_[pos_] : '\0';
-    if (c == '{') {
-      ++pos_;
-      j.kind = Json::kObject;
-      if (Eat('}')) return j;
-      do {
-        Space();
-        std::string key = String();
-        EXPECT_TRUE(Eat(':'));
-        j.member_keys.push_back(key);
-        j.member_values.push_back(Value());
-      } while (Eat(','));
-      EXPECT_TRUE(Eat('}')) << "at " << pos_;
-    } else if (c == '[') {
-      ++pos_;
-      j.kind = Json::kArray;
-      if (Eat(']')) return j;
-      do {
-        j.items.push_back(Value());
-      } while (Eat(','));
-      EXPECT_TRUE(Eat(']')) << "at " << pos_;
-    } else if (c == '"') {
-      j.kind = Json::kString;
-      j.text = String();
-    } else if (s_.compare(pos_, 4, "null") == 0) {
-      pos_ += 4;
-    } else {
-      j.kind = Json::kNumber;
-      std::size_t used = 0;
-      j.number = std::stod(s_.substr(pos_), &used);
-      pos_ += used;
-    }
-    return j;
-  }
-
-  const std::string& s_;
-  std::size_t pos_ = 0;
-};
-
 // ---- fixtures -------------------------------------------------------------------------------
 
 QuantityMetrics Q(double std_value, double rms, double p95 = 0.0, std::size_t count = 100) {
@@ -305,43 +209,43 @@ TEST(Report, MetricsJsonParsesBackWithExactNumbersAndStableKeys) {
   Metrics m = Fixture();
   m.vs_truth[1].east_m.stats.rms = 0.1 + 0.2;  // not a short decimal
   m.vs_truth[1].east_m.stats.mean = std::numeric_limits<double>::quiet_NaN();
-  const Json j = JsonParser(MetricsJson(m)).ParseAll();
-  ASSERT_EQ(j.kind, Json::kObject);
-  EXPECT_EQ(j["epochs"].number, 100.0);
-  ASSERT_EQ(j["methods"].items.size(), 4u);
-  EXPECT_EQ(j["methods"][3].text, "robust");
-  const Json& proposed = j["vs_truth"][1];
-  EXPECT_EQ(proposed["method"].text, "proposed");
-  EXPECT_EQ(proposed["east_m"]["rms"].number, 0.1 + 0.2);
-  EXPECT_EQ(proposed["east_m"]["mean"].kind, Json::kNull);
-  EXPECT_EQ(proposed["heading_deg"]["std"].number, 0.0712);
-  EXPECT_EQ(proposed["heading_nees"]["mean"].number, 1.0376);
-  EXPECT_EQ(proposed["control_point_nees"]["dof"].number, 3.0);
-  EXPECT_EQ(j["vs_reference"][2]["reference"].text, "rtk_reference");
-  EXPECT_EQ(j["vs_reference"][2]["up_m"]["rms"].number, 4.0 * 0.029);
-  EXPECT_EQ(j["inputs"]["clas"][2]["fix_pct"].number, 87.5);
-  EXPECT_EQ(j["inputs"]["moving_base"][4]["pair"].text, "2-4");
-  EXPECT_EQ(j["inputs"]["moving_base"][4]["float_pct"].number, 12.26);
+  // Read back with the bench's one parser (nlohmann), keys in file order.
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(MetricsJson(m));
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["epochs"].get<double>(), 100.0);
+  EXPECT_TRUE(j["epochs"].is_number_integer());
+  ASSERT_EQ(j["methods"].size(), 4u);
+  EXPECT_EQ(j["methods"][3].get<std::string>(), "robust");
+  const auto& proposed = j["vs_truth"][1];
+  EXPECT_EQ(proposed["method"].get<std::string>(), "proposed");
+  EXPECT_EQ(proposed["east_m"]["rms"].get<double>(), 0.1 + 0.2);
+  EXPECT_TRUE(proposed["east_m"]["mean"].is_null());
+  EXPECT_EQ(proposed["heading_deg"]["std"].get<double>(), 0.0712);
+  EXPECT_EQ(proposed["heading_nees"]["mean"].get<double>(), 1.0376);
+  EXPECT_EQ(proposed["control_point_nees"]["dof"].get<double>(), 3.0);
+  EXPECT_EQ(j["vs_reference"][2]["reference"].get<std::string>(), "rtk_reference");
+  EXPECT_EQ(j["vs_reference"][2]["up_m"]["rms"].get<double>(), 4.0 * 0.029);
+  EXPECT_EQ(j["inputs"]["clas"][2]["fix_pct"].get<double>(), 87.5);
+  EXPECT_EQ(j["inputs"]["moving_base"][4]["pair"].get<std::string>(), "2-4");
+  EXPECT_EQ(j["inputs"]["moving_base"][4]["float_pct"].get<double>(), 12.26);
   std::vector<std::string> keys;
-  for (const auto& k : proposed.member_keys) keys.push_back(k);
+  for (const auto& item : proposed.items()) keys.push_back(item.key());
   const std::vector<std::string> expected = {"method", "reference", "heading_deg", "articulation_deg", "east_m",
                                              "north_m", "up_m", "horizontal_m", "position_3d_m", "heading_nees",
                                              "articulation_nees", "control_point_nees", "factor_reasons",
                                              "degraded_epochs"};
   EXPECT_EQ(keys, expected);
-  EXPECT_EQ(proposed["factor_reasons"]["sigma_floor"].number, 0.0);  // one count per reason
-  // Stable: an equal Metrics built independently gives the same bytes, and a real JSON parser
-  // (nlohmann-json) reads the same exact numbers, null for NaN, and the same key order.
+  EXPECT_EQ(proposed["factor_reasons"]["sigma_floor"].get<double>(), 0.0);  // one count per reason
+  // Stable: an equal Metrics built independently gives the same bytes.
   Metrics again = Fixture();
   again.vs_truth[1].east_m.stats.rms = 0.1 + 0.2;
   again.vs_truth[1].east_m.stats.mean = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(MetricsJson(again), MetricsJson(m));
-  const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse(MetricsJson(m));
-  EXPECT_EQ(parsed["vs_truth"][1]["east_m"]["rms"].get<double>(), 0.1 + 0.2);
-  EXPECT_TRUE(parsed["vs_truth"][1]["east_m"]["mean"].is_null());
-  std::vector<std::string> parsed_keys;
-  for (const auto& item : parsed["vs_truth"][1].items()) parsed_keys.push_back(item.key());
-  EXPECT_EQ(parsed_keys, expected);
+  // The layout the exact-tier hashes depend on: two-space indent, integers and short decimals as
+  // FormatDouble writes them ("100", not "100.0").
+  const std::string text = MetricsJson(m);
+  EXPECT_EQ(text.rfind("{\n  \"epochs\": 100,\n  \"methods\": [\n    \"", 0), 0u) << text.substr(0, 80);
+  EXPECT_NE(text.find("\"fix_pct\": 87.5,"), std::string::npos);
 }
 
 TEST(Report, PaperFiguresAndLabels) {
