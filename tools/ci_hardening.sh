@@ -8,7 +8,7 @@
 #   tools/ci_hardening.sh fuzz       only the fuzzers
 # One clang tree serves both (ASan+UBSan everywhere, -fsanitize=fuzzer-no-link for coverage; the
 # tests link gtest_main, the fuzzers libFuzzer): a second full build would not fit CI's budget.
-# Environment: ADT_HARDENING_DIR (build-hardening), ADT_FUZZ_SECONDS (60), ADT_JOBS (nproc).
+# Environment: ADT_HARDENING_DIR (build-hardening), ADT_FUZZ_SECONDS (60 per target), ADT_JOBS (nproc).
 # Idempotent: installs clang only when missing, builds incrementally.
 # A finding leaves its input in <fuzz dir>/findings/<target>/crash-*: replay it with
 #   <fuzz dir>/fuzz/<target> <that file>
@@ -19,7 +19,7 @@ ASAN_DIR=${ADT_HARDENING_DIR:-build-hardening}
 FUZZ_DIR=$ASAN_DIR
 FUZZ_SECONDS=${ADT_FUZZ_SECONDS:-60}
 JOBS=${ADT_JOBS:-$(nproc)}
-FUZZERS=(scenario_fuzzer override_fuzzer sweep_fuzzer gnss_csv_fuzzer)
+FUZZERS=(scenario_fuzzer override_fuzzer sweep_fuzzer gnss_csv_fuzzer rtklib_pos_fuzzer nmea_fuzzer ubx_fuzzer)
 
 # halt_on_error + abort: a report is a failure, never a warning in a log nobody reads.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}
@@ -75,8 +75,9 @@ step_fuzz() {
     local seeds=("fuzz/corpus/$name")
     [ -d "fuzz/regressions/$name" ] && seeds+=("fuzz/regressions/$name")
     echo "-- $f for ${FUZZ_SECONDS}s"
-    # 60 s per unit: since loading builds every module, one YAML unit took 11-14 s under ASan.
-    if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=60 -rss_limit_mb=2048 \
+    # A unit takes milliseconds (a scenario load checks the modules' options without building the
+    # truck's ODE world); 10 s leaves room for a loaded machine, and a slower unit is a finding.
+    if ! (cd "$FUZZ_DIR" && "fuzz/$f" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
           -malloc_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$findings/" \
           "$work" "${seeds[@]/#/$root/}") > "$findings/log.txt" 2>&1; then
       failed+=("$f")
