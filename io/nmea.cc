@@ -43,6 +43,16 @@ double Num(const Ctx& c, const std::string& s, const char* what) {
   return v;
 }
 
+// A count, code or date field: a whole number in [0, max] (a value beyond int cast to int is
+// undefined behaviour).
+int Count(const Ctx& c, const std::string& s, const char* what, int max = 999) {
+  const double v = Num(c, s, what);
+  if (v < 0.0 || v > max || v != std::floor(v)) {
+    Fail(c.src, c.line, std::string(what) + " '" + s + "' is not a whole number in 0.." + std::to_string(max));
+  }
+  return static_cast<int>(v);
+}
+
 double TimeOfDay(const Ctx& c, const std::string& s) {
   if (s.size() < 6) Fail(c.src, c.line, "time '" + s + "' is not hhmmss.ss");
   const double h = Num(c, s.substr(0, 2), "hour"), m = Num(c, s.substr(2, 2), "minute"), sec = Num(c, s.substr(4), "second");
@@ -113,13 +123,13 @@ NmeaLog ParseNmea(const std::string& text, const std::string& src) {
       Pending p;
       p.tod = TimeOfDay(c, f[1]);
       p.fix.line = line_no;
-      p.fix.quality = f[6].empty() ? 0 : static_cast<int>(Num(c, f[6], "GGA quality"));
+      p.fix.quality = f[6].empty() ? 0 : Count(c, f[6], "GGA quality");
       if (p.fix.quality != 0) {
         p.fix.position.lat_deg = Angle(c, f[2], f[3], 2, "latitude");
         p.fix.position.lon_deg = Angle(c, f[4], f[5], 3, "longitude");
         p.fix.position.h_m = Num(c, f[9], "altitude") + (f[11].empty() ? 0.0 : Num(c, f[11], "geoid separation"));
       }
-      if (!f[7].empty()) p.fix.num_satellites = static_cast<int>(Num(c, f[7], "satellites"));
+      if (!f[7].empty()) p.fix.num_satellites = Count(c, f[7], "satellites");
       if (!f[13].empty()) p.fix.age_sec = Num(c, f[13], "age of corrections");
       if (!pending.empty() && p.tod == pending.back().tod) Fail(src, line_no, "second GGA for the same time");
       for (auto it = gst.rbegin(); it != gst.rend(); ++it) {
@@ -153,9 +163,9 @@ NmeaLog ParseNmea(const std::string& text, const std::string& src) {
         d.y = yy < 80 ? 2000 + yy : 1900 + yy;
       } else {
         if (f.size() < 5) Fail(src, line_no, "ZDA has " + std::to_string(f.size()) + " fields, expected 7");
-        d.d = static_cast<int>(Num(c, f[2], "day"));
-        d.m = static_cast<int>(Num(c, f[3], "month"));
-        d.y = static_cast<int>(Num(c, f[4], "year"));
+        d.d = Count(c, f[2], "day");
+        d.m = Count(c, f[3], "month");
+        d.y = Count(c, f[4], "year", 9999);
       }
       if (d.m < 1 || d.m > 12 || d.d < 1 || d.d > 31) Fail(src, line_no, "date out of range");
       const double tod = TimeOfDay(c, f[1]);

@@ -14,6 +14,9 @@
 #include "bench/sweep.h"
 #include "core/error.h"
 #include "io/gnss_csv.h"
+#include "io/nmea.h"
+#include "io/rtklib_pos.h"
+#include "io/ubx.h"
 
 namespace adt {
 namespace {
@@ -75,6 +78,24 @@ TEST(FuzzRegression, SweepExpansionIsBounded) {
 
 TEST(FuzzRegression, GnssCsvInputs) {
   ForEachInput("gnss_csv", [](const fs::path& p) { (void)io::ReadGnssCsv(p.string()); });
+}
+
+TEST(FuzzRegression, ImporterInputs) {
+  ForEachInput("rtklib_pos", [](const fs::path& p) { (void)io::ParseRtklibPos(Slurp(p), p.string()); });
+  ForEachInput("nmea", [](const fs::path& p) { (void)io::ParseNmea(Slurp(p), p.string()); });
+  ForEachInput("ubx", [](const fs::path& p) { (void)io::ParseUbx(Slurp(p), p.string()); });
+}
+
+// nmea_fuzzer found a GGA quality of 6.7e128 cast to int (undefined behaviour; UBSan aborts). It is
+// an InputError naming the field.
+TEST(FuzzRegression, NmeaHugeGgaQualityIsAnInputError) {
+  const fs::path p = kRegressions / "nmea" / "gga_quality_6e128.nmea";
+  try {
+    (void)io::ParseNmea(Slurp(p), "q.nmea");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GGA quality"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
