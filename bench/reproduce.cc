@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench/eval/json.h"
 #include "bench/metric_keys.h"
 #include "bench/pipeline.h"
 #include "bench/run_dir.h"
@@ -122,7 +122,7 @@ std::string Num(double x, int decimals) {
   return buf;
 }
 
-nlohmann::json JsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+eval::Json JsonNumber(double x) { return std::isfinite(x) ? eval::Json(x) : eval::Json(nullptr); }
 
 struct Cell {
   const PaperTest* test;
@@ -312,7 +312,7 @@ int CommandReproduce(const ReproduceArgs& args, const std::atomic<bool>* cancel)
 
   // ---- report ----------------------------------------------------------------------------
   std::ostringstream md;
-  nlohmann::json json;
+  eval::Json json;
   json["seeds"] = args.seeds;
   json["base_seed"] = args.base_seed;
   json["overrides"] = args.overrides;
@@ -346,7 +346,7 @@ int CommandReproduce(const ReproduceArgs& args, const std::atomic<bool>* cancel)
            << Num(s.spread_hi, 3) << ") | " << (s.paper ? Num(*s.paper, 3) : "-") << " | "
            << (s.paper ? Num(s.ratio, 2) + " [" + Num(s.ratio_lo, 2) + ", " + Num(s.ratio_hi, 2) + "]" : "-")
            << " | " << role << " |\n";
-        nlohmann::json j;
+        eval::Json j;
         j["table"] = test.table == PaperTable::kKinematic ? 2 : 1;
         j["test"] = test.name;
         j["procedure"] = p.prefix;
@@ -362,11 +362,11 @@ int CommandReproduce(const ReproduceArgs& args, const std::atomic<bool>* cancel)
         j["seed_std"] = JsonNumber(s.mean.std);
         j["spread_p2_5"] = JsonNumber(s.spread_lo);
         j["spread_p97_5"] = JsonNumber(s.spread_hi);
-        j["paper"] = s.paper ? nlohmann::json(*s.paper) : nlohmann::json(nullptr);
+        j["paper"] = s.paper ? eval::Json(*s.paper) : eval::Json(nullptr);
         j["ratio"] = JsonNumber(s.ratio);
         j["ratio_ci95_lo"] = JsonNumber(s.ratio_lo);
         j["ratio_ci95_hi"] = JsonNumber(s.ratio_hi);
-        nlohmann::json seeds = nlohmann::json::array();
+        eval::Json seeds = eval::Json::array();
         for (double v : c.per_seed) seeds.push_back(JsonNumber(v));
         j["per_seed"] = seeds;
         json["cells"].push_back(j);
@@ -393,7 +393,7 @@ int CommandReproduce(const ReproduceArgs& args, const std::atomic<bool>* cancel)
   json["calibrated_outside_15pct"] = calibrated_misses;
   json["predictions_outside_30pct"] = prediction_misses;
   WriteFileAtomic((out / kReportMd).string(), md.str());
-  WriteFileAtomic((out / kReportJson).string(), json.dump(2) + "\n");
+  WriteFileAtomic((out / kReportJson).string(), eval::JsonText(json));
   WriteFigure(cells, (out / kFigurePng).string());
 
   if (!args.quiet) {
