@@ -219,11 +219,10 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   const bool rear = est->antenna_valid[2] && est->antenna_valid[3];
   std::array<Eigen::Vector3d, kNumAntennas> p_A;
   for (int i = 0; i < kNumAntennas; ++i) p_A[i] = x.segment<3>(3 * i);
-  const adt::ControlPointRotation rotation = options_.control_point_model == ControlPointModel::kYawPitch
-                                                 ? adt::ControlPointRotation::kYawTilt
-                                                 : adt::ControlPointRotation::kYaw;
+  const adt::ControlPointRotation rotation = RotationOf(options_.control_point_model);
   adt::TruckStateJacobian jac;
-  const adt::TruckState state = adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac);
+  const adt::TruckState state =
+      adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac, AttitudeOptionsOf(options_, cov_ok ? &cov : nullptr));
   const bool front_ok = front && state.front_valid;
   const bool rear_ok = rear && state.rear_valid;
 

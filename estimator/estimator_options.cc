@@ -26,9 +26,10 @@ std::span<const EnumName<Solver>> EnumNames(Solver) {
 }
 
 std::span<const EnumName<ControlPointModel>> EnumNames(ControlPointModel) {
-  static constexpr std::array<EnumName<ControlPointModel>, 2> kNames = {{
+  static constexpr std::array<EnumName<ControlPointModel>, 3> kNames = {{
       {ControlPointModel::kYaw, "yaw"},
       {ControlPointModel::kYawPitch, "yaw_pitch"},
+      {ControlPointModel::kAttitude, "attitude"},
   }};
   return kNames;
 }
@@ -129,6 +130,23 @@ bool EstimatorOptions::IsValid(std::string* why) const {
   }
   if (!smoother.IsValid(why)) return false;
   return true;
+}
+
+adt::ControlPointRotation RotationOf(ControlPointModel model) {
+  switch (model) {
+    case ControlPointModel::kYawPitch: return adt::ControlPointRotation::kYawTilt;
+    case ControlPointModel::kAttitude: return adt::ControlPointRotation::kAttitude;
+    case ControlPointModel::kYaw: break;
+  }
+  return adt::ControlPointRotation::kYaw;
+}
+
+adt::AttitudeOptions AttitudeOptionsOf(const EstimatorOptions& options, const Eigen::Matrix<double, 12, 12>* antenna_cov_m2) {
+  adt::AttitudeOptions a;
+  a.roll_prior_sigma_rad = options.attitude_roll_prior_sigma_rad;
+  a.joint_mismatch_sigma_m = options.attitude_joint_mismatch_sigma_m;
+  a.antenna_covariance_m2 = antenna_cov_m2;
+  return a;
 }
 
 }  // namespace adt::est

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/fields.h"
+#include "core/truck_state.h"
 #include "estimator/smoother_options.h"
 
 namespace adt::est {
@@ -55,6 +56,8 @@ enum class ControlPointModel {
   kYaw,       // the paper: x_i + Rz(yaw) B_i; exact on level ground, errs by |B_i| * pitch on slopes
   kYawPitch,  // x_i + Rz(yaw) Ry(-pitch) B_i with each section's pitch from its antenna pair
               // (roll is not observable from two antennas; exact for antennas on the centreline)
+  kAttitude,  // each section's full attitude: pitch along its pair, roll about it from the shared
+              // joint (core/truck_state.h); exact where the rolls are observable
 };
 std::span<const EnumName<ControlPointModel>> EnumNames(ControlPointModel);
 
@@ -217,6 +220,10 @@ struct EstimatorOptions {
   double baseline_length_sigma_m = 0.01;  // the paper: variance 0.01^2 m^2
   Solver solver = Solver::kGaussNewton;
   ControlPointModel control_point_model = ControlPointModel::kYaw;
+  // kAttitude: the weak roll prior and the joint-mismatch sigma it is weighed against (with the
+  // epoch's antenna covariance added), core/truck_state.h's AttitudeOptions.
+  double attitude_roll_prior_sigma_rad = 0.1;  // a truck rolls a few degrees: weak
+  double attitude_joint_mismatch_sigma_m = 1e-4;
   int max_iterations = 50;
   // Converged when the largest position update is below this (m) or the gradient is negligible.
   double step_tolerance_m = 1e-10;
@@ -253,7 +260,12 @@ struct EstimatorOptions {
       Field("m", "sigma of the baseline-length priors (paper: 0.01)").Positive());
     v("solver", solver, Field("", "gauss_newton (own Newton), ceres or tiny_solver"));
     v("control_point_model", control_point_model,
-      Field("", "yaw (the paper's formula) or yaw_pitch (adds each section's pitch)"));
+      Field("", "yaw (the paper's formula), yaw_pitch (adds each section's pitch) or attitude (pitch and roll)"));
+    v("attitude_roll_prior_sigma_rad", attitude_roll_prior_sigma_rad,
+      Field("rad", "control_point_model attitude: sigma of the weak prior on each section's roll").Positive());
+    v("attitude_joint_mismatch_sigma_m", attitude_joint_mismatch_sigma_m,
+      Field("m", "control_point_model attitude: sigma of the joint mismatch beside the antennas' covariance")
+          .Positive());
     v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
     v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
     v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());
@@ -279,5 +291,10 @@ struct EstimatorOptions {
   }
   bool IsValid(std::string* why) const;
 };
+
+// The core rotation of a control-point model, and (kAttitude) the attitude solve's options for an
+// epoch whose stacked-antenna covariance is `antenna_cov_m2` (may be null).
+adt::ControlPointRotation RotationOf(ControlPointModel model);
+adt::AttitudeOptions AttitudeOptionsOf(const EstimatorOptions& options, const Eigen::Matrix<double, 12, 12>* antenna_cov_m2);
 
 }  // namespace adt::est

@@ -205,11 +205,10 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
     est.antenna_valid[i] = true;
     est.p_WA_W[i] = p_A[i] + origin_W_;
   }
-  const adt::ControlPointRotation rotation = options_.control_point_model == ControlPointModel::kYawPitch
-                                                 ? adt::ControlPointRotation::kYawTilt
-                                                 : adt::ControlPointRotation::kYaw;
+  const adt::ControlPointRotation rotation = RotationOf(options_.control_point_model);
   adt::TruckStateJacobian jac;
-  const adt::TruckState state = adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac);
+  const adt::TruckState state =
+      adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac, AttitudeOptionsOf(options_, &cov));
   est.heading_valid = state.front_valid;
   est.heading_rad = state.front_valid ? state.heading_rad : kNaN;
   est.heading_var_rad2 = state.front_valid ? (jac.heading * cov * jac.heading.transpose())(0, 0) : kNaN;

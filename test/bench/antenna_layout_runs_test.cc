@@ -109,6 +109,30 @@ TEST(AntennaLayoutRuns, ZeroNoiseRecoversTheTruckForEveryLayoutAndMethod) {
   }
 }
 
+// With the attitude control point (each section's pitch and roll, the rolls from the shared
+// joint) the estimate is the true joint itself, not the formula's: the lever arms' model error is
+// gone wherever the rolls are observable, which they are for these off-centreline layouts.
+TEST(AntennaLayoutRuns, ZeroNoiseAttitudeControlPointIsTheTrueJointForEveryLayoutAndMethod) {
+  for (const NamedLayout& nl : AsymmetricLayouts()) {
+    SCOPED_TRACE(nl.name);
+    Scenario s = Figure8(nl.layout, {"duration_sec=40", "gnss.noise_scale=0", "estimator.control_point_model=attitude"});
+    s.estimator.methods.push_back(est::ProposedRobustMethod());
+    const RunData run = RunAndRead(s, std::string(nl.name) + "_attitude");
+    ASSERT_EQ(run.methods.size(), 4u);
+    double worst_cp_m = 0;
+    for (std::size_t m = 0; m < run.methods.size(); ++m) {
+      for (std::size_t k = 0; k < run.truth.size(); ++k) {
+        const StateEstimate& e = run.estimates[m][k];
+        ASSERT_TRUE(e.control_point_valid) << run.methods[m];
+        worst_cp_m = std::max(worst_cp_m, (e.p_WC_W - run.truth[k].p_WC_W).norm());
+      }
+    }
+    EXPECT_LT(worst_cp_m, 1e-4);
+    std::printf("[measured] %-30s zero noise, 4 methods, attitude control point: max |C - J| %.2e m\n", nl.name,
+                worst_cp_m);
+  }
+}
+
 // The definition against the section poses: exact up to second order in the tilt for a pair at
 // one height, first order (dh x tilt / horizontal separation) for a pair whose antennas differ
 // in height by dh: two antennas cannot see the section's roll about their baseline.

@@ -70,7 +70,8 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   EstimatorOptions options;
   KeyCollector c;
   options.VisitFields(c);
-  EXPECT_EQ(c.keys.size(), 17u);  // + smoother (smoother_options.h)
+  EXPECT_EQ(c.keys.size(), 19u);  // + smoother (smoother_options.h), + the attitude control point's two
+  EXPECT_TRUE(c.keys.count("attitude_roll_prior_sigma_rad") && c.keys.count("attitude_joint_mismatch_sigma_m"));
   EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m") && c.keys.count("smoother"));
   MethodOptions m;
   KeyCollector cm;
