@@ -66,8 +66,8 @@ struct MassOptions {
 
   template <class V>
   void VisitFields(V& v) {
-    v("front_mass_kg", front_mass_kg, Field("kg", "front section mass incl. front axle").Positive());
-    v("rear_mass_kg", rear_mass_kg, Field("kg", "rear section mass incl. bogie, empty").Positive());
+    v("front_mass_kg", front_mass_kg, Field("kg", "front section mass incl. front axle (an ADT section: 0.5-1000 t)").Range(500.0, 1e6));
+    v("rear_mass_kg", rear_mass_kg, Field("kg", "rear section mass incl. bogie, empty (0.5-1000 t)").Range(500.0, 1e6));
     v("payload_kg", payload_kg, Field("kg", "payload in the dump body (0 = empty)").Range(0, 60000));
     v("front_com_x_m", front_com_x_m, Field("m", "front centre of mass ahead of J"));
     v("front_com_z_m", front_com_z_m, Field("m", "front centre of mass above J"));
@@ -162,7 +162,7 @@ struct OscillationOptions {
     v("enabled", enabled, Field("", "add a roll (oscillation) joint between front and rear"));
     v("limit_deg", limit_deg, Field("deg", "roll stop, both directions").Range(0, 45).Min(0, true));
     v("stiffness_nm_per_rad", stiffness_nm_per_rad, Field("N m/rad", "roll spring").NonNegative());
-    v("damping_nm_s_per_rad", damping_nm_s_per_rad, Field("N m s/rad", "roll damper").NonNegative());
+    v("damping_nm_s_per_rad", damping_nm_s_per_rad, Field("N m s/rad", "roll damper (stiffer is a locked joint: use enabled: false)").Range(0.0, 1e7));
   }
 };
 
