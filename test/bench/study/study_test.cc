@@ -50,7 +50,8 @@ TEST(StudyTest, QuickStudyMeetsTheAcceptanceCriteria) {
     EXPECT_EQ(get(p + ".detected_pct"), 100.0) << label;
     EXPECT_EQ(get(p + ".time_to_detection_sec"), 0.0) << label;
     EXPECT_LE(get(p + ".heading_deg.max"), 0.1 + 3 * 0.1) << label;  // see the clean-data error below
-    EXPECT_LE(get("wrong_fix_pair_" + pair + ".faults.proposed_robust.excluded_pct"), 100.0);
+    // The wrong baseline stays out for (nearly) the whole fault, not just at its first epoch.
+    EXPECT_GE(get("wrong_fix_pair_" + pair + ".faults.proposed_robust.excluded_pct"), 95.0) << label;
   }
   // One L1 cycle (19 cm) on CLAS antenna 3 under the paper's proposed method.
   EXPECT_LE(get("wrong_fix_clas_3.faults.proposed.clas_3.horizontal_m.max"), 0.1903 / 4.0 + 0.1);
