@@ -168,19 +168,59 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
       if (g != nullptr) (*g)(s) += incl_w * d * WrapToPi(y(8 + s) - reading[s]);
     }
   };
+  // The cost the iteration minimises: whitened joint mismatch, roll prior, inclinometers.
+  auto cost = [&](const Eigen::Vector2d& q) {
+    SectionAttitude<double> fq, rq;
+    const Eigen::Matrix<double, 10, 1> yq = AttitudeOutputs<double>(p_A, q(0), q(1), layout, &fq, &rq);
+    const Eigen::Vector3d rr = yq.segment<3>(5);
+    double c = rr.dot(w * rr) + prior_w * q.squaredNorm();
+    for (int s = 0; s < 2; ++s) {
+      if (std::isfinite(reading[s])) c += incl_w * std::pow(WrapToPi(yq(8 + s) - reading[s]), 2);
+    }
+    return c;
+  };
   // Gauss-Newton on two unknowns; from the least tilt (phi = 0) a rigid truck's rolls converge
   // quadratically where they are seen. 30 iterations bound the weakly seen cases.
-  for (int it = 0; it < 30; ++it) {
-    y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
-    j_phi.col(0) = -f.u.cross(f.R * m[0]);
-    j_phi.col(1) = r.u.cross(r.R * m[1]);
-    Eigen::Matrix2d h = j_phi.transpose() * w * j_phi + prior_w * Eigen::Matrix2d::Identity();
-    Eigen::Vector2d g = j_phi.transpose() * w * y.segment<3>(5) + prior_w * phi;
-    add_inclinometers(&h, &g);
-    const Eigen::Vector2d step = -h.ldlt().solve(g);
-    phi += step;
-    if (step.norm() < 1e-14) break;
+  auto iterate = [&](Eigen::Vector2d start) {
+    phi = start;
+    for (int it = 0; it < 30; ++it) {
+      y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
+      j_phi.col(0) = -f.u.cross(f.R * m[0]);
+      j_phi.col(1) = r.u.cross(r.R * m[1]);
+      Eigen::Matrix2d h = j_phi.transpose() * w * j_phi + prior_w * Eigen::Matrix2d::Identity();
+      Eigen::Vector2d g = j_phi.transpose() * w * y.segment<3>(5) + prior_w * phi;
+      add_inclinometers(&h, &g);
+      Eigen::Vector2d step = -h.ldlt().solve(g);
+      // Backtracking on the cost: full steps can overshoot where the rolls are barely seen, and
+      // then where the iteration ends depends on rounding (compiler, flags), not on the data.
+      // Near the solution (steps below 1 urad) the full step is taken: the cost is flat there to
+      // rounding, and comparing it would stop the iteration at sqrt(eps) instead of converging.
+      if (step.norm() > 1e-6) {
+        const double c0 = cost(phi);
+        for (int half = 0; half < 20 && !(cost(phi + step) <= c0); ++half) step *= 0.5;
+      }
+      phi += step;
+      if (step.norm() < 1e-14) break;
+    }
+    return cost(phi);
+  };
+  // Two unknowns are cheap: where the start at the least tilt ends in a local minimum (the joint
+  // mismatch left far above its sigma), the rolls are searched again from a few starts.
+  double best = iterate(Eigen::Vector2d::Zero());
+  Eigen::Vector2d best_phi = phi;
+  if (AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r).segment<3>(5).norm() >
+      10.0 * opt.joint_mismatch_sigma_m) {
+    for (const double a : {-0.3, -0.1, 0.1, 0.3}) {
+      for (const double b : {-0.3, -0.1, 0.1, 0.3}) {
+        const double c = iterate(Eigen::Vector2d(a, b));
+        if (c < best) {
+          best = c;
+          best_phi = phi;
+        }
+      }
+    }
   }
+  phi = best_phi;
   y = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r);
   j_phi.col(0) = -f.u.cross(f.R * m[0]);
   j_phi.col(1) = r.u.cross(r.R * m[1]);
