@@ -54,7 +54,11 @@ step_asan() {
   echo "== ci_hardening: ASan+UBSan build in $ASAN_DIR"
   cmake --build "$ASAN_DIR" -j "$JOBS"
   echo "== ci_hardening: ctest under ASan+UBSan"
-  ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -LE slow --timeout 600
+  # Long statistical and physics-matrix tests (conformance cells, emulator calibration, layout
+  # runs: 15 of 25 CPU minutes under ASan) run in the Release suite; their code paths are the
+  # pipeline's, which the end-to-end tests here still cover under the sanitizers.
+  ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" -LE slow --timeout 600 \
+    -E '^(Sampled/ConformanceCell\.|GnssCalibrationTest\.|AntennaLayoutRuns\.|GnssEmulatorTest\.EachErrorProcessHasItsSigmaAndTau)'
   # The end-to-end absurd-value walk is labelled slow for the Release suite; here it is the point.
   ctest --test-dir "$ASAN_DIR" --output-on-failure -L slow -R '^AbsurdScenario\.' --timeout 1200
 }
