@@ -205,11 +205,12 @@ void SolveAttitude(const std::array<Eigen::Vector3d, kNumAntennas>& p_A, const A
     return cost(phi);
   };
   // Two unknowns are cheap: where the start at the least tilt ends in a local minimum (the joint
-  // mismatch left far above its sigma), the rolls are searched again from a few starts.
+  // mismatch left above 10 sigma of its own weight w, which holds the antennas' noise when the
+  // covariance is given), the rolls are searched again from a few starts.
   double best = iterate(Eigen::Vector2d::Zero());
   Eigen::Vector2d best_phi = phi;
-  if (AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r).segment<3>(5).norm() >
-      10.0 * opt.joint_mismatch_sigma_m) {
+  const Eigen::Vector3d r_end = AttitudeOutputs<double>(p_A, phi(0), phi(1), layout, &f, &r).segment<3>(5);
+  if (r_end.dot(w * r_end) > 100.0) {
     for (const double a : {-0.3, -0.1, 0.1, 0.3}) {
       for (const double b : {-0.3, -0.1, 0.1, 0.3}) {
         const double c = iterate(Eigen::Vector2d(a, b));
