@@ -101,11 +101,7 @@ struct Loaded {
 };
 
 Loaded Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = ReadTextFile(path);  // a directory is an error, not an empty file
   std::size_t line = 0, pos = 0;
   while (pos <= text.size()) {
     std::size_t end = text.find('\n', pos);

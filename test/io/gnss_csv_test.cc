@@ -184,6 +184,12 @@ std::string Message(const std::function<void()>& f) {
   return "";
 }
 
+TEST_F(GnssCsvTest, ADirectoryIsRefusedAsADirectoryNotReadAsAnEmptyFile) {
+  fs::create_directories(Path("logs"));
+  const std::string m = Message([&] { ReadGnssCsv(Path("logs")); });
+  EXPECT_NE(m.find("it is a directory, expected a file"), std::string::npos) << m;
+}
+
 TEST_F(GnssCsvTest, ReaderErrorsNameFileLineAndColumn) {
   const auto header = GnssCsvColumns();
   auto index = [&](const std::string& name) {
