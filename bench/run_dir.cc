@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
+#include "bench/eval/json.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -131,7 +131,7 @@ bool IsBenchDirectory(const std::string& dir) {
   const fs::path marker = fs::path(dir) / "run.json";
   if (!fs::is_regular_file(marker, ec)) return false;
   try {
-    const nlohmann::json j = nlohmann::json::parse(ReadTextFile(marker.string()));
+    const nlohmann::json j = eval::ReadJsonFile(marker.string());
     return j.is_object() && j.contains("scenario_hash");
   } catch (const std::exception&) {
     return false;
@@ -198,7 +198,7 @@ void RemoveNamedFiles(const std::string& dir, const std::vector<std::string>& na
 }
 
 std::string RunManifestJson(const RunManifest& m) {
-  nlohmann::ordered_json j;
+  eval::Json j;
   j["status"] = m.status;
   j["scenario"] = m.scenario;
   j["scenario_hash"] = m.scenario_hash;
@@ -206,12 +206,13 @@ std::string RunManifestJson(const RunManifest& m) {
   j["epochs"] = m.epochs;
   j["simulated_sec"] = m.simulated_sec;
   if (!m.sweep_manifest_hash.empty()) j["sweep_manifest_hash"] = m.sweep_manifest_hash;
-  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  eval::Json files = eval::Json::array();
   for (const auto& f : m.files) {
     files.push_back({{"name", f.name}, {"bytes", f.bytes}, {"xxh3_128", f.checksum}});
   }
   j["files"] = std::move(files);
-  return j.dump(2) + "\n";
+  // One file per line (inline from depth 2): a long list of figures stays readable and diffable.
+  return eval::JsonText(j, /*inline_depth=*/2);
 }
 
 bool ReadRunManifest(const std::string& dir, RunManifest* m, std::string* why) {
@@ -222,7 +223,7 @@ bool ReadRunManifest(const std::string& dir, RunManifest* m, std::string* why) {
     return false;
   }
   try {
-    const nlohmann::json j = nlohmann::json::parse(ReadTextFile(path.string()));
+    const nlohmann::json j = eval::ReadJsonFile(path.string());
     m->status = j.at("status").get<std::string>();
     m->scenario = j.at("scenario").get<std::string>();
     m->scenario_hash = j.at("scenario_hash").get<std::string>();

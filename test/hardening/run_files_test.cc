@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "bench/eval/json.h"
 #include "bench/pipeline.h"
 #include "bench/run_dir.h"
 #include "bench/scenario.h"
@@ -88,6 +89,46 @@ TEST(RunFiles, CancelledRunLeavesNothingThatLooksComplete) {
     EXPECT_EQ(entry.path().extension(), ".tmp") << "unexpected file " << entry.path();
   }
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace adt::bench
+
+namespace adt::bench {
+namespace {
+
+// run.json comes from the bench's one JSON writer (bench/eval/json.h): its text is exactly what
+// JsonText writes of its own parse (numbers as FormatDouble writes them, one file per line), names
+// with quotes and line breaks are escaped, and ReadRunManifest reads every field back.
+TEST(RunFiles, RunManifestIsWrittenByTheOneJsonWriterAndReadsBack) {
+  RunManifest m;
+  m.status = "complete";
+  m.scenario = "a \"quoted\"\nname\\";
+  m.scenario_hash = ContentHash("x");
+  m.sweep_manifest_hash = ContentHash("y");
+  m.seed = 18446744073709551615ull;
+  m.epochs = 1200;
+  m.simulated_sec = 120.0;
+  m.files = {{"truth.csv", 10, ContentHash("1")}, {"plots/errors.png", 20, ContentHash("2")}};
+  const std::string text = RunManifestJson(m);
+  EXPECT_EQ(text, eval::JsonText(eval::Json::parse(text), 2));
+  EXPECT_NE(text.find("\"simulated_sec\": 120,"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n    {\"name\": \"plots/errors.png\", \"bytes\": 20, \"xxh3_128\": "), std::string::npos) << text;
+
+  const fs::path dir = FreshDir("manifest-json");
+  std::ofstream(dir / "run.json", std::ios::binary) << text;
+  RunManifest back;
+  std::string why;
+  ASSERT_TRUE(ReadRunManifest(dir.string(), &back, &why)) << why;
+  EXPECT_EQ(back.scenario, m.scenario);
+  EXPECT_EQ(back.seed, m.seed);
+  EXPECT_EQ(back.epochs, m.epochs);
+  EXPECT_EQ(back.simulated_sec, m.simulated_sec);
+  EXPECT_EQ(back.sweep_manifest_hash, m.sweep_manifest_hash);
+  ASSERT_EQ(back.files.size(), 2u);
+  EXPECT_EQ(back.files[1].name, "plots/errors.png");
+  EXPECT_EQ(back.files[1].bytes, 20u);
+  EXPECT_EQ(back.files[1].checksum, m.files[1].checksum);
 }
 
 }  // namespace
