@@ -266,23 +266,65 @@ void CheckHeading(double speed_mps, double paper_deg) {
 TEST(GnssCalibrationTest, ClasOnlyHeadingMatchesThePaperStatic) { CheckHeading(0.0, 0.112); }
 TEST(GnssCalibrationTest, ClasOnlyHeadingMatchesThePaperMoving) { CheckHeading(2.8, 0.936); }
 
-// Environment presets against the measured CLAS fix rates of FACTS.md (>= 80% open sky,
-// >= 50% suburban) and the renewal-formula value of each preset.
+// Long-run CLAS fix fraction of the four antennas' fix-state machines, static, 1e5 s at 2 Hz (the
+// first 100 s, before the first fix, left out).
+double ClasFixFraction(const GnssOptions& o) {
+  GnssEmulator emulator(o, 61);
+  double fix = 0.0, total = 0.0;
+  GnssEpoch epoch;
+  for (int k = 0; k < 2 * 100000; ++k) {
+    emulator.Measure(StraightTruth(k * 0.5, 0.0), &epoch, nullptr);
+    if (k < 2 * 100) continue;
+    for (const auto& s : epoch.clas) fix += s.status == FixStatus::kFix;
+    total += kNumAntennas;
+  }
+  return fix / total;
+}
+
+// Without blockages the fix-state machine alternates fixed spells (exponential, mean 3600 / rate s)
+// and float episodes (exponential, mean E s): an alternating renewal process whose long-run fix
+// fraction is a / (a + b), a = 3600 / rate, b = E. Its standard error over T seconds of one antenna
+// is sqrt(2 a^2 b^2 / ((a + b)^3 T)) (renewal-reward CLT with exponential spells); the bound is
+// 4 of them, taken for one antenna (the four are averaged, so this is conservative). A missed
+// episode end, a doubled rate or a wrong mean moves the fraction by far more than that.
+void CheckRenewalFixFraction(const GnssOptions& o, double rate_per_hour, double episode_mean_sec, const char* what) {
+  const double a = 3600.0 / rate_per_hour;
+  const double b = episode_mean_sec;
+  const double expected = a / (a + b);
+  const double se = std::sqrt(2.0 * a * a * b * b / (std::pow(a + b, 3) * 99900.0));
+  const double measured = ClasFixFraction(o);
+  std::printf("[measured] %s: CLAS fix fraction %.4f (renewal %.4f, se %.4f)\n", what, measured, expected, se);
+  EXPECT_NEAR(measured, expected, 4.0 * se) << what;
+}
+
+// The open-sky preset has no blockage, so its fix fraction is the renewal value of its float
+// episodes (4 / h of 30 s: 0.9677), and so is a custom environment of frequent long episodes
+// (60 / h of 60 s: 0.5).
+TEST(GnssCalibrationTest, FixFractionIsTheRenewalValueOfTheFloatEpisodes) {
+  GnssOptions open_sky;
+  open_sky.clas.environment = Environment::kOpenSky;
+  const EnvironmentParams p = ResolveEnvironment(open_sky.clas);
+  ASSERT_EQ(p.blockage_rate_per_hour, 0.0) << "the open-sky renewal value assumes no blockage";
+  CheckRenewalFixFraction(open_sky, p.clas_float_episode_rate_per_hour, p.clas_float_episode_mean_sec, "open sky");
+
+  GnssOptions custom;
+  custom.clas.environment = Environment::kCustom;
+  custom.clas.blockage_rate_per_hour = 0.0;
+  custom.clas.status.float_episode_rate_per_hour = 60.0;
+  custom.clas.status.float_episode_mean_sec = 60.0;
+  CheckRenewalFixFraction(custom, 60.0, 60.0, "custom 60/h x 60 s");
+}
+
+// Environment presets against the measured CLAS fix rates of FACTS.md (>= 80% open sky, >= 50%
+// suburban) and their order. Suburban and mountain add blockages that overlap the other phases
+// (and are followed by single and a re-fix delay), so they have no renewal value here: only
+// these bounds.
 TEST(GnssCalibrationTest, EnvironmentPresetFixRates) {
   double previous = 1.0;
   for (Environment env : {Environment::kOpenSky, Environment::kSuburban, Environment::kMountain}) {
     GnssOptions o;
     o.clas.environment = env;
-    GnssEmulator emulator(o, 61);
-    double fix = 0.0, total = 0.0;
-    GnssEpoch epoch;
-    for (int k = 0; k < 2 * 100000; ++k) {
-      emulator.Measure(StraightTruth(k * 0.5, 0.0), &epoch, nullptr);
-      if (k < 2 * 100) continue;
-      for (const auto& s : epoch.clas) fix += s.status == FixStatus::kFix;
-      total += kNumAntennas;
-    }
-    const double rate = fix / total;
+    const double rate = ClasFixFraction(o);
     std::printf("[measured] environment %s: CLAS fix rate %.3f\n", std::string(EnumToString(env)).c_str(), rate);
     if (env == Environment::kOpenSky) {
       EXPECT_GE(rate, 0.8);
