@@ -8,15 +8,19 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include "bench/eval/fault_metrics.h"
 #include "bench/eval/json.h"
@@ -105,30 +109,6 @@ std::vector<std::string> ExpandParameter(const YamlSource& src, const YAML::Node
   return values;
 }
 
-std::string ManifestYaml(const Sweep& sweep) {
-  std::ostringstream os;
-  os << "# Expansion of the sweep; identical in every shard of the same sweep.\n";
-  os << "name: " << QuoteYamlString(sweep.name) << "\n";
-  os << "base: " << QuoteYamlString(sweep.base_path) << "\n";
-  os << "base_hash: " << QuoteYamlString(sweep.base_hash) << "\n";
-  os << "seed: " << sweep.seed << "\nrepetitions: " << sweep.repetitions << "\n";
-  os << "set: [";
-  for (std::size_t f = 0; f < sweep.fixed.size(); ++f) os << (f ? ", " : "") << QuoteYamlString(sweep.fixed[f]);
-  os << "]\n";
-  os << "parameters: [";
-  for (std::size_t p = 0; p < sweep.parameters.size(); ++p) os << (p ? ", " : "") << QuoteYamlString(sweep.parameters[p].key);
-  os << "]\nmetrics: [";
-  for (std::size_t m = 0; m < sweep.metrics.size(); ++m) os << (m ? ", " : "") << QuoteYamlString(sweep.metrics[m]);
-  os << "]\nruns:\n";
-  for (const auto& run : sweep.runs) {
-    os << "  - {index: " << run.index << ", seed: " << run.seed << ", values: [";
-    for (std::size_t a = 0; a < run.assignments.size(); ++a) {
-      os << (a ? ", " : "") << QuoteYamlString(run.assignments[a].second);
-    }
-    os << "]}\n";
-  }
-  return os.str();
-}
 
 // A finished run: run.json of this scenario and sweep, every file it lists matching its size and
 // checksum. Anything else is run again; *why says what did not match (empty: nothing there yet).
@@ -170,6 +150,31 @@ int ExecuteRun(const Scenario& scenario, const fs::path& run_dir, const std::str
 }
 
 }  // namespace
+
+std::string ManifestYaml(const Sweep& sweep) {
+  std::ostringstream os;
+  os << "# Expansion of the sweep; identical in every shard of the same sweep.\n";
+  os << "name: " << QuoteYamlString(sweep.name) << "\n";
+  os << "base: " << QuoteYamlString(sweep.base_path) << "\n";
+  os << "base_hash: " << QuoteYamlString(sweep.base_hash) << "\n";
+  os << "seed: " << sweep.seed << "\nrepetitions: " << sweep.repetitions << "\n";
+  os << "set: [";
+  for (std::size_t f = 0; f < sweep.fixed.size(); ++f) os << (f ? ", " : "") << QuoteYamlString(sweep.fixed[f]);
+  os << "]\n";
+  os << "parameters: [";
+  for (std::size_t p = 0; p < sweep.parameters.size(); ++p) os << (p ? ", " : "") << QuoteYamlString(sweep.parameters[p].key);
+  os << "]\nmetrics: [";
+  for (std::size_t m = 0; m < sweep.metrics.size(); ++m) os << (m ? ", " : "") << QuoteYamlString(sweep.metrics[m]);
+  os << "]\nruns:\n";
+  for (const auto& run : sweep.runs) {
+    os << "  - {index: " << run.index << ", seed: " << run.seed << ", values: [";
+    for (std::size_t a = 0; a < run.assignments.size(); ++a) {
+      os << (a ? ", " : "") << QuoteYamlString(run.assignments[a].second);
+    }
+    os << "]}\n";
+  }
+  return os.str();
+}
 
 std::uint64_t SweepRunSeed(std::uint64_t base_seed, std::size_t index) {
   return Mix64(Mix64(base_seed) ^ (0x5eedULL + static_cast<std::uint64_t>(index)));
@@ -421,9 +426,32 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
     std::snprintf(detail, sizeof(detail), "%zu/%zu runs, %.1f runs/min", done, selected.size(), per_min);
     progress.Update(static_cast<double>(done), static_cast<double>(selected.size()), detail);
   };
+  // Cancelled (SIGINT/SIGTERM to the sweep alone, e.g. `kill` or a scheduler's stop): the children
+  // have their own copy of the flag, so they are told by SIGTERM (each then stops at its next epoch
+  // and writes no run.json), and killed if one has not stopped within kStopGraceSec. A blocking
+  // waitpid would restart after the signal and wait for whole runs.
+  constexpr double kStopGraceSec = 10.0;
+  bool children_told = false;
+  std::chrono::steady_clock::time_point told_at;
+  auto stop_children = [&] {
+    if (cancel == nullptr || !cancel->load() || children.empty()) return;
+    if (!children_told) {
+      for (const auto& [pid, child] : children) ::kill(pid, SIGTERM);
+      children_told = true;
+      told_at = std::chrono::steady_clock::now();
+    } else if (std::chrono::duration<double>(std::chrono::steady_clock::now() - told_at).count() > kStopGraceSec) {
+      for (const auto& [pid, child] : children) ::kill(pid, SIGKILL);
+    }
+  };
   auto reap = [&](bool block) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, block ? 0 : WNOHANG);
+    pid_t pid = 0;
+    while (true) {
+      stop_children();
+      pid = waitpid(-1, &status, WNOHANG);
+      if (pid != 0 || !block) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     if (pid <= 0) return false;
     auto it = children.find(pid);
     if (it == children.end()) return true;
@@ -484,6 +512,10 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
       std::error_code ec;
       fs::remove(run_dir / kErrorFile, ec);
       while (static_cast<int>(children.size()) >= jobs) reap(true);
+      if (cancel != nullptr && cancel->load()) {  // arrived while waiting for a free slot
+        outcome.interrupted = true;
+        break;
+      }
       std::fflush(nullptr);
       const pid_t pid = fork();
       if (pid < 0) throw RunError("cannot start a run process (fork failed)");
@@ -528,136 +560,167 @@ int CommandSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
 }
 
 // ----------------------------------------------------------------------------------------------
-// Merge
+// Merge: streamed, a run at a time. Memory does not grow with the number of runs: the manifest is
+// read line by line, each run's metrics are read, written to summary.csv / .json / .md and
+// dropped, and the repetitions of one combination (contiguous) are aggregated when its last run
+// is read. Only figure data (3 numbers per summary metric and combination) is kept, for at most
+// kMaxFigureCombinations combinations.
 
 namespace {
 
-struct MergedRun {
-  std::string status = "missing";  // ok | failed | missing
-  std::string error;
-  FlatMetrics metrics;
+constexpr std::size_t kMaxFigureCombinations = 10000;
+
+struct ManifestRun {
+  std::string index_text, seed_text;
+  std::uint64_t index = 0, seed = 0;
+  std::vector<std::string> values;
 };
 
-FlatMetrics ReadFlatMetrics(const std::string& path) {
+// sweep_manifest.yaml as ManifestYaml writes it: a YAML header, the line `runs:`, then one run per
+// line. Anything else is "not a sweep manifest adtbench wrote" (an InputError naming it).
+class ManifestReader {
+ public:
+  explicit ManifestReader(const std::string& path) : src_{path}, in_(path, std::ios::binary) {
+    if (!in_) throw InputError("cannot read '" + path + "'");
+    std::string header, line;
+    bool runs = false;
+    while (std::getline(in_, line)) {
+      ++line_;
+      if (line == "runs:") {
+        runs = true;
+        break;
+      }
+      header += line + "\n";
+    }
+    if (!runs) Fail("no runs");
+    header_ = ParseYamlText(header, src_);
+    if (!header_.IsMap()) Fail("not a map");
+    for (const char* key : {"name", "repetitions", "parameters", "metrics"}) {
+      if (!header_[key]) Fail(std::string("no ") + key);
+    }
+    if (!header_["parameters"].IsSequence() || !header_["metrics"].IsSequence()) {
+      Fail("parameters, metrics and runs must be lists");
+    }
+    ParseUint64(src_, header_["repetitions"], "repetitions");
+    params_ = header_["parameters"].size();
+    runs_at_ = in_.tellg();
+    runs_line_ = line_;
+    while (std::getline(in_, line)) count_ += !line.empty();
+    in_.clear();
+    in_.seekg(runs_at_);
+  }
+  const YAML::Node& header() const { return header_; }
+  std::size_t count() const { return count_; }
+
+  // The next run; false after the last.
+  bool Next(ManifestRun* run) {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_;
+      if (line.empty()) continue;
+      const std::string what = "run " + std::to_string(next_) + " (line " + std::to_string(line_) + ")";
+      YAML::Node node;
+      try {
+        node = YAML::Load(line);
+      } catch (const YAML::Exception&) {
+        Fail(what + " is not YAML");
+      }
+      if (!node.IsSequence() || node.size() != 1) Fail(what + " is not one list item");
+      const YAML::Node r = node[0];
+      if (!r.IsMap() || !r["index"] || !r["seed"] || !r["values"] || !r["values"].IsSequence() ||
+          r["values"].size() != params_) {
+        Fail("run " + std::to_string(next_) + " lacks index, seed or its parameter values");
+      }
+      try {
+        run->index = r["index"].as<std::uint64_t>();
+        run->seed = r["seed"].as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        Fail(what + ": index and seed must be unsigned integers");
+      }
+      if (run->index != next_) Fail("runs out of order");
+      run->index_text = r["index"].Scalar();
+      run->seed_text = r["seed"].Scalar();
+      run->values.clear();
+      for (const auto& v : r["values"]) run->values.push_back(v.Scalar());
+      ++next_;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw InputError(src_.file + ": not a sweep manifest adtbench wrote (" + why + ")");
+  }
+  YamlSource src_;
+  std::ifstream in_;
+  YAML::Node header_;
+  std::size_t params_ = 0;
+  std::streampos runs_at_;
+  std::size_t line_ = 0, runs_line_ = 0, count_ = 0, next_ = 0;
+};
+
+// The summary metrics of one run's metrics.csv, in the summary's order (NaN where absent; the
+// first row of a key counts, as FindMetric reads).
+std::vector<double> ReadSummaryMetrics(const std::string& path,
+                                       const std::unordered_map<std::string, std::vector<std::size_t>>& slots,
+                                       std::size_t count) {
+  std::vector<double> out(count, std::nan(""));
+  std::vector<bool> seen(count, false);
   const CsvTable t = CsvTable::Read(path);
   const std::size_t k = t.Column("key");
   const std::size_t v = t.Column("value");
-  FlatMetrics out;
-  for (std::size_t r = 0; r < t.rows(); ++r) out.emplace_back(t.Text(r, k), t.Number(r, v));
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const auto it = slots.find(t.Text(r, k));
+    if (it == slots.end()) continue;
+    for (std::size_t m : it->second) {
+      if (seen[m]) continue;
+      seen[m] = true;
+      out[m] = t.Number(r, v);
+    }
+  }
   return out;
 }
 
-FlatMetrics SelectMetrics(const FlatMetrics& all, const std::vector<std::string>& keys) {
-  FlatMetrics out;
-  for (const auto& [k, v] : all) {
-    if (std::find(keys.begin(), keys.end(), k) != keys.end()) out.emplace_back(k, v);
-  }
-  return out;
-}
+struct Agg {
+  double mean = std::nan(""), lo = std::nan(""), hi = std::nan("");
+};
 
-// The fields merge reads, with their types: a damaged manifest is an InputError naming it, not a
-// yaml-cpp "invalid node" escaping.
-void CheckManifest(const YamlSource& src, const YAML::Node& manifest) {
-  auto fail = [&](const std::string& why) {
-    throw InputError(src.file + ": not a sweep manifest adtbench wrote (" + why + ")");
-  };
-  if (!manifest.IsMap()) fail("not a map");
-  for (const char* key : {"name", "repetitions", "parameters", "metrics", "runs"}) {
-    if (!manifest[key]) fail(std::string("no ") + key);
+// A temporary file for the aggregate table, which summary.md prints after the per-run table.
+class ScratchFile {
+ public:
+  ScratchFile() : file_(std::tmpfile()) {
+    if (file_ == nullptr) throw RunError(std::string("cannot create a temporary file: ") + std::strerror(errno));
   }
-  if (!manifest["parameters"].IsSequence() || !manifest["metrics"].IsSequence() || !manifest["runs"].IsSequence()) {
-    fail("parameters, metrics and runs must be lists");
-  }
-  ParseUint64(src, manifest["repetitions"], "repetitions");
-  const std::size_t params = manifest["parameters"].size();
-  for (std::size_t i = 0; i < manifest["runs"].size(); ++i) {
-    const YAML::Node run = manifest["runs"][i];
-    if (!run.IsMap() || !run["index"] || !run["seed"] || !run["values"] || !run["values"].IsSequence() ||
-        run["values"].size() != params) {
-      fail("run " + std::to_string(i) + " lacks index, seed or its parameter values");
+  ~ScratchFile() { std::fclose(file_); }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  void Write(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+      throw RunError(std::string("cannot write a temporary file: ") + std::strerror(errno));
     }
-    if (ParseUint64(src, run["index"], JoinIndex("runs", i) + ".index") != i) fail("runs out of order");
-    ParseUint64(src, run["seed"], JoinIndex("runs", i) + ".seed");
   }
-}
+  void CopyTo(AtomicFile* out) {
+    if (std::fflush(file_) != 0 || std::fseek(file_, 0, SEEK_SET) != 0) {
+      throw RunError(std::string("cannot read back a temporary file: ") + std::strerror(errno));
+    }
+    std::vector<char> buf(1 << 16);
+    std::size_t n = 0;
+    while ((n = std::fread(buf.data(), 1, buf.size(), file_)) > 0) out->Write(std::string_view(buf.data(), n));
+    if (std::ferror(file_)) throw RunError("cannot read back a temporary file");
+  }
 
-// Mean/min/max of each metric over the repetitions of each combination, as a Markdown table and
-// as figures: a metric against the parameter (one parameter) or a heat map (two parameters).
-void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>& params,
-                     const std::vector<std::string>& metric_keys, const std::vector<MergedRun>& merged,
-                     const fs::path& out, std::ostringstream* md) {
-  const std::size_t reps = std::max<std::size_t>(1, manifest["repetitions"].as<std::size_t>());
-  const YAML::Node runs = manifest["runs"];
-  const std::size_t combos = runs.size() / reps;
-  if (combos == 0) return;
-  struct Agg {
-    double mean = std::nan(""), lo = std::nan(""), hi = std::nan("");
-    MeanInterval ci;  // n, mean and the 95 % Student interval over the repetitions
-  };
-  std::vector<std::vector<Agg>> agg(combos, std::vector<Agg>(metric_keys.size()));
-  std::vector<std::size_t> ok_count(combos, 0);
-  for (std::size_t c = 0; c < combos; ++c) {
-    for (std::size_t m = 0; m < metric_keys.size(); ++m) {
-      double sum = 0.0;
-      std::size_t n = 0;
-      Agg& a = agg[c][m];
-      std::vector<double> sample;
-      for (std::size_t r = c * reps; r < (c + 1) * reps; ++r) {
-        double v = std::nan("");
-        if (merged[r].status != "ok" || !FindMetric(merged[r].metrics, metric_keys[m], &v) || !std::isfinite(v)) continue;
-        sum += v;
-        ++n;
-        sample.push_back(v);
-        a.lo = n == 1 ? v : std::min(a.lo, v);
-        a.hi = n == 1 ? v : std::max(a.hi, v);
-      }
-      if (n > 0) a.mean = sum / static_cast<double>(n);
-      a.ci = ComputeMeanInterval(sample);
-      ok_count[c] = std::max(ok_count[c], n);
-    }
-  }
-  auto value_of = [&](std::size_t c, std::size_t p) { return runs[c * reps]["values"][p].Scalar(); };
-  *md << "\n## Mean and 95 % interval over the " << reps << " repetitions of each combination\n\n"
-      << "Each cell: mean [95 % Student interval of the mean] (n = runs with a value).\n\n|";
-  for (const auto& p : params) *md << " " << p << " |";
-  *md << " runs ok |";
-  for (const auto& k : metric_keys) *md << " " << k << " |";
-  *md << "\n|";
-  for (std::size_t c = 0; c < params.size() + 1 + metric_keys.size(); ++c) *md << "---|";
-  *md << "\n";
-  std::vector<std::string> header;
-  for (const auto& p : params) header.push_back(p);
-  for (const auto& k : metric_keys) {
-    for (const char* col : {".n", ".mean", ".ci95_lo", ".ci95_hi"}) header.push_back(k + col);
-  }
-  CsvWriter agg_csv((out / "summary_intervals.csv").string(), header);
-  for (std::size_t c = 0; c < combos; ++c) {
-    *md << "|";
-    std::vector<std::string> cells;
-    for (std::size_t p = 0; p < params.size(); ++p) {
-      *md << " " << value_of(c, p) << " |";
-      cells.push_back(value_of(c, p));
-    }
-    *md << " " << ok_count[c] << " |";
-    for (const auto& a : agg[c]) {
-      char buf[96];
-      if (a.ci.n > 1) {
-        std::snprintf(buf, sizeof(buf), "%.4g [%.4g, %.4g] (n %zu)", a.ci.mean, a.ci.lo, a.ci.hi, a.ci.n);
-      } else if (a.ci.n == 1) {
-        std::snprintf(buf, sizeof(buf), "%.4g (n 1, no interval)", a.ci.mean);
-      } else {
-        std::snprintf(buf, sizeof(buf), "n/a");
-      }
-      *md << " " << buf << " |";
-      cells.push_back(std::to_string(a.ci.n));
-      for (double x : {a.ci.mean, a.ci.lo, a.ci.hi}) cells.push_back(a.ci.n > 0 ? FormatDouble(x) : "nan");
-    }
-    *md << "\n";
-    agg_csv.TextRow(cells);
-  }
-  agg_csv.Commit();
+ private:
+  std::FILE* file_;
+};
 
-  // Figures: group metric keys "<ref>.<method>.<rest>" by (ref, rest), methods as series.
+// Figures: a metric against the parameter (one numeric parameter) or a heat map (two parameters),
+// from each combination's mean/min/max. Returns the files written.
+std::vector<std::string> WriteSweepFigures(const std::vector<std::string>& params,
+                                           const std::vector<std::string>& metric_keys,
+                                           const std::vector<std::vector<std::string>>& combo_values,
+                                           const std::vector<std::vector<Agg>>& agg, const fs::path& out) {
+  const std::size_t combos = combo_values.size();
   const fs::path fig_dir = out / "figures";
   std::vector<std::string> written;
   auto split = [](const std::string& key, std::string* group, std::string* method) {
@@ -679,9 +742,9 @@ void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>&
     std::vector<double> x(combos);
     for (std::size_t c = 0; c < combos; ++c) {
       char* end = nullptr;
-      const std::string v = value_of(c, 0);
+      const std::string& v = combo_values[c][0];
       x[c] = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0') return;  // categorical parameter: the table says it all
+      if (v.empty() || *end != '\0') return written;  // categorical parameter: the table says it all
     }
     std::vector<std::string> groups;
     for (const auto& k : metric_keys) {
@@ -713,10 +776,10 @@ void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>&
   } else if (params.size() == 2) {
     std::vector<std::string> xs, ys;
     for (std::size_t c = 0; c < combos; ++c) {
-      if (std::find(xs.begin(), xs.end(), value_of(c, 0)) == xs.end()) xs.push_back(value_of(c, 0));
-      if (std::find(ys.begin(), ys.end(), value_of(c, 1)) == ys.end()) ys.push_back(value_of(c, 1));
+      if (std::find(xs.begin(), xs.end(), combo_values[c][0]) == xs.end()) xs.push_back(combo_values[c][0]);
+      if (std::find(ys.begin(), ys.end(), combo_values[c][1]) == ys.end()) ys.push_back(combo_values[c][1]);
     }
-    if (xs.size() * ys.size() != combos) return;
+    if (xs.size() * ys.size() != combos) return written;
     fs::create_directories(fig_dir);
     for (std::size_t m = 0; m < metric_keys.size(); ++m) {
       render::SweepHeatMap map;
@@ -731,65 +794,43 @@ void WriteAggregates(const YAML::Node& manifest, const std::vector<std::string>&
       written.push_back(file_of(metric_keys[m]));
     }
   }
-  if (!written.empty()) {
-    *md << "\nFigures:";
-    for (const auto& w : written) *md << " `figures/" << fs::path(w).filename().string() << "`";
-    *md << "\n";
-  }
+  return written;
 }
 
 }  // namespace
 
 int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw InputError("merge: give at least one sweep output directory");
-  std::string manifest_text;
+  // Every shard holds the same manifest (compared by checksum: the text is not kept).
+  std::string manifest_hash;
   for (const auto& d : dirs) {
     const fs::path m = fs::path(d) / kManifestFile;
     if (!fs::exists(m)) throw InputError("merge: '" + d + "' has no " + kManifestFile + " (not a sweep output)");
-    const std::string text = ReadTextFile(m.string());
-    if (manifest_text.empty()) {
-      manifest_text = text;
-    } else if (text != manifest_text) {
+    std::string hash;
+    try {
+      hash = DigestFile(d, kManifestFile).checksum;
+    } catch (const RunError& e) {
+      throw InputError(std::string("merge: ") + e.what());
+    }
+    if (manifest_hash.empty()) {
+      manifest_hash = hash;
+    } else if (hash != manifest_hash) {
       throw InputError("merge: '" + d + "' holds a different sweep than '" + dirs[0] + "'");
     }
   }
-  const YamlSource src{(fs::path(dirs[0]) / kManifestFile).string()};
-  const YAML::Node manifest = ParseYamlText(manifest_text, src);
-  CheckManifest(src, manifest);
-  const std::string manifest_hash = ContentHash(manifest_text);
+  ManifestReader manifest((fs::path(dirs[0]) / kManifestFile).string());
+  const YAML::Node& head = manifest.header();
+  const std::string name = head["name"].Scalar();
   std::vector<std::string> params;
-  for (const auto& p : manifest["parameters"]) params.push_back(p.Scalar());
+  for (const auto& p : head["parameters"]) params.push_back(p.Scalar());
   std::vector<std::string> metric_keys;
-  for (const auto& m : manifest["metrics"]) metric_keys.push_back(m.Scalar());
-  const YAML::Node runs = manifest["runs"];
-
-  std::vector<MergedRun> merged(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    for (const auto& d : dirs) {
-      const fs::path run_dir = fs::path(d) / "runs" / RunDirName(i);
-      if (fs::exists(run_dir / kRunMarkerFile)) {
-        // A run counts only if its files are the ones its run.json vouches for, of this sweep.
-        RunManifest m;
-        std::string why;
-        if (!VerifyRunManifest(run_dir.string(), &m, &why)) {
-          throw RunError("merge: " + run_dir.string() + ": " + why + "; rerun the sweep (it runs such runs again)");
-        }
-        if (m.sweep_manifest_hash != manifest_hash || m.seed != runs[i]["seed"].as<std::uint64_t>()) {
-          throw RunError("merge: " + run_dir.string() + " was run by a different sweep (scenario, set: or seed differ "
-                         "from " + kManifestFile + ")");
-        }
-        merged[i].status = "ok";
-        // Only the summary's metrics are kept: memory stays bounded by runs x summary columns.
-        merged[i].metrics = SelectMetrics(ReadFlatMetrics((run_dir / kFlatMetricsFile).string()), metric_keys);
-        break;
-      }
-      if (fs::exists(run_dir / kErrorFile)) {
-        merged[i].status = "failed";
-        merged[i].error = ReadTextFile((run_dir / kErrorFile).string());
-        while (!merged[i].error.empty() && merged[i].error.back() == '\n') merged[i].error.pop_back();
-      }
-    }
-  }
+  for (const auto& m : head["metrics"]) metric_keys.push_back(m.Scalar());
+  std::unordered_map<std::string, std::vector<std::size_t>> slots;
+  for (std::size_t m = 0; m < metric_keys.size(); ++m) slots[metric_keys[m]].push_back(m);
+  const std::size_t total = manifest.count();
+  const std::size_t reps = std::max<std::size_t>(1, head["repetitions"].as<std::size_t>());
+  const std::size_t combos = total / reps;
+  const bool keep_figure_data = combos <= kMaxFigureCombinations && (params.size() == 1 || params.size() == 2);
 
   PrepareOutputDirectory(out_dir);
   const fs::path out(out_dir);
@@ -799,58 +840,183 @@ int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_di
   }
   for (const auto& m : metric_keys) header.push_back(m);
   CsvWriter csv((out / "summary.csv").string(), header);
-  eval::Json json;
-  json["sweep"] = manifest["name"].Scalar();
-  json["runs"] = eval::Json::array();
-  std::ostringstream md;
-  md << "# Sweep " << manifest["name"].Scalar() << "\n\n" << runs.size() << " runs.\n\n| index | status |";
-  for (const auto& p : params) md << " " << p << " |";
-  for (const auto& m : metric_keys) md << " " << m << " |";
-  md << "\n|---|---|";
-  for (std::size_t c = 0; c < params.size() + metric_keys.size(); ++c) md << "---|";
-  md << "\n";
+  AtomicFile json_file((out / "summary.json").string());
+  eval::Json json_head;
+  json_head["sweep"] = name;
+  // One run per line: a 1e6-run summary stays greppable and diffable.
+  eval::JsonArrayStream json(json_head, "runs", 2, [&](const std::string& t) { json_file.Write(t); });
+  AtomicFile md((out / "summary.md").string());
+  {
+    std::ostringstream h;
+    h << "# Sweep " << name << "\n\n" << total << " runs.\n\n| index | status |";
+    for (const auto& p : params) h << " " << p << " |";
+    for (const auto& m : metric_keys) h << " " << m << " |";
+    h << "\n|---|---|";
+    for (std::size_t c = 0; c < params.size() + metric_keys.size(); ++c) h << "---|";
+    h << "\n";
+    md.Write(h.str());
+  }
+
+  // Aggregates of each combination's repetitions: summary_intervals.csv and a table after the runs.
+  std::optional<CsvWriter> agg_csv;
+  ScratchFile agg_md;
+  if (combos > 0) {
+    std::vector<std::string> agg_header;
+    for (const auto& p : params) agg_header.push_back(p);
+    for (const auto& k : metric_keys) {
+      for (const char* col : {".n", ".mean", ".ci95_lo", ".ci95_hi"}) agg_header.push_back(k + col);
+    }
+    agg_csv.emplace((out / "summary_intervals.csv").string(), agg_header);
+  }
+  std::vector<std::vector<std::string>> combo_values;  // figure data (keep_figure_data only)
+  std::vector<std::vector<Agg>> combo_agg;
+  std::vector<std::vector<double>> samples(metric_keys.size());  // this combination's finite values
+  std::vector<std::string> first_values;                         // its parameter values
+
   std::size_t ok = 0;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const YAML::Node run = runs[i];
-    std::vector<std::string> cells = {run["index"].Scalar(), run["seed"].Scalar(), merged[i].status};
+  ManifestRun run;
+  std::size_t i = 0;
+  for (; manifest.Next(&run); ++i) {
+    std::string status = "missing";  // ok | failed | missing
+    std::string error;
+    std::vector<double> values(metric_keys.size(), std::nan(""));
+    for (const auto& d : dirs) {
+      const fs::path run_dir = fs::path(d) / "runs" / RunDirName(i);
+      if (fs::exists(run_dir / kRunMarkerFile)) {
+        // A run counts only if its files are the ones its run.json vouches for, of this sweep.
+        RunManifest m;
+        std::string why;
+        if (!VerifyRunManifest(run_dir.string(), &m, &why)) {
+          throw RunError("merge: " + run_dir.string() + ": " + why + "; rerun the sweep (it runs such runs again)");
+        }
+        if (m.sweep_manifest_hash != manifest_hash || m.seed != run.seed) {
+          throw RunError("merge: " + run_dir.string() + " was run by a different sweep (scenario, set: or seed differ "
+                         "from " + kManifestFile + ")");
+        }
+        status = "ok";
+        values = ReadSummaryMetrics((run_dir / kFlatMetricsFile).string(), slots, metric_keys.size());
+        break;
+      }
+      if (fs::exists(run_dir / kErrorFile)) {
+        status = "failed";
+        error = ReadTextFile((run_dir / kErrorFile).string());
+        while (!error.empty() && error.back() == '\n') error.pop_back();
+      }
+    }
+
+    std::vector<std::string> cells = {run.index_text, run.seed_text, status};
     eval::Json jrun;
-    jrun["index"] = run["index"].as<std::uint64_t>();
-    jrun["seed"] = run["seed"].as<std::uint64_t>();
-    jrun["status"] = merged[i].status;
-    if (!merged[i].error.empty()) jrun["error"] = merged[i].error;
-    md << "| " << i << " | " << merged[i].status << " |";
+    jrun["index"] = run.index;
+    jrun["seed"] = run.seed;
+    jrun["status"] = status;
+    if (!error.empty()) jrun["error"] = error;
+    std::string row = "| " + std::to_string(i) + " | " + status + " |";
     eval::Json jparams = eval::Json::object();
     for (std::size_t p = 0; p < params.size(); ++p) {
-      const std::string value = run["values"][p].Scalar();
-      if (params[p] != "seed") cells.push_back(value);
-      jparams[params[p]] = value;
-      md << " " << value << " |";
+      if (params[p] != "seed") cells.push_back(run.values[p]);
+      jparams[params[p]] = run.values[p];
+      row += " " + run.values[p] + " |";
     }
     eval::Json jmetrics = eval::Json::object();
     for (std::size_t m = 0; m < metric_keys.size(); ++m) {
-      double value = std::nan("");
-      FindMetric(merged[i].metrics, metric_keys[m], &value);
+      const double value = values[m];
       cells.push_back(FormatDouble(value));
       jmetrics[metric_keys[m]] = value;
       char buf[32];
       std::snprintf(buf, sizeof(buf), "%.4g", value);
-      md << " " << (std::isfinite(value) ? buf : "n/a") << " |";
+      row += " " + (std::isfinite(value) ? std::string(buf) : std::string("n/a")) + " |";
     }
     jrun["parameters"] = std::move(jparams);
     jrun["metrics"] = std::move(jmetrics);
-    json["runs"].push_back(std::move(jrun));
-    md << "\n";
+    json.Append(jrun);
+    md.Write(row + "\n");
     csv.TextRow(cells);
-    ok += merged[i].status == "ok";
+    ok += status == "ok";
+
+    // The combination's repetitions are runs c * reps .. (c + 1) * reps - 1.
+    const std::size_t c = i / reps;
+    if (c >= combos) continue;  // a partial last combination (never written by ManifestYaml)
+    if (i % reps == 0) {
+      first_values = run.values;
+      for (auto& s : samples) s.clear();
+    }
+    if (status == "ok") {
+      for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+        if (std::isfinite(values[m])) samples[m].push_back(values[m]);
+      }
+    }
+    if (i % reps != reps - 1) continue;
+    std::vector<std::string> agg_cells = first_values;
+    std::size_t ok_count = 0;
+    std::vector<Agg> aggs(metric_keys.size());
+    std::string agg_row = "|";
+    for (const auto& v : first_values) agg_row += " " + v + " |";
+    std::string metric_cells;
+    for (std::size_t m = 0; m < metric_keys.size(); ++m) {
+      const std::vector<double>& sample = samples[m];
+      Agg& a = aggs[m];
+      if (!sample.empty()) {
+        double sum = 0.0;
+        for (double v : sample) sum += v;
+        a.mean = sum / static_cast<double>(sample.size());
+        a.lo = *std::min_element(sample.begin(), sample.end());
+        a.hi = *std::max_element(sample.begin(), sample.end());
+      }
+      const MeanInterval ci = ComputeMeanInterval(sample);
+      ok_count = std::max(ok_count, sample.size());
+      char buf[96];
+      if (ci.n > 1) {
+        std::snprintf(buf, sizeof(buf), "%.4g [%.4g, %.4g] (n %zu)", ci.mean, ci.lo, ci.hi, ci.n);
+      } else if (ci.n == 1) {
+        std::snprintf(buf, sizeof(buf), "%.4g (n 1, no interval)", ci.mean);
+      } else {
+        std::snprintf(buf, sizeof(buf), "n/a");
+      }
+      metric_cells += " " + std::string(buf) + " |";
+      agg_cells.push_back(std::to_string(ci.n));
+      for (double x : {ci.mean, ci.lo, ci.hi}) agg_cells.push_back(ci.n > 0 ? FormatDouble(x) : "nan");
+    }
+    agg_md.Write(agg_row + " " + std::to_string(ok_count) + " |" + metric_cells + "\n");
+    agg_csv->TextRow(agg_cells);
+    if (keep_figure_data) {
+      combo_values.push_back(first_values);
+      combo_agg.push_back(std::move(aggs));
+    }
   }
-  WriteAggregates(manifest, params, metric_keys, merged, out, &md);
+  if (i != total) throw RunError("merge: " + dirs[0] + "/" + kManifestFile + " changed while it was read");
+  json.Finish();
+
+  if (combos > 0) {
+    std::ostringstream h;
+    h << "\n## Mean and 95 % interval over the " << reps << " repetitions of each combination\n\n"
+      << "Each cell: mean [95 % Student interval of the mean] (n = runs with a value).\n\n|";
+    for (const auto& p : params) h << " " << p << " |";
+    h << " runs ok |";
+    for (const auto& k : metric_keys) h << " " << k << " |";
+    h << "\n|";
+    for (std::size_t c = 0; c < params.size() + 1 + metric_keys.size(); ++c) h << "---|";
+    h << "\n";
+    md.Write(h.str());
+    agg_md.CopyTo(&md);
+    agg_csv->Commit();
+    if (keep_figure_data) {
+      const std::vector<std::string> written = WriteSweepFigures(params, metric_keys, combo_values, combo_agg, out);
+      if (!written.empty()) {
+        std::string line = "\nFigures:";
+        for (const auto& w : written) line += " `figures/" + fs::path(w).filename().string() + "`";
+        md.Write(line + "\n");
+      }
+    } else if (params.size() == 1 || params.size() == 2) {
+      md.Write("\nFigures: none (" + std::to_string(combos) + " combinations; figures are drawn for at most " +
+               std::to_string(kMaxFigureCombinations) + ")\n");
+    }
+  }
   csv.Commit();
-  // One run per line: a 1e6-run summary stays greppable and diffable.
-  WriteFileAtomic((out / "summary.json").string(), eval::JsonText(json, /*inline_depth=*/2));
-  WriteFileAtomic((out / "summary.md").string(), md.str());
-  std::cout << "merged " << runs.size() << " runs (" << ok << " ok, " << (runs.size() - ok)
-            << " failed or missing) into " << out_dir << "\n";
-  return ok == runs.size() ? 0 : 1;
+  json_file.Commit();
+  md.Commit();
+  std::cout << "merged " << total << " runs (" << ok << " ok, " << (total - ok) << " failed or missing) into "
+            << out_dir << "\n";
+  return ok == total ? 0 : 1;
 }
 
 }  // namespace adt::bench

@@ -61,6 +61,9 @@ void CheckSweep(const Sweep& sweep);
 std::uint64_t SweepRunSeed(std::uint64_t base_seed, std::size_t index);
 // The overrides that turn the base scenario into run i ("key=value" strings, seed and name included).
 std::vector<std::string> RunOverrides(const Sweep& sweep, const SweepRun& run);
+// The text of sweep_manifest.yaml: the expansion, one run per line (`  - {index: i, seed: s,
+// values: [...]}`), identical in every shard of the same sweep.
+std::string ManifestYaml(const Sweep& sweep);
 // Directory name of run i: "run-000042".
 std::string RunDirName(std::size_t index);
 

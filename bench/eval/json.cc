@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -61,6 +62,28 @@ std::string JsonText(const Json& value, int inline_depth) {
   Write(value, 0, inline_depth, &out);
   return out + "\n";
 }
+
+JsonArrayStream::JsonArrayStream(const Json& head, const std::string& array_key, int inline_depth, Sink sink)
+    : inline_depth_(inline_depth), sink_(std::move(sink)) {
+  if (inline_depth < 2 || !head.is_object()) throw RunError("JsonArrayStream: needs an object head and inline_depth >= 2");
+  std::string text = "{";
+  for (auto it = head.begin(); it != head.end(); ++it) {
+    text += "\n  " + Quote(it.key()) + ": ";
+    Write(it.value(), 1, inline_depth, &text);
+    text += ",";
+  }
+  text += "\n  " + Quote(array_key) + ": [";
+  sink_(text);
+}
+
+void JsonArrayStream::Append(const Json& element) {
+  std::string text = empty_ ? "\n    " : ",\n    ";
+  Write(element, 2, inline_depth_, &text);
+  empty_ = false;
+  sink_(text);
+}
+
+void JsonArrayStream::Finish() { sink_(empty_ ? "]\n}\n" : "\n  ]\n}\n"); }
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source_name) {
   try {

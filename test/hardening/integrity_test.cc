@@ -332,6 +332,47 @@ TEST_F(Integrity, EstimateAndPlotEndToEnd) {
   EXPECT_NE(bad.err.find("truth.csv: epoch 0"), std::string::npos) << bad.err;
 }
 
+// SIGTERM or SIGINT sent to the sweep process alone (kill, a scheduler's stop; not the terminal's
+// process-group signal): its running children stop within 15 s and no run directory looks complete.
+// The runs are 2 h of figure-8 (~40 s of CPU each), so a sweep that waits for its runs misses the bound.
+TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    const fs::path out = fs::path(dir_) / ("out_" + std::to_string(sig));
+    Write(dir_ + "/long.yaml", "base: base.yaml\nseed: 9\nrepetitions: 4\nset: {duration_sec: 7200}\n"
+                               "metrics: [truth.proposed.heading_deg.rms]\n");
+    const pid_t sweep = Spawn({"sweep", dir_ + "/long.yaml", "--out", out.string(), "-j", "2", "-q"});
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!SweepIsWriting(out) && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(SweepIsWriting(out)) << "the sweep never started writing";
+    const auto sent = std::chrono::steady_clock::now();
+    ::kill(sweep, sig);
+    int status = 0;
+    pid_t done = 0;
+    while ((done = ::waitpid(sweep, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() - sent < std::chrono::seconds(15)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const std::vector<int> left = WaitForNoProcesses(out.string(), 0.5);
+    const double stop_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+    if (done == 0) {  // still running: end it (its children die with it) before failing
+      ::kill(sweep, SIGKILL);
+      ::waitpid(sweep, &status, 0);
+    }
+    ASSERT_EQ(done, sweep) << "the sweep still ran " << stop_sec << " s after the signal";
+    EXPECT_EQ(left, std::vector<int>{}) << "run processes still alive after the sweep exited";
+    EXPECT_LE(stop_sec, 15.0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "an interrupted sweep exits 1";
+    // Nothing looks complete: no run.json (a 2 h run cannot have finished), no temporary left.
+    for (const auto& e : fs::recursive_directory_iterator(out / "runs")) {
+      EXPECT_NE(e.path().filename(), "run.json") << e.path();
+      EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    }
+  }
+}
+
 TEST_F(Integrity, StdoutOnAFullDiskIsAnError) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   const Result r = Adt(dir_, "validate " + dir_ + "/base.yaml --print", "/dev/full");

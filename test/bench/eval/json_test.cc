@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -50,6 +51,34 @@ TEST(Json, StringsAreEscapedAndInvalidUtf8NeverThrows) {
   const nlohmann::json back = ParseJsonText(text, "t.json");
   EXPECT_EQ(back["quote\"key"].get<std::string>(), std::string("a\\b\n\tc\x01", 7));
   EXPECT_EQ(back["bytes"].get<std::string>(), "\xEF\xBF\xBD\xEF\xBF\xBD ok");  // U+FFFD twice
+}
+
+// The streamed array is byte for byte JsonText of the whole object, for no, one and several
+// elements, one-line and multi-line elements, a head with and without keys.
+TEST(Json, ArrayStreamWritesWhatJsonTextWritesOfTheWholeObject) {
+  for (const int inline_depth : {2, 3, INT_MAX}) {
+    for (const std::size_t n : {0, 1, 3}) {
+      for (const bool with_head : {false, true}) {
+        Json head = Json::object();
+        if (with_head) {
+          head["sweep"] = "a \"b\"\n";
+          head["nested"] = Json{{"x", 1.5}, {"y", Json::array({1, 2})}};
+        }
+        Json whole = head;
+        whole["runs"] = Json::array();
+        std::string streamed;
+        JsonArrayStream stream(head, "runs", inline_depth, [&](const std::string& t) { streamed += t; });
+        for (std::size_t i = 0; i < n; ++i) {
+          const Json e{{"index", i}, {"value", 0.25 * static_cast<double>(i)}, {"m", Json{{"k", std::nan("")}}}};
+          stream.Append(e);
+          whole["runs"].push_back(e);
+        }
+        stream.Finish();
+        EXPECT_EQ(streamed, JsonText(whole, inline_depth)) << "inline_depth " << inline_depth << ", " << n
+                                                           << " elements, head " << with_head;
+      }
+    }
+  }
 }
 
 TEST(Json, ParseErrorNamesTheSourceAndByte) {
