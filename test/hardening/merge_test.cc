@@ -28,6 +28,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 // "name bytes checksum" of every text output, "name png" of every figure, sorted.
 std::string Listing(const fs::path& out) {
   std::vector<std::string> lines;
@@ -102,6 +114,10 @@ long MergePeakRssKb(std::size_t values, int repetitions) {
 }
 
 TEST(Merge, PeakMemoryDoesNotGrowWithTheNumberOfRuns) {
+  if (kAddressSanitizer) {
+    // ASan's quarantine keeps freed memory resident, so RSS grows with what was ever allocated.
+    GTEST_SKIP() << "peak RSS is not the program's under AddressSanitizer";
+  }
   // 200 and 2000 runs (2 repetitions, 18 summary metrics, 60 more metric rows per run). Holding
   // every run, merge grew by 10.6 kB a run (28.7 MB from 300 to 3000 runs); streamed, what remains
   // per combination is the figure data (3 doubles per summary metric: 0.4 MB for 900 more).
