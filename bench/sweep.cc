@@ -603,11 +603,10 @@ class ManifestReader {
     }
     ParseUint64(src_, header_["repetitions"], "repetitions");
     params_ = header_["parameters"].size();
-    runs_at_ = in_.tellg();
-    runs_line_ = line_;
+    const std::streampos runs_at = in_.tellg();
     while (std::getline(in_, line)) count_ += !line.empty();
     in_.clear();
-    in_.seekg(runs_at_);
+    in_.seekg(runs_at);
   }
   const YAML::Node& header() const { return header_; }
   std::size_t count() const { return count_; }
@@ -656,8 +655,7 @@ class ManifestReader {
   std::ifstream in_;
   YAML::Node header_;
   std::size_t params_ = 0;
-  std::streampos runs_at_;
-  std::size_t line_ = 0, runs_line_ = 0, count_ = 0, next_ = 0;
+  std::size_t line_ = 0, count_ = 0, next_ = 0;
 };
 
 // The summary metrics of one run's metrics.csv, in the summary's order (NaN where absent; the

@@ -101,7 +101,8 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel);
 int CommandSweep(const SweepArgs& args, const std::atomic<bool>* cancel);
 
 // Merges the results of one or more sweep output directories (shards) into out_dir:
-// summary.csv, summary.json, summary.md (+ sweep figures when available).
+// summary.csv, summary.json, summary.md (+ sweep figures when available). Streams the runs: memory
+// does not grow with their number (figures are drawn for at most 10000 combinations).
 int CommandMerge(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace adt::bench
