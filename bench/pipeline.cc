@@ -23,6 +23,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "estimator/cpu_clock.h"
 #include "estimator/epoch_estimator.h"
 #include "estimator/smoother_method_set.h"
 #include "io/gnss_csv.h"
@@ -48,15 +49,23 @@ constexpr double kGnssBytesPerEpoch = 5970;
 constexpr double kEstimateBytesPerMethodEpoch = 700;
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-// Accumulates wall time into a counter for the scope's lifetime.
+// Accumulates wall time, and the thread's CPU time if `cpu_sink` is set, for the scope's lifetime.
 class ScopedTimer {
  public:
-  explicit ScopedTimer(double* sink) : sink_(sink), start_(Clock::now()) {}
-  ~ScopedTimer() { *sink_ += Seconds(Clock::now() - start_); }
+  explicit ScopedTimer(double* sink, double* cpu_sink = nullptr)
+      : sink_(sink), cpu_sink_(cpu_sink), start_(Clock::now()) {
+    if (cpu_sink_ != nullptr) cpu_start_ = est::ThreadCpuClock::now();
+  }
+  ~ScopedTimer() {
+    *sink_ += Seconds(Clock::now() - start_);
+    if (cpu_sink_ != nullptr) *cpu_sink_ += Seconds(est::ThreadCpuClock::now() - cpu_start_);
+  }
 
  private:
   double* sink_;
+  double* cpu_sink_;
   Clock::time_point start_;
+  est::ThreadCpuClock::time_point cpu_start_{};
 };
 
 std::vector<std::string> MethodNames(const Scenario& scenario) {
@@ -181,6 +190,7 @@ void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes) {
 
 RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   const auto t_start = Clock::now();
+  const auto cpu_start = est::ThreadCpuClock::now();
   RunResult result;
   const std::string resolved = ResolvedScenarioYaml(scenario);
   result.scenario_hash = HashText(resolved);
@@ -245,9 +255,10 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   GnssErrorTruth errors;
   std::vector<StateEstimate> estimates(methods.size());
   RunTiming& timing = result.timing;
+  auto stage_cpu = [&](double* sink) { return config.stage_cpu_time ? sink : nullptr; };
   auto simulate = [&](std::size_t k) {
     const double t_sec = static_cast<double>(k) / rate_hz;
-    ScopedTimer timer(&timing.simulate_sec);
+    ScopedTimer timer(&timing.simulate_sec, stage_cpu(&timing.simulate_cpu_sec));
     truck.AdvanceTo(t_sec);
     TruthSample truth = truck.Truth();
     truth.t_sec = t_sec;
@@ -268,7 +279,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       if (config.cancel != nullptr && config.cancel->load()) throw RunError("run '" + scenario.name + "' interrupted");
       truths.push_back(simulate(k));
     }
-    ScopedTimer timer(&timing.gnss_sec);
+    ScopedTimer timer(&timing.gnss_sec, stage_cpu(&timing.gnss_cpu_sec));
     moving_base = ObservationMovingBaseOf(scenario, truths, (dir / kRtklibDir).string(), config.jobs);
     timing.obs_emulate_sec = moving_base.timing.emulate_sec;
     timing.obs_rinex_sec = moving_base.timing.rinex_sec;
@@ -292,7 +303,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     road.Add(truth, controls[k]);
     if (config.on_epoch) config.on_epoch(truth, epoch, errors, estimates);
     {
-      ScopedTimer timer(&timing.write_sec);
+      ScopedTimer timer(&timing.write_sec, stage_cpu(&timing.write_cpu_sec));
       if (truth_csv) truth_csv->Write(truth);
       if (gnss_csv) gnss_csv->Write(epoch);
       if (errors_csv) errors_csv->Write(errors);
@@ -312,7 +323,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     const double t_sec = static_cast<double>(k) / rate_hz;
     const TruthSample truth = observation_level ? truths[k] : simulate(k);
     {
-      ScopedTimer timer(&timing.gnss_sec);
+      ScopedTimer timer(&timing.gnss_sec, stage_cpu(&timing.gnss_cpu_sec));
       emulator.Measure(truth, &epoch, &errors);
       if (observation_level) {
         epoch.moving_base = moving_base.baselines[k];
@@ -320,7 +331,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       }
     }
     {
-      ScopedTimer timer(&timing.estimate_sec);
+      ScopedTimer timer(&timing.estimate_sec, stage_cpu(&timing.estimate_cpu_sec));
       estimators.Solve(epoch, &estimates);
     }
     if (feedback_method >= 0) {
@@ -342,7 +353,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   }
   if (estimators.defers()) {
     {
-      ScopedTimer timer(&timing.estimate_sec);
+      ScopedTimer timer(&timing.estimate_sec, stage_cpu(&timing.estimate_cpu_sec));
       for (auto& [m, rows] : estimators.Finish()) {
         for (std::size_t k = 0; k < rows.size() && k < deferred.size(); ++k) deferred[k].estimates[m] = rows[k];
       }
@@ -362,7 +373,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
       ResolveTableKind(scenario) == TableKind::kStatic ? eval::PaperTable::kStatic : eval::PaperTable::kKinematic;
   result.summary_text = eval::SummaryText(result.metrics, table, scenario.name);
   {
-    ScopedTimer timer(&timing.write_sec);
+    ScopedTimer timer(&timing.write_sec, stage_cpu(&timing.write_cpu_sec));
     WriteFileAtomic(path("resolved_scenario.yaml"), resolved);
     if (truth_csv) truth_csv->Commit();
     if (gnss_csv) gnss_csv->Commit();
@@ -381,7 +392,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     if (fs::exists(dir / name)) written.push_back(name);
   }
   if (plots) {
-    ScopedTimer timer(&timing.plot_sec);
+    ScopedTimer timer(&timing.plot_sec, stage_cpu(&timing.plot_cpu_sec));
     for (const auto& p : render::RenderAllFigures(run, (dir / "plots").string(), FigureOptionsOf(scenario))) {
       written.push_back("plots/" + fs::path(p).filename().string());
     }
@@ -395,7 +406,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
     written.push_back("plots/road.png");
   }
   if (config.html_report) {
-    ScopedTimer timer(&timing.write_sec);
+    ScopedTimer timer(&timing.write_sec, stage_cpu(&timing.write_cpu_sec));
     eval::HtmlReportOptions report;
     report.title = "Run " + scenario.name;
     report.run_finishing = true;
@@ -404,6 +415,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   }
   WriteFileAtomic(path(kRunMarkerFile), RunJson(scenario, result, config, written));
   timing.total_sec = Seconds(Clock::now() - t_start);
+  timing.total_cpu_sec = Seconds(est::ThreadCpuClock::now() - cpu_start);
   timing.realtime_factor = timing.total_sec > 0 ? scenario.duration_sec / timing.total_sec : 0.0;
   return result;
 }

@@ -40,9 +40,12 @@ struct RunConfig {
   bool wait_for_lock = false;       // another writer holds the directory: wait instead of failing
   bool caller_holds_lock = false;   // the caller (a sweep) already holds the directory's RunDirLock
   std::string sweep_manifest_hash;  // recorded in run.json for merge (sweep runs only)
+  // Also measure each stage's CPU time (RunTiming::*_cpu_sec): two thread-CPU clock reads per
+  // stage and epoch, which cost a system call each; off for ordinary runs.
+  bool stage_cpu_time = false;
 };
 
-// Wall-time breakdown of a run (seconds).
+// Time breakdown of a run (seconds): wall time, and the CPU time of the running thread.
 struct RunTiming {
   double total_sec = 0.0;
   double simulate_sec = 0.0;
@@ -56,6 +59,13 @@ struct RunTiming {
   double obs_rinex_sec = 0.0;
   double obs_rtklib_sec = 0.0;
   double obs_parse_sec = 0.0;
+  // CPU time of this thread: the whole run always, the stages only with RunConfig::stage_cpu_time.
+  double total_cpu_sec = 0.0;
+  double simulate_cpu_sec = 0.0;
+  double gnss_cpu_sec = 0.0;
+  double estimate_cpu_sec = 0.0;
+  double write_cpu_sec = 0.0;
+  double plot_cpu_sec = 0.0;
 };
 
 struct RunResult {

@@ -1,4 +1,5 @@
-# benchmarks: the hand-written 12x12 Gauss-Newton lower bound (gn_lower_bound) and the
+# benchmarks: the hand-written 12x12 Gauss-Newton lower bound (gn_lower_bound), the pipeline
+# throughput benchmark (pipeline_benchmark: figure8 and haul_road against their targets) and the
 # `benchmarks` target, which builds every per-module benchmark and the bench, then runs
 # benchmarks/run_benchmarks.sh (docs/PERFORMANCE.md; about 5-10 minutes of machine time).
 #
@@ -34,11 +35,18 @@ if(TARGET adt::estimator_synthetic)
   target_link_libraries(gn_lower_bound PRIVATE adt::estimator adt::estimator_synthetic)
   adt_target_defaults(gn_lower_bound)
 endif()
+# Whole-pipeline throughput of figure8 and haul_road (bench::RunScenario, no plots) against targets.
+if(TARGET adt::bench)
+  add_executable(pipeline_benchmark pipeline_benchmark.cc)
+  target_link_libraries(pipeline_benchmark PRIVATE adt::bench CLI11::CLI11)
+  target_compile_definitions(pipeline_benchmark PRIVATE ADT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  adt_target_defaults(pipeline_benchmark)
+endif()
 if(TARGET adtbench AND TARGET gn_lower_bound AND TARGET physics_benchmark AND TARGET solve_benchmark
-   AND TARGET render_benchmark)
+   AND TARGET render_benchmark AND TARGET pipeline_benchmark)
   add_custom_target(benchmarks
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.sh ${CMAKE_BINARY_DIR}
-    DEPENDS adtbench gn_lower_bound physics_benchmark solve_benchmark render_benchmark
+    DEPENDS adtbench gn_lower_bound physics_benchmark solve_benchmark render_benchmark pipeline_benchmark
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     USES_TERMINAL
     COMMENT "Running every benchmark (docs/PERFORMANCE.md)")
