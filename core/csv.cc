@@ -1,6 +1,8 @@
 #include "core/csv.h"
 
+#include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -37,6 +39,7 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::Write(std::string_view text) {
+  ADT_CHECK(file_ != nullptr);
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
     throw RunError("cannot write '" + path_ + "': " + std::strerror(errno));
   }
@@ -64,34 +67,46 @@ void WriteFileAtomic(const std::string& path, std::string_view text) {
   f.Commit();
 }
 
+namespace {
+
+// The shortest round-trip text of x into buf (at least kNumberChars bytes); returns its end.
+constexpr std::size_t kNumberChars = 31;
+char* FormatNumber(char* buf, double x) {
+  if (x == 0.0) {  // a third of the cells of a run's files; to_chars writes exactly these
+    if (std::signbit(x)) *buf++ = '-';
+    *buf++ = '0';
+    return buf;
+  }
+  if (std::isnan(x)) return std::copy_n("nan", 3, buf);
+  if (std::isinf(x)) return x > 0 ? std::copy_n("inf", 3, buf) : std::copy_n("-inf", 4, buf);
+  const auto result = std::to_chars(buf, buf + kNumberChars, x);
+  ADT_CHECK(result.ec == std::errc());
+  return result.ptr;
+}
+
+}  // namespace
+
 std::string FormatDouble(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto result = std::to_chars(buf, buf + sizeof(buf), x);
-  return std::string(buf, result.ptr);
+  char buf[kNumberChars];
+  return std::string(buf, FormatNumber(buf, x));
 }
 
 void AppendDouble(std::string* line, double x) {
-  if (std::isnan(x)) {
-    line->append("nan");
-    return;
-  }
-  if (std::isinf(x)) {
-    line->append(x > 0 ? "inf" : "-inf");
-    return;
-  }
-  char buf[64];
-  auto result = std::to_chars(buf, buf + sizeof(buf), x);
-  line->append(buf, result.ptr);
+  char buf[kNumberChars];
+  line->append(buf, FormatNumber(buf, x));
 }
 
 namespace {
 bool CsvCellNeedsQuotes(std::string_view cell) {
   if (cell.empty()) return false;
   // Leading/trailing blanks and a leading '#' would be stripped or read as a comment line.
-  return cell.find_first_of(",\"\r\n") != std::string_view::npos || cell.front() == ' ' || cell.front() == '\t' ||
-         cell.back() == ' ' || cell.back() == '\t' || cell.front() == '#';
+  const char first = cell.front(), last = cell.back();
+  if (first == ' ' || first == '\t' || first == '#' || last == ' ' || last == '\t') return true;
+  // One pass (find_first_of scans the set once per character: a third of the write time).
+  for (const char c : cell) {
+    if (c == ',' || c == '"' || c == '\r' || c == '\n') return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -109,43 +124,99 @@ void AppendCsvCell(std::string* line, std::string_view cell) {
   line->push_back('"');
 }
 
+void CsvRow::Number(double x) {
+  Separate();
+  if (memory_ == nullptr || cells_ > memory_->size()) {
+    AppendDouble(line_, x);
+    return;
+  }
+  Remembered& m = (*memory_)[cells_ - 1];
+  const auto bits = std::bit_cast<unsigned long long>(x);
+  if (m.size == 0 || m.bits != bits) {
+    m.bits = bits;
+    m.size = static_cast<unsigned char>(FormatNumber(m.text, x) - m.text);
+  }
+  line_->append(m.text, m.size);
+}
+
+void CsvRow::Integer(long long n) {
+  Separate();
+  char buf[24];
+  line_->append(buf, std::to_chars(buf, buf + sizeof(buf), n).ptr);
+}
+
+void CsvRow::Text(std::string_view cell) {
+  Separate();
+  AppendCsvCell(line_, cell);
+}
+
+namespace {
+constexpr std::size_t kWriteChunkBytes = 64 * 1024;
+}  // namespace
+
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
     : file_(std::move(path)), columns_(columns.size()) {
-  std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i) header += ',';
-    AppendCsvCell(&header, columns[i]);
+    if (i) buffer_ += ',';
+    AppendCsvCell(&buffer_, columns[i]);
   }
-  header += '\n';
-  file_.Write(header);
+  buffer_ += '\n';
+  buffer_.reserve(kWriteChunkBytes + 16 * 1024);
+}
+
+void CsvWriter::WriteIfFull() {
+  if (buffer_.size() < kWriteChunkBytes) return;
+  file_.Write(buffer_);
+  buffer_.clear();
+}
+
+void CsvWriter::Commit() {
+  file_.Write(buffer_);
+  buffer_.clear();
+  file_.Commit();
 }
 
 void CsvWriter::Row(const std::vector<double>& values) {
   ADT_CHECK(values.size() == columns_);
-  line_.clear();
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i) line_ += ',';
-    line_ += FormatDouble(values[i]);
+    if (i) buffer_ += ',';
+    AppendDouble(&buffer_, values[i]);
   }
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += '\n';
+  WriteIfFull();
+}
+
+CsvRow CsvWriter::NewRow() {
+  return CsvRow(&buffer_, nullptr);
+}
+
+CsvRow CsvWriter::NewRow(std::size_t stream) {
+  if (memory_.size() <= stream) memory_.resize(stream + 1);
+  if (memory_[stream].empty()) memory_[stream].resize(columns_);
+  return CsvRow(&buffer_, &memory_[stream]);
+}
+
+void CsvWriter::EndRow(const CsvRow& row) {
+  ADT_CHECK(row.line_ == &buffer_ && row.cells() == columns_);
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 void CsvWriter::EndRow(std::size_t cells) {
   ADT_CHECK(cells == columns_);
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += line_;
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 void CsvWriter::TextRow(const std::vector<std::string>& cells) {
   ADT_CHECK(cells.size() == columns_);
-  line_.clear();
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (i) line_ += ',';
-    AppendCsvCell(&line_, cells[i]);
+    if (i) buffer_ += ',';
+    AppendCsvCell(&buffer_, cells[i]);
   }
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 namespace {

@@ -50,6 +50,36 @@ std::string ReadTextFile(const std::string& path);
 // Writes `text` to `path` atomically.
 void WriteFileAtomic(const std::string& path, std::string_view text);
 
+class CsvWriter;
+
+// One row appended in place to its writer's buffer (no string per cell): numbers as
+// AppendDouble, integers in decimal, text quoted as AppendCsvCell, a ',' between cells. The same
+// bytes as TextRow of the same cells. A row of a stream (CsvWriter::NewRow(stream)) remembers
+// each column's previous number: a value with the same bits reuses that row's text instead of
+// formatting it again (covariances and statuses repeat for many epochs).
+class CsvRow {
+ public:
+  void Number(double x);
+  void Integer(long long n);
+  void Text(std::string_view cell);
+  std::size_t cells() const { return cells_; }
+
+ private:
+  friend class CsvWriter;
+  struct Remembered {
+    unsigned long long bits = 0;
+    unsigned char size = 0;  // 0 = nothing remembered yet
+    char text[31];
+  };
+  CsvRow(std::string* line, std::vector<Remembered>* memory) : line_(line), memory_(memory) {}
+  void Separate() {
+    if (cells_++ != 0) line_->push_back(',');
+  }
+  std::string* line_;
+  std::vector<Remembered>* memory_;
+  std::size_t cells_ = 0;
+};
+
 class CsvWriter {
  public:
   CsvWriter(std::string path, const std::vector<std::string>& columns);
@@ -57,21 +87,31 @@ class CsvWriter {
   void Row(const std::vector<double>& values);
   // A row with text cells (status names); numbers should be formatted with FormatDouble.
   void TextRow(const std::vector<std::string>& cells);
-  // A row built in place (no string per cell): append cells to BeginRow()'s buffer with
-  // AppendCsvCell / AppendDouble, a ',' between them, then EndRow(number of cells). Same bytes as
-  // TextRow of the same cells.
+  // A row built in place: fill the CsvRow, then EndRow(row) (which checks the cell count). Rows
+  // of one `stream` (e.g. one method of an interleaved file) share the column memory; NewRow()
+  // without a stream remembers nothing (for values that never repeat). One row at a time.
+  CsvRow NewRow();
+  CsvRow NewRow(std::size_t stream);
+  void EndRow(const CsvRow& row);
+  // The older in-place interface: append cells to BeginRow()'s buffer with AppendCsvCell /
+  // AppendDouble, a ',' between them, then EndRow(number of cells).
   std::string& BeginRow() {
     line_.clear();
     return line_;
   }
   void EndRow(std::size_t cells);
-  void Commit() { file_.Commit(); }
+  // Writes what is buffered, flushes, closes and renames into place (RunError on any failure).
+  void Commit();
   std::size_t columns() const { return columns_; }
 
  private:
+  void WriteIfFull();
   AtomicFile file_;
   std::size_t columns_;
   std::string line_;
+  // Finished rows not yet handed to the file: one write per ~64 KiB instead of one per row.
+  std::string buffer_;
+  std::vector<std::vector<CsvRow::Remembered>> memory_;  // [stream][column]
 };
 
 // Shortest text that reads back to the same double ("nan" for NaN).

@@ -69,29 +69,29 @@ std::vector<std::string> Concat(std::vector<std::string> a, F more) {
   return a;
 }
 
-void AppendVector(const Eigen::Vector3d& v, std::vector<std::string>* cells) {
-  for (int k = 0; k < 3; ++k) cells->push_back(FormatDouble(v[k]));
+void AppendVector(const Eigen::Vector3d& v, CsvRow* row) {
+  for (int k = 0; k < 3; ++k) row->Number(v[k]);
 }
 
-void AppendCov(const Eigen::Matrix3d& cov, std::vector<std::string>* cells) {
-  for (int k = 0; k < 6; ++k) cells->push_back(FormatDouble(cov(kCovRow[k], kCovCol[k])));
+void AppendCov(const Eigen::Matrix3d& cov, CsvRow* row) {
+  for (int k = 0; k < 6; ++k) row->Number(cov(kCovRow[k], kCovCol[k]));
 }
 
-void AppendPosition(const PositionSolution& s, std::vector<std::string>* cells) {
-  AppendVector(s.p_W, cells);
-  AppendCov(s.cov_W, cells);
-  cells->emplace_back(ToString(s.status));
-  cells->push_back(FormatDouble(s.age_sec));
-  cells->push_back(std::to_string(s.num_satellites));
+void AppendPosition(const PositionSolution& s, CsvRow* row) {
+  AppendVector(s.p_W, row);
+  AppendCov(s.cov_W, row);
+  row->Text(ToString(s.status));
+  row->Number(s.age_sec);
+  row->Integer(s.num_satellites);
 }
 
-void AppendError(const InjectedError& e, std::vector<std::string>* cells) {
+void AppendError(const InjectedError& e, CsvRow* row) {
   for (const Eigen::Vector3d* v : {&e.true_value, &e.common, &e.independent, &e.white, &e.fault, &e.total}) {
-    AppendVector(*v, cells);
+    AppendVector(*v, row);
   }
-  cells->push_back(e.is_wrong_fix ? "1" : "0");
-  cells->push_back(std::to_string(e.fault_id));
-  cells->emplace_back(ToString(e.fault_kind));
+  row->Integer(e.is_wrong_fix ? 1 : 0);
+  row->Integer(e.fault_id);
+  row->Text(ToString(e.fault_kind));
 }
 
 // A table plus the header's line number, for errors about the header itself.
@@ -305,30 +305,31 @@ std::vector<std::string> GnssErrorCsvColumns() {
 GnssCsvWriter::GnssCsvWriter(std::string path) : csv_(std::move(path), GnssCsvColumns()) {}
 
 void GnssCsvWriter::Write(const GnssEpoch& epoch) {
-  cells_.clear();
-  cells_.push_back(FormatDouble(epoch.t_sec));
-  for (const auto& s : epoch.clas) AppendPosition(s, &cells_);
+  // One stream: covariances, statuses and ages repeat from epoch to epoch.
+  CsvRow row = csv_.NewRow(0);
+  row.Number(epoch.t_sec);
+  for (const auto& s : epoch.clas) AppendPosition(s, &row);
   for (const auto& b : epoch.moving_base) {
-    AppendVector(b.b_W, &cells_);
-    AppendCov(b.cov_W, &cells_);
-    cells_.emplace_back(ToString(b.status));
-    cells_.push_back(FormatDouble(b.ratio));
-    cells_.push_back(std::to_string(b.num_satellites));
-    cells_.push_back(FormatDouble(b.age_sec));
+    AppendVector(b.b_W, &row);
+    AppendCov(b.cov_W, &row);
+    row.Text(ToString(b.status));
+    row.Number(b.ratio);
+    row.Integer(b.num_satellites);
+    row.Number(b.age_sec);
   }
-  for (const auto& s : epoch.rtk) AppendPosition(s, &cells_);
-  csv_.TextRow(cells_);
+  for (const auto& s : epoch.rtk) AppendPosition(s, &row);
+  csv_.EndRow(row);
 }
 
 GnssErrorCsvWriter::GnssErrorCsvWriter(std::string path) : csv_(std::move(path), GnssErrorCsvColumns()) {}
 
 void GnssErrorCsvWriter::Write(const GnssErrorTruth& errors) {
-  cells_.clear();
-  cells_.push_back(FormatDouble(errors.t_sec));
-  for (const auto& e : errors.clas) AppendError(e, &cells_);
-  for (const auto& e : errors.moving_base) AppendError(e, &cells_);
-  for (const auto& e : errors.rtk) AppendError(e, &cells_);
-  csv_.TextRow(cells_);
+  CsvRow row = csv_.NewRow();  // noise and truth: nothing repeats
+  row.Number(errors.t_sec);
+  for (const auto& e : errors.clas) AppendError(e, &row);
+  for (const auto& e : errors.moving_base) AppendError(e, &row);
+  for (const auto& e : errors.rtk) AppendError(e, &row);
+  csv_.EndRow(row);
 }
 
 std::vector<GnssEpoch> ReadGnssCsv(const std::string& path) {

@@ -40,7 +40,6 @@ class GnssCsvWriter {
 
  private:
   CsvWriter csv_;
-  std::vector<std::string> cells_;
 };
 
 class GnssErrorCsvWriter {
@@ -51,7 +50,6 @@ class GnssErrorCsvWriter {
 
  private:
   CsvWriter csv_;
-  std::vector<std::string> cells_;
 };
 
 // Throws InputError (file:line: column 'x': what) on any malformed content.

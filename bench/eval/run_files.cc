@@ -12,47 +12,62 @@ namespace {
 
 constexpr std::array<std::string_view, 3> kAxis = {"e", "n", "u"};
 
-// Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::to_string(...).
-std::string AntennaName(int i) {
-  std::string name = "a";
-  name += std::to_string(i + 1);
-  return name;
+// Column names are made only for visitors that read them (header, reader): a writer visits every
+// field of every row, and building ~100 strings per row cost more than formatting its numbers.
+template <class F, class... Parts>
+std::string Name(const Parts&... parts) {
+  if constexpr (F::kNeedsNames) {
+    std::string name;
+    (name.append(std::string_view(parts)), ...);
+    return name;
+  } else {
+    return {};
+  }
 }
-std::string PairName(int m) {
-  std::string name = "mb";
-  name += std::to_string(kPairs[m].base + 1);
-  name += std::to_string(kPairs[m].rover + 1);
-  return name;
+
+std::string_view Digit(int d) { return std::string_view("0123456789").substr(static_cast<std::size_t>(d), 1); }
+std::string_view Axis(int k) { return kAxis[static_cast<std::size_t>(k)]; }
+
+// "a1" .. "a4" and "mb12" .. "mb34" as name parts.
+struct AntennaName {
+  char text[2];
+  explicit AntennaName(int i) : text{'a', Digit(i + 1)[0]} {}
+  operator std::string_view() const { return {text, 2}; }
+};
+struct PairName {
+  char text[4];
+  explicit PairName(int m) : text{'m', 'b', Digit(kPairs[m].base + 1)[0], Digit(kPairs[m].rover + 1)[0]} {}
+  operator std::string_view() const { return {text, 4}; }
+};
+
+template <class F, class Prefix>
+void VisitVector(const Prefix& prefix, std::string_view unit, Eigen::Vector3d& v, F& f) {
+  for (int k = 0; k < 3; ++k) f(Name<F>(prefix, "_", Axis(k), "_", unit), v[k]);
 }
 
 template <class F>
-void VisitVector(const std::string& prefix, const std::string& unit, Eigen::Vector3d& v, F& f) {
-  for (int k = 0; k < 3; ++k) f(prefix + "_" + std::string(kAxis[k]) + "_" + unit, v[k]);
-}
-
-template <class F>
-void VisitPose(const std::string& prefix, Eigen::Isometry3d& X, F& f) {
-  for (int k = 0; k < 3; ++k) f(prefix + "_" + std::string(kAxis[k]) + "_m", X.translation()[k]);
+void VisitPose(std::string_view prefix, Eigen::Isometry3d& X, F& f) {
+  for (int k = 0; k < 3; ++k) f(Name<F>(prefix, "_", Axis(k), "_m"), X.translation()[k]);
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) f(prefix + "_r" + std::to_string(r) + std::to_string(c), X.matrix()(r, c));
+    for (int c = 0; c < 3; ++c) f(Name<F>(prefix, "_r", Digit(r), Digit(c)), X.matrix()(r, c));
   }
 }
 
 // The stored columns of truth.csv, in file order (the people-only yaw/pitch/roll columns follow).
 template <class F>
 void VisitTruth(TruthSample& s, F& f) {
-  f(std::string("t_sec"), s.t_sec);
+  f(Name<F>("t_sec"), s.t_sec);
   VisitPose("f", s.X_WF, f);
   VisitPose("r", s.X_WR, f);
-  f(std::string("articulation_rad"), s.articulation_rad);
-  f(std::string("heading_rad"), s.heading_rad);
-  f(std::string("heading_rear_rad"), s.heading_rear_rad);
+  f(Name<F>("articulation_rad"), s.articulation_rad);
+  f(Name<F>("heading_rad"), s.heading_rad);
+  f(Name<F>("heading_rear_rad"), s.heading_rear_rad);
   for (int i = 0; i < kNumAntennas; ++i) VisitVector(AntennaName(i), "m", s.p_WA_W[i], f);
-  VisitVector("c", "m", s.p_WC_W, f);
-  VisitVector("v_wf", "mps", s.v_WF_W, f);
-  f(std::string("speed_mps"), s.speed_mps);
-  f(std::string("antenna_azimuth_12_rad"), s.antenna_azimuth_12_rad);
-  f(std::string("antenna_azimuth_diff_rad"), s.antenna_azimuth_diff_rad);
+  VisitVector(std::string_view("c"), "m", s.p_WC_W, f);
+  VisitVector(std::string_view("v_wf"), "mps", s.v_WF_W, f);
+  f(Name<F>("speed_mps"), s.speed_mps);
+  f(Name<F>("antenna_azimuth_12_rad"), s.antenna_azimuth_12_rad);
+  f(Name<F>("antenna_azimuth_diff_rad"), s.antenna_azimuth_diff_rad);
 }
 
 constexpr std::array<std::string_view, 6> kYprColumns = {"f_yaw_rad", "f_pitch_rad", "f_roll_rad",
@@ -67,45 +82,44 @@ Eigen::Vector3d YawPitchRoll(const Eigen::Matrix3d& R) {
 // The columns of estimates.csv after `method`, in file order.
 template <class F>
 void VisitEstimate(StateEstimate& e, F& f) {
-  f(std::string("t_sec"), e.t_sec);
+  f(Name<F>("t_sec"), e.t_sec);
   for (int i = 0; i < kNumAntennas; ++i) {
-    f(AntennaName(i) + "_valid", e.antenna_valid[i]);
+    f(Name<F>(AntennaName(i), "_valid"), e.antenna_valid[i]);
     VisitVector(AntennaName(i), "m", e.p_WA_W[i], f);
   }
-  f(std::string("heading_valid"), e.heading_valid);
-  f(std::string("heading_rad"), e.heading_rad);
-  f(std::string("heading_var_rad2"), e.heading_var_rad2);
-  f(std::string("articulation_valid"), e.articulation_valid);
-  f(std::string("articulation_rad"), e.articulation_rad);
-  f(std::string("articulation_var_rad2"), e.articulation_var_rad2);
-  f(std::string("control_point_valid"), e.control_point_valid);
-  VisitVector("c", "m", e.p_WC_W, f);
+  f(Name<F>("heading_valid"), e.heading_valid);
+  f(Name<F>("heading_rad"), e.heading_rad);
+  f(Name<F>("heading_var_rad2"), e.heading_var_rad2);
+  f(Name<F>("articulation_valid"), e.articulation_valid);
+  f(Name<F>("articulation_rad"), e.articulation_rad);
+  f(Name<F>("articulation_var_rad2"), e.articulation_var_rad2);
+  f(Name<F>("control_point_valid"), e.control_point_valid);
+  VisitVector(std::string_view("c"), "m", e.p_WC_W, f);
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      f("cov_c_" + std::string(kAxis[r]) + std::string(kAxis[c]) + "_m2", e.cov_WC_W(r, c));
-    }
+    for (int c = 0; c < 3; ++c) f(Name<F>("cov_c_", Axis(r), Axis(c), "_m2"), e.cov_WC_W(r, c));
   }
-  f(std::string("iterations"), e.report.iterations);
-  f(std::string("initial_cost"), e.report.initial_cost);
-  f(std::string("final_cost"), e.report.final_cost);
-  f(std::string("termination"), e.report.termination);
-  for (int i = 0; i < kNumAntennas; ++i) f("clas" + std::to_string(i + 1) + "_verdict", e.clas_verdict[i]);
-  for (int m = 0; m < kNumPairs; ++m) f(PairName(m) + "_verdict", e.moving_base_verdict[m]);
-  f(std::string("len12_verdict"), e.length_verdict[0]);
-  f(std::string("len34_verdict"), e.length_verdict[1]);
-  for (int i = 0; i < kNumAntennas; ++i) f("rtk" + std::to_string(i + 1) + "_verdict", e.rtk_verdict[i]);
-  f(std::string("antenna_azimuth_12_rad"), e.antenna_azimuth_12_rad);
-  f(std::string("antenna_azimuth_diff_rad"), e.antenna_azimuth_diff_rad);
+  f(Name<F>("iterations"), e.report.iterations);
+  f(Name<F>("initial_cost"), e.report.initial_cost);
+  f(Name<F>("final_cost"), e.report.final_cost);
+  f(Name<F>("termination"), e.report.termination);
+  for (int i = 0; i < kNumAntennas; ++i) f(Name<F>("clas", Digit(i + 1), "_verdict"), e.clas_verdict[i]);
+  for (int m = 0; m < kNumPairs; ++m) f(Name<F>(PairName(m), "_verdict"), e.moving_base_verdict[m]);
+  f(Name<F>("len12_verdict"), e.length_verdict[0]);
+  f(Name<F>("len34_verdict"), e.length_verdict[1]);
+  for (int i = 0; i < kNumAntennas; ++i) f(Name<F>("rtk", Digit(i + 1), "_verdict"), e.rtk_verdict[i]);
+  f(Name<F>("antenna_azimuth_12_rad"), e.antenna_azimuth_12_rad);
+  f(Name<F>("antenna_azimuth_diff_rad"), e.antenna_azimuth_diff_rad);
   // Why a factor was excluded, down-weighted or altered (words of ToString(FactorReason)).
-  for (int i = 0; i < kNumAntennas; ++i) f("clas" + std::to_string(i + 1) + "_reason", e.clas_reason[i]);
-  for (int m = 0; m < kNumPairs; ++m) f(PairName(m) + "_reason", e.moving_base_reason[m]);
-  f(std::string("len12_reason"), e.length_reason[0]);
-  f(std::string("len34_reason"), e.length_reason[1]);
-  for (int i = 0; i < kNumAntennas; ++i) f("rtk" + std::to_string(i + 1) + "_reason", e.rtk_reason[i]);
-  f(std::string("degraded"), e.degraded);
+  for (int i = 0; i < kNumAntennas; ++i) f(Name<F>("clas", Digit(i + 1), "_reason"), e.clas_reason[i]);
+  for (int m = 0; m < kNumPairs; ++m) f(Name<F>(PairName(m), "_reason"), e.moving_base_reason[m]);
+  f(Name<F>("len12_reason"), e.length_reason[0]);
+  f(Name<F>("len34_reason"), e.length_reason[1]);
+  for (int i = 0; i < kNumAntennas; ++i) f(Name<F>("rtk", Digit(i + 1), "_reason"), e.rtk_reason[i]);
+  f(Name<F>("degraded"), e.degraded);
 }
 
 struct NameCollector {
+  static constexpr bool kNeedsNames = true;
   std::vector<std::string>* names;
   template <class T>
   void operator()(const std::string& name, T&) {
@@ -113,39 +127,22 @@ struct NameCollector {
   }
 };
 
-
-// Appends the visited fields as CSV cells to a row buffer, counting them (no string per cell:
-// the same bytes CsvWriter::TextRow writes for the cells one by one).
+// Appends the visited fields as cells of one CSV row (CsvRow: the bytes CsvWriter::TextRow
+// writes for the cells one by one).
 struct LineFormatter {
-  std::string* line;
-  std::size_t count = 0;
-  void Sep() {
-    if (count++ != 0) line->push_back(',');
-  }
-  void operator()(const std::string&, double& x) {
-    Sep();
-    AppendDouble(line, x);
-  }
-  void operator()(const std::string&, bool& b) {
-    Sep();
-    line->push_back(b ? '1' : '0');
-  }
-  void operator()(const std::string&, int& n) {
-    Sep();
-    char buf[16];
-    line->append(buf, std::to_chars(buf, buf + sizeof(buf), n).ptr);
-  }
-  void Text(std::string_view s) {
-    Sep();
-    AppendCsvCell(line, s);
-  }
-  void operator()(const std::string&, FactorVerdict& v) { Text(ToString(v)); }
-  void operator()(const std::string&, SolveTermination& t) { Text(ToString(t)); }
-  void operator()(const std::string&, FactorReason& r) { Text(ToString(r)); }
+  static constexpr bool kNeedsNames = false;
+  CsvRow* row;
+  void operator()(const std::string&, double& x) { row->Number(x); }
+  void operator()(const std::string&, bool& b) { row->Integer(b ? 1 : 0); }
+  void operator()(const std::string&, int& n) { row->Integer(n); }
+  void operator()(const std::string&, FactorVerdict& v) { row->Text(ToString(v)); }
+  void operator()(const std::string&, SolveTermination& t) { row->Text(ToString(t)); }
+  void operator()(const std::string&, FactorReason& r) { row->Text(ToString(r)); }
 };
 
 // Parses one row of a CsvTable into the visited fields, with errors naming file, line, column.
 struct CellParser {
+  static constexpr bool kNeedsNames = true;
   const CsvTable* table;
   std::size_t row;
 
@@ -227,27 +224,30 @@ TruthCsvWriter::TruthCsvWriter(std::string path) : csv_(std::move(path), TruthCo
 
 void TruthCsvWriter::Write(const TruthSample& sample) {
   TruthSample copy = sample;
-  LineFormatter format{&csv_.BeginRow()};
+  CsvRow row = csv_.NewRow();  // truth moves every epoch: nothing to remember
+  LineFormatter format{&row};
   VisitTruth(copy, format);
   for (const Eigen::Isometry3d* X : {&sample.X_WF, &sample.X_WR}) {
     const Eigen::Vector3d ypr = YawPitchRoll(X->linear());
-    for (int k = 0; k < 3; ++k) {
-      format.Sep();
-      AppendDouble(format.line, ypr[k]);
-    }
+    for (int k = 0; k < 3; ++k) row.Number(ypr[k]);
   }
-  csv_.EndRow(format.count);
+  csv_.EndRow(row);
 }
 
 EstimatesCsvWriter::EstimatesCsvWriter(std::string path) : csv_(std::move(path), EstimatesColumns()) {}
 
 void EstimatesCsvWriter::Write(std::string_view method, const StateEstimate& estimate) {
   ADT_CHECK(!method.empty() && method.find_first_of(",\"\r\n #") == std::string_view::npos);
+  // One column memory per method (rows interleave methods): variances and verdicts repeat.
+  std::size_t stream = 0;
+  while (stream < methods_.size() && methods_[stream] != method) ++stream;
+  if (stream == methods_.size()) methods_.emplace_back(method);
   StateEstimate copy = estimate;
-  LineFormatter format{&csv_.BeginRow()};
-  format.Text(method);
+  CsvRow row = csv_.NewRow(stream);
+  row.Text(method);
+  LineFormatter format{&row};
   VisitEstimate(copy, format);
-  csv_.EndRow(format.count);
+  csv_.EndRow(row);
 }
 
 namespace {

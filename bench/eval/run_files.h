@@ -69,6 +69,7 @@ class EstimatesCsvWriter {
 
  private:
   CsvWriter csv_;
+  std::vector<std::string> methods_;  // in order of first Write: the CSV row stream of each
 };
 
 // All estimates of one file, grouped by method in order of first appearance.

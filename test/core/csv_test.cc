@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -212,6 +215,76 @@ TEST(Csv, RowsBuiltInPlaceMatchTextRowsByteForByte) {
     b.Commit();
   }
   EXPECT_EQ(ReadFileText(dir + "/a.csv"), ReadFileText(dir + "/b.csv"));
+}
+
+// FormatDouble is std::to_chars' shortest round-trip text (its zero shortcut included) on any
+// finite double: random bit patterns cover subnormals, huge and tiny exponents, both zeros.
+TEST(Csv, FormatDoubleIsToCharsShortestOnRandomBitPatterns) {
+  RandomStream rng(5, "csv_format_bits");
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 1e5, 1e-5, 123456.0, 1e22, 5e-324, -5e-324,
+                                std::numeric_limits<double>::max(), std::numeric_limits<double>::min()};
+  for (int k = 0; k < 200000; ++k) {
+    const auto bits = (static_cast<std::uint64_t>(rng.Uniform(0, 4294967296.0)) << 32) |
+                      static_cast<std::uint64_t>(rng.Uniform(0, 4294967296.0));
+    values.push_back(std::bit_cast<double>(bits));
+  }
+  std::size_t checked = 0;
+  for (double x : values) {
+    if (!std::isfinite(x)) continue;
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), x);
+    ASSERT_EQ(FormatDouble(x), std::string(buf, r.ptr)) << std::bit_cast<std::uint64_t>(x);
+    ++checked;
+  }
+  EXPECT_GT(checked, 190000u);
+}
+
+// Rows built with CsvRow, with and without a stream's column memory, interleaving two streams
+// and crossing many write chunks, are byte for byte what TextRow writes. The memory compares
+// bits: 0 and -0 (equal as doubles) alternating in one column must still print as 0 and -0.
+TEST(Csv, CsvRowsWithColumnMemoryMatchTextRowsByteForByte) {
+  const std::string dir = adt::test::FreshTempDir("adt_core_csv_row_memory");
+  RandomStream rng(7, "csv_row_memory");
+  const std::vector<std::string> words = {"fix", "float", "a,b", "#x", ""};
+  {
+    CsvWriter a(dir + "/a.csv", {"x", "zero", "slow", "n", "word"});
+    CsvWriter b(dir + "/b.csv", {"x", "zero", "slow", "n", "word"});
+    for (int k = 0; k < 20000; ++k) {
+      const int stream = k % 2;
+      const double x = rng.Normal() * 1e-3;
+      const double zero = (k / 2) % 3 == 0 ? -0.0 : 0.0;
+      const double slow = stream == 0 ? std::floor(k / 50.0) * 0.1 : std::nan("");  // repeats 50 rows
+      const long long n = k % 7 - 3;
+      const std::string& word = words[static_cast<std::size_t>(k) % words.size()];
+      a.TextRow({FormatDouble(x), FormatDouble(zero), FormatDouble(slow), std::to_string(n), word});
+      CsvRow row = k % 5 == 0 ? b.NewRow() : b.NewRow(static_cast<std::size_t>(stream));
+      row.Number(x);
+      row.Number(zero);
+      row.Number(slow);
+      row.Integer(n);
+      row.Text(word);
+      EXPECT_EQ(row.cells(), 5u);
+      b.EndRow(row);
+    }
+    a.Commit();
+    b.Commit();
+  }
+  const std::string text = ReadFileText(dir + "/b.csv");
+  EXPECT_GT(text.size(), 4u * 64 * 1024);  // several write chunks
+  EXPECT_NE(text.find(",-0,"), std::string::npos);
+  EXPECT_EQ(ReadFileText(dir + "/a.csv"), text);
+}
+
+TEST(CsvDeathTest, RowWithTheWrongNumberOfCellsAborts) {
+  const std::string dir = adt::test::FreshTempDir("adt_core_csv_row_count");
+  EXPECT_DEATH(
+      {
+        CsvWriter w(dir + "/w.csv", {"a", "b"});
+        CsvRow row = w.NewRow();
+        row.Number(1.0);
+        w.EndRow(row);
+      },
+      "");
 }
 
 TEST(Csv, UnclosedQuoteIsAnErrorNamingTheLine) {
