@@ -6,12 +6,15 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "core/error.h"
 
@@ -70,18 +73,74 @@ void WriteFileAtomic(const std::string& path, std::string_view text) {
 namespace {
 
 // The shortest round-trip text of x into buf (at least kNumberChars bytes); returns its end.
+// Byte for byte what std::to_chars(first, last, x) writes (tested on random bit patterns), at
+// about half its cost: writing numbers was most of a run's write stage. The digits are
+// Dragonbox's (fmt), which like libstdc++'s Ryu gives the shortest digits that read back to x
+// and, among those, the nearest to x, ties to even. The layout is to_chars': fixed or scientific,
+// whichever is shorter, fixed on a tie; the exponent with a sign and at least two digits.
 constexpr std::size_t kNumberChars = 31;
 char* FormatNumber(char* buf, double x) {
-  if (x == 0.0) {  // a third of the cells of a run's files; to_chars writes exactly these
+  if (x == 0.0) {  // a third of the cells of a run's files
     if (std::signbit(x)) *buf++ = '-';
     *buf++ = '0';
     return buf;
   }
   if (std::isnan(x)) return std::copy_n("nan", 3, buf);
   if (std::isinf(x)) return x > 0 ? std::copy_n("inf", 3, buf) : std::copy_n("-inf", 4, buf);
-  const auto result = std::to_chars(buf, buf + kNumberChars, x);
-  ADT_CHECK(result.ec == std::errc());
-  return result.ptr;
+  const auto decimal = fmt::detail::dragonbox::to_decimal(x);
+  std::uint64_t significand = decimal.significand;
+  int exponent = decimal.exponent;  // x = +-significand * 10^exponent
+  while (significand % 10 == 0) {
+    significand /= 10;
+    ++exponent;
+  }
+  char digits[20];
+  char* const digits_end = digits + sizeof(digits);
+  char* d = digits_end;
+  do {
+    *--d = static_cast<char>('0' + significand % 10);
+    significand /= 10;
+  } while (significand != 0);
+  const int n = static_cast<int>(digits_end - d);
+  const int sci_exponent = exponent + n - 1;
+  const int abs_sci_exponent = sci_exponent < 0 ? -sci_exponent : sci_exponent;
+  const int sci_length = n + (n > 1 ? 1 : 0) + 2 + (abs_sci_exponent >= 100 ? 3 : 2);
+  const int fixed_length = exponent >= 0 ? n + exponent : (sci_exponent >= 0 ? n + 1 : n + 1 - sci_exponent);
+  if (std::signbit(x)) *buf++ = '-';
+  if (fixed_length <= sci_length) {
+    if (exponent > 0 && std::abs(x) >= 9007199254740992.0) {
+      // An integer above 2^53 in fixed form: to_chars writes its exact value (as printf's %.0f),
+      // not the shortest digits padded with zeros. Rare (never in a run's files).
+      if (std::signbit(x)) --buf;
+      const auto result = std::to_chars(buf, buf + kNumberChars, x);
+      ADT_CHECK(result.ec == std::errc());
+      return result.ptr;
+    }
+    if (exponent >= 0) {  // an integer below 2^53: the digits, then zeros, are its exact value
+      buf = std::copy_n(d, n, buf);
+      return std::fill_n(buf, exponent, '0');
+    }
+    if (sci_exponent >= 0) {  // the point among the digits
+      buf = std::copy_n(d, sci_exponent + 1, buf);
+      *buf++ = '.';
+      return std::copy_n(d + sci_exponent + 1, n - sci_exponent - 1, buf);
+    }
+    *buf++ = '0';  // below 1: "0.", zeros, the digits
+    *buf++ = '.';
+    buf = std::fill_n(buf, -sci_exponent - 1, '0');
+    return std::copy_n(d, n, buf);
+  }
+  *buf++ = d[0];
+  if (n > 1) {
+    *buf++ = '.';
+    buf = std::copy_n(d + 1, n - 1, buf);
+  }
+  *buf++ = 'e';
+  *buf++ = sci_exponent < 0 ? '-' : '+';
+  if (abs_sci_exponent >= 100) *buf++ = static_cast<char>('0' + abs_sci_exponent / 100);
+  *buf++ = static_cast<char>('0' + abs_sci_exponent / 10 % 10);
+  *buf++ = static_cast<char>('0' + abs_sci_exponent % 10);
+  return buf;
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libode-dev libosmesa6-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev libcairo2-dev fonts-dejavu-core libbenchmark-dev
-  rtklib nlohmann-json3-dev libgeographiclib-dev chromium ccache libxxhash-dev)
+  rtklib nlohmann-json3-dev libgeographiclib-dev chromium ccache libxxhash-dev libfmt-dev)
 BUILD_DIR=${ADT_BUILD_DIR:-build}
 JOBS=${ADT_JOBS:-$(nproc)}
 

@@ -228,6 +228,13 @@ TEST(Csv, FormatDoubleIsToCharsShortestOnRandomBitPatterns) {
                       static_cast<std::uint64_t>(rng.Uniform(0, 4294967296.0));
     values.push_back(std::bit_cast<double>(bits));
   }
+  // Where fixed and scientific trade places, integers with trailing zeros, and a run's values.
+  for (int e = -325; e <= 308; ++e) {
+    for (double m : {1.0, 1.5, 2.5, 9.999999999999999, 1.2345678901234567, 5.0}) values.push_back(m * std::pow(10.0, e));
+  }
+  for (int k = 0; k < 100000; ++k) values.push_back(static_cast<double>(k) * (k % 2 ? 1.0 : -10.0));
+  for (int k = 0; k < 100000; ++k) values.push_back(rng.Normal() * std::pow(10.0, rng.Uniform(-6, 4)));
+  for (int k = 0; k < 2000; ++k) values.push_back(std::nextafter(std::pow(10.0, k % 40 - 20), k % 3 ? 0.0 : 1e300));
   std::size_t checked = 0;
   for (double x : values) {
     if (!std::isfinite(x)) continue;
@@ -236,7 +243,7 @@ TEST(Csv, FormatDoubleIsToCharsShortestOnRandomBitPatterns) {
     ASSERT_EQ(FormatDouble(x), std::string(buf, r.ptr)) << std::bit_cast<std::uint64_t>(x);
     ++checked;
   }
-  EXPECT_GT(checked, 190000u);
+  EXPECT_GT(checked, 390000u);
 }
 
 // Rows built with CsvRow, with and without a stream's column memory, interleaving two streams
