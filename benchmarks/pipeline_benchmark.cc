@@ -9,7 +9,7 @@
 // machine is shared: wall time counts the time spent waiting for a core, CPU time does not).
 //
 // Usage: pipeline_benchmark [--repeat 3] [--only figure8|haul_road] [--scenarios DIR] [--out DIR]
-//                           [--keep] [--check]      (--help for all)
+//                           [--set key=value ...] [--keep] [--check]      (--help for all)
 // With --check the exit status is 1 when a wall-clock target is missed; otherwise always 0.
 #include <CLI/CLI.hpp>
 
@@ -109,12 +109,16 @@ int main(int argc, char** argv) {
   std::string out_dir;
   bool keep = false;
   bool check = false;
+  std::vector<std::string> overrides;
   app.add_option("--repeat", repeat, "Runs per scenario, back to back; the median by wall time is reported")
       ->check(CLI::Range(1, 100));
   app.add_option("--only", only, "Run one scenario only")->check(CLI::IsMember({"figure8", "haul_road"}));
   app.add_option("--scenarios", scenarios_dir, "Directory holding figure8.yaml and haul_road.yaml");
   app.add_option("--out", out_dir, "Directory for the runs' outputs (default: a new temporary directory)");
   app.add_flag("--keep", keep, "Keep the outputs (default: removed at the end)");
+  app.add_option("--set", overrides,
+                 "Override a scenario key in both scenarios, e.g. --set truck.physics.step_sec=0.01 (repeatable; "
+                 "the targets are for the defaults)");
   app.add_flag("--check", check, "Exit with status 1 when a wall-clock target is missed");
   CLI11_PARSE(app, argc, argv);
 
@@ -131,13 +135,14 @@ int main(int argc, char** argv) {
   std::printf("# Pipeline throughput (pipeline_benchmark, %d run%s per scenario)\n\n", repeat, repeat == 1 ? "" : "s");
   std::printf("load average at start: %s; %ld cores online; one thread\n\n", LoadAverage().c_str(),
               ::sysconf(_SC_NPROCESSORS_ONLN));
+  for (const std::string& o : overrides) std::printf("override: %s (not the default scenario)\n\n", o.c_str());
   const std::vector<Case> cases = {{"figure8", 300.0}, {"haul_road", 200.0}};
   bool missed = false;
   int status = 0;
   for (const Case& c : cases) {
     if (!only.empty() && only != c.name) continue;
     try {
-      const adt::bench::Scenario s = adt::bench::LoadScenarioFile(scenarios_dir + "/" + c.name + ".yaml");
+      const adt::bench::Scenario s = adt::bench::LoadScenarioFile(scenarios_dir + "/" + c.name + ".yaml", overrides);
       std::vector<Measured> runs;
       for (int i = 0; i < repeat; ++i) {
         adt::bench::RunConfig config;
