@@ -5,18 +5,20 @@
 #   2. physics steps/s (sim/truck/physics_benchmark); figure rendering (render/render_benchmark);
 #   3. whole-pipeline real-time factor and peak RSS of `adtbench run` on the figure-8 for 1, 10 and
 #      60 simulated minutes, without and with plots (/usr/bin/time -v);
-#   4. sweep wall time with --jobs 1 and --jobs 2 (scenarios/sweeps/smoke.yaml) and the speed-up.
+#   4. sweep wall time with --jobs 1 and --jobs 2 (scenarios/sweeps/smoke.yaml) and the speed-up;
+#   5. throughput against the targets (benchmarks/pipeline_benchmark): the 10-minute figure-8 and
+#      the default haul road, per stage wall and CPU time, real-time factor / target (300x, 200x).
 #
 # Usage: benchmarks/run_benchmarks.sh [build_dir=build-hard] [out_dir=<build_dir>/benchmark-results]
 #   ADT_BENCH_MINUTES="1 10 60"  run lengths of part 3
-#   ADT_BENCH_PARTS="solve physics render pipeline sweep"  which parts to run
+#   ADT_BENCH_PARTS="solve physics render pipeline sweep throughput"  which parts to run
 # Wall-clock numbers: run on an otherwise idle machine; the header records the load average.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build-hard}
 OUT=${2:-$BUILD/benchmark-results}
 MINUTES=${ADT_BENCH_MINUTES:-"1 10 60"}
-PARTS=${ADT_BENCH_PARTS:-"solve physics render pipeline sweep"}
+PARTS=${ADT_BENCH_PARTS:-"solve physics render pipeline sweep throughput"}
 mkdir -p "$OUT"
 BIN="$BUILD/apps/adtbench"
 [ -x "$BIN" ] || { echo "run_benchmarks: $BIN missing (build the adtbench target first)" >&2; exit 1; }
@@ -98,4 +100,13 @@ if has sweep; then
     echo "(load average after --jobs $j: $(cut -d' ' -f1-3 /proc/loadavg))" >&2
   done
   printf "\nspeed-up 1 -> 2 jobs: %.2fx\n" "$(echo "${wall[1]} / ${wall[2]}" | bc -l)"
+fi
+
+if has throughput; then
+  PB="$BUILD/benchmarks/pipeline_benchmark"
+  if [ -x "$PB" ]; then
+    echo; "$PB" --repeat 3 | sed -e 's/^## /### /' -e 's/^# /## /'
+  else
+    echo "run_benchmarks: $PB missing (build the pipeline_benchmark target); throughput skipped" >&2
+  fi
 fi
