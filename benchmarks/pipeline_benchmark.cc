@@ -4,9 +4,12 @@
 //   - haul_road: scenarios/haul_road.yaml as committed; target 200x
 // For each it prints, per stage (physics, GNSS emulator, estimator, write, the rest), the wall and
 // the CPU time of the running thread, the real-time factor (simulated s / s) by wall clock and by
-// CPU time, and the ratio of each to its target, all from the same runs. With --repeat N each
-// scenario runs N times back to back and the run with the median wall time is reported (the
-// machine is shared: wall time counts the time spent waiting for a core, CPU time does not).
+// CPU time, and the ratio of each to its target. With --repeat N each scenario runs N times back
+// to back and the run with the median wall time is reported (the machine is shared: wall time
+// counts the time spent waiting for a core, CPU time does not). Totals and stage wall times come
+// from those runs; the stage CPU times from one more run that reads the thread's CPU clock around
+// every stage, because that clock costs a system call (~1.4 us on this VM, 8 reads per epoch:
+// about 0.14 s per 10-minute run) and would otherwise inflate the figures it measures.
 //
 // Usage: pipeline_benchmark [--repeat 3] [--only figure8|haul_road] [--scenarios DIR] [--out DIR]
 //                           [--set key=value ...] [--keep] [--check]      (--help for all)
@@ -56,35 +59,39 @@ std::string Compliance(const adt::sim::TruckOptions& t) {
   return buf;
 }
 
-void PrintCase(const Case& c, const adt::bench::Scenario& s, const std::vector<Measured>& runs, bool* missed) {
+void PrintCase(const Case& c, const adt::bench::Scenario& s, const std::vector<Measured>& runs,
+               const Measured& instrumented, bool* missed) {
   std::vector<std::size_t> order(runs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return runs[a].timing.total_sec < runs[b].timing.total_sec; });
   const Measured& m = runs[order[order.size() / 2]];
   const adt::bench::RunTiming& t = m.timing;
+  const adt::bench::RunTiming& ti = instrumented.timing;
   std::string methods;
   for (const auto& method : s.estimator.methods) methods += (methods.empty() ? "" : ", ") + method.name;
   std::printf("## %s: %.0f s simulated, %zu epochs at %.0f Hz, physics step %.4g s\n\n", c.name.c_str(),
               s.duration_sec, m.epochs, s.gnss.rate_hz, s.truck.physics.step_sec);
   std::printf("methods: %s; truck compliance: %s; plots off, report.html off, every CSV written\n\n",
               methods.c_str(), Compliance(s.truck).c_str());
-  std::printf("| stage | wall s | CPU s | share of wall |\n|---|---|---|---|\n");
+  std::printf("| stage | wall s | share of wall | CPU s (instrumented run) | share of CPU |\n|---|---|---|---|---|\n");
   const double other_wall = t.total_sec - t.simulate_sec - t.gnss_sec - t.estimate_sec - t.write_sec - t.plot_sec;
-  const double other_cpu =
-      t.total_cpu_sec - t.simulate_cpu_sec - t.gnss_cpu_sec - t.estimate_cpu_sec - t.write_cpu_sec - t.plot_cpu_sec;
+  const double other_cpu = ti.total_cpu_sec - ti.simulate_cpu_sec - ti.gnss_cpu_sec - ti.estimate_cpu_sec -
+                           ti.write_cpu_sec - ti.plot_cpu_sec;
   const struct {
     const char* name;
     double wall, cpu;
-  } rows[] = {{"physics (truck simulation)", t.simulate_sec, t.simulate_cpu_sec},
-              {"GNSS emulator", t.gnss_sec, t.gnss_cpu_sec},
-              {"estimator (all methods)", t.estimate_sec, t.estimate_cpu_sec},
-              {"write (CSV, JSON, summary)", t.write_sec, t.write_cpu_sec},
-              {"other (metrics, setup, run.json)", other_wall, other_cpu},
-              {"total", t.total_sec, t.total_cpu_sec}};
+  } rows[] = {{"physics (truck simulation)", t.simulate_sec, ti.simulate_cpu_sec},
+              {"GNSS emulator", t.gnss_sec, ti.gnss_cpu_sec},
+              {"estimator (all methods)", t.estimate_sec, ti.estimate_cpu_sec},
+              {"write (CSV, JSON, summary)", t.write_sec, ti.write_cpu_sec},
+              {"other (metrics, setup, run.json)", other_wall, other_cpu}};
   for (const auto& r : rows) {
-    std::printf("| %s | %.3f | %.3f | %.1f %% |\n", r.name, r.wall, r.cpu, 100.0 * r.wall / t.total_sec);
+    std::printf("| %s | %.3f | %.1f %% | %.3f | %.1f %% |\n", r.name, r.wall, 100.0 * r.wall / t.total_sec, r.cpu,
+                100.0 * r.cpu / ti.total_cpu_sec);
   }
+  std::printf("| total of the instrumented run | (%.3f) | | %.3f | 100 %% |\n", ti.total_sec, ti.total_cpu_sec);
+  std::printf("| **total** | **%.3f** | 100 %% | **%.3f** (uninstrumented) | |\n", t.total_sec, t.total_cpu_sec);
   const double x_wall = s.duration_sec / t.total_sec;
   const double x_cpu = s.duration_sec / t.total_cpu_sec;
   std::printf("\nreal-time factor: %.0fx by wall clock = %.2f of the %.0fx target (%s); %.0fx by CPU time = %.2f of it\n",
@@ -92,7 +99,7 @@ void PrintCase(const Case& c, const adt::bench::Scenario& s, const std::vector<M
               x_cpu / c.target_x);
   std::printf("runs (wall s / CPU s):");
   for (const Measured& r : runs) std::printf(" %.3f/%.3f", r.timing.total_sec, r.timing.total_cpu_sec);
-  std::printf("  (median by wall reported)\n\n");
+  std::printf("  (median by wall reported); instrumented run %.3f/%.3f\n\n", ti.total_sec, ti.total_cpu_sec);
   if (x_wall < c.target_x) *missed = true;
 }
 
@@ -143,17 +150,19 @@ int main(int argc, char** argv) {
     if (!only.empty() && only != c.name) continue;
     try {
       const adt::bench::Scenario s = adt::bench::LoadScenarioFile(scenarios_dir + "/" + c.name + ".yaml", overrides);
-      std::vector<Measured> runs;
-      for (int i = 0; i < repeat; ++i) {
+      auto run = [&](bool stage_cpu_time) {
         adt::bench::RunConfig config;
         config.out_dir = (fs::path(out_dir) / c.name).string();
         config.allow_plots = false;
         config.html_report = false;
-        config.stage_cpu_time = true;
+        config.stage_cpu_time = stage_cpu_time;
         const adt::bench::RunResult r = adt::bench::RunScenario(s, config);
-        runs.push_back({r.timing, r.epochs});
-      }
-      PrintCase(c, s, runs, &missed);
+        return Measured{r.timing, r.epochs};
+      };
+      std::vector<Measured> runs;
+      for (int i = 0; i < repeat; ++i) runs.push_back(run(false));
+      const Measured instrumented = run(true);
+      PrintCase(c, s, runs, instrumented, &missed);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "pipeline_benchmark: %s: %s\n", c.name.c_str(), e.what());
       status = 1;
