@@ -1,15 +1,20 @@
 #include "core/csv.h"
 
+#include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "core/error.h"
 
@@ -37,6 +42,7 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::Write(std::string_view text) {
+  ADT_CHECK(file_ != nullptr);
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
     throw RunError("cannot write '" + path_ + "': " + std::strerror(errno));
   }
@@ -64,34 +70,102 @@ void WriteFileAtomic(const std::string& path, std::string_view text) {
   f.Commit();
 }
 
+namespace {
+
+// The shortest round-trip text of x into buf (at least kNumberChars bytes); returns its end.
+// Byte for byte what std::to_chars(first, last, x) writes (tested on random bit patterns), at
+// about half its cost: writing numbers was most of a run's write stage. The digits are
+// Dragonbox's (fmt), which like libstdc++'s Ryu gives the shortest digits that read back to x
+// and, among those, the nearest to x, ties to even. The layout is to_chars': fixed or scientific,
+// whichever is shorter, fixed on a tie; the exponent with a sign and at least two digits.
+constexpr std::size_t kNumberChars = 31;
+char* FormatNumber(char* buf, double x) {
+  if (x == 0.0) {  // a third of the cells of a run's files
+    if (std::signbit(x)) *buf++ = '-';
+    *buf++ = '0';
+    return buf;
+  }
+  if (std::isnan(x)) return std::copy_n("nan", 3, buf);
+  if (std::isinf(x)) return x > 0 ? std::copy_n("inf", 3, buf) : std::copy_n("-inf", 4, buf);
+  const auto decimal = fmt::detail::dragonbox::to_decimal(x);
+  std::uint64_t significand = decimal.significand;
+  int exponent = decimal.exponent;  // x = +-significand * 10^exponent
+  while (significand % 10 == 0) {
+    significand /= 10;
+    ++exponent;
+  }
+  char digits[20];
+  char* const digits_end = digits + sizeof(digits);
+  char* d = digits_end;
+  do {
+    *--d = static_cast<char>('0' + significand % 10);
+    significand /= 10;
+  } while (significand != 0);
+  const int n = static_cast<int>(digits_end - d);
+  const int sci_exponent = exponent + n - 1;
+  const int abs_sci_exponent = sci_exponent < 0 ? -sci_exponent : sci_exponent;
+  const int sci_length = n + (n > 1 ? 1 : 0) + 2 + (abs_sci_exponent >= 100 ? 3 : 2);
+  const int fixed_length = exponent >= 0 ? n + exponent : (sci_exponent >= 0 ? n + 1 : n + 1 - sci_exponent);
+  if (std::signbit(x)) *buf++ = '-';
+  if (fixed_length <= sci_length) {
+    if (exponent > 0 && std::abs(x) >= 9007199254740992.0) {
+      // An integer above 2^53 in fixed form: to_chars writes its exact value (as printf's %.0f),
+      // not the shortest digits padded with zeros. Rare (never in a run's files).
+      if (std::signbit(x)) --buf;
+      const auto result = std::to_chars(buf, buf + kNumberChars, x);
+      ADT_CHECK(result.ec == std::errc());
+      return result.ptr;
+    }
+    if (exponent >= 0) {  // an integer below 2^53: the digits, then zeros, are its exact value
+      buf = std::copy_n(d, n, buf);
+      return std::fill_n(buf, exponent, '0');
+    }
+    if (sci_exponent >= 0) {  // the point among the digits
+      buf = std::copy_n(d, sci_exponent + 1, buf);
+      *buf++ = '.';
+      return std::copy_n(d + sci_exponent + 1, n - sci_exponent - 1, buf);
+    }
+    *buf++ = '0';  // below 1: "0.", zeros, the digits
+    *buf++ = '.';
+    buf = std::fill_n(buf, -sci_exponent - 1, '0');
+    return std::copy_n(d, n, buf);
+  }
+  *buf++ = d[0];
+  if (n > 1) {
+    *buf++ = '.';
+    buf = std::copy_n(d + 1, n - 1, buf);
+  }
+  *buf++ = 'e';
+  *buf++ = sci_exponent < 0 ? '-' : '+';
+  if (abs_sci_exponent >= 100) *buf++ = static_cast<char>('0' + abs_sci_exponent / 100);
+  *buf++ = static_cast<char>('0' + abs_sci_exponent / 10 % 10);
+  *buf++ = static_cast<char>('0' + abs_sci_exponent % 10);
+  return buf;
+}
+
+}  // namespace
+
 std::string FormatDouble(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto result = std::to_chars(buf, buf + sizeof(buf), x);
-  return std::string(buf, result.ptr);
+  char buf[kNumberChars];
+  return std::string(buf, FormatNumber(buf, x));
 }
 
 void AppendDouble(std::string* line, double x) {
-  if (std::isnan(x)) {
-    line->append("nan");
-    return;
-  }
-  if (std::isinf(x)) {
-    line->append(x > 0 ? "inf" : "-inf");
-    return;
-  }
-  char buf[64];
-  auto result = std::to_chars(buf, buf + sizeof(buf), x);
-  line->append(buf, result.ptr);
+  char buf[kNumberChars];
+  line->append(buf, FormatNumber(buf, x));
 }
 
 namespace {
 bool CsvCellNeedsQuotes(std::string_view cell) {
   if (cell.empty()) return false;
   // Leading/trailing blanks and a leading '#' would be stripped or read as a comment line.
-  return cell.find_first_of(",\"\r\n") != std::string_view::npos || cell.front() == ' ' || cell.front() == '\t' ||
-         cell.back() == ' ' || cell.back() == '\t' || cell.front() == '#';
+  const char first = cell.front(), last = cell.back();
+  if (first == ' ' || first == '\t' || first == '#' || last == ' ' || last == '\t') return true;
+  // One pass (find_first_of scans the set once per character: a third of the write time).
+  for (const char c : cell) {
+    if (c == ',' || c == '"' || c == '\r' || c == '\n') return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -109,43 +183,99 @@ void AppendCsvCell(std::string* line, std::string_view cell) {
   line->push_back('"');
 }
 
+void CsvRow::Number(double x) {
+  Separate();
+  if (memory_ == nullptr || cells_ > memory_->size()) {
+    AppendDouble(line_, x);
+    return;
+  }
+  Remembered& m = (*memory_)[cells_ - 1];
+  const auto bits = std::bit_cast<unsigned long long>(x);
+  if (m.size == 0 || m.bits != bits) {
+    m.bits = bits;
+    m.size = static_cast<unsigned char>(FormatNumber(m.text, x) - m.text);
+  }
+  line_->append(m.text, m.size);
+}
+
+void CsvRow::Integer(long long n) {
+  Separate();
+  char buf[24];
+  line_->append(buf, std::to_chars(buf, buf + sizeof(buf), n).ptr);
+}
+
+void CsvRow::Text(std::string_view cell) {
+  Separate();
+  AppendCsvCell(line_, cell);
+}
+
+namespace {
+constexpr std::size_t kWriteChunkBytes = 64 * 1024;
+}  // namespace
+
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& columns)
     : file_(std::move(path)), columns_(columns.size()) {
-  std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i) header += ',';
-    AppendCsvCell(&header, columns[i]);
+    if (i) buffer_ += ',';
+    AppendCsvCell(&buffer_, columns[i]);
   }
-  header += '\n';
-  file_.Write(header);
+  buffer_ += '\n';
+  buffer_.reserve(kWriteChunkBytes + 16 * 1024);
+}
+
+void CsvWriter::WriteIfFull() {
+  if (buffer_.size() < kWriteChunkBytes) return;
+  file_.Write(buffer_);
+  buffer_.clear();
+}
+
+void CsvWriter::Commit() {
+  file_.Write(buffer_);
+  buffer_.clear();
+  file_.Commit();
 }
 
 void CsvWriter::Row(const std::vector<double>& values) {
   ADT_CHECK(values.size() == columns_);
-  line_.clear();
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i) line_ += ',';
-    line_ += FormatDouble(values[i]);
+    if (i) buffer_ += ',';
+    AppendDouble(&buffer_, values[i]);
   }
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += '\n';
+  WriteIfFull();
+}
+
+CsvRow CsvWriter::NewRow() {
+  return CsvRow(&buffer_, nullptr);
+}
+
+CsvRow CsvWriter::NewRow(std::size_t stream) {
+  if (memory_.size() <= stream) memory_.resize(stream + 1);
+  if (memory_[stream].empty()) memory_[stream].resize(columns_);
+  return CsvRow(&buffer_, &memory_[stream]);
+}
+
+void CsvWriter::EndRow(const CsvRow& row) {
+  ADT_CHECK(row.line_ == &buffer_ && row.cells() == columns_);
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 void CsvWriter::EndRow(std::size_t cells) {
   ADT_CHECK(cells == columns_);
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += line_;
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 void CsvWriter::TextRow(const std::vector<std::string>& cells) {
   ADT_CHECK(cells.size() == columns_);
-  line_.clear();
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (i) line_ += ',';
-    AppendCsvCell(&line_, cells[i]);
+    if (i) buffer_ += ',';
+    AppendCsvCell(&buffer_, cells[i]);
   }
-  line_ += '\n';
-  file_.Write(line_);
+  buffer_ += '\n';
+  WriteIfFull();
 }
 
 namespace {
