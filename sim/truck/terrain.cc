@@ -1,14 +1,17 @@
 #include "sim/truck/terrain.h"
 
 #include <cmath>
+#include <complex>
+#include <utility>
 
 #include "core/angles.h"
+#include "core/rng.h"
 
 namespace adt::sim {
 namespace {
 
-// Gradient (dh/dx, dh/dy).
-Eigen::Vector2d Gradient(const TerrainOptions& t, double x, double y) {
+// Gradient (dh/dx, dh/dy) of the kind's surface.
+Eigen::Vector2d KindGradient(const TerrainOptions& t, double x, double y) {
   switch (t.kind) {
     case TerrainKind::kFlat:
       return Eigen::Vector2d::Zero();
@@ -24,6 +27,19 @@ Eigen::Vector2d Gradient(const TerrainOptions& t, double x, double y) {
     }
   }
   return Eigen::Vector2d::Zero();
+}
+
+// The crossfall plane's gradient: rising to the left of the ascent direction.
+Eigen::Vector2d CrossfallGradient(const TerrainOptions& t) {
+  const double c = t.crossfall_pct / 100.0;
+  const double d = DegToRad(t.slope_direction_deg);
+  return Eigen::Vector2d(-c * std::sin(d), c * std::cos(d));
+}
+
+Eigen::Vector2d BaseGradient(const TerrainOptions& t, double x, double y) {
+  Eigen::Vector2d g = KindGradient(t, x, y);
+  if (t.crossfall_pct != 0.0) g += CrossfallGradient(t);
+  return g;
 }
 
 // The block's profile along one axis: 1 on the flat top, 0 outside, a C1 cubic on the edges.
@@ -57,9 +73,141 @@ double Bump(const TerrainOptions& t, double x, double y, Eigen::Vector2d* grad) 
   return t.bump_height_m * px * py;
 }
 
-Eigen::Vector2d BaseGradient(const TerrainOptions& t, double x, double y) { return Gradient(t, x, y); }
+// In-place radix-2 complex FFT of n = 2^m values spaced `stride` apart, e^{+i...} (inverse,
+// unnormalised) when inverse.
+void Fft(std::complex<double>* a, int n, int stride, bool inverse) {
+  auto at = [&](int i) -> std::complex<double>& { return a[static_cast<std::size_t>(i) * stride]; };
+  for (int i = 1, j = 0; i < n; ++i) {
+    int bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(at(i), at(j));
+  }
+  for (int len = 2; len <= n; len <<= 1) {
+    const double angle = (inverse ? 2.0 : -2.0) * kPi / len;
+    for (int k = 0; k < len / 2; ++k) {
+      // Twiddles computed directly (not by recurrence): no rounding drift over long rows.
+      const std::complex<double> w(std::cos(angle * k), std::sin(angle * k));
+      for (int i = k; i < n; i += len) {
+        const std::complex<double> u = at(i);
+        const std::complex<double> v = at(i + len / 2) * w;
+        at(i) = u + v;
+        at(i + len / 2) = u - v;
+      }
+    }
+  }
+}
+
+// Catmull-Rom weights of the four nodes around t in [0, 1) and their derivatives in t.
+void CatmullRom(double t, double w[4], double dw[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
+  w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+  w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
+  w[3] = 0.5 * (t3 - t2);
+  dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
+  dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
+  dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
+  dw[3] = 0.5 * (3.0 * t2 - 2.0 * t);
+}
 
 }  // namespace
+
+double Iso8608Gd0(RoughnessClass c) {
+  switch (c) {
+    case RoughnessClass::kNone:
+      return 0.0;
+    case RoughnessClass::kA:
+      return 16e-6;
+    case RoughnessClass::kB:
+      return 64e-6;
+    case RoughnessClass::kC:
+      return 256e-6;
+    case RoughnessClass::kD:
+      return 1024e-6;
+    case RoughnessClass::kE:
+      return 4096e-6;
+  }
+  return 0.0;
+}
+
+Terrain::Terrain(const TerrainOptions& options) : options_(options) {
+  if (options_.iso8608_class == RoughnessClass::kNone) return;
+  const int n = options_.iso8608_grid_points;
+  n_ = n;
+  const double dk = 1.0 / options_.iso8608_period_m();  // harmonic spacing, cycles/m
+  const double lo = options_.iso8608_min_cycles_per_m;
+  const double hi = options_.iso8608_max_cycles_per_m;
+  // Two-sided 2-D PSD S2(k) = a |k|^-3: its integral across a line, a * 2 / n^2 two-sided, is the
+  // one-sided Gd(n) = Gd(n0) n0^2 / n^2 for a = Gd(n0) n0^2 / 4.
+  const double a = Iso8608Gd0(options_.iso8608_class) * kIso8608N0CyclesPerM * kIso8608N0CyclesPerM / 4.0;
+  std::vector<std::complex<double>> spectrum(static_cast<std::size_t>(n) * n);
+  RandomStream rng(options_.iso8608_seed, "terrain/iso8608");
+  for (int j = 0; j < n; ++j) {
+    const double ky = (j <= n / 2 ? j : j - n) * dk;
+    for (int i = 0; i < n; ++i) {
+      const double kx = (i <= n / 2 ? i : i - n) * dk;
+      const double re = rng.Normal();
+      const double im = rng.Normal();
+      const double k = std::hypot(kx, ky);
+      if (k < lo || k > hi) continue;
+      // h = Re(sum c e^{i 2 pi k.x}) has variance sum E|c|^2 / 2 = sum S2 dk^2.
+      const double sigma = std::sqrt(a * dk * dk / (k * k * k));
+      spectrum[static_cast<std::size_t>(j) * n + i] = std::complex<double>(sigma * re, sigma * im);
+    }
+  }
+  for (int j = 0; j < n; ++j) Fft(&spectrum[static_cast<std::size_t>(j) * n], n, 1, true);
+  for (int i = 0; i < n; ++i) Fft(&spectrum[static_cast<std::size_t>(i)], n, n, true);
+  grid_.resize(spectrum.size());
+  for (std::size_t k = 0; k < spectrum.size(); ++k) grid_[k] = spectrum[k].real();
+}
+
+double Terrain::Roughness(double x_m, double y_m, Eigen::Vector2d* grad) const {
+  if (n_ == 0) {
+    if (grad) grad->setZero();
+    return 0.0;
+  }
+  const double h = options_.iso8608_grid_spacing_m;
+  const double u = x_m / h, v = y_m / h;
+  const double fu = std::floor(u), fv = std::floor(v);
+  double wx[4], dwx[4], wy[4], dwy[4];
+  CatmullRom(u - fu, wx, dwx);
+  CatmullRom(v - fv, wy, dwy);
+  // Periodic indices of the 4 x 4 nodes around (u, v).
+  auto wrap = [n = n_](double f, int k) {
+    const long long i = (static_cast<long long>(f) + k - 1) % n;
+    return static_cast<int>(i < 0 ? i + n : i);
+  };
+  double z = 0.0, dzdu = 0.0, dzdv = 0.0;
+  for (int b = 0; b < 4; ++b) {
+    const double* row = &grid_[static_cast<std::size_t>(wrap(fv, b)) * n_];
+    double r = 0.0, dr = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const double g = row[wrap(fu, c)];
+      r += wx[c] * g;
+      dr += dwx[c] * g;
+    }
+    z += wy[b] * r;
+    dzdu += wy[b] * dr;
+    dzdv += dwy[b] * r;
+  }
+  if (grad) *grad = Eigen::Vector2d(dzdu / h, dzdv / h);
+  return z;
+}
+
+double Terrain::Height(double x_m, double y_m) const {
+  const double z = TerrainHeight(options_, x_m, y_m);
+  return n_ == 0 ? z : z + Roughness(x_m, y_m);
+}
+
+Eigen::Vector3d Terrain::Normal(double x_m, double y_m) const {
+  if (n_ == 0) return TerrainNormal(options_, x_m, y_m);
+  Eigen::Vector2d g_bump, g_rough;
+  Bump(options_, x_m, y_m, &g_bump);
+  Roughness(x_m, y_m, &g_rough);
+  const Eigen::Vector2d g = BaseGradient(options_, x_m, y_m) + g_bump + g_rough;
+  return Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
+}
 
 double TerrainHeight(const TerrainOptions& t, double x, double y) {
   Eigen::Vector2d unused;
@@ -67,19 +215,26 @@ double TerrainHeight(const TerrainOptions& t, double x, double y) {
 }
 
 double BaseHeight(const TerrainOptions& t, double x, double y) {
+  double z = 0.0;
   switch (t.kind) {
     case TerrainKind::kFlat:
-      return 0.0;
+      break;
     case TerrainKind::kSlope: {
-      const Eigen::Vector2d g = Gradient(t, x, y);
-      return g.x() * x + g.y() * y;
+      const Eigen::Vector2d g = KindGradient(t, x, y);
+      z = g.x() * x + g.y() * y;
+      break;
     }
     case TerrainKind::kHeightfield: {
       const double k = 2.0 * kPi / t.heightfield_wavelength_m;
-      return t.heightfield_amplitude_m * std::sin(k * x) * std::sin(k * y);
+      z = t.heightfield_amplitude_m * std::sin(k * x) * std::sin(k * y);
+      break;
     }
   }
-  return 0.0;
+  if (t.crossfall_pct != 0.0) {
+    const Eigen::Vector2d c = CrossfallGradient(t);
+    z += c.x() * x + c.y() * y;
+  }
+  return z;
 }
 
 Eigen::Vector3d TerrainNormal(const TerrainOptions& t, double x, double y) {

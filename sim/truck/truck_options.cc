@@ -17,6 +17,14 @@ constexpr std::array<EnumName<TerrainKind>, 3> kTerrainNames = {{
     {TerrainKind::kSlope, "slope"},
     {TerrainKind::kHeightfield, "heightfield"},
 }};
+constexpr std::array<EnumName<RoughnessClass>, 6> kRoughnessNames = {{
+    {RoughnessClass::kNone, "none"},
+    {RoughnessClass::kA, "A"},
+    {RoughnessClass::kB, "B"},
+    {RoughnessClass::kC, "C"},
+    {RoughnessClass::kD, "D"},
+    {RoughnessClass::kE, "E"},
+}};
 constexpr std::array<EnumName<RouteKind>, 5> kRouteNames = {{
     {RouteKind::kStatic, "static"},
     {RouteKind::kFigure8, "figure8"},
@@ -100,6 +108,7 @@ bool Fail(std::string* why, const std::string& message) {
 std::span<const EnumName<Stepper>> EnumNames(Stepper) { return kStepperNames; }
 std::span<const EnumName<TerrainKind>> EnumNames(TerrainKind) { return kTerrainNames; }
 std::span<const EnumName<RouteKind>> EnumNames(RouteKind) { return kRouteNames; }
+std::span<const EnumName<RoughnessClass>> EnumNames(RoughnessClass) { return kRoughnessNames; }
 
 bool TruckOptions::IsValid(std::string* why) const {
   if (!CheckRanges(*this, why)) return false;
@@ -120,6 +129,23 @@ bool TerrainOptions::IsValid(std::string* why) const {
     if (max_grade > 0.3) {
       return Fail(why, "heightfield_amplitude_m: steepest grade 2*pi*A/L must be <= 0.3 (lower the amplitude or "
                        "raise heightfield_wavelength_m)");
+    }
+  }
+  if (iso8608_class != RoughnessClass::kNone) {
+    const int n = iso8608_grid_points;
+    if ((n & (n - 1)) != 0) return Fail(why, "iso8608_grid_points: must be a power of two, got " + std::to_string(n));
+    // Four nodes per shortest wavelength keep the bicubic interpolation within a few percent.
+    if (iso8608_max_cycles_per_m > 0.25 / iso8608_grid_spacing_m) {
+      return Fail(why, "iso8608_max_cycles_per_m: must be <= 0.25 / iso8608_grid_spacing_m (four nodes per "
+                       "shortest wavelength)");
+    }
+    if (iso8608_min_cycles_per_m >= iso8608_max_cycles_per_m) {
+      return Fail(why, "iso8608_min_cycles_per_m: must be below iso8608_max_cycles_per_m");
+    }
+    // The lowest band edge needs a few grid harmonics below it (harmonics are 1 / period apart).
+    if (iso8608_min_cycles_per_m < 2.0 / iso8608_period_m()) {
+      return Fail(why, "iso8608_min_cycles_per_m: must be >= 2 / (iso8608_grid_points * iso8608_grid_spacing_m) "
+                       "(the grid's period bounds the longest wavelength)");
     }
   }
   return true;

@@ -243,15 +243,25 @@ struct TruckOptions {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Terrain: an analytic height function z = h(x, y) in W (smooth, so one contact per wheel).
+// Terrain: a height function z = h(x, y) in W (smooth, so one contact per wheel): the kind's
+// surface, an optional crossfall, an optional raised block and an optional ISO 8608 roughness
+// layer (sim/truck/terrain.h).
 
 enum class TerrainKind : std::uint8_t { kFlat = 0, kSlope = 1, kHeightfield = 2 };
 std::span<const EnumName<TerrainKind>> EnumNames(TerrainKind);
+
+// ISO 8608 road class by its geometric-mean displacement PSD Gd(n0) at n0 = 0.1 cycles/m
+// (A 16e-6, B 64e-6, C 256e-6, D 1024e-6, E 4096e-6 m^3). kNone: no roughness layer.
+enum class RoughnessClass : std::uint8_t { kNone = 0, kA = 1, kB = 2, kC = 3, kD = 4, kE = 5 };
+std::span<const EnumName<RoughnessClass>> EnumNames(RoughnessClass);
 
 struct TerrainOptions {
   TerrainKind kind = TerrainKind::kFlat;
   double slope_grade_pct = 8.0;          // rise per run, percent (haul roads: 8-10%)
   double slope_direction_deg = 0.0;      // direction of ascent, counter-clockwise from east
+  // A lateral grade added to any kind: the plane rises crossfall_pct to the left of
+  // slope_direction_deg (a road's cross slope; 2-4 % drains a haul road). 0 = none.
+  double crossfall_pct = 0.0;
   double heightfield_amplitude_m = 0.15; // h = A sin(2 pi x / L) sin(2 pi y / L)
   double heightfield_wavelength_m = 20.0;
   // A raised block added to any kind: bump_height_m over the square of side bump_size_m centred
@@ -261,6 +271,20 @@ struct TerrainOptions {
   double bump_y_m = 0.0;
   double bump_size_m = 1.0;
   double bump_ramp_m = 0.3;
+  // ISO 8608 roughness added to any kind: an isotropic Gaussian field whose profile along any
+  // straight line has the class's displacement PSD Gd(n) = Gd(n0) (n / n0)^-2 between the band
+  // limits, synthesised once on a periodic grid (iso8608_grid_points^2 nodes iso8608_grid_spacing_m
+  // apart, so it repeats every points * spacing metres) from the random stream "terrain/iso8608"
+  // of iso8608_seed, and interpolated C1 (bicubic) between the nodes.
+  RoughnessClass iso8608_class = RoughnessClass::kNone;
+  double iso8608_min_cycles_per_m = 0.011;   // ISO 8608's lowest band edge (90 m wavelength)
+  double iso8608_max_cycles_per_m = 1.0;     // 1 m wavelength: a 1.74 m tyre bridges shorter ones
+  double iso8608_grid_spacing_m = 0.2;
+  int iso8608_grid_points = 1024;            // per side, a power of two: 204.8 m period
+  std::uint64_t iso8608_seed = 1;
+
+  // The grid's period, m.
+  double iso8608_period_m() const { return iso8608_grid_points * iso8608_grid_spacing_m; }
 
   template <class V>
   void VisitFields(V& v) {
@@ -272,8 +296,20 @@ struct TerrainOptions {
     v("bump_ramp_m", bump_ramp_m, Field("m", "width of the block's smooth edges").Range(0.01, 10));
     v("slope_grade_pct", slope_grade_pct, Field("%", "slope grade (rise per run)").Range(-40, 40));
     v("slope_direction_deg", slope_direction_deg, Field("deg", "direction of ascent, CCW from east"));
+    v("crossfall_pct", crossfall_pct,
+      Field("%", "lateral grade added to any kind: rises to the left of slope_direction_deg (0 = none)").Range(-40, 40));
     v("heightfield_amplitude_m", heightfield_amplitude_m, Field("m", "heightfield amplitude").Range(0, 2));
     v("heightfield_wavelength_m", heightfield_wavelength_m, Field("m", "heightfield wavelength").Min(2.0));
+    v("iso8608_class", iso8608_class,
+      Field("", "ISO 8608 roughness added to any kind: none, A, B, C, D or E (Gd(0.1/m) = 16e-6 * 4^k m^3)"));
+    v("iso8608_min_cycles_per_m", iso8608_min_cycles_per_m,
+      Field("1/m", "roughness band, lowest spatial frequency (ISO 8608: 0.011)").Positive());
+    v("iso8608_max_cycles_per_m", iso8608_max_cycles_per_m,
+      Field("1/m", "roughness band, highest spatial frequency (<= 0.25 / grid spacing)").Positive());
+    v("iso8608_grid_spacing_m", iso8608_grid_spacing_m, Field("m", "roughness grid spacing").Range(0.01, 10));
+    v("iso8608_grid_points", iso8608_grid_points,
+      Field("-", "roughness grid nodes per side, a power of two (period = points * spacing)").Range(16, 2048));
+    v("iso8608_seed", iso8608_seed, Field("", "seed of the roughness field's random stream"));
   }
   bool IsValid(std::string* why) const;
 };

@@ -64,6 +64,7 @@ struct TruckSimulation::Impl {
 
   TruckOptions opt;
   TerrainOptions terrain;
+  Terrain ground;  // the terrain with its roughness layer, synthesised once
   RouteOptions route;
   adt::sim::ReferencePath path;
 
@@ -106,7 +107,7 @@ struct TruckSimulation::Impl {
 
 TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& terrain_in,
                             const RouteOptions& route_in)
-    : opt(truck_in), terrain(terrain_in), route(route_in) {
+    : opt(truck_in), terrain(terrain_in), ground(terrain_in), route(route_in) {
   path = BuildReferencePath(route);
   const GeometryOptions& g = opt.geometry;
   const MassOptions& m = opt.mass;
@@ -161,7 +162,7 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   const Eigen::Vector2d p_F0 = path.points_W.front();
   const Eigen::Vector2d p_J0_xy = p_F0 - g.l_f_m * Eigen::Vector2d(std::cos(heading), std::sin(heading));
   const Eigen::Vector2d p_mid = 0.5 * (p_F0 + p_J0_xy - g.l_r_m * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
-  const Eigen::Vector3d n = TerrainNormal(terrain, p_mid.x(), p_mid.y());
+  const Eigen::Vector3d n = ground.Normal(p_mid.x(), p_mid.y());
   Eigen::Vector3d x_axis(std::cos(heading), std::sin(heading), 0.0);
   x_axis = (x_axis - x_axis.dot(n) * n).normalized();
   Eigen::Matrix3d R0;
@@ -169,7 +170,7 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   R0.col(1) = n.cross(x_axis);
   R0.col(2) = n;
   const double sink_m = total_mass_kg * opt.physics.gravity_mps2 / (kNumWheels * opt.tyre.vertical_stiffness_n_per_m);
-  const double ground_J = TerrainHeight(terrain, p_J0_xy.x(), p_J0_xy.y());
+  const double ground_J = ground.Height(p_J0_xy.x(), p_J0_xy.y());
   const Eigen::Vector3d p_J0(p_J0_xy.x(), p_J0_xy.y(), ground_J + (g.joint_height_m - sink_m) / n.z());
 
   dMass* masses[2] = {&mass_front, &mass_rear};
@@ -404,11 +405,11 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
     const Eigen::Vector3d c = ToEigen(c_raw);
     Geo& gw = geo[w];
     gw.axle = ToEigen(a_raw);
-    gw.n = TerrainNormal(terrain, c.x(), c.y());
+    gw.n = ground.Normal(c.x(), c.y());
     // Lowest point of the wheel disc towards the ground.
     const Eigen::Vector3d down = -(gw.n - gw.n.dot(gw.axle) * gw.axle).normalized();
     gw.p = c + r * down;
-    gw.depth = (TerrainHeight(terrain, gw.p.x(), gw.p.y()) - gw.p.z()) * gw.n.z();
+    gw.depth = (ground.Height(gw.p.x(), gw.p.y()) - gw.p.z()) * gw.n.z();
   }
   if (sus.walking_beam) {
     for (int side = 0; side < 2; ++side) {

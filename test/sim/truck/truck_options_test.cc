@@ -78,6 +78,34 @@ TEST(TruckOptionsTest, RouteAndTerrainChecks) {
   EXPECT_NE(why.find("heightfield_amplitude_m"), std::string::npos) << why;
 }
 
+TEST(TruckOptionsTest, RoughnessGridChecksNameTheKey) {
+  struct Case {
+    void (*mutate)(TerrainOptions*);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](TerrainOptions* t) { t->iso8608_grid_points = 1000; }, "iso8608_grid_points"},
+      {[](TerrainOptions* t) { t->iso8608_grid_points = 4096; }, "iso8608_grid_points"},
+      {[](TerrainOptions* t) { t->iso8608_max_cycles_per_m = 2.0; }, "iso8608_max_cycles_per_m"},  // 0.2 m grid
+      {[](TerrainOptions* t) { t->iso8608_min_cycles_per_m = 1.0; }, "iso8608_min_cycles_per_m"},
+      {[](TerrainOptions* t) { t->iso8608_min_cycles_per_m = 0.005; }, "iso8608_min_cycles_per_m"},  // 204.8 m
+      {[](TerrainOptions* t) { t->crossfall_pct = 50.0; }, "crossfall_pct"},
+  };
+  for (const Case& c : cases) {
+    TerrainOptions terrain;
+    terrain.iso8608_class = RoughnessClass::kD;
+    std::string why;
+    ASSERT_TRUE(terrain.IsValid(&why)) << why;
+    c.mutate(&terrain);
+    EXPECT_FALSE(terrain.IsValid(&why)) << c.key;
+    EXPECT_NE(why.find(c.key), std::string::npos) << "expected " << c.key << " in: " << why;
+  }
+  RoughnessClass rc = RoughnessClass::kNone;
+  EXPECT_TRUE(EnumFromString("E", &rc));
+  EXPECT_EQ(rc, RoughnessClass::kE);
+  EXPECT_EQ(EnumToString(RoughnessClass::kNone), "none");
+}
+
 TEST(TruckOptionsTest, EnumNamesRoundTrip) {
   Stepper stepper = Stepper::kWorldStep;
   EXPECT_TRUE(EnumFromString("quick_step", &stepper));

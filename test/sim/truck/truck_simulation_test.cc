@@ -431,6 +431,57 @@ TEST(TruckSimulationTest, LeavesTheStartAndHoldsSpeedOnARoughHeightfield) {
   EXPECT_LT(max_speed, 1.5 * route.speed_mps);
 }
 
+// Class D roughness (ISO 8608, poor road) on an 8 % slope with 4 % crossfall, straight up it
+// at 10 km/h: the truck holds the speed, and the two sections roll against each other as the
+// wheels meet different ground (the oscillation joint works); without the roughness the
+// crossfall tilts both sections about alike (atan 0.04 = 2.3 deg; measured 0.14 deg apart, the
+// front axle's softer springs) and the roughness must twist them at least 3x more.
+struct RoughRun {
+  double min_speed_mps = 1e9, max_speed_mps = -1e9, front_roll_rms_rad = 0.0, relative_roll_rms_rad = 0.0;
+};
+
+RoughRun DriveRoughSlope(RoughnessClass roughness) {
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kSlope;
+  terrain.slope_grade_pct = 8.0;
+  terrain.crossfall_pct = 4.0;
+  terrain.iso8608_class = roughness;
+  terrain.iso8608_grid_points = 512;
+  terrain.iso8608_min_cycles_per_m = 0.02;
+  TruckSimulation sim(TruckOptions{}, terrain, Straight(300.0));
+  sim.AdvanceTo(20.0);
+  RoughRun r;
+  double rel_sq = 0.0, front_sq = 0.0;
+  const int n = 400;
+  for (int k = 1; k <= n; ++k) {
+    sim.AdvanceTo(20.0 + k * kEpochSec);
+    const TruthSample t = sim.Truth();
+    r.min_speed_mps = std::min(r.min_speed_mps, t.speed_mps);
+    r.max_speed_mps = std::max(r.max_speed_mps, t.speed_mps);
+    const double front = RollOf(t.X_WF.linear()), rear = RollOf(t.X_WR.linear());
+    front_sq += front * front;
+    rel_sq += (front - rear) * (front - rear);
+  }
+  r.front_roll_rms_rad = std::sqrt(front_sq / n);
+  r.relative_roll_rms_rad = std::sqrt(rel_sq / n);
+  return r;
+}
+
+TEST(TruckSimulationTest, DrivesAnIso8608ClassDRoadOnASlopeWithCrossfall) {
+  const RoughRun rough = DriveRoughSlope(RoughnessClass::kD);
+  const RoughRun smooth = DriveRoughSlope(RoughnessClass::kNone);
+  std::printf("[measured] 8 %% up, 4 %% crossfall, class D: speed %.2f .. %.2f m/s, front roll RMS %.2f deg, "
+              "front-rear relative roll RMS %.2f deg; smooth: %.2f deg, relative %.3f deg\n",
+              rough.min_speed_mps, rough.max_speed_mps, RadToDeg(rough.front_roll_rms_rad),
+              RadToDeg(rough.relative_roll_rms_rad), RadToDeg(smooth.front_roll_rms_rad),
+              RadToDeg(smooth.relative_roll_rms_rad));
+  EXPECT_GT(rough.min_speed_mps, 0.8 * 2.78);
+  EXPECT_LT(rough.max_speed_mps, 1.2 * 2.78);
+  EXPECT_NEAR(RadToDeg(smooth.front_roll_rms_rad), RadToDeg(std::atan(0.04)), 0.3);
+  EXPECT_GT(rough.relative_roll_rms_rad, DegToRad(0.3));
+  EXPECT_GT(rough.relative_roll_rms_rad, 3.0 * smooth.relative_roll_rms_rad);
+}
+
 TEST(TruckSimulationTest, TruthIsSampledExactlyAtOffGridEpochTimes) {
   // 3 Hz with a 5 ms step: 1/3 s is not a whole number of steps. At a steady 15 m/s successive
   // samples must be 5 m apart (truth taken at the step before the epoch was 4.97 / 5.05 m).
