@@ -1,5 +1,6 @@
 #include "sim/truck/truck_options.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -114,6 +115,36 @@ bool TruckOptions::IsValid(std::string* why) const {
   if (!CheckRanges(*this, why)) return false;
   if (geometry.bogie_spacing_m >= 2.0 * geometry.l_r_m) {
     return Fail(why, "geometry.bogie_spacing_m: must be < 2 * geometry.l_r_m (both rear axles behind the joint)");
+  }
+  if (cab.enabled) {
+    if (cab.mass_kg >= 0.5 * mass.front_mass_kg) {
+      return Fail(why, "cab.mass_kg: must be below half of mass.front_mass_kg (the cab is part of the front section)");
+    }
+    // The mounts are explicit spring-dampers: keep omega * step and c * step / m well inside the
+    // stable and accurate range of the step (<= 0.5).
+    const double h = physics.step_sec;
+    const double m = cab.mass_kg;
+    const auto& b = cab.box_m;
+    const double inertia_min = m / 12.0 * std::min({b[1] * b[1] + b[2] * b[2], b[0] * b[0] + b[2] * b[2], b[0] * b[0] + b[1] * b[1]});
+    for (int a = 0; a < 3; ++a) {
+      if (std::sqrt(cab.stiffness_n_per_m[a] / m) * h > 0.5 || cab.damping_n_s_per_m[a] * h / m > 0.5) {
+        return Fail(why, "cab.stiffness_n_per_m[" + std::to_string(a) + "]: the mount is too stiff (or damped) for "
+                         "physics.step_sec: sqrt(k / m) * step and c * step / m must be <= 0.5");
+      }
+      if (std::sqrt(cab.rotational_stiffness_nm_per_rad[a] / inertia_min) * h > 0.5 ||
+          cab.rotational_damping_nm_s_per_rad[a] * h / inertia_min > 0.5) {
+        return Fail(why, "cab.rotational_stiffness_nm_per_rad[" + std::to_string(a) + "]: the mount is too stiff (or "
+                         "damped) for physics.step_sec: sqrt(k / I) * step and c * step / I must be <= 0.5");
+      }
+    }
+    // The cab must not topple on its mounts: roll and pitch stiffness above the weight's moment.
+    const double gravity_moment = m * physics.gravity_mps2 * cab.com_height_m;
+    for (int a = 0; a < 2; ++a) {
+      if (cab.rotational_stiffness_nm_per_rad[a] <= 2.0 * gravity_moment) {
+        return Fail(why, "cab.rotational_stiffness_nm_per_rad[" + std::to_string(a) + "]: must exceed twice the cab's "
+                         "weight moment mass_kg * g * com_height_m");
+      }
+    }
   }
   if (physics.settle_sec > 0.0 && physics.settle_sec < physics.step_sec) {
     return Fail(why, "physics.settle_sec: must be 0 or at least one physics.step_sec");

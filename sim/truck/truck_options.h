@@ -186,6 +186,51 @@ struct SuspensionOptions {
   }
 };
 
+struct CabOptions {
+  // The operator cab as a sprung body on the front frame (an ADT cab sits on rubber or hydraulic
+  // mounts): a rigid body held at its mount centre M by a linear spring-damper per front-frame
+  // axis and a rotational one per axis, preloaded with its weight so that the nominal layout is
+  // the equilibrium on level ground. Antennas on the cab move with it relative to the chassis
+  // (the estimator's layout still assumes them rigid). The cab's mass is part of
+  // mass.front_mass_kg (the front body carries the rest), so the truck's loads are unchanged.
+  // Off (the default): antennas are rigid on their frames. The default mounts are an assumption
+  // (no published ADT cab-mount data was found): cab 2.5 t, natural frequencies about 6 Hz
+  // vertical, 4 Hz lateral and longitudinal, 3 Hz in roll and pitch, damping ratio about 0.2.
+  bool enabled = false;
+  bool antenna1_on_cab = true;
+  bool antenna2_on_cab = true;
+  double mass_kg = 2500.0;
+  std::array<double, 3> box_m = {2.2, 2.0, 2.2};      // inertia box: length, width, height
+  std::array<double, 3> p_JM_F_m = {2.0, 0.0, 1.2};   // mount centre relative to J, front frame
+  double com_height_m = 0.9;                          // cab centre of mass above M
+  // Translational stiffness and damping along the front frame's x, y, z at M.
+  std::array<double, 3> stiffness_n_per_m = {1.6e6, 1.6e6, 3.55e6};
+  std::array<double, 3> damping_n_s_per_m = {2.5e4, 2.5e4, 3.8e4};
+  // Rotational stiffness and damping about the front frame's x (roll), y (pitch), z (yaw).
+  std::array<double, 3> rotational_stiffness_nm_per_rad = {1.6e6, 1.6e6, 1.6e6};
+  std::array<double, 3> rotational_damping_nm_s_per_rad = {2.5e4, 2.5e4, 2.5e4};
+
+  // True if antenna i (0-based) rides on the cab.
+  bool Carries(int i) const { return enabled && ((i == 0 && antenna1_on_cab) || (i == 1 && antenna2_on_cab)); }
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("enabled", enabled, Field("", "model the cab as a sprung body on the front frame"));
+    v("antenna1_on_cab", antenna1_on_cab, Field("", "antenna 1 rides on the cab (else rigid on the front frame)"));
+    v("antenna2_on_cab", antenna2_on_cab, Field("", "antenna 2 rides on the cab (else rigid on the front frame)"));
+    v("mass_kg", mass_kg, Field("kg", "cab mass (part of mass.front_mass_kg)").Range(50.0, 20000.0));
+    v("box_m", box_m, Field("m", "cab inertia box: length, width, height").Range(0.1, 10.0));
+    v("p_JM_F_m", p_JM_F_m, Field("m", "cab mount centre relative to the joint, front frame").Range(-30, 30));
+    v("com_height_m", com_height_m, Field("m", "cab centre of mass above the mount centre").Range(0.0, 5.0));
+    v("stiffness_n_per_m", stiffness_n_per_m, Field("N/m", "mount stiffness along front x, y, z").Range(1e3, 1e9));
+    v("damping_n_s_per_m", damping_n_s_per_m, Field("N s/m", "mount damping along front x, y, z").Range(0.0, 1e7));
+    v("rotational_stiffness_nm_per_rad", rotational_stiffness_nm_per_rad,
+      Field("N m/rad", "mount stiffness about front x (roll), y (pitch), z (yaw)").Range(1e3, 1e9));
+    v("rotational_damping_nm_s_per_rad", rotational_damping_nm_s_per_rad,
+      Field("N m s/rad", "mount damping about front x, y, z").Range(0.0, 1e7));
+  }
+};
+
 enum class Stepper : std::uint8_t { kWorldStep = 0, kQuickStep = 1 };
 std::span<const EnumName<Stepper>> EnumNames(Stepper);
 
@@ -223,6 +268,7 @@ struct TruckOptions {
   ArticulationOptions articulation;
   OscillationOptions oscillation;
   SuspensionOptions suspension;
+  CabOptions cab;
   PhysicsOptions physics;
   AntennaLayout antennas;
 
@@ -235,6 +281,7 @@ struct TruckOptions {
     v("articulation", articulation, Field("", "steering hinge actuator"));
     v("oscillation", oscillation, Field("", "roll (oscillation) joint between the sections"));
     v("suspension", suspension, Field("", "rear walking-beam bogie and front axle suspension"));
+    v("cab", cab, Field("", "sprung cab on the front frame (antennas 1, 2 may ride on it)"));
     v("physics", physics, Field("", "ODE stepper and step"));
     v("antennas", antennas, Field("", "antenna lever arms relative to the joint"));
   }

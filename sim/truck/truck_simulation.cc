@@ -58,6 +58,7 @@ struct TruckSimulation::Impl {
   void UpdateControls(double h_sec);
   void UpdateSpeedControl(double speed_cmd_mps, double speed_mps, double h_sec);
   void AddContactsAndDrive(double h_sec);
+  void ApplyCabMount();
   void CheckState() const;
   Eigen::Vector3d JointPosition(int section) const;
   double MeasuredArticulation() const;
@@ -73,6 +74,13 @@ struct TruckSimulation::Impl {
   dBodyID body[2] = {nullptr, nullptr};
   dJointID joint = nullptr;  // hinge, or universal when oscillation is enabled
   std::array<Wheel, kNumWheels> wheels;
+  // Sprung cab (truck.cab.enabled), else nullptr: its mount centre M in the cab body's frame
+  // (relative to the cab's COM) and in the front body's (relative to the front COM), and the
+  // lever arms of the antennas it carries from the cab's COM in its frame.
+  dBodyID cab = nullptr;
+  Eigen::Vector3d p_CM_cab = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_FM_front = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kNumAntennas> p_CA_cab{};
   Eigen::Vector3d p_Jcm_local[2];  // body COM relative to J in the section frame
   // Sine of the grade under the wheels along their rolling direction, weighted by the wheel
   // loads of the last step (0 before the first contact).
@@ -123,7 +131,8 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
 
   // Masses: boxes about each section's COM; the payload is merged into the rear body.
   dMass mass_front;
-  dMassSetBoxTotal(&mass_front, m.front_mass_kg, m.front_box_m[0], m.front_box_m[1], m.front_box_m[2]);
+  const double cab_mass_kg = opt.cab.enabled ? opt.cab.mass_kg : 0.0;  // carried by the front section
+  dMassSetBoxTotal(&mass_front, m.front_mass_kg - cab_mass_kg, m.front_box_m[0], m.front_box_m[1], m.front_box_m[2]);
   p_Jcm_local[kFront] = Eigen::Vector3d(m.front_com_x_m, 0.0, m.front_com_z_m);
   dMass mass_rear;
   dMassSetBoxTotal(&mass_rear, m.rear_mass_kg, m.rear_box_m[0], m.rear_box_m[1], m.rear_box_m[2]);
@@ -138,7 +147,7 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
     dMassTranslate(&mass_rear, -rear_com.x(), -rear_com.y(), -rear_com.z());
   }
   p_Jcm_local[kRear] = rear_com;
-  total_mass_kg = mass_front.mass + mass_rear.mass;
+  total_mass_kg = mass_front.mass + cab_mass_kg + mass_rear.mass;
   nominal_wheel_load_n = total_mass_kg * opt.physics.gravity_mps2 / kNumWheels;
   follower.emplace(path, route, g, DegToRad(opt.articulation.limit_deg));
   speed_control.emplace(opt, total_mass_kg);
@@ -182,6 +191,22 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
     SetBodyRotation(body[s], R0);
   }
 
+  if (opt.cab.enabled) {
+    const CabOptions& c = opt.cab;
+    const Eigen::Vector3d p_JM(c.p_JM_F_m[0], c.p_JM_F_m[1], c.p_JM_F_m[2]);
+    const Eigen::Vector3d p_JC = p_JM + Eigen::Vector3d(0.0, 0.0, c.com_height_m);  // cab COM at rest
+    p_CM_cab = p_JM - p_JC;
+    p_FM_front = p_JM - p_Jcm_local[kFront];
+    for (int i = 0; i < kNumAntennas; ++i) p_CA_cab[i] = opt.antennas.p_JA(i) - p_JC;
+    dMass mass_cab;
+    dMassSetBoxTotal(&mass_cab, c.mass_kg, c.box_m[0], c.box_m[1], c.box_m[2]);
+    cab = dBodyCreate(w);
+    dBodySetMass(cab, &mass_cab);
+    const Eigen::Vector3d p = p_J0 + R0 * p_JC;
+    dBodySetPosition(cab, p.x(), p.y(), p.z());
+    SetBodyRotation(cab, R0);
+  }
+
   const double limit_rad = DegToRad(opt.articulation.limit_deg);
   const Eigen::Vector3d up = R0.col(2);
   if (opt.oscillation.enabled) {
@@ -213,17 +238,19 @@ TruckSimulation::Impl::Impl(const TruckOptions& truck_in, const TerrainOptions& 
   // A truck twisted on rough ground takes longer: settle on (at most 10 s more) until both
   // sections are still, so the parked truth does not creep after t = 0.
   auto moving = [&] {
-    for (int s = 0; s < 2; ++s) {
-      const double v = ToEigen(dBodyGetLinearVel(body[s])).norm() + 3.0 * ToEigen(dBodyGetAngularVel(body[s])).norm();
+    for (dBodyID b : {body[kFront], body[kRear], cab}) {
+      if (b == nullptr) continue;
+      const double v = ToEigen(dBodyGetLinearVel(b)).norm() + 3.0 * ToEigen(dBodyGetAngularVel(b)).norm();
       if (v > 1e-3) return true;
     }
     return false;
   };
   const auto max_extra = static_cast<std::uint64_t>(std::llround(10.0 / opt.physics.step_sec));
   for (std::uint64_t i = 0; i < max_extra && moving(); ++i) Step(opt.physics.step_sec);
-  for (int s = 0; s < 2; ++s) {
-    dBodySetLinearVel(body[s], 0, 0, 0);
-    dBodySetAngularVel(body[s], 0, 0, 0);
+  for (dBodyID b : {body[kFront], body[kRear], cab}) {
+    if (b == nullptr) continue;
+    dBodySetLinearVel(b, 0, 0, 0);
+    dBodySetAngularVel(b, 0, 0, 0);
   }
   settling = false;
   steps = 0;
@@ -510,9 +537,44 @@ void TruckSimulation::Impl::AddContactsAndDrive(double h_sec) {
   }
 }
 
+// The cab mounts: spring-dampers between the cab's and the front body's mount centre M, along and
+// about the front frame's axes, with the cab's weight as preload (front frame z), so the nominal
+// pose is the equilibrium on level ground. Equal and opposite at one point: no spurious couple.
+void TruckSimulation::Impl::ApplyCabMount() {
+  if (cab == nullptr) return;
+  const CabOptions& c = opt.cab;
+  dBodyID front = body[kFront];
+  const Eigen::Matrix3d R_f = BodyRotation(front);
+  const Eigen::Matrix3d R_c = BodyRotation(cab);
+  dVector3 pf, pc, vf, vc;
+  dBodyGetRelPointPos(front, p_FM_front.x(), p_FM_front.y(), p_FM_front.z(), pf);
+  dBodyGetRelPointPos(cab, p_CM_cab.x(), p_CM_cab.y(), p_CM_cab.z(), pc);
+  dBodyGetRelPointVel(front, p_FM_front.x(), p_FM_front.y(), p_FM_front.z(), vf);
+  dBodyGetRelPointVel(cab, p_CM_cab.x(), p_CM_cab.y(), p_CM_cab.z(), vc);
+  const Eigen::Vector3d d_F = R_f.transpose() * (ToEigen(pc) - ToEigen(pf));
+  const Eigen::Vector3d dd_F = R_f.transpose() * (ToEigen(vc) - ToEigen(vf));
+  Eigen::Vector3d f_F(0.0, 0.0, c.mass_kg * opt.physics.gravity_mps2);
+  const Eigen::Matrix3d R_fc = R_f.transpose() * R_c;
+  // Small-angle rotation vector of the cab against the front frame, and the relative rate.
+  const Eigen::Vector3d theta_F = 0.5 * Eigen::Vector3d(R_fc(2, 1) - R_fc(1, 2), R_fc(0, 2) - R_fc(2, 0), R_fc(1, 0) - R_fc(0, 1));
+  const Eigen::Vector3d w_F = R_f.transpose() * (ToEigen(dBodyGetAngularVel(cab)) - ToEigen(dBodyGetAngularVel(front)));
+  Eigen::Vector3d tau_F;
+  for (int a = 0; a < 3; ++a) {
+    f_F[a] -= c.stiffness_n_per_m[a] * d_F[a] + c.damping_n_s_per_m[a] * dd_F[a];
+    tau_F[a] = -c.rotational_stiffness_nm_per_rad[a] * theta_F[a] - c.rotational_damping_nm_s_per_rad[a] * w_F[a];
+  }
+  const Eigen::Vector3d f_W = R_f * f_F;
+  const Eigen::Vector3d tau_W = R_f * tau_F;
+  dBodyAddForceAtPos(cab, f_W.x(), f_W.y(), f_W.z(), pc[0], pc[1], pc[2]);
+  dBodyAddForceAtPos(front, -f_W.x(), -f_W.y(), -f_W.z(), pc[0], pc[1], pc[2]);
+  dBodyAddTorque(cab, tau_W.x(), tau_W.y(), tau_W.z());
+  dBodyAddTorque(front, -tau_W.x(), -tau_W.y(), -tau_W.z());
+}
+
 void TruckSimulation::Impl::Step(double h_sec) {
   UpdateControls(h_sec);
   AddContactsAndDrive(h_sec);
+  ApplyCabMount();
   if (opt.physics.stepper == Stepper::kQuickStep) {
     dRandSetSeed(0);  // QuickStep shuffles constraints with ODE's global generator
     dWorldQuickStep(world.get(), h_sec);
@@ -549,6 +611,12 @@ void TruckSimulation::Impl::CheckState() const {
          << " deg from upright (flipped; physics.max_tilt_deg = " << opt.physics.max_tilt_deg << ")";
       fail(os.str());
     }
+  }
+  if (cab != nullptr) {
+    const Eigen::Vector3d p = ToEigen(dBodyGetPosition(cab));
+    const Eigen::Vector3d v = ToEigen(dBodyGetLinearVel(cab));
+    const Eigen::Vector3d w = ToEigen(dBodyGetAngularVel(cab));
+    if (!p.allFinite() || !v.allFinite() || !w.allFinite()) fail("cab state is not finite");
   }
 }
 
@@ -633,6 +701,13 @@ TruthSample TruckSimulation::Truth() const {
   truth.X_WR.translation() = s.JointPosition(kRear);
   for (int i = 0; i < kNumAntennas; ++i) {
     truth.p_WA_W[i] = (AntennaLayout::OnFront(i) ? truth.X_WF : truth.X_WR) * s.opt.antennas.p_JA(i);
+  }
+  if (s.cab != nullptr) {
+    const Eigen::Matrix3d R_c = BodyRotation(s.cab);
+    const Eigen::Vector3d p_c = ToEigen(dBodyGetPosition(s.cab));
+    for (int i = 0; i < kNumAntennas; ++i) {
+      if (s.opt.cab.Carries(i)) truth.p_WA_W[i] = p_c + R_c * s.p_CA_cab[i];
+    }
   }
   // Heading and articulation by the one definition the estimator uses (core/truck_state.h), so
   // they are the truck's for any layout; the control point is the joint itself.

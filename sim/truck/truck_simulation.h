@@ -15,6 +15,11 @@
 // axle centre, inverted through the articulated kinematics of route.h) and a PI speed
 // controller with a feed-forward of the grade under the wheels drive it.
 //
+// Optionally (truck.cab.enabled) the operator cab is a third body on spring-damper mounts on the
+// front frame; antennas 1 and 2 may ride on it (truck.cab.antenna*_on_cab) and then move relative
+// to the chassis. The terrain (sim/truck/terrain.h) may carry an ISO 8608 roughness layer,
+// synthesised once when the simulation is built (~0.3 s CPU for the default 1024^2 grid).
+//
 // Before t = 0 the truck settles on the route start (front axle centre on the first path point,
 // aligned with the path, brakes on) so truth has no start-up transient.
 //

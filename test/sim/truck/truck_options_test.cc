@@ -106,6 +106,34 @@ TEST(TruckOptionsTest, RoughnessGridChecksNameTheKey) {
   EXPECT_EQ(EnumToString(RoughnessClass::kNone), "none");
 }
 
+TEST(TruckOptionsTest, CabMountChecksNameTheKey) {
+  struct Case {
+    void (*mutate)(TruckOptions*);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](TruckOptions* t) { t->cab.mass_kg = 8000.0; }, "cab.mass_kg"},  // half of the 15 t front
+      // sqrt(1e8 / 2500) * 0.005 = 1.0: the explicit mount would be inaccurate or unstable.
+      {[](TruckOptions* t) { t->cab.stiffness_n_per_m[2] = 1e8; }, "cab.stiffness_n_per_m[2]"},
+      {[](TruckOptions* t) { t->cab.damping_n_s_per_m[1] = 5e5; }, "cab.stiffness_n_per_m[1]"},
+      {[](TruckOptions* t) { t->cab.rotational_stiffness_nm_per_rad[0] = 3e4; }, "cab.rotational_stiffness_nm_per_rad[0]"},
+      {[](TruckOptions* t) { t->cab.com_height_m = -1.0; }, "cab.com_height_m"},
+  };
+  for (const Case& c : cases) {
+    TruckOptions truck;
+    truck.cab.enabled = true;
+    std::string why;
+    ASSERT_TRUE(truck.IsValid(&why)) << why;
+    c.mutate(&truck);
+    EXPECT_FALSE(truck.IsValid(&why)) << c.key;
+    EXPECT_NE(why.find(c.key), std::string::npos) << "expected " << c.key << " in: " << why;
+  }
+  TruckOptions off;
+  off.cab.stiffness_n_per_m[2] = 1e8;  // not checked while the cab is off
+  std::string why;
+  EXPECT_TRUE(off.IsValid(&why)) << why;
+}
+
 TEST(TruckOptionsTest, EnumNamesRoundTrip) {
   Stepper stepper = Stepper::kWorldStep;
   EXPECT_TRUE(EnumFromString("quick_step", &stepper));

@@ -83,9 +83,12 @@ TEST(TruckSimulationTest, OpenRouteStopsAtItsEnd) {
 
 // Yaw rate / speed of the front section in a steady turn against the kinematic articulated model
 // sin(g) / (l_f cos(g) + l_r) at the measured articulation g. The tyres slip, so ODE turns a little
-// wider; the bound is 5%.
+// wider; the bound is 5%. Every compliance is on: the default oscillation joint, walking-beam
+// bogie and front suspension, and the sprung cab.
 TEST(TruckSimulationTest, SteadyTurnMatchesTheKinematicModelAndPinsTheSign) {
-  const TruckOptions truck;
+  TruckOptions truck;
+  truck.cab.enabled = true;
+  ASSERT_TRUE(truck.oscillation.enabled && truck.suspension.walking_beam && truck.suspension.front_stiffness_n_per_m > 0.0);
   for (double gamma_deg : {-35.0, -20.0, -10.0, 10.0, 20.0, 35.0}) {
     TruckSimulation sim(truck, TerrainOptions{}, Straight());
     sim.SetManualCommand(2.78, DegToRad(gamma_deg));
@@ -313,6 +316,50 @@ TEST(TruckSimulationTest, ABumpUnderOneFrontWheelRollsTheFrontAndNotTheRear) {
   EXPECT_NEAR(front, hand, 0.15 * hand);  // left side up: positive roll about x
   EXPECT_LT(std::abs(rear), DegToRad(0.1));
   EXPECT_GT(std::abs(rear_locked), DegToRad(0.5));
+}
+
+// The sprung cab parked across a 20 % crossfall (the truck heads east, the ground rises to its
+// left): the front frame rolls, so gravity has a lateral part g_F.y in it, and the cab settles on
+// its mounts. Hand calculation of the equilibrium in the front frame (cab mass m, centre of mass h
+// above the mount centre M, stiffness k per axis, preload m g along z): translation
+// d = (m g_F + m g e_z) / k per axis; roll theta_x = -m h g_F.y / (k_roll + m h g_F.z) (the weight's
+// moment about M, destabilising since the centre of mass is above it), pitch alike with g_F.x;
+// an antenna at r from M moves by d + theta x r relative to the chassis. Small-angle terms left
+// out are ~1e-3 relative; the bound is 3 %.
+TEST(TruckSimulationTest, CabAntennasLeanOnTheMountsAsTheHandCalculationUnderAStaticLateralLoad) {
+  TruckOptions truck;
+  truck.cab.enabled = true;
+  TerrainOptions terrain;
+  terrain.crossfall_pct = 20.0;
+  RouteOptions route;
+  route.kind = RouteKind::kStatic;
+  TruckSimulation sim(truck, terrain, route);
+  sim.AdvanceTo(5.0);
+  const TruthSample t = sim.Truth();
+  const CabOptions& c = truck.cab;
+  const double g = truck.physics.gravity_mps2, m = c.mass_kg, h = c.com_height_m;
+  const Eigen::Matrix3d R_f = t.X_WF.linear();
+  const Eigen::Vector3d g_F = R_f.transpose() * Eigen::Vector3d(0.0, 0.0, -g);
+  Eigen::Vector3d d;
+  for (int a = 0; a < 3; ++a) d[a] = (m * g_F[a] + (a == 2 ? m * g : 0.0)) / c.stiffness_n_per_m[a];
+  const Eigen::Vector3d theta(-m * h * g_F.y() / (c.rotational_stiffness_nm_per_rad[0] + m * h * g_F.z()),
+                              m * h * g_F.x() / (c.rotational_stiffness_nm_per_rad[1] + m * h * g_F.z()), 0.0);
+  const Eigen::Vector3d p_JM(c.p_JM_F_m[0], c.p_JM_F_m[1], c.p_JM_F_m[2]);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector3d r = truck.antennas.p_JA(i) - p_JM;
+    const Eigen::Vector3d hand = d + theta.cross(r);
+    const Eigen::Vector3d measured = R_f.transpose() * (t.p_WA_W[i] - t.X_WF.translation()) - truck.antennas.p_JA(i);
+    std::printf("[measured] antenna %d on the cab, 20 %% crossfall (g_F.y %.2f m/s^2): offset from the chassis "
+                "(%.2f, %.2f, %.2f) mm, hand (%.2f, %.2f, %.2f) mm\n", i + 1, g_F.y(), 1e3 * measured.x(),
+                1e3 * measured.y(), 1e3 * measured.z(), 1e3 * hand.x(), 1e3 * hand.y(), 1e3 * hand.z());
+    EXPECT_GT(std::abs(hand.y()), 0.004) << "the load case is not trivial";
+    EXPECT_NEAR(measured.y(), hand.y(), 0.03 * std::abs(hand.y())) << i;
+    EXPECT_LT((measured - hand).norm(), 0.03 * hand.norm()) << i;
+  }
+  // The rear antennas stay rigid on their frame.
+  for (int i = 2; i < 4; ++i) {
+    EXPECT_LT((t.X_WR.inverse() * t.p_WA_W[i] - truck.antennas.p_JA(i)).norm(), 1e-12) << i;
+  }
 }
 
 // A straight up (grade > 0) or down (grade < 0) a uniform slope at the paper's 10 km/h.
