@@ -73,26 +73,23 @@ double Bump(const TerrainOptions& t, double x, double y, Eigen::Vector2d* grad) 
   return t.bump_height_m * px * py;
 }
 
-// In-place radix-2 complex FFT of n = 2^m values spaced `stride` apart, e^{+i...} (inverse,
-// unnormalised) when inverse.
-void Fft(std::complex<double>* a, int n, int stride, bool inverse) {
-  auto at = [&](int i) -> std::complex<double>& { return a[static_cast<std::size_t>(i) * stride]; };
+// In-place radix-2 inverse (e^{+i...}, unnormalised) complex FFT of n = 2^m contiguous values;
+// twiddle[j] = e^{+i 2 pi j / n} for j < n / 2.
+void InverseFft(std::complex<double>* a, int n, const std::vector<std::complex<double>>& twiddle) {
   for (int i = 1, j = 0; i < n; ++i) {
     int bit = n >> 1;
     for (; j & bit; bit >>= 1) j ^= bit;
     j ^= bit;
-    if (i < j) std::swap(at(i), at(j));
+    if (i < j) std::swap(a[i], a[j]);
   }
   for (int len = 2; len <= n; len <<= 1) {
-    const double angle = (inverse ? 2.0 : -2.0) * kPi / len;
-    for (int k = 0; k < len / 2; ++k) {
-      // Twiddles computed directly (not by recurrence): no rounding drift over long rows.
-      const std::complex<double> w(std::cos(angle * k), std::sin(angle * k));
-      for (int i = k; i < n; i += len) {
-        const std::complex<double> u = at(i);
-        const std::complex<double> v = at(i + len / 2) * w;
-        at(i) = u + v;
-        at(i + len / 2) = u - v;
+    const int step = n / len;
+    for (int i = 0; i < n; i += len) {
+      for (int k = 0; k < len / 2; ++k) {
+        const std::complex<double> u = a[i + k];
+        const std::complex<double> v = a[i + k + len / 2] * twiddle[static_cast<std::size_t>(k) * step];
+        a[i + k] = u + v;
+        a[i + k + len / 2] = u - v;
       }
     }
   }
@@ -156,10 +153,22 @@ Terrain::Terrain(const TerrainOptions& options) : options_(options) {
       spectrum[static_cast<std::size_t>(j) * n + i] = std::complex<double>(sigma * re, sigma * im);
     }
   }
-  for (int j = 0; j < n; ++j) Fft(&spectrum[static_cast<std::size_t>(j) * n], n, 1, true);
-  for (int i = 0; i < n; ++i) Fft(&spectrum[static_cast<std::size_t>(i)], n, n, true);
+  // Twiddles computed directly, not by recurrence: no rounding drift along long transforms.
+  std::vector<std::complex<double>> twiddle(static_cast<std::size_t>(n / 2));
+  for (int j = 0; j < n / 2; ++j) twiddle[j] = std::polar(1.0, 2.0 * kPi * j / n);
+  // Rows first, skipping the rows outside the band (|ky| > max: all zero, and so their transform);
+  // then the columns, each copied to a contiguous buffer.
+  for (int j = 0; j < n; ++j) {
+    if (std::abs((j <= n / 2 ? j : j - n) * dk) > hi) continue;
+    InverseFft(&spectrum[static_cast<std::size_t>(j) * n], n, twiddle);
+  }
   grid_.resize(spectrum.size());
-  for (std::size_t k = 0; k < spectrum.size(); ++k) grid_[k] = spectrum[k].real();
+  std::vector<std::complex<double>> column(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) column[j] = spectrum[static_cast<std::size_t>(j) * n + i];
+    InverseFft(column.data(), n, twiddle);
+    for (int j = 0; j < n; ++j) grid_[static_cast<std::size_t>(j) * n + i] = column[j].real();
+  }
 }
 
 double Terrain::Roughness(double x_m, double y_m, Eigen::Vector2d* grad) const {
