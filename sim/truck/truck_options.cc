@@ -120,6 +120,14 @@ bool TruckOptions::IsValid(std::string* why) const {
     if (cab.mass_kg >= 0.5 * mass.front_mass_kg) {
       return Fail(why, "cab.mass_kg: must be below half of mass.front_mass_kg (the cab is part of the front section)");
     }
+    // The cab sits on the front frame: its mount centre within the front section's outline.
+    const auto& p = cab.p_JM_F_m;
+    const double front_end_m = geometry.l_f_m + 2.0 * geometry.wheel_radius_m;
+    if (p[0] < 0.0 || p[0] > front_end_m || std::abs(p[1]) > 0.5 * geometry.track_m || p[2] < -geometry.joint_height_m ||
+        p[2] > 4.0) {
+      return Fail(why, "cab.p_JM_F_m: the mount centre must lie on the front section: x in [0, l_f_m + 2 wheel radii], "
+                       "|y| <= track_m / 2, z in [-joint_height_m, 4] m");
+    }
     // The mounts are explicit spring-dampers: keep omega * step and c * step / m well inside the
     // stable and accurate range of the step (<= 0.5).
     const double h = physics.step_sec;
@@ -127,14 +135,28 @@ bool TruckOptions::IsValid(std::string* why) const {
     const auto& b = cab.box_m;
     const double inertia_min = m / 12.0 * std::min({b[1] * b[1] + b[2] * b[2], b[0] * b[0] + b[2] * b[2], b[0] * b[0] + b[1] * b[1]});
     for (int a = 0; a < 3; ++a) {
-      if (std::sqrt(cab.stiffness_n_per_m[a] / m) * h > 0.5 || cab.damping_n_s_per_m[a] * h / m > 0.5) {
-        return Fail(why, "cab.stiffness_n_per_m[" + std::to_string(a) + "]: the mount is too stiff (or damped) for "
-                         "physics.step_sec: sqrt(k / m) * step and c * step / m must be <= 0.5");
+      const std::string i = "[" + std::to_string(a) + "]";
+      if (std::sqrt(cab.stiffness_n_per_m[a] / m) * h > 0.5) {
+        return Fail(why, "cab.stiffness_n_per_m" + i + ": too stiff for cab.mass_kg and physics.step_sec "
+                         "(sqrt(k / m) * step must be <= 0.5)");
       }
-      if (std::sqrt(cab.rotational_stiffness_nm_per_rad[a] / inertia_min) * h > 0.5 ||
-          cab.rotational_damping_nm_s_per_rad[a] * h / inertia_min > 0.5) {
-        return Fail(why, "cab.rotational_stiffness_nm_per_rad[" + std::to_string(a) + "]: the mount is too stiff (or "
-                         "damped) for physics.step_sec: sqrt(k / I) * step and c * step / I must be <= 0.5");
+      if (cab.damping_n_s_per_m[a] * h / m > 0.5) {
+        return Fail(why, "cab.damping_n_s_per_m" + i + ": too high for cab.mass_kg and physics.step_sec "
+                         "(c * step / m must be <= 0.5)");
+      }
+      // About x and y the horizontal mount springs act with the lever com_height_m on the cab's
+      // rotation about its centre of mass (k h^2, c h^2).
+      const double h2 = a < 2 ? cab.com_height_m * cab.com_height_m : 0.0;
+      const double k_rot = cab.rotational_stiffness_nm_per_rad[a] + h2 * std::max(cab.stiffness_n_per_m[0], cab.stiffness_n_per_m[1]);
+      const double c_rot = cab.rotational_damping_nm_s_per_rad[a] + h2 * std::max(cab.damping_n_s_per_m[0], cab.damping_n_s_per_m[1]);
+      if (std::sqrt(k_rot / inertia_min) * h > 0.5) {
+        return Fail(why, "cab.rotational_stiffness_nm_per_rad" + i + ": too stiff for the cab's inertia (cab.box_m, "
+                         "cab.mass_kg) and physics.step_sec (sqrt((k + k_horizontal com_height^2) / I) * step must be "
+                         "<= 0.5)");
+      }
+      if (c_rot * h / inertia_min > 0.5) {
+        return Fail(why, "cab.rotational_damping_nm_s_per_rad" + i + ": too high for the cab's inertia (cab.box_m, "
+                         "cab.mass_kg) and physics.step_sec ((c + c_horizontal com_height^2) * step / I must be <= 0.5)");
       }
     }
     // The cab must not topple on its mounts: roll and pitch stiffness above the weight's moment.

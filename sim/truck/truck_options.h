@@ -220,7 +220,7 @@ struct CabOptions {
     v("antenna2_on_cab", antenna2_on_cab, Field("", "antenna 2 rides on the cab (else rigid on the front frame)"));
     v("mass_kg", mass_kg, Field("kg", "cab mass (part of mass.front_mass_kg)").Range(50.0, 20000.0));
     v("box_m", box_m, Field("m", "cab inertia box: length, width, height").Range(0.1, 10.0));
-    v("p_JM_F_m", p_JM_F_m, Field("m", "cab mount centre relative to the joint, front frame").Range(-30, 30));
+    v("p_JM_F_m", p_JM_F_m, Field("m", "cab mount centre relative to the joint, front frame (on the front section)").Range(-30, 30));
     v("com_height_m", com_height_m, Field("m", "cab centre of mass above the mount centre").Range(0.0, 5.0));
     v("stiffness_n_per_m", stiffness_n_per_m, Field("N/m", "mount stiffness along front x, y, z").Range(1e3, 1e9));
     v("damping_n_s_per_m", damping_n_s_per_m, Field("N s/m", "mount damping along front x, y, z").Range(0.0, 1e7));

@@ -115,7 +115,7 @@ TEST(TruckOptionsTest, CabMountChecksNameTheKey) {
       {[](TruckOptions* t) { t->cab.mass_kg = 8000.0; }, "cab.mass_kg"},  // half of the 15 t front
       // sqrt(1e8 / 2500) * 0.005 = 1.0: the explicit mount would be inaccurate or unstable.
       {[](TruckOptions* t) { t->cab.stiffness_n_per_m[2] = 1e8; }, "cab.stiffness_n_per_m[2]"},
-      {[](TruckOptions* t) { t->cab.damping_n_s_per_m[1] = 5e5; }, "cab.stiffness_n_per_m[1]"},
+      {[](TruckOptions* t) { t->cab.damping_n_s_per_m[1] = 5e5; }, "cab.damping_n_s_per_m[1]"},
       {[](TruckOptions* t) { t->cab.rotational_stiffness_nm_per_rad[0] = 3e4; }, "cab.rotational_stiffness_nm_per_rad[0]"},
       {[](TruckOptions* t) { t->cab.com_height_m = -1.0; }, "cab.com_height_m"},
   };

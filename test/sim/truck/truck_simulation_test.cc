@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -360,6 +362,88 @@ TEST(TruckSimulationTest, CabAntennasLeanOnTheMountsAsTheHandCalculationUnderASt
   for (int i = 2; i < 4; ++i) {
     EXPECT_LT((t.X_WR.inverse() * t.p_WA_W[i] - truck.antennas.p_JA(i)).norm(), 1e-12) << i;
   }
+}
+
+// Every numeric key of the cab (enabled) and of the roughness layer (class E) at the extremes its
+// range allows, one at a time (the bound, the nearest value inside an open bound, 1e6 x the
+// default without one), on a 2 s figure-8: the options are rejected naming the key, or the run
+// ends, or it stops with a RunError. An ODE abort or another exception fails.
+double ExtremeOf(double def, const FieldInfo& info, bool upper) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!upper) {
+    if (info.min == -inf) return -1e6 * std::max(1.0, std::abs(def));
+    return info.min_exclusive ? (info.min == 0.0 ? 1e-9 : std::nextafter(info.min, inf)) : info.min;
+  }
+  if (info.max == inf) return 1e6 * std::max(1.0, std::abs(def));
+  return info.max_exclusive ? std::nextafter(info.max, -inf) : info.max;
+}
+
+// Sets the target-th numeric leaf (array elements counted one by one) to an extreme.
+struct ExtremeSetter {
+  int target = 0;
+  bool upper = false;
+  int index = 0;
+  std::string key;
+  template <class U>
+  void operator()(std::string_view name, U& field, const FieldInfo& info) {
+    if constexpr (std::is_same_v<U, double>) {
+      Set(name, "", field, info);
+    } else if constexpr (std::is_same_v<U, int>) {
+      double x = field;
+      if (Set(name, "", x, info)) field = static_cast<int>(std::clamp(std::ceil(x), -2147483647.0, 2147483647.0));
+    } else if constexpr (IsStdArray<U>::value) {
+      for (std::size_t i = 0; i < field.size(); ++i) Set(name, "[" + std::to_string(i) + "]", field[i], info);
+    }
+  }
+  bool Set(std::string_view name, const std::string& suffix, double& x, const FieldInfo& info) {
+    if (index++ != target) return false;
+    x = ExtremeOf(x, info, upper);
+    key = std::string(name) + suffix;
+    return true;
+  }
+};
+
+TEST(TruckSimulationTest, CabAndRoughnessKeysAtTheirExtremesAreRejectedOrRunCleanly) {
+  int rejected = 0, finished = 0, run_errors = 0;
+  for (int part = 0; part < 2; ++part) {
+    for (int target = 0;; ++target) {
+      bool any = false;
+      for (bool upper : {false, true}) {
+        TruckOptions truck;
+        truck.cab.enabled = true;
+        TerrainOptions terrain;
+        terrain.iso8608_class = RoughnessClass::kE;
+        ExtremeSetter setter{target, upper};
+        if (part == 0) {
+          truck.cab.VisitFields(setter);
+        } else {
+          terrain.VisitFields(setter);
+        }
+        if (setter.key.empty()) break;
+        any = true;
+        if (part == 1 && setter.key.rfind("iso8608", 0) != 0 && setter.key != "crossfall_pct") continue;
+        const std::string what = (part == 0 ? "truck.cab." : "terrain.") + setter.key + (upper ? " max" : " min");
+        std::fprintf(stderr, "case %s\n", what.c_str());  // an ODE abort kills the process: name the case first
+        try {
+          TruckSimulation sim(truck, terrain, RouteOptions{});
+          sim.AdvanceTo(2.0);
+          ++finished;
+        } catch (const InputError& e) {
+          // Named by its struct's key path (a cross-field check may name the other key of the pair).
+          EXPECT_EQ(std::string(e.what()).rfind(part == 0 ? "truck.cab." : "terrain.", 0), 0u) << what << ": " << e.what();
+          ++rejected;
+        } catch (const RunError& e) {
+          EXPECT_GT(std::string(e.what()).size(), 10u) << what;
+          ++run_errors;
+        }
+      }
+      if (!any) break;
+    }
+  }
+  std::printf("[measured] cab and roughness extremes: %d rejected, %d finished, %d run errors\n", rejected,
+              finished, run_errors);
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(finished, 0);
 }
 
 // A straight up (grade > 0) or down (grade < 0) a uniform slope at the paper's 10 km/h.
