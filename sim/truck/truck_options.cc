@@ -144,6 +144,9 @@ bool TruckOptions::IsValid(std::string* why) const {
         return Fail(why, "cab.damping_n_s_per_m" + i + ": too high for cab.mass_kg and physics.step_sec "
                          "(c * step / m must be <= 0.5)");
       }
+    }
+    for (int a = 0; a < 3; ++a) {
+      const std::string i = "[" + std::to_string(a) + "]";
       // About x and y the horizontal mount springs act with the lever com_height_m on the cab's
       // rotation about its centre of mass (k h^2, c h^2).
       const double h2 = a < 2 ? cab.com_height_m * cab.com_height_m : 0.0;

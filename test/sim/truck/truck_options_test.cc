@@ -118,6 +118,10 @@ TEST(TruckOptionsTest, CabMountChecksNameTheKey) {
       {[](TruckOptions* t) { t->cab.damping_n_s_per_m[1] = 5e5; }, "cab.damping_n_s_per_m[1]"},
       {[](TruckOptions* t) { t->cab.rotational_stiffness_nm_per_rad[0] = 3e4; }, "cab.rotational_stiffness_nm_per_rad[0]"},
       {[](TruckOptions* t) { t->cab.com_height_m = -1.0; }, "cab.com_height_m"},
+      // 5 m above the mounts the horizontal springs' lever (k h^2 = 4e7 N m/rad on ~1.8e3 kg m^2)
+      // outruns the 5 ms step (it aborted ODE before this check).
+      {[](TruckOptions* t) { t->cab.com_height_m = 5.0; }, "cab.rotational_stiffness_nm_per_rad[0]"},
+      {[](TruckOptions* t) { t->cab.p_JM_F_m[0] = -30.0; }, "cab.p_JM_F_m"},
   };
   for (const Case& c : cases) {
     TruckOptions truck;
