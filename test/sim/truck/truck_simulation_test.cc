@@ -413,6 +413,8 @@ TEST(TruckSimulationTest, CabAndRoughnessKeysAtTheirExtremesAreRejectedOrRunClea
         truck.cab.enabled = true;
         TerrainOptions terrain;
         terrain.iso8608_class = RoughnessClass::kE;
+        terrain.iso8608_grid_points = 256;  // quick to synthesise (51.2 m period)
+        terrain.iso8608_min_cycles_per_m = 0.05;
         ExtremeSetter setter{target, upper};
         if (part == 0) {
           truck.cab.VisitFields(setter);
