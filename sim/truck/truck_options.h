@@ -186,6 +186,51 @@ struct SuspensionOptions {
   }
 };
 
+struct CabOptions {
+  // The operator cab as a sprung body on the front frame (an ADT cab sits on rubber or hydraulic
+  // mounts): a rigid body held at its mount centre M by a linear spring-damper per front-frame
+  // axis and a rotational one per axis, preloaded with its weight so that the nominal layout is
+  // the equilibrium on level ground. Antennas on the cab move with it relative to the chassis
+  // (the estimator's layout still assumes them rigid). The cab's mass is part of
+  // mass.front_mass_kg (the front body carries the rest), so the truck's loads are unchanged.
+  // Off (the default): antennas are rigid on their frames. The default mounts are an assumption
+  // (no published ADT cab-mount data was found): cab 2.5 t, natural frequencies about 6 Hz
+  // vertical, 4 Hz lateral and longitudinal, 3 Hz in roll and pitch, damping ratio about 0.2.
+  bool enabled = false;
+  bool antenna1_on_cab = true;
+  bool antenna2_on_cab = true;
+  double mass_kg = 2500.0;
+  std::array<double, 3> box_m = {2.2, 2.0, 2.2};      // inertia box: length, width, height
+  std::array<double, 3> p_JM_F_m = {2.0, 0.0, 1.2};   // mount centre relative to J, front frame
+  double com_height_m = 0.9;                          // cab centre of mass above M
+  // Translational stiffness and damping along the front frame's x, y, z at M.
+  std::array<double, 3> stiffness_n_per_m = {1.6e6, 1.6e6, 3.55e6};
+  std::array<double, 3> damping_n_s_per_m = {2.5e4, 2.5e4, 3.8e4};
+  // Rotational stiffness and damping about the front frame's x (roll), y (pitch), z (yaw).
+  std::array<double, 3> rotational_stiffness_nm_per_rad = {1.6e6, 1.6e6, 1.6e6};
+  std::array<double, 3> rotational_damping_nm_s_per_rad = {2.5e4, 2.5e4, 2.5e4};
+
+  // True if antenna i (0-based) rides on the cab.
+  bool Carries(int i) const { return enabled && ((i == 0 && antenna1_on_cab) || (i == 1 && antenna2_on_cab)); }
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("enabled", enabled, Field("", "model the cab as a sprung body on the front frame"));
+    v("antenna1_on_cab", antenna1_on_cab, Field("", "antenna 1 rides on the cab (else rigid on the front frame)"));
+    v("antenna2_on_cab", antenna2_on_cab, Field("", "antenna 2 rides on the cab (else rigid on the front frame)"));
+    v("mass_kg", mass_kg, Field("kg", "cab mass (part of mass.front_mass_kg)").Range(50.0, 20000.0));
+    v("box_m", box_m, Field("m", "cab inertia box: length, width, height").Range(0.1, 10.0));
+    v("p_JM_F_m", p_JM_F_m, Field("m", "cab mount centre relative to the joint, front frame (on the front section)").Range(-30, 30));
+    v("com_height_m", com_height_m, Field("m", "cab centre of mass above the mount centre").Range(0.0, 5.0));
+    v("stiffness_n_per_m", stiffness_n_per_m, Field("N/m", "mount stiffness along front x, y, z").Range(1e3, 1e9));
+    v("damping_n_s_per_m", damping_n_s_per_m, Field("N s/m", "mount damping along front x, y, z").Range(0.0, 1e7));
+    v("rotational_stiffness_nm_per_rad", rotational_stiffness_nm_per_rad,
+      Field("N m/rad", "mount stiffness about front x (roll), y (pitch), z (yaw)").Range(1e3, 1e9));
+    v("rotational_damping_nm_s_per_rad", rotational_damping_nm_s_per_rad,
+      Field("N m s/rad", "mount damping about front x, y, z").Range(0.0, 1e7));
+  }
+};
+
 enum class Stepper : std::uint8_t { kWorldStep = 0, kQuickStep = 1 };
 std::span<const EnumName<Stepper>> EnumNames(Stepper);
 
@@ -223,6 +268,7 @@ struct TruckOptions {
   ArticulationOptions articulation;
   OscillationOptions oscillation;
   SuspensionOptions suspension;
+  CabOptions cab;
   PhysicsOptions physics;
   AntennaLayout antennas;
 
@@ -235,6 +281,7 @@ struct TruckOptions {
     v("articulation", articulation, Field("", "steering hinge actuator"));
     v("oscillation", oscillation, Field("", "roll (oscillation) joint between the sections"));
     v("suspension", suspension, Field("", "rear walking-beam bogie and front axle suspension"));
+    v("cab", cab, Field("", "sprung cab on the front frame (antennas 1, 2 may ride on it)"));
     v("physics", physics, Field("", "ODE stepper and step"));
     v("antennas", antennas, Field("", "antenna lever arms relative to the joint"));
   }
@@ -243,15 +290,25 @@ struct TruckOptions {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Terrain: an analytic height function z = h(x, y) in W (smooth, so one contact per wheel).
+// Terrain: a height function z = h(x, y) in W (smooth, so one contact per wheel): the kind's
+// surface, an optional crossfall, an optional raised block and an optional ISO 8608 roughness
+// layer (sim/truck/terrain.h).
 
 enum class TerrainKind : std::uint8_t { kFlat = 0, kSlope = 1, kHeightfield = 2 };
 std::span<const EnumName<TerrainKind>> EnumNames(TerrainKind);
+
+// ISO 8608 road class by its geometric-mean displacement PSD Gd(n0) at n0 = 0.1 cycles/m
+// (A 16e-6, B 64e-6, C 256e-6, D 1024e-6, E 4096e-6 m^3). kNone: no roughness layer.
+enum class RoughnessClass : std::uint8_t { kNone = 0, kA = 1, kB = 2, kC = 3, kD = 4, kE = 5 };
+std::span<const EnumName<RoughnessClass>> EnumNames(RoughnessClass);
 
 struct TerrainOptions {
   TerrainKind kind = TerrainKind::kFlat;
   double slope_grade_pct = 8.0;          // rise per run, percent (haul roads: 8-10%)
   double slope_direction_deg = 0.0;      // direction of ascent, counter-clockwise from east
+  // A lateral grade added to any kind: the plane rises crossfall_pct to the left of
+  // slope_direction_deg (a road's cross slope; 2-4 % drains a haul road). 0 = none.
+  double crossfall_pct = 0.0;
   double heightfield_amplitude_m = 0.15; // h = A sin(2 pi x / L) sin(2 pi y / L)
   double heightfield_wavelength_m = 20.0;
   // A raised block added to any kind: bump_height_m over the square of side bump_size_m centred
@@ -261,6 +318,20 @@ struct TerrainOptions {
   double bump_y_m = 0.0;
   double bump_size_m = 1.0;
   double bump_ramp_m = 0.3;
+  // ISO 8608 roughness added to any kind: an isotropic Gaussian field whose profile along any
+  // straight line has the class's displacement PSD Gd(n) = Gd(n0) (n / n0)^-2 between the band
+  // limits, synthesised once on a periodic grid (iso8608_grid_points^2 nodes iso8608_grid_spacing_m
+  // apart, so it repeats every points * spacing metres) from the random stream "terrain/iso8608"
+  // of iso8608_seed, and interpolated C1 (bicubic) between the nodes.
+  RoughnessClass iso8608_class = RoughnessClass::kNone;
+  double iso8608_min_cycles_per_m = 0.011;   // ISO 8608's lowest band edge (90 m wavelength)
+  double iso8608_max_cycles_per_m = 1.0;     // 1 m wavelength: a 1.74 m tyre bridges shorter ones
+  double iso8608_grid_spacing_m = 0.2;
+  int iso8608_grid_points = 1024;            // per side, a power of two: 204.8 m period
+  std::uint64_t iso8608_seed = 1;
+
+  // The grid's period, m.
+  double iso8608_period_m() const { return iso8608_grid_points * iso8608_grid_spacing_m; }
 
   template <class V>
   void VisitFields(V& v) {
@@ -272,8 +343,20 @@ struct TerrainOptions {
     v("bump_ramp_m", bump_ramp_m, Field("m", "width of the block's smooth edges").Range(0.01, 10));
     v("slope_grade_pct", slope_grade_pct, Field("%", "slope grade (rise per run)").Range(-40, 40));
     v("slope_direction_deg", slope_direction_deg, Field("deg", "direction of ascent, CCW from east"));
+    v("crossfall_pct", crossfall_pct,
+      Field("%", "lateral grade added to any kind: rises to the left of slope_direction_deg (0 = none)").Range(-40, 40));
     v("heightfield_amplitude_m", heightfield_amplitude_m, Field("m", "heightfield amplitude").Range(0, 2));
     v("heightfield_wavelength_m", heightfield_wavelength_m, Field("m", "heightfield wavelength").Min(2.0));
+    v("iso8608_class", iso8608_class,
+      Field("", "ISO 8608 roughness added to any kind: none, A, B, C, D or E (Gd(0.1/m) = 16e-6 * 4^k m^3)"));
+    v("iso8608_min_cycles_per_m", iso8608_min_cycles_per_m,
+      Field("1/m", "roughness band, lowest spatial frequency (ISO 8608: 0.011)").Positive());
+    v("iso8608_max_cycles_per_m", iso8608_max_cycles_per_m,
+      Field("1/m", "roughness band, highest spatial frequency (<= 0.25 / grid spacing)").Positive());
+    v("iso8608_grid_spacing_m", iso8608_grid_spacing_m, Field("m", "roughness grid spacing").Range(0.01, 10));
+    v("iso8608_grid_points", iso8608_grid_points,
+      Field("-", "roughness grid nodes per side, a power of two (period = points * spacing)").Range(16, 2048));
+    v("iso8608_seed", iso8608_seed, Field("", "seed of the roughness field's random stream"));
   }
   bool IsValid(std::string* why) const;
 };

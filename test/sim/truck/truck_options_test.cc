@@ -78,6 +78,66 @@ TEST(TruckOptionsTest, RouteAndTerrainChecks) {
   EXPECT_NE(why.find("heightfield_amplitude_m"), std::string::npos) << why;
 }
 
+TEST(TruckOptionsTest, RoughnessGridChecksNameTheKey) {
+  struct Case {
+    void (*mutate)(TerrainOptions*);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](TerrainOptions* t) { t->iso8608_grid_points = 1000; }, "iso8608_grid_points"},
+      {[](TerrainOptions* t) { t->iso8608_grid_points = 4096; }, "iso8608_grid_points"},
+      {[](TerrainOptions* t) { t->iso8608_max_cycles_per_m = 2.0; }, "iso8608_max_cycles_per_m"},  // 0.2 m grid
+      {[](TerrainOptions* t) { t->iso8608_min_cycles_per_m = 1.0; }, "iso8608_min_cycles_per_m"},
+      {[](TerrainOptions* t) { t->iso8608_min_cycles_per_m = 0.005; }, "iso8608_min_cycles_per_m"},  // 204.8 m
+      {[](TerrainOptions* t) { t->crossfall_pct = 50.0; }, "crossfall_pct"},
+  };
+  for (const Case& c : cases) {
+    TerrainOptions terrain;
+    terrain.iso8608_class = RoughnessClass::kD;
+    std::string why;
+    ASSERT_TRUE(terrain.IsValid(&why)) << why;
+    c.mutate(&terrain);
+    EXPECT_FALSE(terrain.IsValid(&why)) << c.key;
+    EXPECT_NE(why.find(c.key), std::string::npos) << "expected " << c.key << " in: " << why;
+  }
+  RoughnessClass rc = RoughnessClass::kNone;
+  EXPECT_TRUE(EnumFromString("E", &rc));
+  EXPECT_EQ(rc, RoughnessClass::kE);
+  EXPECT_EQ(EnumToString(RoughnessClass::kNone), "none");
+}
+
+TEST(TruckOptionsTest, CabMountChecksNameTheKey) {
+  struct Case {
+    void (*mutate)(TruckOptions*);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](TruckOptions* t) { t->cab.mass_kg = 8000.0; }, "cab.mass_kg"},  // half of the 15 t front
+      // sqrt(1e8 / 2500) * 0.005 = 1.0: the explicit mount would be inaccurate or unstable.
+      {[](TruckOptions* t) { t->cab.stiffness_n_per_m[2] = 1e8; }, "cab.stiffness_n_per_m[2]"},
+      {[](TruckOptions* t) { t->cab.damping_n_s_per_m[1] = 5e5; }, "cab.damping_n_s_per_m[1]"},
+      {[](TruckOptions* t) { t->cab.rotational_stiffness_nm_per_rad[0] = 3e4; }, "cab.rotational_stiffness_nm_per_rad[0]"},
+      {[](TruckOptions* t) { t->cab.com_height_m = -1.0; }, "cab.com_height_m"},
+      // 5 m above the mounts the horizontal springs' lever (k h^2 = 4e7 N m/rad on ~1.8e3 kg m^2)
+      // outruns the 5 ms step (it aborted ODE before this check).
+      {[](TruckOptions* t) { t->cab.com_height_m = 5.0; }, "cab.rotational_stiffness_nm_per_rad[0]"},
+      {[](TruckOptions* t) { t->cab.p_JM_F_m[0] = -30.0; }, "cab.p_JM_F_m"},
+  };
+  for (const Case& c : cases) {
+    TruckOptions truck;
+    truck.cab.enabled = true;
+    std::string why;
+    ASSERT_TRUE(truck.IsValid(&why)) << why;
+    c.mutate(&truck);
+    EXPECT_FALSE(truck.IsValid(&why)) << c.key;
+    EXPECT_NE(why.find(c.key), std::string::npos) << "expected " << c.key << " in: " << why;
+  }
+  TruckOptions off;
+  off.cab.stiffness_n_per_m[2] = 1e8;  // not checked while the cab is off
+  std::string why;
+  EXPECT_TRUE(off.IsValid(&why)) << why;
+}
+
 TEST(TruckOptionsTest, EnumNamesRoundTrip) {
   Stepper stepper = Stepper::kWorldStep;
   EXPECT_TRUE(EnumFromString("quick_step", &stepper));

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -83,9 +85,12 @@ TEST(TruckSimulationTest, OpenRouteStopsAtItsEnd) {
 
 // Yaw rate / speed of the front section in a steady turn against the kinematic articulated model
 // sin(g) / (l_f cos(g) + l_r) at the measured articulation g. The tyres slip, so ODE turns a little
-// wider; the bound is 5%.
+// wider; the bound is 5%. Every compliance is on: the default oscillation joint, walking-beam
+// bogie and front suspension, and the sprung cab.
 TEST(TruckSimulationTest, SteadyTurnMatchesTheKinematicModelAndPinsTheSign) {
-  const TruckOptions truck;
+  TruckOptions truck;
+  truck.cab.enabled = true;
+  ASSERT_TRUE(truck.oscillation.enabled && truck.suspension.walking_beam && truck.suspension.front_stiffness_n_per_m > 0.0);
   for (double gamma_deg : {-35.0, -20.0, -10.0, 10.0, 20.0, 35.0}) {
     TruckSimulation sim(truck, TerrainOptions{}, Straight());
     sim.SetManualCommand(2.78, DegToRad(gamma_deg));
@@ -315,6 +320,134 @@ TEST(TruckSimulationTest, ABumpUnderOneFrontWheelRollsTheFrontAndNotTheRear) {
   EXPECT_GT(std::abs(rear_locked), DegToRad(0.5));
 }
 
+// The sprung cab parked across a 20 % crossfall (the truck heads east, the ground rises to its
+// left): the front frame rolls, so gravity has a lateral part g_F.y in it, and the cab settles on
+// its mounts. Hand calculation of the equilibrium in the front frame (cab mass m, centre of mass h
+// above the mount centre M, stiffness k per axis, preload m g along z): translation
+// d = (m g_F + m g e_z) / k per axis; roll theta_x = -m h g_F.y / (k_roll + m h g_F.z) (the weight's
+// moment about M, destabilising since the centre of mass is above it), pitch alike with g_F.x;
+// an antenna at r from M moves by d + theta x r relative to the chassis. Small-angle terms left
+// out are ~1e-3 relative; the bound is 3 %.
+TEST(TruckSimulationTest, CabAntennasLeanOnTheMountsAsTheHandCalculationUnderAStaticLateralLoad) {
+  TruckOptions truck;
+  truck.cab.enabled = true;
+  TerrainOptions terrain;
+  terrain.crossfall_pct = 20.0;
+  RouteOptions route;
+  route.kind = RouteKind::kStatic;
+  TruckSimulation sim(truck, terrain, route);
+  sim.AdvanceTo(5.0);
+  const TruthSample t = sim.Truth();
+  const CabOptions& c = truck.cab;
+  const double g = truck.physics.gravity_mps2, m = c.mass_kg, h = c.com_height_m;
+  const Eigen::Matrix3d R_f = t.X_WF.linear();
+  const Eigen::Vector3d g_F = R_f.transpose() * Eigen::Vector3d(0.0, 0.0, -g);
+  Eigen::Vector3d d;
+  for (int a = 0; a < 3; ++a) d[a] = (m * g_F[a] + (a == 2 ? m * g : 0.0)) / c.stiffness_n_per_m[a];
+  const Eigen::Vector3d theta(-m * h * g_F.y() / (c.rotational_stiffness_nm_per_rad[0] + m * h * g_F.z()),
+                              m * h * g_F.x() / (c.rotational_stiffness_nm_per_rad[1] + m * h * g_F.z()), 0.0);
+  const Eigen::Vector3d p_JM(c.p_JM_F_m[0], c.p_JM_F_m[1], c.p_JM_F_m[2]);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector3d r = truck.antennas.p_JA(i) - p_JM;
+    const Eigen::Vector3d hand = d + theta.cross(r);
+    const Eigen::Vector3d measured = R_f.transpose() * (t.p_WA_W[i] - t.X_WF.translation()) - truck.antennas.p_JA(i);
+    std::printf("[measured] antenna %d on the cab, 20 %% crossfall (g_F.y %.2f m/s^2): offset from the chassis "
+                "(%.2f, %.2f, %.2f) mm, hand (%.2f, %.2f, %.2f) mm\n", i + 1, g_F.y(), 1e3 * measured.x(),
+                1e3 * measured.y(), 1e3 * measured.z(), 1e3 * hand.x(), 1e3 * hand.y(), 1e3 * hand.z());
+    EXPECT_GT(std::abs(hand.y()), 0.004) << "the load case is not trivial";
+    EXPECT_NEAR(measured.y(), hand.y(), 0.03 * std::abs(hand.y())) << i;
+    EXPECT_LT((measured - hand).norm(), 0.03 * hand.norm()) << i;
+  }
+  // The rear antennas stay rigid on their frame.
+  for (int i = 2; i < 4; ++i) {
+    EXPECT_LT((t.X_WR.inverse() * t.p_WA_W[i] - truck.antennas.p_JA(i)).norm(), 1e-12) << i;
+  }
+}
+
+// Every numeric key of the cab (enabled) and of the roughness layer (class E) at the extremes its
+// range allows, one at a time (the bound, the nearest value inside an open bound, 1e6 x the
+// default without one), on a 2 s figure-8: the options are rejected naming the key, or the run
+// ends, or it stops with a RunError. An ODE abort or another exception fails.
+double ExtremeOf(double def, const FieldInfo& info, bool upper) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!upper) {
+    if (info.min == -inf) return -1e6 * std::max(1.0, std::abs(def));
+    return info.min_exclusive ? (info.min == 0.0 ? 1e-9 : std::nextafter(info.min, inf)) : info.min;
+  }
+  if (info.max == inf) return 1e6 * std::max(1.0, std::abs(def));
+  return info.max_exclusive ? std::nextafter(info.max, -inf) : info.max;
+}
+
+// Sets the target-th numeric leaf (array elements counted one by one) to an extreme.
+struct ExtremeSetter {
+  int target = 0;
+  bool upper = false;
+  int index = 0;
+  std::string key;
+  template <class U>
+  void operator()(std::string_view name, U& field, const FieldInfo& info) {
+    if constexpr (std::is_same_v<U, double>) {
+      Set(name, "", field, info);
+    } else if constexpr (std::is_same_v<U, int>) {
+      double x = field;
+      if (Set(name, "", x, info)) field = static_cast<int>(std::clamp(std::ceil(x), -2147483647.0, 2147483647.0));
+    } else if constexpr (IsStdArray<U>::value) {
+      for (std::size_t i = 0; i < field.size(); ++i) Set(name, "[" + std::to_string(i) + "]", field[i], info);
+    }
+  }
+  bool Set(std::string_view name, const std::string& suffix, double& x, const FieldInfo& info) {
+    if (index++ != target) return false;
+    x = ExtremeOf(x, info, upper);
+    key = std::string(name) + suffix;
+    return true;
+  }
+};
+
+TEST(TruckSimulationTest, CabAndRoughnessKeysAtTheirExtremesAreRejectedOrRunCleanly) {
+  int rejected = 0, finished = 0, run_errors = 0;
+  for (int part = 0; part < 2; ++part) {
+    for (int target = 0;; ++target) {
+      bool any = false;
+      for (bool upper : {false, true}) {
+        TruckOptions truck;
+        truck.cab.enabled = true;
+        TerrainOptions terrain;
+        terrain.iso8608_class = RoughnessClass::kE;
+        terrain.iso8608_grid_points = 256;  // quick to synthesise (51.2 m period)
+        terrain.iso8608_min_cycles_per_m = 0.05;
+        ExtremeSetter setter{target, upper};
+        if (part == 0) {
+          truck.cab.VisitFields(setter);
+        } else {
+          terrain.VisitFields(setter);
+        }
+        if (setter.key.empty()) break;
+        any = true;
+        if (part == 1 && setter.key.rfind("iso8608", 0) != 0 && setter.key != "crossfall_pct") continue;
+        const std::string what = (part == 0 ? "truck.cab." : "terrain.") + setter.key + (upper ? " max" : " min");
+        std::fprintf(stderr, "case %s\n", what.c_str());  // an ODE abort kills the process: name the case first
+        try {
+          TruckSimulation sim(truck, terrain, RouteOptions{});
+          sim.AdvanceTo(2.0);
+          ++finished;
+        } catch (const InputError& e) {
+          // Named by its struct's key path (a cross-field check may name the other key of the pair).
+          EXPECT_EQ(std::string(e.what()).rfind(part == 0 ? "truck.cab." : "terrain.", 0), 0u) << what << ": " << e.what();
+          ++rejected;
+        } catch (const RunError& e) {
+          EXPECT_GT(std::string(e.what()).size(), 10u) << what;
+          ++run_errors;
+        }
+      }
+      if (!any) break;
+    }
+  }
+  std::printf("[measured] cab and roughness extremes: %d rejected, %d finished, %d run errors\n", rejected,
+              finished, run_errors);
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(finished, 0);
+}
+
 // A straight up (grade > 0) or down (grade < 0) a uniform slope at the paper's 10 km/h.
 struct GradeRun {
   double min_speed_mps = 1e9;     // over the settled window
@@ -429,6 +562,57 @@ TEST(TruckSimulationTest, LeavesTheStartAndHoldsSpeedOnARoughHeightfield) {
   // run away.
   EXPECT_GT(min_speed, 0.5 * route.speed_mps);
   EXPECT_LT(max_speed, 1.5 * route.speed_mps);
+}
+
+// Class D roughness (ISO 8608, poor road) on an 8 % slope with 4 % crossfall, straight up it
+// at 10 km/h: the truck holds the speed, and the two sections roll against each other as the
+// wheels meet different ground (the oscillation joint works); without the roughness the
+// crossfall tilts both sections about alike (atan 0.04 = 2.3 deg; measured 0.14 deg apart, the
+// front axle's softer springs) and the roughness must twist them at least 3x more.
+struct RoughRun {
+  double min_speed_mps = 1e9, max_speed_mps = -1e9, front_roll_rms_rad = 0.0, relative_roll_rms_rad = 0.0;
+};
+
+RoughRun DriveRoughSlope(RoughnessClass roughness) {
+  TerrainOptions terrain;
+  terrain.kind = TerrainKind::kSlope;
+  terrain.slope_grade_pct = 8.0;
+  terrain.crossfall_pct = 4.0;
+  terrain.iso8608_class = roughness;
+  terrain.iso8608_grid_points = 512;
+  terrain.iso8608_min_cycles_per_m = 0.02;
+  TruckSimulation sim(TruckOptions{}, terrain, Straight(300.0));
+  sim.AdvanceTo(20.0);
+  RoughRun r;
+  double rel_sq = 0.0, front_sq = 0.0;
+  const int n = 400;
+  for (int k = 1; k <= n; ++k) {
+    sim.AdvanceTo(20.0 + k * kEpochSec);
+    const TruthSample t = sim.Truth();
+    r.min_speed_mps = std::min(r.min_speed_mps, t.speed_mps);
+    r.max_speed_mps = std::max(r.max_speed_mps, t.speed_mps);
+    const double front = RollOf(t.X_WF.linear()), rear = RollOf(t.X_WR.linear());
+    front_sq += front * front;
+    rel_sq += (front - rear) * (front - rear);
+  }
+  r.front_roll_rms_rad = std::sqrt(front_sq / n);
+  r.relative_roll_rms_rad = std::sqrt(rel_sq / n);
+  return r;
+}
+
+TEST(TruckSimulationTest, DrivesAnIso8608ClassDRoadOnASlopeWithCrossfall) {
+  const RoughRun rough = DriveRoughSlope(RoughnessClass::kD);
+  const RoughRun smooth = DriveRoughSlope(RoughnessClass::kNone);
+  std::printf("[measured] 8 %% up, 4 %% crossfall, class D: speed %.2f .. %.2f m/s, front roll RMS %.2f deg, "
+              "front-rear relative roll RMS %.2f deg; smooth: %.2f deg, relative %.3f deg\n",
+              rough.min_speed_mps, rough.max_speed_mps, RadToDeg(rough.front_roll_rms_rad),
+              RadToDeg(rough.relative_roll_rms_rad), RadToDeg(smooth.front_roll_rms_rad),
+              RadToDeg(smooth.relative_roll_rms_rad));
+  EXPECT_GT(rough.min_speed_mps, 0.8 * 2.78);
+  EXPECT_LT(rough.max_speed_mps, 1.2 * 2.78);
+  EXPECT_NEAR(RadToDeg(smooth.front_roll_rms_rad), RadToDeg(std::atan(0.04)), 0.3);
+  EXPECT_GT(rough.relative_roll_rms_rad, DegToRad(0.3));
+  EXPECT_GT(rough.relative_roll_rms_rad, 3.0 * smooth.relative_roll_rms_rad);
 }
 
 TEST(TruckSimulationTest, TruthIsSampledExactlyAtOffGridEpochTimes) {
