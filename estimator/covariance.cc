@@ -1,6 +1,8 @@
 #include "estimator/covariance.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace adt::est {
@@ -24,6 +26,63 @@ void SetExactPrior(Factor* f) {
   f->error_scale = 0.0;
   f->source = {-1, -1};
   f->source_coef = {0.0, 0.0};
+}
+
+double AntennaSharedFraction(double fraction_of_best, double best_variance_m2, double variance_m2) {
+  if (!(variance_m2 > 0.0) || !(best_variance_m2 > 0.0)) return fraction_of_best;
+  return std::clamp(fraction_of_best * best_variance_m2 / variance_m2, 0.0, fraction_of_best);
+}
+
+namespace {
+
+Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
+Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const AntennaLayout& layout,
+                                            double heading_front_rad, double heading_rear_rad,
+                                            const SectionTiltSigmas& sigma_rad, double correlation) {
+  if (model == ControlPointModel::kAttitude) return Eigen::Matrix3d::Zero();
+  const double heading[2] = {heading_front_rad, heading_rear_rad};
+  Eigen::Matrix3d g[2];
+  Eigen::Vector3d sd[2];  // roll, pitch, (yaw: estimated) sd of each section
+  Eigen::Matrix3d p[2];   // projection onto the rotation axes the model ignores (section frame)
+  for (int s = 0; s < 2; ++s) {
+    const int a = 2 * s, b = 2 * s + 1;
+    const Eigen::Vector3d m = 0.5 * (layout.p_JA(a) + layout.p_JA(b));
+    g[s] = -0.5 * Eigen::AngleAxisd(heading[s], Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
+    sd[s] = Eigen::Vector3d(sigma_rad[2 * s], sigma_rad[2 * s + 1], 0.0);
+    if (model == ControlPointModel::kYawPitch) {
+      const double alpha = InSectionAngle(layout, s);
+      const Eigen::Vector3d u(std::cos(alpha), std::sin(alpha), 0.0);
+      p[s] = u * u.transpose();
+    } else {
+      p[s] = Eigen::Matrix3d::Identity();
+    }
+  }
+  // Tilt covariances in the section frames: S_s = P_s D_s D_s P_s^T, S_FR = rho P_F D_F D_R P_R^T.
+  const Eigen::Matrix3d d_f = sd[0].asDiagonal(), d_r = sd[1].asDiagonal();
+  const Eigen::Matrix3d s_f = p[0] * d_f * d_f * p[0].transpose();
+  const Eigen::Matrix3d s_r = p[1] * d_r * d_r * p[1].transpose();
+  const Eigen::Matrix3d s_fr = correlation * p[0] * d_f * d_r * p[1].transpose();
+  const Eigen::Matrix3d cross = g[0] * s_fr * g[1].transpose();
+  Eigen::Matrix3d cov = g[0] * s_f * g[0].transpose() + g[1] * s_r * g[1].transpose() + cross + cross.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& o, double speed_mps) {
+  SectionTiltSigmas out{};
+  const bool known = std::isfinite(speed_mps);
+  const double moving = known ? std::clamp(speed_mps / o.clas_moving_speed_mps, 0.0, 1.0) : 0.0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double a = o.control_point_tilt_sigma_rad[k], b = o.control_point_tilt_sigma_moving_rad[k];
+    out[k] = known ? a + (b - a) * moving : std::max(a, b);
+  }
+  return out;
 }
 
 bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix* cov) {

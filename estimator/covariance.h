@@ -35,6 +35,33 @@ void SetPositionErrorModel(int source, double shared, Factor* f, double error_sc
 void SetBaselineErrorModel(double antenna_fraction, Factor* f);
 void SetExactPrior(Factor* f);
 
+// The shared fraction of one antenna's fixed CLAS solution, given the fraction of the best one
+// (smallest reported variance): the common error is one vector, so its variance is the same on
+// every antenna and its share falls as the antenna's own variance rises (site multipath).
+// Variances: the trace of the horizontal block of each reported covariance.
+double AntennaSharedFraction(double fraction_of_best, double best_variance_m2, double variance_m2);
+
+// Control-point model error: the part of the sections' attitude that `model` ignores, as a
+// covariance of the control point (m^2, W), to be added to the propagated one.
+// The control point C is the mean over the four antennas of p_WA(i) - R_s p_JA(i); a section
+// whose true rotation is R_s (I + [theta_s]x) (theta_s = roll, pitch, 0 about its own x, y)
+// while the model takes R_s gives C - J = sum_s G_s theta_s, G_s = -(1/2) R_s [m_s]x, m_s the
+// mean lever arm p_JA of the section's two antennas (first order in the tilt). With the tilts'
+// covariance S_s (per section, the sigmas of `sigma_rad`) and the cross-covariance
+// rho * diag(s_F s_R) of the same axes of the two sections:
+//   Cov = sum_s G_s S_s G_s^T + G_F S_FR G_R^T + G_R S_FR^T G_F^T.
+// kYaw ignores roll and pitch (R_s = Rz(heading_s)); kYawPitch estimates the tilt along each
+// pair and ignores only the rotation about the pair's own direction u_s (in-section angle alpha:
+// S_s = (u^T diag(roll^2, pitch^2, 0) u) u u^T); kAttitude estimates both and gets no term (its
+// roll solve's unseen combination, where the joint does not see the rolls, is not modelled).
+Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const AntennaLayout& layout,
+                                            double heading_front_rad, double heading_rear_rad,
+                                            const SectionTiltSigmas& sigma_rad, double correlation);
+
+// The tilt sigmas at a measured speed: standing below, moving at clas_moving_speed_mps and above,
+// linear in between; an unknown speed (NaN) takes the larger of the two per entry.
+SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& options, double speed_mps);
+
 // The sandwich covariance of x (relative coordinates; inactive antennas get zero blocks).
 // False if the information matrix is singular.
 bool EstimateCovariance(const EpochProblem& problem, const StateVector& x, StateMatrix* cov);

@@ -65,6 +65,12 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   };
   auto add_absolute = [&](FactorKind kind, const std::array<PositionSolution, kNumAntennas>& source, RobustLoss loss,
                           double k) {
+    // The shared fraction is that of the antenna reporting the smallest horizontal variance.
+    double best_variance_m2 = kNaN;
+    for (const PositionSolution& s : source) {
+      const double v = s.cov_W(0, 0) + s.cov_W(1, 1);
+      if (s.status == FixStatus::kFix && v > 0.0 && !(v >= best_variance_m2)) best_variance_m2 = v;
+    }
     for (int i = 0; i < kNumAntennas; ++i) {
       const PositionSolution& s = source[i];
       if (!Usable(s.status)) continue;
@@ -77,7 +83,10 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       }
       // Float adds a per-antenna error that swamps the shared part: modelled as not shared.
       const bool fix = s.status == FixStatus::kFix;
-      const double shared = !fix ? 0.0 : kind == FactorKind::kClas ? ClasSharedFraction() : options_.rtk_shared_fraction;
+      const double shared =
+          !fix ? 0.0
+               : AntennaSharedFraction(kind == FactorKind::kClas ? ClasSharedFraction() : options_.rtk_shared_fraction,
+                                       best_variance_m2, s.cov_W(0, 0) + s.cov_W(1, 1));
       // The fault search weights a fixed CLAS by its independent part (its chi-square is then
       // honest); the common part is a translation every CLAS shares.
       const double search_shared = method_.fault_search && fix && kind == FactorKind::kClas ? SearchSharedFraction() : 0.0;
@@ -240,7 +249,11 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
   est->control_point_valid = est->articulation_valid;
   if (est->control_point_valid) {
     est->p_WC_W = state.p_WC_W + p.origin_W;
-    est->cov_WC_W = jac.control_point * cov * jac.control_point.transpose();
+    // Propagated antenna errors plus the attitude the control-point model ignores.
+    est->cov_WC_W = jac.control_point * cov * jac.control_point.transpose() +
+                    ControlPointModelCovariance(options_.control_point_model, layout_, state.heading_rad,
+                                                state.heading_rear_rad, TiltSigmasAt(options_, speed_mps_),
+                                                options_.control_point_tilt_correlation);
   } else {
     est->p_WC_W = Eigen::Vector3d::Constant(kNaN);
     est->cov_WC_W = Eigen::Matrix3d::Constant(kNaN);

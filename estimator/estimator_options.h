@@ -18,6 +18,7 @@
 // quadratic.
 #pragma once
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -60,6 +61,51 @@ enum class ControlPointModel {
               // joint (core/truck_state.h); exact where the rolls are observable
 };
 std::span<const EnumName<ControlPointModel>> EnumNames(ControlPointModel);
+
+// One axis of a CLAS error model of the emulator's kind (sim/gnss/gnss_options.h): a common
+// Gauss-Markov error shared by all antennas + a per-antenna one + white noise. The correlated
+// variance is split shared / per antenna; moving, the common sd grows by k_c and the per-antenna
+// variance becomes sigma^2 (scale^2 + k_i^2 - 1) (k = 1 + (factor - 1) * moving, moving =
+// min(speed / moving speed, 1), scale the antenna's site multipath); white noise does not grow.
+struct ClasErrorModel {
+  double correlated_sigma_m = 0.0;
+  double shared_fraction = 0.0;  // of the correlated variance (not of the total)
+  double white_sigma_m = 0.0;
+  double moving_common_factor = 1.0;
+  double moving_independent_factor = 1.0;
+};
+// Its variances (m^2) for one antenna at one speed.
+struct ClasVarianceSplit {
+  double common_m2 = 0.0;
+  double antenna_m2 = 0.0;
+  double white_m2 = 0.0;
+  constexpr double total_m2() const { return common_m2 + antenna_m2 + white_m2; }
+  // Common share of the total variance: what EstimatorOptions::clas_shared_fraction* mean.
+  constexpr double SharedFraction() const { return total_m2() > 0.0 ? common_m2 / total_m2() : 0.0; }
+};
+constexpr ClasVarianceSplit SplitClasVariance(const ClasErrorModel& m, double moving, double multipath_scale = 1.0) {
+  const double c2 = m.correlated_sigma_m * m.correlated_sigma_m;
+  const double kc = 1.0 + (m.moving_common_factor - 1.0) * moving;
+  const double ki = 1.0 + (m.moving_independent_factor - 1.0) * moving;
+  const double growth2 = ki * ki - 1.0 + multipath_scale * multipath_scale;
+  ClasVarianceSplit s;
+  s.common_m2 = m.shared_fraction * c2 * kc * kc;
+  s.antenna_m2 = (1.0 - m.shared_fraction) * c2 * (growth2 > 0.0 ? growth2 : 0.0);
+  s.white_m2 = m.white_sigma_m * m.white_sigma_m;
+  return s;
+}
+// The horizontal CLAS calibration of the default scenarios (scenarios/figure8.yaml and
+// static.yaml, gnss.clas; white noise the emulator's default). The estimator's default shared
+// fractions are derived from it (a test compares it with the scenario files). The estimator has
+// one fraction per factor for all three axes: the horizontal one, because heading and
+// articulation are horizontal (the vertical share is higher when moving, 0.95 against 0.36: the
+// reported vertical variance of the control point is then too small by about half).
+inline constexpr ClasErrorModel kDefaultScenarioClasHorizontal{0.0240, 0.977, 0.002, 1.0, 8.6};
+
+// Tilt of the two sections that a control-point model does not estimate, as a model error of the
+// control point (covariance.h, ControlPointModelCovariance). Entries: front roll, front pitch,
+// rear roll, rear pitch (rad, 1 sigma about each section's own x and y axes).
+using SectionTiltSigmas = std::array<double, 4>;
 
 struct MethodOptions {
   std::string name;                  // e.g. "proposed"; used in files, must be non-empty
@@ -224,6 +270,16 @@ struct EstimatorOptions {
   // epoch's antenna covariance added), core/truck_state.h's AttitudeOptions.
   double attitude_roll_prior_sigma_rad = 0.1;  // a truck rolls a few degrees: weak
   double attitude_joint_mismatch_sigma_m = 1e-4;
+  // Control-point model error (covariance.h): the sections' roll and pitch the model ignores,
+  // standing and moving (interpolated in the measured speed like the CLAS fractions; unknown
+  // speed: the larger), and the correlation of the two sections' same-axis tilts. Defaults: the
+  // truck's body tilt on the default scenarios (truth over 120 s, identical for every seed, RMS):
+  // static pitch 0.519 deg on both sections, no roll; figure-8 front roll 1.096 / pitch 0.380,
+  // rear roll 0.030 / pitch 0.664 deg. Correlation 1: the static pitches are equal and the
+  // figure-8 pitches share their sign (mean 0.37 / 0.66 deg).
+  SectionTiltSigmas control_point_tilt_sigma_rad = {0.0, 0.009058, 0.0, 0.009058};
+  SectionTiltSigmas control_point_tilt_sigma_moving_rad = {0.019129, 0.006632, 0.000524, 0.011589};
+  double control_point_tilt_correlation = 1.0;
   int max_iterations = 50;
   // Converged when the largest position update is below this (m) or the gradient is negligible.
   double step_tolerance_m = 1e-10;
@@ -241,10 +297,13 @@ struct EstimatorOptions {
   // weights, its reported covariance is that of the estimator under this model. Fractions of the
   // reported variance common to all antennas: CLAS when static and when moving (interpolated in
   // the speed the estimator measured over its last second, up to clas_moving_speed_mps), RTK.
-  // Defaults from the emulator's calibration (sim/gnss/gnss_options.h: shared 0.98 of the
-  // correlated part, white 2 mm; moving: common x1.55, per-antenna x8).
-  double clas_shared_fraction = 0.973;
-  double clas_shared_fraction_moving = 0.579;
+  // The fraction is that of an antenna with the smallest reported variance among the epoch's
+  // fixed CLAS solutions: the common error is one vector, so an antenna reporting more (site
+  // multipath) carries the same common variance and a smaller share of its own (epoch_estimator).
+  // Defaults derived from the default scenarios' calibration (kDefaultScenarioClasHorizontal,
+  // multipath scale 1): 0.9700 static, 0.3639 moving.
+  double clas_shared_fraction = SplitClasVariance(kDefaultScenarioClasHorizontal, 0.0).SharedFraction();
+  double clas_shared_fraction_moving = SplitClasVariance(kDefaultScenarioClasHorizontal, 1.0).SharedFraction();
   double clas_moving_speed_mps = 1.0;
   double rtk_shared_fraction = 0.94;
   // Fraction of a fixed baseline's variance that comes from its two antennas' carrier errors
@@ -266,6 +325,14 @@ struct EstimatorOptions {
     v("attitude_joint_mismatch_sigma_m", attitude_joint_mismatch_sigma_m,
       Field("m", "control_point_model attitude: sigma of the joint mismatch beside the antennas' covariance")
           .Positive());
+    v("control_point_tilt_sigma_rad", control_point_tilt_sigma_rad,
+      Field("rad", "control-point model error: [front roll, front pitch, rear roll, rear pitch] sigma the model ignores, standing (default: the default scenarios' truck)")
+          .NonNegative());
+    v("control_point_tilt_sigma_moving_rad", control_point_tilt_sigma_moving_rad,
+      Field("rad", "the same when moving at clas_moving_speed_mps or faster; interpolated in the measured speed")
+          .NonNegative());
+    v("control_point_tilt_correlation", control_point_tilt_correlation,
+      Field("-", "correlation of the two sections' same-axis tilts in the control-point model error").Fraction());
     v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
     v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
     v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());
@@ -277,9 +344,9 @@ struct EstimatorOptions {
     v("max_abs_coordinate_m", max_abs_coordinate_m,
       Field("m", "measurements farther from the origin are rejected").Positive());
     v("clas_shared_fraction", clas_shared_fraction,
-      Field("-", "output covariance model: CLAS variance common to all antennas, static (emulator: 0.973)").Fraction());
+      Field("-", "output covariance model: CLAS variance common to all antennas, share of the best antenna's, static (default scenarios: 0.970)").Fraction());
     v("clas_shared_fraction_moving", clas_shared_fraction_moving,
-      Field("-", "the same while moving (emulator: 0.579); interpolated in the measured speed").Fraction());
+      Field("-", "the same while moving (default scenarios: 0.364); interpolated in the measured speed").Fraction());
     v("clas_moving_speed_mps", clas_moving_speed_mps,
       Field("m/s", "speed at which the moving CLAS fraction applies (emulator: 1)").Positive());
     v("rtk_shared_fraction", rtk_shared_fraction,

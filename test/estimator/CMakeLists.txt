@@ -1,5 +1,7 @@
 # tests of estimator
-adt_add_test(estimator_options_test SOURCES estimator_options_test.cc DEPS adt::estimator)
+# Links bench and sim to compare the estimator's defaults with the default scenarios (the
+# estimator itself links neither).
+adt_add_test(estimator_options_test SOURCES estimator_options_test.cc DEPS adt::estimator adt::bench)
 adt_add_test(estimator_factors_test SOURCES factors_test.cc DEPS adt::estimator)
 adt_add_test(estimator_epoch_estimator_test SOURCES epoch_estimator_test.cc
   DEPS adt::estimator adt::estimator_synthetic)
