@@ -1,12 +1,15 @@
 // Honest output covariance of the per-epoch estimate. The estimate keeps each method's weights
 // (the paper's method stays the paper's); its covariance is that of the estimator under an error
 // model of the measurements that knows what the weights ignore:
-//  - CLAS (and reference RTK) errors are largely common to all antennas: a shared source, the
-//    fraction of each fixed solution's variance set by EstimatorOptions::clas_shared_fraction*
-//    (the common part cancels in heading and articulation, not in the control point);
+//  - CLAS (and reference RTK) errors are largely common to all antennas: a shared source whose
+//    variance is EstimatorOptions::clas_shared_fraction* of the best antenna's (smallest
+//    reported variance), the same on every antenna (AntennaSharedFraction); the common part
+//    cancels in heading and articulation, not in the control point;
 //  - the six moving-base baselines carry four antennas' carrier errors: baseline (a, b) =
 //    e_b - e_a (each antenna half of the pair's variance) plus a per-pair part;
-//  - the rigid-length priors are exact (the layout is the truth's): no error, only weight.
+//  - the rigid-length priors are exact (the layout is the truth's): no error, only weight;
+//  - the control point's formula ignores part of the sections' attitude: its error from the
+//    unmodelled tilt is added to the control point's covariance (ControlPointModelCovariance).
 // With the linearised estimator dx = H^-1 sum_f A_f e_f (A_f = rho'_f J_f^T, J_f whitened,
 // H = sum rho'_f J_f^T J_f) the covariance is the sandwich H^-1 M H^-1 with
 // M = sum_sources v_s v_s^T + sum_f (1 - shared_f) error_scale_f^2 A_f A_f^T,
