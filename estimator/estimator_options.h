@@ -94,6 +94,15 @@ constexpr ClasVarianceSplit SplitClasVariance(const ClasErrorModel& m, double mo
   s.white_m2 = m.white_sigma_m * m.white_sigma_m;
   return s;
 }
+// The inverse for a standing antenna of multipath scale 1: the share of the correlated variance
+// that gives `shared_of_total` of the total (the smoother's clas_shared_fraction from the
+// estimator's clas_shared_fraction), clamped to [0, 1].
+constexpr double SharedFractionOfCorrelated(double shared_of_total, double correlated_sigma_m, double white_sigma_m) {
+  const double c2 = correlated_sigma_m * correlated_sigma_m;
+  if (!(c2 > 0.0)) return 0.0;
+  const double f = shared_of_total * (c2 + white_sigma_m * white_sigma_m) / c2;
+  return f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+}
 // The horizontal CLAS calibration of the default scenarios (scenarios/figure8.yaml and
 // static.yaml, gnss.clas; white noise the emulator's default). The estimator's default shared
 // fractions are derived from it (a test compares it with the scenario files). The estimator has

@@ -103,6 +103,12 @@ TEST(EstimatorOptionsTest, ClasVarianceSplitHasTheClosedForm) {
   EXPECT_NEAR(moving.antenna_m2, 1.2e-4, 1e-15);
   EXPECT_NEAR(moving.white_m2, 1e-6, 1e-15);  // white noise does not grow
   EXPECT_NEAR(SplitClasVariance(m, 0.5).common_m2, 0.9e-4 * 1.5 * 1.5, 1e-15);
+  // The inverse: the share of the correlated part back from the share of the total.
+  EXPECT_NEAR(SharedFractionOfCorrelated(still.SharedFraction(), m.correlated_sigma_m, m.white_sigma_m), 0.9, 1e-12);
+  const EstimatorOptions defaults;
+  EXPECT_NEAR(SharedFractionOfCorrelated(defaults.clas_shared_fraction, kDefaultScenarioClasHorizontal.correlated_sigma_m,
+                                         kDefaultScenarioClasHorizontal.white_sigma_m),
+              kDefaultScenarioClasHorizontal.shared_fraction, 1e-12);
 }
 
 // The estimator's CLAS fractions are derived from the default scenarios' calibration; the two
