@@ -4,7 +4,11 @@
 // and the two baseline lengths, whitened by the reported covariances (one 3x3 Cholesky each),
 // normal equations in fixed-size Eigen, LLT, at most 5 iterations. Whatever EpochEstimator::Solve
 // takes beyond this is bookkeeping, robustness and covariance output, not the least squares.
-// It also prints the largest distance to EpochEstimator's `proposed` solution (same problem check).
+// It times EpochEstimator::Solve of `proposed` on the same epochs in the same run, interleaved
+// epoch by epoch with the bound (load on a shared machine hits both alike), and prints both
+// medians and their ratio, plus the timer's own cost (one clock read, included in every sample)
+// and the ratio with it subtracted. It also prints the largest distance to the `proposed`
+// solution (same problem check).
 //
 // Usage: gn_lower_bound [num_epochs=20000]
 #include <Eigen/Cholesky>
@@ -104,32 +108,39 @@ int main(int argc, char** argv) {
   }
   const adt::est::EstimatorOptions options;
   const double inv_sigma = 1.0 / options.baseline_length_sigma_m;
-  std::vector<double> t_us(n);
-  std::vector<Vec12> solutions(n);
-  for (int k = 0; k < n; ++k) {
-    const auto start = Clock::now();
-    solutions[k] = SolveEpoch(epochs[k], layout.length_12_m(), layout.length_34_m(), inv_sigma);
-    t_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-  }
   adt::est::EpochEstimator estimator(adt::est::ProposedMethod(), options, layout);
-  std::vector<double> full_us(n);
+  std::vector<double> t_us(n), full_us(n), clock_us(n);
+  std::vector<Vec12> solutions(n);
   double max_dev_m = 0.0;
   for (int k = 0; k < n; ++k) {
-    const auto start = Clock::now();
+    auto start = Clock::now();
+    auto stop = Clock::now();
+    clock_us[k] = std::chrono::duration<double, std::micro>(stop - start).count();
+    start = Clock::now();
+    solutions[k] = SolveEpoch(epochs[k], layout.length_12_m(), layout.length_34_m(), inv_sigma);
+    stop = Clock::now();
+    t_us[k] = std::chrono::duration<double, std::micro>(stop - start).count();
+    start = Clock::now();
     const adt::StateEstimate e = estimator.Solve(epochs[k]);
-    full_us[k] = std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+    stop = Clock::now();
+    full_us[k] = std::chrono::duration<double, std::micro>(stop - start).count();
     for (int i = 0; i < adt::kNumAntennas; ++i) {
       max_dev_m = std::max(max_dev_m, (e.p_WA_W[i] - solutions[k].segment<3>(3 * i)).norm());
     }
   }
-  std::printf("gn_lower_bound: %d synthetic epochs (solve_benchmark's)\n\n", n);
+  const double bound = adt::Percentile(t_us, 0.5), full = adt::Percentile(full_us, 0.5);
+  const double clock = adt::Percentile(clock_us, 0.5);
+  std::printf("gn_lower_bound: %d synthetic epochs (solve_benchmark's), timed interleaved in one run\n\n", n);
   std::printf("| %-40s | %10s | %10s |\n|%s|%s|%s|\n", "case", "median us", "p99 us", std::string(42, '-').c_str(),
               std::string(12, '-').c_str(), std::string(12, '-').c_str());
-  std::printf("| %-40s | %10.2f | %10.2f |\n", "hand-written 12x12 Gauss-Newton (bound)", adt::Percentile(t_us, 0.5),
+  std::printf("| %-40s | %10.2f | %10.2f |\n", "hand-written 12x12 Gauss-Newton (bound)", bound,
               adt::Percentile(t_us, 0.99));
-  std::printf("| %-40s | %10.2f | %10.2f |\n", "EpochEstimator proposed, same run", adt::Percentile(full_us, 0.5),
-              adt::Percentile(full_us, 0.99));
-  std::printf("\nlargest antenna distance bound vs proposed: %.3e mm (Huber inactive on clean epochs)\n",
+  std::printf("| %-40s | %10.2f | %10.2f |\n", "EpochEstimator proposed full Solve", full, adt::Percentile(full_us, 0.99));
+  std::printf("| %-40s | %10.2f | %10.2f |\n", "timer (one clock read, in every sample)", clock,
+              adt::Percentile(clock_us, 0.99));
+  std::printf("\nratio proposed / bound (medians): %.2f; with the timer subtracted from both: %.2f\n", full / bound,
+              (full - clock) / std::max(bound - clock, 1e-3));
+  std::printf("largest antenna distance bound vs proposed: %.3e mm (Huber inactive on clean epochs)\n",
               max_dev_m * 1e3);
   return 0;
 }
