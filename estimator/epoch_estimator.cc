@@ -1,6 +1,7 @@
 #include "estimator/epoch_estimator.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -352,6 +353,12 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   est->report.initial_cost = 0.5 * r.statistic;
   est->report.final_cost = Cost(*problem, *x);
   if (!x->allFinite()) return SolveMasked(epoch, mask, problem, x, est);
+  std::array<bool, kNumPairs> compensated{};
+  std::array<double, kNumAntennas> age_used{};
+  if (method_.search_stale_base_compensation && !r.degraded) {
+    CompensateStaleBases(epoch, mask, problem, x, &compensated, &age_used);
+    est->report.final_cost = Cost(*problem, *x);
+  }
   StateMatrix cov;
   Evaluate(*problem, *x, est, &cov);
   if (method_.search_hold) UpdateHeldFaults(epoch, full, *x, r, held_now, *est);
@@ -362,6 +369,7 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
     chosen_history_[0] = chosen_history_[1];
     chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov};
   }
+  if (method_.search_stale_base_compensation) UpdateBaseTracks(epoch, mask, *problem, *est, compensated, age_used);
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     const FactorId id = SlotId(slot);
     const bool dropped = r.excluded[slot] || (VerdictOf(est, id) == FactorVerdict::kUsed && problem->Find(id) < 0 &&
@@ -374,6 +382,12 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   }
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     if (held_now[slot]) ReasonOf(est, SlotId(slot)) = FactorReason::kTemporal;
+  }
+  // Compensated stale-base baselines are in the solution, altered: flagged with their reason.
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (!compensated[m]) continue;
+    VerdictOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorVerdict::kDownWeighted;
+    ReasonOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorReason::kBaseAge;
   }
   est->degraded = r.degraded;
   return true;
@@ -415,6 +429,180 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
     const int k = full.Find(id);
     if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
     h = HeldFault{true, offset(id), epoch.t_sec, 0};
+  }
+}
+
+namespace {
+
+bool UsableBaseline(const BaselineSolution& b, const EstimatorOptions& options, Eigen::Matrix3d* w) {
+  return b.status == FixStatus::kFix && FiniteAndBounded(b.b_W, options.max_abs_coordinate_m) &&
+         Usable(SqrtInformation(b.cov_W, options, w));
+}
+
+}  // namespace
+
+void EpochEstimator::BaseTrack::Push(double t_sec, const Eigen::Vector3d& p_W) {
+  if (size == kTrackLength) {
+    std::move(points.begin() + 1, points.end(), points.begin());
+    --size;
+  }
+  points[size++] = TrackPoint{t_sec, p_W};
+}
+
+void EpochEstimator::UpdateBaseTracks(const adt::GnssEpoch& epoch, const FactorMask& mask, const EpochProblem& problem,
+                                      const adt::StateEstimate& est, const std::array<bool, kNumPairs>& compensated,
+                                      const std::array<double, kNumAntennas>& age_used) {
+  for (int a = 0; a < kNumAntennas; ++a) {
+    BaseTrack& track = base_track_[a];
+    if (track.size > 0 && !(epoch.t_sec > track.points[track.size - 1].t_sec - 2.0)) track.size = 0;  // time went back
+    int n = 0, kept = 0, comp = 0;
+    Eigen::Vector3d implied = Eigen::Vector3d::Zero();
+    for (int m = 0; m < kNumPairs; ++m) {
+      Eigen::Matrix3d w;
+      if (kPairs[m].base != a || mask.moving_base[m] || !UsableBaseline(epoch.moving_base[m], options_, &w)) continue;
+      ++n;
+      kept += problem.Find(FactorId{FactorKind::kMovingBase, m}) >= 0 && !compensated[m];
+      if (compensated[m]) {
+        ++comp;
+        implied += est.p_WA_W[kPairs[m].rover] - epoch.moving_base[m].b_W;
+      }
+    }
+    if (comp > 0 && est.antenna_valid[a]) {
+      // Stale: the rovers put the base where it was at t - age.
+      track.Push(epoch.t_sec - age_used[a], implied / comp);
+    } else if (n > 0 && kept == n && est.antenna_valid[a]) {
+      track.Push(epoch.t_sec, est.p_WA_W[a]);
+      track.fitted_age_sec = -1.0;
+    } else if (comp == 0) {
+      track.fitted_age_sec = -1.0;
+    }
+  }
+}
+
+void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem,
+                                          StateVector* x, std::array<bool, kNumPairs>* compensated,
+                                          std::array<double, kNumAntennas>* age_used) {
+  // A baseline computed against the base's data of age tau measures x_rover(t) - x_base(t - tau)
+  // = b + (x_base(t) - x_base(t - tau)): every pair with that base is off by the base's own
+  // displacement. The base's trajectory (base_track_) gives it: a quadratic fitted to the last
+  // second of it, evaluated at t, minus where the rovers put the base now (x_rover - b, the
+  // base at t - tau). The corrected baselines then tie the base to the rovers again instead of
+  // leaving it to its CLAS alone.
+  constexpr double kFitWindowSec = 1.0;
+  constexpr double kMaxAgeSec = 1.0;  // RTKLIB base ages seen: 0.1-1.0 s
+  const Eigen::Vector3d origin = problem->origin_W;
+  for (int a = 0; a < kNumAntennas; ++a) {
+    const BaseTrack& track = base_track_[a];
+    if (!problem->active[a] || track.size < 4) continue;
+    // A stale base of a shifts the pairs with base a, and only those: all dropped, those with
+    // rover a kept (else it is a fault of the antenna, not of its base data).
+    std::array<int, kNumPairs> pairs{};
+    std::array<Eigen::Matrix3d, kNumPairs> w{};
+    int n = 0;
+    bool stale_pattern = true;
+    for (int m = 0; m < kNumPairs; ++m) {
+      if (kPairs[m].base != a && kPairs[m].rover != a) continue;
+      Eigen::Matrix3d wm;
+      if (mask.moving_base[m] || !UsableBaseline(epoch.moving_base[m], options_, &wm)) continue;
+      const bool kept = problem->Find(FactorId{FactorKind::kMovingBase, m}) >= 0;
+      if (kPairs[m].rover == a) {
+        stale_pattern = stale_pattern && kept;
+      } else if (kept) {
+        stale_pattern = false;
+      } else if (problem->active[kPairs[m].rover]) {
+        w[n] = wm;
+        pairs[n++] = m;
+      }
+    }
+    if (!stale_pattern || n == 0) continue;
+    double age_sec = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < n; ++k) {
+      if (std::isfinite(epoch.moving_base[pairs[k]].age_sec)) age_sec = epoch.moving_base[pairs[k]].age_sec;
+    }
+    if (std::isfinite(age_sec) && !(age_sec > 0.0)) continue;  // the receiver says its base data is current
+    // Where the rovers put the base now (weighted mean of x_rover - b), relative to the origin.
+    Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int j = 0; j < n; ++j) {
+      const int m = pairs[j];
+      const Eigen::Matrix3d wtw = w[j].transpose() * w[j];
+      info += wtw;
+      rhs += wtw * (x->segment<3>(3 * kPairs[m].rover) - epoch.moving_base[m].b_W);
+    }
+    const Eigen::Vector3d q_then = info.ldlt().solve(rhs);
+    // The trajectory's points of the last kFitWindowSec, relative to the origin, sorted by time.
+    std::array<TrackPoint, kTrackLength> pts{};
+    int np = 0;
+    for (int k = 0; k < track.size; ++k) {
+      const TrackPoint& p = track.points[k];
+      if (p.t_sec >= epoch.t_sec - kFitWindowSec - kMaxAgeSec && p.t_sec < epoch.t_sec) pts[np++] = TrackPoint{p.t_sec, p.p_W - origin};
+    }
+    std::sort(pts.begin(), pts.begin() + np, [](const TrackPoint& u, const TrackPoint& v) { return u.t_sec < v.t_sec; });
+    if (np < 4) continue;
+    if (!std::isfinite(age_sec)) {
+      age_sec = track.fitted_age_sec;
+      if (!(age_sec > 0.0)) {
+        // Not reported: the age at which the trajectory passes nearest q_then (onset; held after).
+        double best = std::numeric_limits<double>::infinity();
+        for (int k = 0; k + 1 < np; ++k) {
+          const Eigen::Vector3d d = pts[k + 1].p_W - pts[k].p_W;
+          const double den = d.squaredNorm();
+          const double u = den > 0.0 ? std::clamp(d.dot(q_then - pts[k].p_W) / den, 0.0, 1.0) : 0.0;
+          const double dist = (pts[k].p_W + u * d - q_then).norm();
+          if (dist < best) {
+            best = dist;
+            age_sec = epoch.t_sec - (pts[k].t_sec + u * (pts[k + 1].t_sec - pts[k].t_sec));
+          }
+        }
+      }
+    }
+    if (!(age_sec > 0.0) || age_sec > kMaxAgeSec) continue;
+    // The base at t: a quadratic in time fitted to the trajectory (with this epoch's q_then at
+    // t - age) over the window, evaluated at t.
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 3> moments = Eigen::Matrix3d::Zero();  // columns: E, N, U
+    double t_min = epoch.t_sec - age_sec, t_max = t_min;
+    auto add_point = [&](double t, const Eigen::Vector3d& p) {
+      const double s = t - epoch.t_sec;
+      const Eigen::Vector3d phi(1.0, s, s * s);
+      normal += phi * phi.transpose();
+      moments += phi * p.transpose();
+      t_min = std::min(t_min, t);
+      t_max = std::max(t_max, t);
+    };
+    add_point(epoch.t_sec - age_sec, q_then);
+    for (int k = 0; k < np; ++k) {
+      if (pts[k].t_sec >= epoch.t_sec - age_sec - kFitWindowSec) add_point(pts[k].t_sec, pts[k].p_W);
+    }
+    if (t_max - t_min < 0.2) continue;
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
+    if (ldlt.info() != Eigen::Success) continue;
+    const Eigen::Matrix3d coef = ldlt.solve(moments);
+    const Eigen::Vector3d p_now = coef.row(0).transpose();
+    if (!p_now.allFinite()) continue;
+    const Eigen::Vector3d displacement = p_now - q_then;
+    EpochProblem trial = *problem;
+    std::array<int, kNumPairs> index{};
+    for (int j = 0; j < n; ++j) {
+      const int m = pairs[j];
+      index[j] = trial.num_factors;
+      Factor& f = trial.Add(MovingBaseFactor(m, epoch.moving_base[m].b_W - displacement, w[j],
+                                             RobustKernel{method_.moving_base_loss, method_.moving_base_loss_sigmas}));
+      SetBaselineErrorModel(options_.moving_base_antenna_fraction, &f);
+    }
+    StateVector xt = *x;
+    SolveWith(options_.solver, trial, options_, &xt);
+    if (!xt.allFinite()) continue;
+    // The corrected set must pass the search's test, and so must each corrected baseline.
+    int dof = 0;
+    bool passes = Statistic(trial, xt, &dof) <= search_chi2_.Quantile(dof);
+    for (int j = 0; j < n; ++j) passes = passes && trial.factors[index[j]].SquaredNorm(xt) <= search_chi2_.Quantile(3);
+    if (!passes) continue;
+    *problem = trial;
+    *x = xt;
+    for (int j = 0; j < n; ++j) (*compensated)[pairs[j]] = true;
+    (*age_used)[a] = age_sec;
+    base_track_[a].fitted_age_sec = std::isfinite(epoch.moving_base[pairs[0]].age_sec) ? -1.0 : age_sec;
   }
 }
 

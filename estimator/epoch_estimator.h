@@ -171,6 +171,32 @@ class EpochEstimator {
   std::array<HeldFault, kNumFactorSlots> held_{};
   void UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
                         const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est);
+  // Trajectory of each antenna as a base, for the stale-base compensation: its positions when
+  // its baselines were used as measured, and, while they are stale, where the rovers put it
+  // (x_rover - b) at the time the base data is from. Neither depends on a compensated solution,
+  // so an error of the compensation does not feed back into the next one.
+  struct TrackPoint {
+    double t_sec = 0.0;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  };
+  static constexpr int kTrackLength = 40;  // 2 s at 20 Hz (RTKLIB base ages seen: 0.1-1.0 s)
+  struct BaseTrack {
+    std::array<TrackPoint, kTrackLength> points{};
+    int size = 0;
+    double fitted_age_sec = -1.0;  // age fitted at the onset of an unreported stale base (< 0: none)
+    // (set by CompensateStaleBases, which is otherwise const)
+    void Push(double t_sec, const Eigen::Vector3d& p_W);
+  };
+  std::array<BaseTrack, kNumAntennas> base_track_{};
+  // Puts the dropped baselines of a base back, corrected by the base's displacement over the
+  // base age, when the corrected problem passes the test; sets compensated[m] (and the age
+  // used per antenna) for those.
+  void CompensateStaleBases(const adt::GnssEpoch& epoch, const FactorMask& mask, EpochProblem* problem,
+                            StateVector* x, std::array<bool, kNumPairs>* compensated,
+                            std::array<double, kNumAntennas>* age_used);  // may set a track's fitted age
+  void UpdateBaseTracks(const adt::GnssEpoch& epoch, const FactorMask& mask, const EpochProblem& problem,
+                        const adt::StateEstimate& est, const std::array<bool, kNumPairs>& compensated,
+                        const std::array<double, kNumAntennas>& age_used);
   // The prediction for time t_sec relative to origin_W; false if the history is too old.
   bool PredictGeometry(double t_sec, const Eigen::Vector3d& origin_W, TemporalPrior* prior) const;
 };

@@ -139,6 +139,11 @@ struct MethodOptions {
   // wrong fix holds until a re-fix); released after this many epochs nearer none.
   bool search_hold = true;
   int search_hold_release_epochs = 5;
+  // Stale base: baselines computed against an old epoch of their base are off by the base's
+  // displacement over that age. When the search drops the baselines of one base, they are put
+  // back corrected by that displacement from the estimator's own track of the base (age as
+  // reported, else fitted along the track), if the corrected set passes the test.
+  bool search_stale_base_compensation = true;
 
   template <class V>
   void VisitFields(V& v) {
@@ -205,6 +210,9 @@ struct MethodOptions {
       Field("", "fault search: a measurement excluded for an offset stays excluded while it keeps that offset"));
     v("search_hold_release_epochs", search_hold_release_epochs,
       Field("-", "fault search: a held fault is released after this many epochs nearer no offset").Min(1));
+    v("search_stale_base_compensation", search_stale_base_compensation,
+      Field("", "fault search: dropped baselines of one base are used corrected by the base's own displacement "
+                "over the base age (reported, else fitted along the estimator's track) when that passes the test"));
   }
   bool IsValid(std::string* why) const;
 };

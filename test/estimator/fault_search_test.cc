@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -355,6 +356,92 @@ TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfte
   EXPECT_GE(held, 40);  // all but the onset's
   EXPECT_GE(released_at, 80);
   EXPECT_LE(released_at, 80 + method.search_hold_release_epochs);
+}
+
+// A stale base at antenna 1 on a 20 m circle at 2.78 m/s, 20 Hz: from epoch 40 on, the three
+// pairs with base 1 are computed against where antenna 1 was age_sec earlier (offset ~0.55 m
+// along the track), as the emulator and RTKLIB make them. Antenna 1's CLAS carries a steady
+// 2.5 cm error across the front section (a slow CLAS term, unreported); the CLAS errors are
+// slow as in the emulator (a drifting common part, mm of white). Dropping the three
+// baselines leaves antenna 1 to that CLAS: heading off by ~0.5 deg for the whole fault. The
+// compensation puts them back corrected by antenna 1's displacement over the age, from the
+// estimator's own track (the age as reported, or fitted along the track when not reported).
+struct StaleBaseResult {
+  double worst_heading_deg = 0.0;  // over the fault epochs
+  int compensated = 0;             // fault epochs with all three pairs used corrected (base_age)
+  int clean_flagged = 0;           // pairs of base 1 flagged on clean epochs
+};
+
+StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported) {
+  const AntennaLayout layout;
+  EpochEstimator est(method, ModelOptions(), layout);
+  RandomStream rng(45, "fs/stale_base");
+  constexpr double kRadius = 20.0, kSpeed = 2.78, kAge = 0.2;
+  auto pose_at = [&](double t) {
+    SyntheticPose pose;
+    const double phi = kSpeed / kRadius * t;
+    pose.p_WJ_W = Eigen::Vector3d(kRadius * std::cos(phi), kRadius * std::sin(phi), 0.0);
+    pose.heading_front_rad = phi + 0.5 * kPi;
+    pose.articulation_rad = DegToRad(5.0);
+    return pose;
+  };
+  StaleBaseResult r;
+  for (int k = 0; k < 160; ++k) {
+    const double t = 0.05 * k;
+    const SyntheticPose pose = pose_at(t);
+    // CLAS errors as the emulator makes them: slow (a drifting common part, antenna 1's steady
+    // offset), epoch-to-epoch white of a few mm.
+    SyntheticNoise noise = ModelNoise();
+    noise.noise_scale = 0.1;
+    noise.clas_jump_W = Eigen::Vector3d(0.03 * std::sin(0.3 * t), 0.03 * std::cos(0.2 * t), 0.05 * std::sin(0.1 * t));
+    const double across = pose.heading_front_rad + 0.5 * kPi;
+    noise.clas_fault_W[0] = 0.025 * Eigen::Vector3d(std::cos(across), std::sin(across), 0.0);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+    epoch.t_sec = t;
+    const bool fault = k >= 40;
+    if (fault) {
+      const Eigen::Vector3d offset =
+          SyntheticAntennaPositions(layout, pose)[0] - SyntheticAntennaPositions(layout, pose_at(t - kAge))[0];
+      for (int m = 0; m < kNumPairs; ++m) {
+        if (kPairs[m].base != 0) continue;
+        epoch.moving_base[m].b_W += offset;
+        epoch.moving_base[m].age_sec = reported ? kAge : std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+    const StateEstimate e = est.Solve(epoch);
+    int used = 0, flagged = 0;
+    for (int m = 0; m < kNumPairs; ++m) {
+      if (kPairs[m].base != 0) continue;
+      used += e.moving_base_verdict[m] == FactorVerdict::kDownWeighted && e.moving_base_reason[m] == FactorReason::kBaseAge;
+      flagged += e.moving_base_verdict[m] != FactorVerdict::kUsed;
+    }
+    if (!fault) {
+      r.clean_flagged += flagged;
+      continue;
+    }
+    EXPECT_TRUE(e.heading_valid) << "epoch " << k;
+    r.compensated += used == 3;
+    r.worst_heading_deg = std::max(r.worst_heading_deg, std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))));
+  }
+  return r;
+}
+
+TEST(FaultSearchTest, StaleBaseIsCompensatedByTheBasesOwnDisplacement) {
+  MethodOptions off = ProposedRobustMethod();
+  off.search_stale_base_compensation = false;
+  for (const bool reported : {true, false}) {
+    const StaleBaseResult with = StaleBaseOnACircle(ProposedRobustMethod(), reported);
+    const StaleBaseResult without = StaleBaseOnACircle(off, reported);
+    std::printf("stale base 1 (age %s): worst heading %.3f deg, compensated on %d / 120 fault epochs "
+                "(without compensation %.3f deg)\n",
+                reported ? "reported" : "not reported", with.worst_heading_deg, with.compensated,
+                without.worst_heading_deg);
+    EXPECT_EQ(with.clean_flagged, 0);
+    EXPECT_GE(with.compensated, 115) << reported;  // all but the onset epochs
+    EXPECT_LT(with.worst_heading_deg, 0.25) << reported;
+    // Without it, antenna 1 is left to its CLAS (the failure this fixes).
+    EXPECT_GT(without.worst_heading_deg, 0.4) << reported;
+  }
 }
 
 TEST(FaultSearchTest, ChiSquareAnyDofMatchesClosedForms) {
