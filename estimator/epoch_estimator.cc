@@ -257,16 +257,18 @@ bool EpochEstimator::SolveMasked(const adt::GnssEpoch& epoch, const FactorMask& 
     // Redescending kernels (Cauchy, Geman-McClure, DCS) give blocks far from the initial guess
     // almost no weight: from the CLAS-based guess (cm off) every mm-level baseline starts there
     // and would be ignored. Solve first with Huber at the same threshold, then from there.
-    bool redescending = false;
-    EpochProblem convex = *problem;
-    auto soften = [&](RobustKernel& k) {
-      if (k.loss == RobustLoss::kCauchy || k.loss == RobustLoss::kGemanMcClure || k.loss == RobustLoss::kDcs) {
-        k.loss = RobustLoss::kHuber;
-        redescending = true;
-      }
+    auto redescending = [](const RobustKernel& k) {
+      return k.loss == RobustLoss::kCauchy || k.loss == RobustLoss::kGemanMcClure || k.loss == RobustLoss::kDcs;
     };
-    for (int k = 0; k < convex.num_factors; ++k) soften(convex.factors[k].kernel);
-    if (redescending) SolveWith(options_.solver, convex, options_, x);
+    bool any_redescending = false;
+    for (int k = 0; k < problem->num_factors; ++k) any_redescending = any_redescending || redescending(problem->factors[k].kernel);
+    if (any_redescending) {  // the copy only when needed (it is most of a clean epoch's bookkeeping)
+      EpochProblem convex = *problem;
+      for (int k = 0; k < convex.num_factors; ++k) {
+        if (redescending(convex.factors[k].kernel)) convex.factors[k].kernel.loss = RobustLoss::kHuber;
+      }
+      SolveWith(options_.solver, convex, options_, x);
+    }
     const SolveOutcome out = SolveWith(options_.solver, *problem, options_, x);
     est->report.iterations = out.iterations;
     est->report.initial_cost = out.initial_cost;
@@ -310,6 +312,9 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
         h.active = false;
         continue;
       }
+      // One that no longer shows its offset goes back to the search while its release counts
+      // (left out, a correct baseline would leave its antenna to its CLAS for those epochs).
+      if (h.release_count > 0) continue;
       held_mask.Set(id);
       held_now[slot] = true;
     }
@@ -410,7 +415,7 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
       continue;
     }
     HeldFault& h = held_[slot];
-    if (held_now[slot]) {
+    if (held_now[slot] || (h.active && h.release_count > 0)) {
       // Still the held offset, or back to none (nearest of the two: a wrong fix holds until a
       // re-fix; the solution without it is only as good as what is left).
       const Eigen::Vector3d d = offset(id);

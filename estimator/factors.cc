@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace adt::est {
 
@@ -16,6 +17,21 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
     return CovarianceCheck::kNotSymmetric;
   }
   Eigen::Matrix3d sym = 0.5 * (cov + cov.transpose());
+  // Gershgorin discs bound the eigenvalues: when they lie inside [floor^2, max_sigma^2] the
+  // eigen solve (most of this function's time) cannot change the outcome.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int i = 0; i < 3; ++i) {
+    const double off = std::abs(sym(i, (i + 1) % 3)) + std::abs(sym(i, (i + 2) % 3));
+    lo = std::min(lo, sym(i, i) - off);
+    hi = std::max(hi, sym(i, i) + off);
+  }
+  if (lo >= floor2 && hi <= options.max_sigma_m * options.max_sigma_m) {
+    Eigen::LLT<Eigen::Matrix3d> llt(sym);
+    if (llt.info() == Eigen::Success) {
+      *sqrt_info = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+      return CovarianceCheck::kOk;
+    }
+  }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(sym, Eigen::EigenvaluesOnly);  // vectors only when a floor is applied
   const Eigen::Vector3d ev = eig.eigenvalues();

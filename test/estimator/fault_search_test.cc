@@ -316,8 +316,8 @@ TEST(FaultSearchTest, TemporalMemoryDropsAWrongClasAcrossTheRigidPairNotItsBasel
 
 // Antenna 2's three baselines 19 cm off for 50 epochs; its CLAS turns float in the middle (20 cm
 // sigma: that epoch alone could not refute the baselines). The held fault keeps them excluded
-// (reason temporal) while they keep that offset, and releases them within the release epochs
-// once they are correct again.
+// (reason temporal) while they keep that offset, and gives them back to the search as soon as
+// they are correct again.
 TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfter) {
   const AntennaLayout layout;
   const MethodOptions method = ProposedRobustMethod();
@@ -355,7 +355,9 @@ TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfte
   EXPECT_EQ(wrong_kept, 0);
   EXPECT_GE(held, 40);  // all but the onset's
   EXPECT_GE(released_at, 80);
-  EXPECT_LE(released_at, 80 + method.search_hold_release_epochs);
+  // Once the offset is gone the baselines go back to the search at once (not after the release
+  // count): held out, correct baselines would leave antenna 2 to its CLAS for those epochs.
+  EXPECT_LE(released_at, 81);
 }
 
 // A stale base at antenna 1 on a 20 m circle at 2.78 m/s, 20 Hz: from epoch 40 on, the three
