@@ -35,6 +35,29 @@ void InvalidateOutputs(adt::StateEstimate* e) {
 
 }  // namespace
 
+double MovingBaseInformationScale(const EpochProblem& p, double antenna_fraction) {
+  // Baseline (a, b) = x_b - x_a + e_b - e_a: with the antenna errors e iid (variance s^2, so
+  // 2 s^2 per baseline), E baselines over V antennas treated as independent carry the graph
+  // Laplacian L / (2 s^2) where the truth carries (1 / s^2)(I - 1 1^T / V) on the relative
+  // positions. For a tree (E = V - 1) the two agree; for the complete graph (K4: the six
+  // baselines, L = V I - 1 1^T) the independent model counts V / 2 times the information.
+  // (V - 1) / E is exact for both and a fair scalar in between; the per-pair part of the
+  // variance (1 - antenna_fraction) is independent and keeps its weight.
+  int edges = 0;
+  std::array<bool, kNumAntennas> touched{};
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    if (f.id.kind != FactorKind::kMovingBase) continue;
+    ++edges;
+    for (int v = 0; v < f.num_variables; ++v) touched[f.variables[v]] = true;
+  }
+  const int nodes = static_cast<int>(std::count(touched.begin(), touched.end(), true));
+  if (edges == 0 || nodes < 2) return 1.0;
+  const double info_fraction = std::min(1.0, static_cast<double>(nodes - 1) / edges);
+  // Variance of a baseline under the model: antenna part / info_fraction + pair part.
+  return 1.0 / std::sqrt(antenna_fraction / info_fraction + (1.0 - antenna_fraction));
+}
+
 SmootherKind SmootherKindOf(std::string_view name) {
   if (name.starts_with("smoother_batch")) return SmootherKind::kBatch;
   if (name.starts_with("smoother_fixed_lag")) return SmootherKind::kFixedLag;
@@ -148,10 +171,21 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     chain_.AddUnary(k, prior);
   }
 
+  if (smoother_.nonholonomic_sigma_mps > 0.0) {
+    for (const bool rear : {false, true}) {
+      ChainUnary u;
+      const Eigen::Vector2d p_JP_S(rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0);
+      u.motion = std::make_shared<NonholonomicCost>(layout_, rear, p_JP_S, smoother_.nonholonomic_sigma_mps);
+      chain_.AddUnary(k, u);
+    }
+  }
+
+  const double mb_scale = record.any_factor ? MovingBaseInformationScale(p, options_.moving_base_antenna_fraction) : 1.0;
   const Eigen::Vector3d shift = p.origin_W - origin_W_;
   for (int n = 0; record.any_factor && n < p.num_factors; ++n) {
     Factor f = p.factors[n];
     const bool clas = f.id.kind == FactorKind::kClas;
+    if (f.id.kind == FactorKind::kMovingBase) f.sqrt_info *= mb_scale;
     if (clas || f.id.kind == FactorKind::kRtk) f.z += shift;
     if (clas) {
       // The CLAS factor keeps only the white part of the reported covariance: the rest is the

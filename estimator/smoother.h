@@ -42,6 +42,13 @@ SmootherKind SmootherKindOf(std::string_view method_name);
 MethodOptions SmootherBatchMethod();     // "smoother_batch"
 MethodOptions SmootherFixedLagMethod();  // "smoother_fixed_lag"
 
+// The factor by which the smoother scales each moving-base factor's square-root information in
+// an epoch problem so that the baselines, which share their antennas' carrier errors, do not
+// count their antennas' information more than once: 1 / sqrt(a / f + 1 - a), f = (V - 1) / E
+// for E baselines over V antennas (1 for a spanning tree, 1/2 for the six of four antennas),
+// a = EstimatorOptions::moving_base_antenna_fraction.
+double MovingBaseInformationScale(const EpochProblem& problem, double antenna_fraction);
+
 struct SmootherReport {
   int epochs = 0;
   int iterations = 0;

@@ -20,9 +20,12 @@ bool InvertSpd(const SmootherMatrix& s, SmootherMatrix* inv) {
   return true;
 }
 
-// 0.5 rho(|r|^2) of one measurement at state s; with a, g: its normal-equation blocks.
-double AddMeasurement(const ChainUnary& u, const SmootherState& s, bool exact, SmootherMatrix* a, SmootherState* g) {
-  const EpochFactorCost& c = *u.measurement;
+// 0.5 rho(|r|^2) of one factor on the epoch's state (a measurement or a motion factor: a cost
+// with num_groups() 3-column groups); with a, g: its normal-equation blocks.
+template <class Cost>
+double AddFactor(const Cost& c, const RobustKernel& kernel, const SmootherState& s, bool exact, SmootherMatrix* a,
+                 SmootherState* g) {
+  constexpr int kMaxGroups = 4;
   const int dim = c.num_residuals();
   double r[kMaxFactorDim];
   double jac[kMaxFactorDim * kStateDim];
@@ -32,13 +35,13 @@ double AddMeasurement(const ChainUnary& u, const SmootherState& s, bool exact, S
   double sq = 0.0;
   for (int i = 0; i < dim; ++i) sq += r[i] * r[i];
   double rho[3];
-  u.kernel.Evaluate(sq, rho);
+  kernel.Evaluate(sq, rho);
   if (a == nullptr) return 0.5 * rho[0];
   const double w = rho[1];
   const double curv = exact && sq > 0.0 ? std::max(2.0 * rho[2] * sq, -rho[1]) / sq : 0.0;
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, kStateDim, Eigen::RowMajor>> j(jac, dim, kStateDim);
   const Eigen::Map<const Eigen::VectorXd> rv(r, dim);
-  Eigen::Vector3d jr[3];
+  Eigen::Vector3d jr[kMaxGroups];
   for (int p = 0; p < c.num_groups(); ++p) {
     jr[p] = j.middleCols<3>(c.group(p)).transpose() * rv;
     g->segment<3>(c.group(p)) += w * jr[p];
@@ -107,7 +110,9 @@ double SmootherChain::AddUnaryNormal(int k, bool exact, SmootherMatrix* a, Smoot
     }
   }
   for (const ChainUnary& u : e.unary) {
-    cost += u.measurement ? AddMeasurement(u, e.x, exact, a, g) : AddPrior(*u.prior, e.x, a, g);
+    cost += u.measurement ? AddFactor(*u.measurement, u.kernel, e.x, exact, a, g)
+            : u.motion    ? AddFactor(*u.motion, u.kernel, e.x, exact, a, g)
+                          : AddPrior(*u.prior, e.x, a, g);
   }
   return cost;
 }

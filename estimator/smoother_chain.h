@@ -34,9 +34,10 @@
 namespace adt::est {
 
 struct ChainUnary {
-  std::shared_ptr<const EpochFactorCost> measurement;  // one of the two is set
+  std::shared_ptr<const EpochFactorCost> measurement;  // one of the three is set
   std::shared_ptr<const StatePriorCost> prior;
   RobustKernel kernel;
+  std::shared_ptr<const NonholonomicCost> motion;
 };
 
 struct ChainEpoch {

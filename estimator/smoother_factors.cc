@@ -185,4 +185,47 @@ bool StatePriorCost::Evaluate(double const* const* parameters, double* residuals
   return true;
 }
 
+NonholonomicCost::NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S,
+                                   double sigma_mps)
+    : inv_sigma_(1.0 / sigma_mps) {
+  const int a = rear ? 2 : 0, b = a + 1;
+  groups_ = {kPosOffset + 3 * a, kPosOffset + 3 * b, kVelOffset + 3 * a, kVelOffset + 3 * b};
+  const Eigen::Vector2d d = (layout.p_JA(b) - layout.p_JA(a)).head<2>();
+  pair_azimuth_S_rad_ = std::atan2(d.y(), d.x());
+  r_aP_S_ = p_JP_S - layout.p_JA(a).head<2>();
+}
+
+template <class T>
+T NonholonomicCost::Residual(const T* xa, const T* xb, const T* va, const T* vb) const {
+  using std::atan2, std::cos, std::sin;
+  const T dx = xb[0] - xa[0], dy = xb[1] - xa[1];
+  const T psi = atan2(dy, dx) - T(pair_azimuth_S_rad_);
+  const T c = cos(psi), s = sin(psi);
+  const T omega = (dx * (vb[1] - va[1]) - dy * (vb[0] - va[0])) / (dx * dx + dy * dy);
+  const T rx = c * r_aP_S_.x() - s * r_aP_S_.y(), ry = s * r_aP_S_.x() + c * r_aP_S_.y();
+  const T vpx = va[0] - omega * ry, vpy = va[1] + omega * rx;
+  return (-s * vpx + c * vpy) * T(inv_sigma_);  // along the section's y (left)
+}
+
+bool NonholonomicCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const double* s = parameters[0];
+  if (jacobians == nullptr || jacobians[0] == nullptr) {
+    residuals[0] = Residual(s + groups_[0], s + groups_[1], s + groups_[2], s + groups_[3]);
+    return true;
+  }
+  using Jet = ceres::Jet<double, 8>;
+  Jet in[4][2];
+  for (int g = 0; g < 4; ++g) {
+    for (int c = 0; c < 2; ++c) in[g][c] = Jet(s[groups_[g] + c], 2 * g + c);
+  }
+  const Jet r = Residual(in[0], in[1], in[2], in[3]);
+  residuals[0] = r.a;
+  Eigen::Map<Eigen::Matrix<double, 1, kStateDim>> j(jacobians[0]);
+  j.setZero();
+  for (int g = 0; g < 4; ++g) {
+    for (int c = 0; c < 2; ++c) j(groups_[g] + c) = r.v(2 * g + c);
+  }
+  return true;
+}
+
 }  // namespace adt::est

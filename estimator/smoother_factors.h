@@ -19,6 +19,12 @@
 //                     (6 rows), common and per-antenna Gauss-Markov bias between-factors
 //                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows)
 //   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
+//   NonholonomicCost  one section (antennas 1-2 or 3-4): the velocity of its axle point (front
+//                     axle, rear bogie centre) has no lateral component, from the two antennas'
+//                     positions and velocities (the section moves rigidly; the tyres roll). With
+//                     both sections the speed follows from heading rate and articulation (the
+//                     articulated kinematics), which bridges a CLAS outage while the baselines
+//                     hold the geometry.
 //
 // Usage:
 //   auto c = std::make_shared<EpochFactorCost>(factor, /*with_bias=*/true);
@@ -31,6 +37,7 @@
 #include <array>
 #include <vector>
 
+#include "core/antenna_layout.h"
 #include "core/types.h"
 #include "estimator/factors.h"
 
@@ -116,6 +123,29 @@ class StatePriorCost final : public ceres::SizedCostFunction<kStatePriorDim, kSt
  private:
   double inv_velocity_sigma_;
   Eigen::Matrix<double, 15, 1> inv_bias_sigma_;
+};
+
+// Lateral velocity of a section's axle point, whitened by sigma_mps (1 residual). Horizontal:
+// heights and vertical velocities do not enter. The section's heading is the azimuth of its
+// antenna pair minus that pair's azimuth in the section frame (the layout); the axle point is
+// p_JP_S (section frame, relative to the joint) and its velocity v_a + omega x (P - x_a), omega
+// the pair's yaw rate cross(d, v_b - v_a) / |d|^2.
+class NonholonomicCost final : public ceres::SizedCostFunction<1, kStateDim> {
+ public:
+  // rear: the section of antennas 3, 4 (else 1, 2).
+  NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S, double sigma_mps);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  int num_groups() const { return 4; }
+  int group(int g) const { return groups_[g]; }
+
+  template <class T>
+  T Residual(const T* xa, const T* xb, const T* va, const T* vb) const;
+
+ private:
+  std::array<int, 4> groups_{};
+  Eigen::Vector2d r_aP_S_;      // axle point relative to antenna a, section frame
+  double pair_azimuth_S_rad_;   // azimuth of antenna b - a in the section frame
+  double inv_sigma_;
 };
 
 }  // namespace adt::est

@@ -8,7 +8,8 @@ bool SmootherOptions::IsValid(std::string* why) const {
   for (double x : {accel_psd_h_m2ps3, accel_psd_v_m2ps3, initial_velocity_sigma_mps, clas_correlated_sigma_h_m,
                    clas_correlated_sigma_v_m, clas_white_sigma_h_m, clas_white_sigma_v_m, clas_moving_common_factor,
                    clas_moving_independent_factor, clas_moving_speed_mps, clas_common_tau_h_sec, clas_common_tau_v_sec,
-                   clas_antenna_tau_sec, speed_window_sec, window_sec, step_tolerance_m}) {
+                   clas_antenna_tau_sec, speed_window_sec, window_sec, step_tolerance_m, front_axle_from_joint_m,
+                   rear_axle_from_joint_m}) {
     if (!(x > 0.0) || !(x < 1e12)) {
       *why = "smoother: sigmas, densities, times and tolerances must be positive and finite";
       return false;
@@ -16,6 +17,10 @@ bool SmootherOptions::IsValid(std::string* why) const {
   }
   if (!(clas_shared_fraction >= 0.0) || !(clas_shared_fraction < 1.0)) {
     *why = "smoother: clas_shared_fraction must be in [0, 1)";
+    return false;
+  }
+  if (!(nonholonomic_sigma_mps >= 0.0) || !(nonholonomic_sigma_mps < 1e12)) {
+    *why = "smoother: nonholonomic_sigma_mps must be >= 0 and finite";
     return false;
   }
   if (fixed_lag_iterations < 1 || max_iterations < 1) {

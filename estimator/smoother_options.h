@@ -34,6 +34,12 @@ struct SmootherOptions {
   double accel_psd_h_m2ps3 = 0.2;
   double accel_psd_v_m2ps3 = 0.02;
   double initial_velocity_sigma_mps = 20.0;  // weak prior on the first state's velocity
+  // Articulated kinematics: the axle point of each section (front axle l_f ahead of the joint,
+  // rear bogie centre l_r behind it, on the section's centreline) moves without lateral velocity
+  // up to this sigma (tyre slip). 0 switches the factor off.
+  double nonholonomic_sigma_mps = 0.05;
+  double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
+  double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
   double clas_correlated_sigma_h_m = 0.02442;
   double clas_correlated_sigma_v_m = 0.06107;
@@ -63,6 +69,13 @@ struct SmootherOptions {
     v("accel_psd_v_m2ps3", accel_psd_v_m2ps3, Field("m^2/s^3", "motion prior: vertical PSD").Positive());
     v("initial_velocity_sigma_mps", initial_velocity_sigma_mps,
       Field("m/s", "weak prior on the first epoch's antenna velocities").Positive());
+    v("nonholonomic_sigma_mps", nonholonomic_sigma_mps,
+      Field("m/s", "motion: lateral velocity sigma of each section's axle point (0 = no non-holonomic factor)")
+          .NonNegative());
+    v("front_axle_from_joint_m", front_axle_from_joint_m,
+      Field("m", "motion: front axle ahead of the articulation joint (the truck's l_f)").Positive());
+    v("rear_axle_from_joint_m", rear_axle_from_joint_m,
+      Field("m", "motion: rear bogie centre behind the articulation joint (the truck's l_r)").Positive());
     v("clas_correlated_sigma_h_m", clas_correlated_sigma_h_m,
       Field("m", "CLAS correlated sigma per horizontal axis (emulator default 0.02442)").Positive());
     v("clas_correlated_sigma_v_m", clas_correlated_sigma_v_m,
