@@ -16,11 +16,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Per-axis model variances (E, N, U) of the bias processes when no fixed CLAS has been seen: the
 // options' calibration at standstill.
-void DefaultSigmas(const SmootherOptions& o, TransitionSigmas* s) {
+void DefaultSigmas(const SmootherOptions& o, double shared, TransitionSigmas* s) {
   for (int axis = 0; axis < 3; ++axis) {
     const double corr = axis < 2 ? o.clas_correlated_sigma_h_m : o.clas_correlated_sigma_v_m;
-    s->common_sigma(axis) = std::sqrt(o.clas_shared_fraction) * corr;
-    for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - o.clas_shared_fraction) * corr;
+    s->common_sigma(axis) = std::sqrt(shared) * corr;
+    for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - shared) * corr;
   }
 }
 
@@ -88,11 +88,38 @@ Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const Estimat
                    const SmootherOptions& smoother, const adt::AntennaLayout& layout)
     : kind_(kind), method_(method), options_(options), smoother_(smoother), layout_(layout),
       per_epoch_(method, options, layout) {
-  DefaultSigmas(smoother_, &sigmas_);
+  shared_of_correlated_ = ClasSharedOfCorrelated(options_.clas_shared_fraction, smoother_.clas_correlated_sigma_h_m,
+                                                 smoother_.clas_white_sigma_h_m);
+  DefaultSigmas(smoother_, shared_of_correlated_, &sigmas_);
   sigmas_.accel_psd = Eigen::Vector3d(smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_v_m2ps3);
   sigmas_.common_tau = Eigen::Vector3d(smoother_.clas_common_tau_h_sec, smoother_.clas_common_tau_h_sec,
                                        smoother_.clas_common_tau_v_sec);
   sigmas_.antenna_tau = smoother_.clas_antenna_tau_sec;
+}
+
+void Smoother::SetTruckMotion(const SmootherState& from) {
+  // Each section's heading and yaw rate at the state the transition starts from (its two
+  // antennas' positions and velocities; the heading relative to the pair's azimuth in the layout).
+  sigmas_.truck_motion = smoother_.accel_psd_along_m2ps3 > 0.0;
+  if (!sigmas_.truck_motion) return;
+  for (int section = 0; section < 2; ++section) {
+    const int a = 2 * section, b = a + 1;
+    const Eigen::Vector2d d = (from.segment<3>(kPosOffset + 3 * b) - from.segment<3>(kPosOffset + 3 * a)).head<2>();
+    const Eigen::Vector2d dv = (from.segment<3>(kVelOffset + 3 * b) - from.segment<3>(kVelOffset + 3 * a)).head<2>();
+    const Eigen::Vector2d d_S = (layout_.p_JA(b) - layout_.p_JA(a)).head<2>();
+    const double psi = std::atan2(d.y(), d.x()) - std::atan2(d_S.y(), d_S.x());
+    const double omega = d.squaredNorm() > 0.0 ? (d.x() * dv.y() - d.y() * dv.x()) / d.squaredNorm() : 0.0;
+    Eigen::Matrix2d t;
+    t << std::cos(psi), -std::sin(psi), std::sin(psi), std::cos(psi);
+    Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+    q.topLeftCorner<2, 2>() =
+        t * Eigen::Vector2d(smoother_.accel_psd_along_m2ps3, smoother_.accel_psd_h_m2ps3).asDiagonal() * t.transpose();
+    q(2, 2) = smoother_.accel_psd_v_m2ps3;
+    for (const int i : {a, b}) {
+      sigmas_.accel_psd_W[i] = q;
+      sigmas_.yaw_rate_radps[i] = std::isfinite(omega) ? omega : 0.0;
+    }
+  }
 }
 
 double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid) {
@@ -122,7 +149,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     if (e0.antenna_valid[i]) mean += e0.p_WA_W[i];
   }
   const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
-  const ClasFractions fractions = ClasErrorFractions(smoother_, speed);
+  const ClasFractions fractions = ClasErrorFractions(smoother_, shared_of_correlated_, speed);
   if (!have_origin_) {
     if (!record.any_factor) {
       records_.push_back(record);  // before the first measurement: no state, output invalid
@@ -162,6 +189,25 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   for (int i = 0; i < kNumAntennas; ++i) {
     if (e0.antenna_valid[i]) x.segment<3>(kPosOffset + 3 * i) = e0.p_WA_W[i] - origin_W_;
   }
+  // The batch's guesses are never solved before Finish(): their velocities (which set the
+  // transitions' headings and yaw rates) come from the per-epoch positions over guess_span.
+  // The fixed lag starts from its solved previous state instead.
+  if (all) {
+    std::array<Eigen::Vector3d, kNumAntennas> p_now;
+    for (int i = 0; i < kNumAntennas; ++i) p_now[i] = e0.p_WA_W[i];
+    constexpr double kGuessSpanSec = 0.5;
+    while (guess_history_.size() >= 2 && epoch.t_sec - guess_history_[1].first >= kGuessSpanSec) {
+      guess_history_.pop_front();
+    }
+    const double span = guess_history_.empty() ? 0.0 : epoch.t_sec - guess_history_.front().first;
+    if (kind_ == SmootherKind::kBatch && span > 0.5 * kGuessSpanSec && span < 4.0 * kGuessSpanSec) {
+      for (int i = 0; i < kNumAntennas; ++i) {
+        x.segment<3>(kVelOffset + 3 * i) = (p_now[i] - guess_history_.front().second[i]) / span;
+      }
+    }
+    guess_history_.emplace_back(epoch.t_sec, p_now);
+  }
+  if (chain_.size() > 0) SetTruckMotion(chain_.epoch(chain_.size() - 1).x);
   chain_.PushEpoch(epoch.t_sec, x);
   const int k = chain_.size() - 1;
   if (k > 0) chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));

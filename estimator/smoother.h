@@ -22,6 +22,7 @@
 //   std::vector<StateEstimate> all = b.Finish();                // batch: one per epoch, in order
 #pragma once
 
+#include <array>
 #include <deque>
 #include <string_view>
 #include <vector>
@@ -81,6 +82,7 @@ class Smoother {
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
   double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
+  void SetTruckMotion(const SmootherState& from);  // sigmas_' heading-aligned noise and yaw rates
 
   SmootherKind kind_;
   MethodOptions method_;
@@ -92,9 +94,11 @@ class Smoother {
   std::deque<EpochRecord> records_;  // parallel to the chain's epochs
   bool have_origin_ = false;
   Eigen::Vector3d origin_W_ = Eigen::Vector3d::Zero();
+  double shared_of_correlated_ = 0.98;  // from EstimatorOptions::clas_shared_fraction
   TransitionSigmas sigmas_;          // last process sigmas (held while no fixed CLAS)
   bool sigmas_set_ = false;
   std::deque<std::pair<double, Eigen::Vector3d>> speed_history_;
+  std::deque<std::pair<double, std::array<Eigen::Vector3d, kNumAntennas>>> guess_history_;  // batch guesses
   double speed_mps_ = 0.0;
   SmootherReport report_;
 };

@@ -44,12 +44,22 @@ bool EpochFactorCost::Evaluate(double const* const* parameters, double* residual
 }
 
 TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(dt_sec) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const Eigen::Matrix3d q = s.truck_motion ? s.accel_psd_W[i] : Eigen::Matrix3d(s.accel_psd.asDiagonal());
+    Mat6 cov;
+    cov << q * (dt_ * dt_ * dt_ / 3.0), q * (dt_ * dt_ / 2.0), q * (dt_ * dt_ / 2.0), q * dt_;
+    const Mat6 l = cov.llt().matrixL();
+    motion_sqrt_info_[i] = l.triangularView<Eigen::Lower>().solve(Mat6::Identity());
+    const double angle = s.truck_motion ? s.yaw_rate_radps[i] * dt_ : 0.0;
+    Eigen::Matrix3d rz = Eigen::Matrix3d::Identity();
+    rz.topLeftCorner<2, 2>() << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    m0_[i].setZero();
+    m0_[i].topLeftCorner<3, 3>().setIdentity();
+    m0_[i].topRightCorner<3, 3>() = dt_ * Eigen::Matrix3d::Identity();
+    m0_[i].bottomRightCorner<3, 3>() = rz;
+  }
   for (int axis = 0; axis < 3; ++axis) {
-    const double q = s.accel_psd(axis);
-    Eigen::Matrix2d cov;
-    cov << q * dt_ * dt_ * dt_ / 3.0, q * dt_ * dt_ / 2.0, q * dt_ * dt_ / 2.0, q * dt_;
-    const Eigen::Matrix2d l = cov.llt().matrixL();
-    motion_sqrt_info_[axis] = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix2d::Identity());
     common_phi_(axis) = GaussMarkovPhi(dt_, s.common_tau(axis));
     common_inv_sigma_(axis) = 1.0 / GaussMarkovStepSigma(dt_, s.common_tau(axis), s.common_sigma(axis));
   }
@@ -68,6 +78,14 @@ TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(d
   }
 }
 
+namespace {
+// The (position, velocity) indices of antenna i in the state.
+std::array<int, 6> MotionIndices(int i) {
+  return {kPosOffset + 3 * i, kPosOffset + 3 * i + 1, kPosOffset + 3 * i + 2,
+          kVelOffset + 3 * i, kVelOffset + 3 * i + 1, kVelOffset + 3 * i + 2};
+}
+}  // namespace
+
 bool TransitionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Map<const SmootherState> s0(parameters[0]);
   const Eigen::Map<const SmootherState> s1(parameters[1]);
@@ -77,24 +95,21 @@ bool TransitionCost::Evaluate(double const* const* parameters, double* residuals
   const bool j1 = jacobians != nullptr && jacobians[1] != nullptr;
   if (j0) Eigen::Map<Jac>(jacobians[0]).setZero();
   if (j1) Eigen::Map<Jac>(jacobians[1]).setZero();
-  // Rows 6 i + 2 axis + {0, 1}: antenna i's (position, velocity) error of that axis.
+  // Rows 6 i .. 6 i + 5: antenna i's whitened (position, velocity) error.
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
-      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
-      const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
-      const int row = 6 * i + 2 * axis;
-      r.segment<2>(row) = w * e;
-      // d e / d (p0, v0) = [[-1, -dt], [0, -1]]; d e / d (p1, v1) = I.
-      if (j0) {
-        Eigen::Map<Jac> j(jacobians[0]);
-        j.block<2, 1>(row, p) = -w.col(0);
-        j.block<2, 1>(row, v) = -dt_ * w.col(0) - w.col(1);
-      }
-      if (j1) {
-        Eigen::Map<Jac> j(jacobians[1]);
-        j.block<2, 1>(row, p) = w.col(0);
-        j.block<2, 1>(row, v) = w.col(1);
+    const std::array<int, 6> idx = MotionIndices(i);
+    Eigen::Matrix<double, 6, 1> x0, x1;
+    for (int a = 0; a < 6; ++a) {
+      x0(a) = s0(idx[a]);
+      x1(a) = s1(idx[a]);
+    }
+    const Eigen::Matrix<double, 6, 6>& w = motion_sqrt_info_[i];
+    r.segment<6>(6 * i) = w * (x1 - m0_[i] * x0);
+    const Eigen::Matrix<double, 6, 6> w_m0 = w * m0_[i];
+    for (int a = 0; a < 6; ++a) {
+      for (int b = 0; b < 6; ++b) {
+        if (j0) jacobians[0][(6 * i + a) * kStateDim + idx[b]] = -w_m0(a, b);
+        if (j1) jacobians[1][(6 * i + a) * kStateDim + idx[b]] = w(a, b);
       }
     }
   }
@@ -122,28 +137,31 @@ bool TransitionCost::Evaluate(double const* const* parameters, double* residuals
 double TransitionCost::AddNormal(const SmootherState& s0, const SmootherState& s1, SmootherMatrix* h00,
                                  SmootherMatrix* h01, SmootherMatrix* h11, SmootherState* g0, SmootherState* g1) const {
   double cost = 0.0;
-  // e = [p1 - p0 - v0 dt; v1 - v0] = M1 [p1; v1] - M0 [p0; v0], M0 = [[1, dt], [0, 1]], M1 = I.
-  Eigen::Matrix2d m0;
-  m0 << 1.0, dt_, 0.0, 1.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
-    const Eigen::Matrix2d info = w.transpose() * w;
-    const Eigen::Matrix2d info_m0 = info * m0;
-    const Eigen::Matrix2d m0_info_m0 = m0.transpose() * info_m0;
-    for (int i = 0; i < kNumAntennas; ++i) {
-      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
-      const int idx[2] = {p, v};
-      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
-      const Eigen::Vector2d info_e = info * e;
-      cost += 0.5 * e.dot(info_e);
-      for (int a = 0; a < 2; ++a) {
-        if (g0 != nullptr) (*g0)(idx[a]) -= (m0.transpose() * info_e)(a);
-        if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);
-        for (int b = 0; b < 2; ++b) {
-          if (h00 != nullptr) (*h00)(idx[a], idx[b]) += m0_info_m0(a, b);
-          if (h01 != nullptr) (*h01)(idx[a], idx[b]) -= info_m0(b, a);  // (-M0)^T info
-          if (h11 != nullptr) (*h11)(idx[a], idx[b]) += info(a, b);
-        }
+  // e = s1 - M0 s0 per antenna, info W = L^T L: h00 += M0^T W M0, h01 -= M0^T W, h11 += W,
+  // g0 -= M0^T W e, g1 += W e.
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const std::array<int, 6> idx = MotionIndices(i);
+    Eigen::Matrix<double, 6, 1> x0, x1;
+    for (int a = 0; a < 6; ++a) {
+      x0(a) = s0(idx[a]);
+      x1(a) = s1(idx[a]);
+    }
+    const Eigen::Matrix<double, 6, 6>& l = motion_sqrt_info_[i];
+    const Eigen::Matrix<double, 6, 6> info = l.transpose() * l;
+    const Eigen::Matrix<double, 6, 6> m0_info = m0_[i].transpose() * info;
+    const Eigen::Matrix<double, 6, 1> e = x1 - m0_[i] * x0;
+    const Eigen::Matrix<double, 6, 1> info_e = info * e;
+    cost += 0.5 * e.dot(info_e);
+    const Eigen::Matrix<double, 6, 1> m0_info_e = m0_[i].transpose() * info_e;
+    Eigen::Matrix<double, 6, 6> m0_info_m0;
+    if (h00 != nullptr) m0_info_m0 = m0_info * m0_[i];
+    for (int a = 0; a < 6; ++a) {
+      if (g0 != nullptr) (*g0)(idx[a]) -= m0_info_e(a);
+      if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);
+      for (int b = 0; b < 6; ++b) {
+        if (h00 != nullptr) (*h00)(idx[a], idx[b]) += m0_info_m0(a, b);
+        if (h01 != nullptr) (*h01)(idx[a], idx[b]) -= m0_info(a, b);
+        if (h11 != nullptr) (*h11)(idx[a], idx[b]) += info(a, b);
       }
     }
   }

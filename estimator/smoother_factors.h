@@ -16,7 +16,8 @@
 // Factors (each a ceres::CostFunction on one 39-block per epoch; whitened residuals):
 //   EpochFactorCost   a per-epoch Factor (factors.h); a CLAS factor reads x_i + b_c + b_i
 //   TransitionCost    epochs k, k+1: per antenna constant velocity with white acceleration
-//                     (6 rows), common and per-antenna Gauss-Markov bias between-factors
+//                     (6 rows; with truck motion the velocity turns at the section's yaw rate
+//                     and the acceleration is small along the heading), common and per-antenna Gauss-Markov bias between-factors
 //                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows)
 //   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
 //   NonholonomicCost  one section (antennas 1-2 or 3-4): the velocity of its axle point (front
@@ -77,7 +78,14 @@ class EpochFactorCost final : public ceres::SizedCostFunction<ceres::DYNAMIC, kS
 
 // Per-axis process sigmas of one transition (E, N, U).
 struct TransitionSigmas {
-  Eigen::Vector3d accel_psd = Eigen::Vector3d::Constant(0.1);  // m^2/s^3
+  Eigen::Vector3d accel_psd = Eigen::Vector3d::Constant(0.1);  // m^2/s^3, per W axis (isotropic model)
+  // Truck motion (set by the smoother per transition, at the state it starts from): antenna i's
+  // velocity turns with its section's yaw rate (a rigid section in a steady turn: every point's
+  // velocity rotates at the yaw rate), and its white acceleration has PSD accel_psd_W[i] (3x3, W:
+  // small along the section's heading, the speed being nearly constant; large across it).
+  bool truck_motion = false;
+  std::array<Eigen::Matrix3d, kNumAntennas> accel_psd_W{};
+  std::array<double, kNumAntennas> yaw_rate_radps{};
   Eigen::Vector3d common_sigma = Eigen::Vector3d::Constant(0.02);  // stationary, m
   Eigen::Vector3d common_tau = Eigen::Vector3d::Constant(120.0);   // s
   std::array<Eigen::Vector3d, kNumAntennas> antenna_sigma{
@@ -107,8 +115,10 @@ class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kSt
  private:
   std::vector<Entry> coupling_;
   double dt_;
-  // Per axis: 2x2 square-root information of the (position, velocity) process noise.
-  std::array<Eigen::Matrix2d, 3> motion_sqrt_info_;
+  // Per antenna: e = [p1 - p0 - v0 dt; v1 - Rz(yaw_rate dt) v0] = s1 - M0 s0 on (p, v), and the
+  // 6x6 square-root information of its process noise.
+  std::array<Eigen::Matrix<double, 6, 6>, kNumAntennas> m0_;
+  std::array<Eigen::Matrix<double, 6, 6>, kNumAntennas> motion_sqrt_info_;
   Eigen::Vector3d common_phi_, common_inv_sigma_;
   std::array<Eigen::Vector3d, kNumAntennas> antenna_inv_sigma_;
   double antenna_phi_;

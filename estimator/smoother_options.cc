@@ -15,12 +15,9 @@ bool SmootherOptions::IsValid(std::string* why) const {
       return false;
     }
   }
-  if (!(clas_shared_fraction >= 0.0) || !(clas_shared_fraction < 1.0)) {
-    *why = "smoother: clas_shared_fraction must be in [0, 1)";
-    return false;
-  }
-  if (!(nonholonomic_sigma_mps >= 0.0) || !(nonholonomic_sigma_mps < 1e12)) {
-    *why = "smoother: nonholonomic_sigma_mps must be >= 0 and finite";
+  if (!(nonholonomic_sigma_mps >= 0.0) || !(nonholonomic_sigma_mps < 1e12) || !(accel_psd_along_m2ps3 >= 0.0) ||
+      !(accel_psd_along_m2ps3 < 1e12)) {
+    *why = "smoother: nonholonomic_sigma_mps and accel_psd_along_m2ps3 must be >= 0 and finite";
     return false;
   }
   if (fixed_lag_iterations < 1 || max_iterations < 1) {
@@ -30,7 +27,12 @@ bool SmootherOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ClasFractions ClasErrorFractions(const SmootherOptions& o, double speed_mps) {
+double ClasSharedOfCorrelated(double shared_of_total, double correlated_sigma_m, double white_sigma_m) {
+  const double ratio = white_sigma_m / correlated_sigma_m;
+  return std::clamp(shared_of_total * (1.0 + ratio * ratio), 0.0, 1.0 - 1e-6);
+}
+
+ClasFractions ClasErrorFractions(const SmootherOptions& o, double shared, double speed_mps) {
   // The emulator's variance split (sim/gnss/gnss_emulator.cc, CLAS block), multipath scale 1.
   const double moving = speed_mps > 0.0 ? std::min(speed_mps / o.clas_moving_speed_mps, 1.0) : 0.0;
   const double k_common = 1.0 + (o.clas_moving_common_factor - 1.0) * moving;
@@ -39,8 +41,8 @@ ClasFractions ClasErrorFractions(const SmootherOptions& o, double speed_mps) {
   for (int axis = 0; axis < 3; ++axis) {
     const double corr = axis < 2 ? o.clas_correlated_sigma_h_m : o.clas_correlated_sigma_v_m;
     const double white = axis < 2 ? o.clas_white_sigma_h_m : o.clas_white_sigma_v_m;
-    const double c = k_common * k_common * o.clas_shared_fraction * corr * corr;
-    const double a = k_antenna * k_antenna * (1.0 - o.clas_shared_fraction) * corr * corr;
+    const double c = k_common * k_common * shared * corr * corr;
+    const double a = k_antenna * k_antenna * (1.0 - shared) * corr * corr;
     const double w = k_antenna * k_antenna * white * white;
     const double total = c + a + w;
     f.common(axis) = c / total;

@@ -6,8 +6,8 @@
 // b_common and b_i first-order Gauss-Markov processes (b[k+1] = phi b[k] + w, phi = exp(-dt/tau),
 // var(w) = (1 - phi^2) sigma^2). The split of the reported variance into common / per-antenna /
 // white follows the emulator's calibration (sim/gnss/gnss_options.h, ClasOptions), copied here
-// because the estimator never links the simulator: correlated sigma 2.442 cm H / 6.107 cm V, 98 %
-// of it common, white 2 / 4 mm, moving: common x1.55, per-antenna (independent + white) x8 at
+// because the estimator never links the simulator: correlated sigma 2.442 cm H / 6.107 cm V, its
+// common share derived from EstimatorOptions::clas_shared_fraction (ClasSharedOfCorrelated), white 2 / 4 mm, moving: common x1.55, per-antenna (independent + white) x8 at
 // 1 m/s and above; taus 120 s common, 30 s per antenna. Only the fractions are used: the sigmas
 // of each epoch are those fractions of the reported covariance, so a scenario that scales CLAS
 // (e.g. figure8's vertical 3.8 cm) keeps the bias states honest up to the changed fractions;
@@ -31,9 +31,15 @@ struct SmootherOptions {
   // Motion prior: each antenna at constant velocity driven by white acceleration of this power
   // spectral density (m^2/s^3). An ADT on a 20 m figure-8 at 2.8 m/s turns with 0.4 m/s^2 and
   // reverses it within ~3 s: q ~ (0.8 m/s^2)^2 / 3 s ~ 0.2 horizontally; the ground is flat-ish.
-  double accel_psd_h_m2ps3 = 0.2;
+  double accel_psd_h_m2ps3 = 0.2;  // with truck motion: across the heading
   double accel_psd_v_m2ps3 = 0.02;
   double initial_velocity_sigma_mps = 20.0;  // weak prior on the first state's velocity
+  // Truck motion: the velocities turn with their section's yaw rate (constant speed and yaw rate)
+  // and the white acceleration along the section's heading has this PSD; accel_psd_h_m2ps3 is
+  // then the one across it (yaw-rate changes). The emulated truck's speed wanders with a PSD of
+  // ~4e-5 m^2/s^3 on the figure-8 (measured from truth, 1-30 s lags); 1e-3 leaves room for a
+  // driver. 0: the isotropic constant-velocity model (accel_psd_h on both horizontal axes).
+  double accel_psd_along_m2ps3 = 1e-3;
   // Articulated kinematics: the axle point of each section (front axle l_f ahead of the joint,
   // rear bogie centre l_r behind it, on the section's centreline) moves without lateral velocity
   // up to this sigma (tyre slip). 0 switches the factor off.
@@ -43,7 +49,6 @@ struct SmootherOptions {
   // CLAS bias processes (the emulator's calibration, see above).
   double clas_correlated_sigma_h_m = 0.02442;
   double clas_correlated_sigma_v_m = 0.06107;
-  double clas_shared_fraction = 0.98;
   double clas_white_sigma_h_m = 0.002;
   double clas_white_sigma_v_m = 0.004;
   double clas_moving_common_factor = 1.55;
@@ -69,6 +74,10 @@ struct SmootherOptions {
     v("accel_psd_v_m2ps3", accel_psd_v_m2ps3, Field("m^2/s^3", "motion prior: vertical PSD").Positive());
     v("initial_velocity_sigma_mps", initial_velocity_sigma_mps,
       Field("m/s", "weak prior on the first epoch's antenna velocities").Positive());
+    v("accel_psd_along_m2ps3", accel_psd_along_m2ps3,
+      Field("m^2/s^3", "truck motion: acceleration PSD along each section's heading (velocities turn with the yaw "
+                       "rate; accel_psd_h_m2ps3 is then across it); 0 = isotropic constant velocity")
+          .NonNegative());
     v("nonholonomic_sigma_mps", nonholonomic_sigma_mps,
       Field("m/s", "motion: lateral velocity sigma of each section's axle point (0 = no non-holonomic factor)")
           .NonNegative());
@@ -80,8 +89,6 @@ struct SmootherOptions {
       Field("m", "CLAS correlated sigma per horizontal axis (emulator default 0.02442)").Positive());
     v("clas_correlated_sigma_v_m", clas_correlated_sigma_v_m,
       Field("m", "CLAS correlated sigma vertical (emulator default 0.06107)").Positive());
-    v("clas_shared_fraction", clas_shared_fraction,
-      Field("-", "common part of the correlated CLAS variance (emulator default 0.98)").Range(0.0, 1.0, true));
     v("clas_white_sigma_h_m", clas_white_sigma_h_m, Field("m", "CLAS white noise per horizontal axis (emulator 0.002)").Positive());
     v("clas_white_sigma_v_m", clas_white_sigma_v_m, Field("m", "CLAS white noise vertical (emulator 0.004)").Positive());
     v("clas_moving_common_factor", clas_moving_common_factor,
@@ -108,6 +115,15 @@ struct ClasFractions {
   Eigen::Vector3d antenna = Eigen::Vector3d::Zero();
   Eigen::Vector3d white = Eigen::Vector3d::Ones();
 };
-ClasFractions ClasErrorFractions(const SmootherOptions& options, double speed_mps);
+// shared_of_correlated: the common part of the correlated CLAS variance (the emulator's
+// shared_fraction, 0.98), from ClasSharedOfCorrelated.
+ClasFractions ClasErrorFractions(const SmootherOptions& options, double shared_of_correlated, double speed_mps);
+
+// The one definition of the CLAS common share is EstimatorOptions::clas_shared_fraction: the
+// common part of a fixed solution's total variance at standstill. The bias states need the
+// common part of the correlated (non-white) variance: s (1 + (white / correlated)^2), per axis
+// sigmas of the smoother's calibration (horizontal: 0.973 -> 0.980), at most 1 - 1e-6 (a
+// per-antenna bias always remains).
+double ClasSharedOfCorrelated(double shared_of_total, double correlated_sigma_m, double white_sigma_m);
 
 }  // namespace adt::est
