@@ -16,11 +16,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Per-axis model variances (E, N, U) of the bias processes when no fixed CLAS has been seen: the
 // options' calibration at standstill.
-void DefaultSigmas(const SmootherOptions& o, TransitionSigmas* s) {
+void DefaultSigmas(const SmootherOptions& o, double shared, TransitionSigmas* s) {
   for (int axis = 0; axis < 3; ++axis) {
     const double corr = axis < 2 ? o.clas_correlated_sigma_h_m : o.clas_correlated_sigma_v_m;
-    s->common_sigma(axis) = std::sqrt(o.clas_shared_fraction) * corr;
-    for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - o.clas_shared_fraction) * corr;
+    s->common_sigma(axis) = std::sqrt(shared) * corr;
+    for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - shared) * corr;
   }
 }
 
@@ -34,6 +34,29 @@ void InvalidateOutputs(adt::StateEstimate* e) {
 }
 
 }  // namespace
+
+double MovingBaseInformationScale(const EpochProblem& p, double antenna_fraction) {
+  // Baseline (a, b) = x_b - x_a + e_b - e_a: with the antenna errors e iid (variance s^2, so
+  // 2 s^2 per baseline), E baselines over V antennas treated as independent carry the graph
+  // Laplacian L / (2 s^2) where the truth carries (1 / s^2)(I - 1 1^T / V) on the relative
+  // positions. For a tree (E = V - 1) the two agree; for the complete graph (K4: the six
+  // baselines, L = V I - 1 1^T) the independent model counts V / 2 times the information.
+  // (V - 1) / E is exact for both and a fair scalar in between; the per-pair part of the
+  // variance (1 - antenna_fraction) is independent and keeps its weight.
+  int edges = 0;
+  std::array<bool, kNumAntennas> touched{};
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    if (f.id.kind != FactorKind::kMovingBase) continue;
+    ++edges;
+    for (int v = 0; v < f.num_variables; ++v) touched[f.variables[v]] = true;
+  }
+  const int nodes = static_cast<int>(std::count(touched.begin(), touched.end(), true));
+  if (edges == 0 || nodes < 2) return 1.0;
+  const double info_fraction = std::min(1.0, static_cast<double>(nodes - 1) / edges);
+  // Variance of a baseline under the model: antenna part / info_fraction + pair part.
+  return 1.0 / std::sqrt(antenna_fraction / info_fraction + (1.0 - antenna_fraction));
+}
 
 SmootherKind SmootherKindOf(std::string_view name) {
   if (name.starts_with("smoother_batch")) return SmootherKind::kBatch;
@@ -65,11 +88,38 @@ Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const Estimat
                    const SmootherOptions& smoother, const adt::AntennaLayout& layout)
     : kind_(kind), method_(method), options_(options), smoother_(smoother), layout_(layout),
       per_epoch_(method, options, layout) {
-  DefaultSigmas(smoother_, &sigmas_);
+  shared_of_correlated_ = ClasSharedOfCorrelated(options_.clas_shared_fraction, smoother_.clas_correlated_sigma_h_m,
+                                                 smoother_.clas_white_sigma_h_m);
+  DefaultSigmas(smoother_, shared_of_correlated_, &sigmas_);
   sigmas_.accel_psd = Eigen::Vector3d(smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_h_m2ps3, smoother_.accel_psd_v_m2ps3);
   sigmas_.common_tau = Eigen::Vector3d(smoother_.clas_common_tau_h_sec, smoother_.clas_common_tau_h_sec,
                                        smoother_.clas_common_tau_v_sec);
   sigmas_.antenna_tau = smoother_.clas_antenna_tau_sec;
+}
+
+void Smoother::SetTruckMotion(const SmootherState& from) {
+  // Each section's heading and yaw rate at the state the transition starts from (its two
+  // antennas' positions and velocities; the heading relative to the pair's azimuth in the layout).
+  sigmas_.truck_motion = smoother_.accel_psd_along_m2ps3 > 0.0;
+  if (!sigmas_.truck_motion) return;
+  for (int section = 0; section < 2; ++section) {
+    const int a = 2 * section, b = a + 1;
+    const Eigen::Vector2d d = (from.segment<3>(kPosOffset + 3 * b) - from.segment<3>(kPosOffset + 3 * a)).head<2>();
+    const Eigen::Vector2d dv = (from.segment<3>(kVelOffset + 3 * b) - from.segment<3>(kVelOffset + 3 * a)).head<2>();
+    const Eigen::Vector2d d_S = (layout_.p_JA(b) - layout_.p_JA(a)).head<2>();
+    const double psi = std::atan2(d.y(), d.x()) - std::atan2(d_S.y(), d_S.x());
+    const double omega = d.squaredNorm() > 0.0 ? (d.x() * dv.y() - d.y() * dv.x()) / d.squaredNorm() : 0.0;
+    Eigen::Matrix2d t;
+    t << std::cos(psi), -std::sin(psi), std::sin(psi), std::cos(psi);
+    Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+    q.topLeftCorner<2, 2>() =
+        t * Eigen::Vector2d(smoother_.accel_psd_along_m2ps3, smoother_.accel_psd_h_m2ps3).asDiagonal() * t.transpose();
+    q(2, 2) = smoother_.accel_psd_v_m2ps3;
+    for (const int i : {a, b}) {
+      sigmas_.accel_psd_W[i] = q;
+      sigmas_.yaw_rate_radps[i] = std::isfinite(omega) ? omega : 0.0;
+    }
+  }
 }
 
 double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid) {
@@ -99,7 +149,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     if (e0.antenna_valid[i]) mean += e0.p_WA_W[i];
   }
   const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
-  const ClasFractions fractions = ClasErrorFractions(smoother_, speed);
+  const ClasFractions fractions = ClasErrorFractions(smoother_, shared_of_correlated_, speed);
   if (!have_origin_) {
     if (!record.any_factor) {
       records_.push_back(record);  // before the first measurement: no state, output invalid
@@ -139,6 +189,25 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   for (int i = 0; i < kNumAntennas; ++i) {
     if (e0.antenna_valid[i]) x.segment<3>(kPosOffset + 3 * i) = e0.p_WA_W[i] - origin_W_;
   }
+  // The batch's guesses are never solved before Finish(): their velocities (which set the
+  // transitions' headings and yaw rates) come from the per-epoch positions over guess_span.
+  // The fixed lag starts from its solved previous state instead.
+  if (all) {
+    std::array<Eigen::Vector3d, kNumAntennas> p_now;
+    for (int i = 0; i < kNumAntennas; ++i) p_now[i] = e0.p_WA_W[i];
+    constexpr double kGuessSpanSec = 0.5;
+    while (guess_history_.size() >= 2 && epoch.t_sec - guess_history_[1].first >= kGuessSpanSec) {
+      guess_history_.pop_front();
+    }
+    const double span = guess_history_.empty() ? 0.0 : epoch.t_sec - guess_history_.front().first;
+    if (kind_ == SmootherKind::kBatch && span > 0.5 * kGuessSpanSec && span < 4.0 * kGuessSpanSec) {
+      for (int i = 0; i < kNumAntennas; ++i) {
+        x.segment<3>(kVelOffset + 3 * i) = (p_now[i] - guess_history_.front().second[i]) / span;
+      }
+    }
+    guess_history_.emplace_back(epoch.t_sec, p_now);
+  }
+  if (chain_.size() > 0) SetTruckMotion(chain_.epoch(chain_.size() - 1).x);
   chain_.PushEpoch(epoch.t_sec, x);
   const int k = chain_.size() - 1;
   if (k > 0) chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
@@ -148,10 +217,21 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     chain_.AddUnary(k, prior);
   }
 
+  if (smoother_.nonholonomic_sigma_mps > 0.0) {
+    for (const bool rear : {false, true}) {
+      ChainUnary u;
+      const Eigen::Vector2d p_JP_S(rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0);
+      u.motion = std::make_shared<NonholonomicCost>(layout_, rear, p_JP_S, smoother_.nonholonomic_sigma_mps);
+      chain_.AddUnary(k, u);
+    }
+  }
+
+  const double mb_scale = record.any_factor ? MovingBaseInformationScale(p, options_.moving_base_antenna_fraction) : 1.0;
   const Eigen::Vector3d shift = p.origin_W - origin_W_;
   for (int n = 0; record.any_factor && n < p.num_factors; ++n) {
     Factor f = p.factors[n];
     const bool clas = f.id.kind == FactorKind::kClas;
+    if (f.id.kind == FactorKind::kMovingBase) f.sqrt_info *= mb_scale;
     if (clas || f.id.kind == FactorKind::kRtk) f.z += shift;
     if (clas) {
       // The CLAS factor keeps only the white part of the reported covariance: the rest is the

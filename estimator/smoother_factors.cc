@@ -44,12 +44,22 @@ bool EpochFactorCost::Evaluate(double const* const* parameters, double* residual
 }
 
 TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(dt_sec) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const Eigen::Matrix3d q = s.truck_motion ? s.accel_psd_W[i] : Eigen::Matrix3d(s.accel_psd.asDiagonal());
+    Mat6 cov;
+    cov << q * (dt_ * dt_ * dt_ / 3.0), q * (dt_ * dt_ / 2.0), q * (dt_ * dt_ / 2.0), q * dt_;
+    const Mat6 l = cov.llt().matrixL();
+    motion_sqrt_info_[i] = l.triangularView<Eigen::Lower>().solve(Mat6::Identity());
+    const double angle = s.truck_motion ? s.yaw_rate_radps[i] * dt_ : 0.0;
+    Eigen::Matrix3d rz = Eigen::Matrix3d::Identity();
+    rz.topLeftCorner<2, 2>() << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    m0_[i].setZero();
+    m0_[i].topLeftCorner<3, 3>().setIdentity();
+    m0_[i].topRightCorner<3, 3>() = dt_ * Eigen::Matrix3d::Identity();
+    m0_[i].bottomRightCorner<3, 3>() = rz;
+  }
   for (int axis = 0; axis < 3; ++axis) {
-    const double q = s.accel_psd(axis);
-    Eigen::Matrix2d cov;
-    cov << q * dt_ * dt_ * dt_ / 3.0, q * dt_ * dt_ / 2.0, q * dt_ * dt_ / 2.0, q * dt_;
-    const Eigen::Matrix2d l = cov.llt().matrixL();
-    motion_sqrt_info_[axis] = l.triangularView<Eigen::Lower>().solve(Eigen::Matrix2d::Identity());
     common_phi_(axis) = GaussMarkovPhi(dt_, s.common_tau(axis));
     common_inv_sigma_(axis) = 1.0 / GaussMarkovStepSigma(dt_, s.common_tau(axis), s.common_sigma(axis));
   }
@@ -68,6 +78,14 @@ TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(d
   }
 }
 
+namespace {
+// The (position, velocity) indices of antenna i in the state.
+std::array<int, 6> MotionIndices(int i) {
+  return {kPosOffset + 3 * i, kPosOffset + 3 * i + 1, kPosOffset + 3 * i + 2,
+          kVelOffset + 3 * i, kVelOffset + 3 * i + 1, kVelOffset + 3 * i + 2};
+}
+}  // namespace
+
 bool TransitionCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Map<const SmootherState> s0(parameters[0]);
   const Eigen::Map<const SmootherState> s1(parameters[1]);
@@ -77,24 +95,21 @@ bool TransitionCost::Evaluate(double const* const* parameters, double* residuals
   const bool j1 = jacobians != nullptr && jacobians[1] != nullptr;
   if (j0) Eigen::Map<Jac>(jacobians[0]).setZero();
   if (j1) Eigen::Map<Jac>(jacobians[1]).setZero();
-  // Rows 6 i + 2 axis + {0, 1}: antenna i's (position, velocity) error of that axis.
+  // Rows 6 i .. 6 i + 5: antenna i's whitened (position, velocity) error.
   for (int i = 0; i < kNumAntennas; ++i) {
-    for (int axis = 0; axis < 3; ++axis) {
-      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
-      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
-      const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
-      const int row = 6 * i + 2 * axis;
-      r.segment<2>(row) = w * e;
-      // d e / d (p0, v0) = [[-1, -dt], [0, -1]]; d e / d (p1, v1) = I.
-      if (j0) {
-        Eigen::Map<Jac> j(jacobians[0]);
-        j.block<2, 1>(row, p) = -w.col(0);
-        j.block<2, 1>(row, v) = -dt_ * w.col(0) - w.col(1);
-      }
-      if (j1) {
-        Eigen::Map<Jac> j(jacobians[1]);
-        j.block<2, 1>(row, p) = w.col(0);
-        j.block<2, 1>(row, v) = w.col(1);
+    const std::array<int, 6> idx = MotionIndices(i);
+    Eigen::Matrix<double, 6, 1> x0, x1;
+    for (int a = 0; a < 6; ++a) {
+      x0(a) = s0(idx[a]);
+      x1(a) = s1(idx[a]);
+    }
+    const Eigen::Matrix<double, 6, 6>& w = motion_sqrt_info_[i];
+    r.segment<6>(6 * i) = w * (x1 - m0_[i] * x0);
+    const Eigen::Matrix<double, 6, 6> w_m0 = w * m0_[i];
+    for (int a = 0; a < 6; ++a) {
+      for (int b = 0; b < 6; ++b) {
+        if (j0) jacobians[0][(6 * i + a) * kStateDim + idx[b]] = -w_m0(a, b);
+        if (j1) jacobians[1][(6 * i + a) * kStateDim + idx[b]] = w(a, b);
       }
     }
   }
@@ -122,28 +137,31 @@ bool TransitionCost::Evaluate(double const* const* parameters, double* residuals
 double TransitionCost::AddNormal(const SmootherState& s0, const SmootherState& s1, SmootherMatrix* h00,
                                  SmootherMatrix* h01, SmootherMatrix* h11, SmootherState* g0, SmootherState* g1) const {
   double cost = 0.0;
-  // e = [p1 - p0 - v0 dt; v1 - v0] = M1 [p1; v1] - M0 [p0; v0], M0 = [[1, dt], [0, 1]], M1 = I.
-  Eigen::Matrix2d m0;
-  m0 << 1.0, dt_, 0.0, 1.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::Matrix2d& w = motion_sqrt_info_[axis];
-    const Eigen::Matrix2d info = w.transpose() * w;
-    const Eigen::Matrix2d info_m0 = info * m0;
-    const Eigen::Matrix2d m0_info_m0 = m0.transpose() * info_m0;
-    for (int i = 0; i < kNumAntennas; ++i) {
-      const int p = kPosOffset + 3 * i + axis, v = kVelOffset + 3 * i + axis;
-      const int idx[2] = {p, v};
-      const Eigen::Vector2d e(s1(p) - s0(p) - s0(v) * dt_, s1(v) - s0(v));
-      const Eigen::Vector2d info_e = info * e;
-      cost += 0.5 * e.dot(info_e);
-      for (int a = 0; a < 2; ++a) {
-        if (g0 != nullptr) (*g0)(idx[a]) -= (m0.transpose() * info_e)(a);
-        if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);
-        for (int b = 0; b < 2; ++b) {
-          if (h00 != nullptr) (*h00)(idx[a], idx[b]) += m0_info_m0(a, b);
-          if (h01 != nullptr) (*h01)(idx[a], idx[b]) -= info_m0(b, a);  // (-M0)^T info
-          if (h11 != nullptr) (*h11)(idx[a], idx[b]) += info(a, b);
-        }
+  // e = s1 - M0 s0 per antenna, info W = L^T L: h00 += M0^T W M0, h01 -= M0^T W, h11 += W,
+  // g0 -= M0^T W e, g1 += W e.
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const std::array<int, 6> idx = MotionIndices(i);
+    Eigen::Matrix<double, 6, 1> x0, x1;
+    for (int a = 0; a < 6; ++a) {
+      x0(a) = s0(idx[a]);
+      x1(a) = s1(idx[a]);
+    }
+    const Eigen::Matrix<double, 6, 6>& l = motion_sqrt_info_[i];
+    const Eigen::Matrix<double, 6, 6> info = l.transpose() * l;
+    const Eigen::Matrix<double, 6, 6> m0_info = m0_[i].transpose() * info;
+    const Eigen::Matrix<double, 6, 1> e = x1 - m0_[i] * x0;
+    const Eigen::Matrix<double, 6, 1> info_e = info * e;
+    cost += 0.5 * e.dot(info_e);
+    const Eigen::Matrix<double, 6, 1> m0_info_e = m0_[i].transpose() * info_e;
+    Eigen::Matrix<double, 6, 6> m0_info_m0;
+    if (h00 != nullptr) m0_info_m0 = m0_info * m0_[i];
+    for (int a = 0; a < 6; ++a) {
+      if (g0 != nullptr) (*g0)(idx[a]) -= m0_info_e(a);
+      if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);
+      for (int b = 0; b < 6; ++b) {
+        if (h00 != nullptr) (*h00)(idx[a], idx[b]) += m0_info_m0(a, b);
+        if (h01 != nullptr) (*h01)(idx[a], idx[b]) -= m0_info(a, b);
+        if (h11 != nullptr) (*h11)(idx[a], idx[b]) += info(a, b);
       }
     }
   }
@@ -181,6 +199,49 @@ bool StatePriorCost::Evaluate(double const* const* parameters, double* residuals
     j.setZero();
     for (int k = 0; k < 12; ++k) j(k, kVelOffset + k) = inv_velocity_sigma_;
     for (int k = 0; k < 15; ++k) j(12 + k, kCommonBiasOffset + k) = inv_bias_sigma_(k);
+  }
+  return true;
+}
+
+NonholonomicCost::NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S,
+                                   double sigma_mps)
+    : inv_sigma_(1.0 / sigma_mps) {
+  const int a = rear ? 2 : 0, b = a + 1;
+  groups_ = {kPosOffset + 3 * a, kPosOffset + 3 * b, kVelOffset + 3 * a, kVelOffset + 3 * b};
+  const Eigen::Vector2d d = (layout.p_JA(b) - layout.p_JA(a)).head<2>();
+  pair_azimuth_S_rad_ = std::atan2(d.y(), d.x());
+  r_aP_S_ = p_JP_S - layout.p_JA(a).head<2>();
+}
+
+template <class T>
+T NonholonomicCost::Residual(const T* xa, const T* xb, const T* va, const T* vb) const {
+  using std::atan2, std::cos, std::sin;
+  const T dx = xb[0] - xa[0], dy = xb[1] - xa[1];
+  const T psi = atan2(dy, dx) - T(pair_azimuth_S_rad_);
+  const T c = cos(psi), s = sin(psi);
+  const T omega = (dx * (vb[1] - va[1]) - dy * (vb[0] - va[0])) / (dx * dx + dy * dy);
+  const T rx = c * r_aP_S_.x() - s * r_aP_S_.y(), ry = s * r_aP_S_.x() + c * r_aP_S_.y();
+  const T vpx = va[0] - omega * ry, vpy = va[1] + omega * rx;
+  return (-s * vpx + c * vpy) * T(inv_sigma_);  // along the section's y (left)
+}
+
+bool NonholonomicCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const double* s = parameters[0];
+  if (jacobians == nullptr || jacobians[0] == nullptr) {
+    residuals[0] = Residual(s + groups_[0], s + groups_[1], s + groups_[2], s + groups_[3]);
+    return true;
+  }
+  using Jet = ceres::Jet<double, 8>;
+  Jet in[4][2];
+  for (int g = 0; g < 4; ++g) {
+    for (int c = 0; c < 2; ++c) in[g][c] = Jet(s[groups_[g] + c], 2 * g + c);
+  }
+  const Jet r = Residual(in[0], in[1], in[2], in[3]);
+  residuals[0] = r.a;
+  Eigen::Map<Eigen::Matrix<double, 1, kStateDim>> j(jacobians[0]);
+  j.setZero();
+  for (int g = 0; g < 4; ++g) {
+    for (int c = 0; c < 2; ++c) j(groups_[g] + c) = r.v(2 * g + c);
   }
   return true;
 }
