@@ -78,7 +78,25 @@ namespace {
 // Dragonbox's (fmt), which like libstdc++'s Ryu gives the shortest digits that read back to x
 // and, among those, the nearest to x, ties to even. The layout is to_chars': fixed or scientific,
 // whichever is shorter, fixed on a tie; the exponent with a sign and at least two digits.
-constexpr std::size_t kNumberChars = 31;
+// The longest text is 24 characters; the rest of the room lets every copy below be of a fixed
+// size (a call to memcpy/memset per cell with a variable size cost as much as the digits).
+constexpr std::size_t kNumberChars = CsvRow::kNumberChars;
+constexpr char kZeros[8] = {'0', '0', '0', '0', '0', '0', '0', '0'};
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// v < 10^8 as exactly eight digits at p.
+void WriteEightDigits(char* p, std::uint32_t v) {
+  const std::uint32_t hi = v / 10000, lo = v % 10000;
+  std::memcpy(p, kDigitPairs + 2 * (hi / 100), 2);
+  std::memcpy(p + 2, kDigitPairs + 2 * (hi % 100), 2);
+  std::memcpy(p + 4, kDigitPairs + 2 * (lo / 100), 2);
+  std::memcpy(p + 6, kDigitPairs + 2 * (lo % 100), 2);
+}
+
 char* FormatNumber(char* buf, double x) {
   if (x == 0.0) {  // a third of the cells of a run's files
     if (std::signbit(x)) *buf++ = '-';
@@ -94,14 +112,18 @@ char* FormatNumber(char* buf, double x) {
     significand /= 10;
     ++exponent;
   }
-  char digits[20];
-  char* const digits_end = digits + sizeof(digits);
-  char* d = digits_end;
-  do {
-    *--d = static_cast<char>('0' + significand % 10);
-    significand /= 10;
-  } while (significand != 0);
-  const int n = static_cast<int>(digits_end - d);
+  // At most 17 digits: written as 17 with leading zeros, two at a time from two independent
+  // halves (one digit per division by 10 was a long serial chain, costlier than Dragonbox itself).
+  ADT_CHECK(significand < 100000000000000000ULL);
+  char digits[40] = {};  // 17 digits, then room to copy 17 bytes from any of them
+  const auto high = static_cast<std::uint32_t>(significand / 100000000);  // < 10^9
+  const auto low = static_cast<std::uint32_t>(significand % 100000000);
+  digits[0] = static_cast<char>('0' + high / 100000000);
+  WriteEightDigits(digits + 1, high % 100000000);
+  WriteEightDigits(digits + 9, low);
+  int n = 17;
+  while (n > 1 && digits[17 - n] == '0') --n;
+  const char* d = digits + 17 - n;
   const int sci_exponent = exponent + n - 1;
   const int abs_sci_exponent = sci_exponent < 0 ? -sci_exponent : sci_exponent;
   const int sci_length = n + (n > 1 ? 1 : 0) + 2 + (abs_sci_exponent >= 100 ? 3 : 2);
@@ -116,24 +138,34 @@ char* FormatNumber(char* buf, double x) {
       ADT_CHECK(result.ec == std::errc());
       return result.ptr;
     }
+    // Fixed wins only with few zeros: at most 5 after the digits of an integer, at most 4
+    // after "0." (otherwise scientific is shorter), so eight are always enough.
     if (exponent >= 0) {  // an integer below 2^53: the digits, then zeros, are its exact value
-      buf = std::copy_n(d, n, buf);
-      return std::fill_n(buf, exponent, '0');
+      std::memcpy(buf, d, 17);
+      buf += n;
+      std::memcpy(buf, kZeros, 8);
+      return buf + exponent;
     }
     if (sci_exponent >= 0) {  // the point among the digits
-      buf = std::copy_n(d, sci_exponent + 1, buf);
+      const int before = sci_exponent + 1;
+      std::memcpy(buf, d, 17);
+      buf += before;
       *buf++ = '.';
-      return std::copy_n(d + sci_exponent + 1, n - sci_exponent - 1, buf);
+      std::memcpy(buf, d + before, 17);
+      return buf + (n - before);
     }
     *buf++ = '0';  // below 1: "0.", zeros, the digits
     *buf++ = '.';
-    buf = std::fill_n(buf, -sci_exponent - 1, '0');
-    return std::copy_n(d, n, buf);
+    std::memcpy(buf, kZeros, 8);
+    buf += -sci_exponent - 1;
+    std::memcpy(buf, d, 17);
+    return buf + n;
   }
   *buf++ = d[0];
   if (n > 1) {
     *buf++ = '.';
-    buf = std::copy_n(d + 1, n - 1, buf);
+    std::memcpy(buf, d + 1, 16);
+    buf += n - 1;
   }
   *buf++ = 'e';
   *buf++ = sci_exponent < 0 ? '-' : '+';

@@ -63,13 +63,15 @@ class CsvRow {
   void Integer(long long n);
   void Text(std::string_view cell);
   std::size_t cells() const { return cells_; }
+  // Room a number's text is formatted into (the text itself is at most 24 characters).
+  static constexpr std::size_t kNumberChars = 48;
 
  private:
   friend class CsvWriter;
   struct Remembered {
     unsigned long long bits = 0;
     unsigned char size = 0;  // 0 = nothing remembered yet
-    char text[31];
+    char text[kNumberChars];
   };
   CsvRow(std::string* line, std::vector<Remembered>* memory) : line_(line), memory_(memory) {}
   void Separate() {
