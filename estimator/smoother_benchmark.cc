@@ -2,7 +2,11 @@
 // 20 m lobes at ~2.8 m/s, CLAS errors with a common part, per-antenna moving-base errors), then
 //   fixed lag: CPU time per epoch (median, p99) with the given window, and its window length;
 //   batch: CPU time of Finish() over all epochs, iterations, convergence.
-// Also the RMS antenna-position error against the synthetic truth, to see that the work is real.
+// Each line ends with the acceptance target and the ratio measured / target (one run, so the
+// ratio is not skewed by a machine's load changing between programs; CPU time of this thread).
+// Also the RMS antenna-position error against the synthetic truth, to see that the work is real
+// (the synthetic lemniscate does not follow the articulated kinematics the truck-motion and
+// non-holonomic factors assume, so these RMS figures are not the smoothers' accuracy).
 //
 // Usage: smoother_benchmark [epochs=12000] [window_sec=2.0]
 #include <algorithm>
@@ -84,8 +88,12 @@ int main(int argc, char** argv) {
       us.push_back(std::chrono::duration<double, std::micro>(adt::est::ThreadCpuClock::now() - t0).count());
       window = std::max(window, lag.window_epochs());
     }
-    std::printf("fixed_lag  window %.1f s (%d epochs): CPU per epoch median %.0f us, p99 %.0f us; antenna RMS %.2f cm\n",
-                so.window_sec, window, Percentile(us, 0.5), Percentile(us, 0.99), 100 * RmsError(est, poses));
+    constexpr double kTargetUs = 1000.0;  // <= 1 ms median per epoch at 20 Hz, 2 s window
+    const double median = Percentile(us, 0.5);
+    std::printf("fixed_lag  window %.1f s (%d epochs): CPU per epoch median %.0f us, p99 %.0f us; antenna RMS %.2f cm; "
+                "target median <= %.0f us, ratio %.2f\n",
+                so.window_sec, window, median, Percentile(us, 0.99), 100 * RmsError(est, poses), kTargetUs,
+                median / kTargetUs);
   }
   {
     adt::est::Smoother batch(adt::est::SmootherKind::kBatch, adt::est::SmootherBatchMethod(), options, so, layout);
@@ -95,8 +103,12 @@ int main(int argc, char** argv) {
     const auto t1 = adt::est::ThreadCpuClock::now();
     const std::vector<adt::StateEstimate> est = batch.Finish();
     const double finish_sec = std::chrono::duration<double>(adt::est::ThreadCpuClock::now() - t1).count();
-    std::printf("batch      %d epochs: CPU build %.2f s + solve and marginals %.2f s; %s; antenna RMS %.2f cm\n", n,
-                push_sec, finish_sec, batch.report().BriefReport().c_str(), 100 * RmsError(est, poses));
+    // <= 10 s for 12 000 epochs (a 10-minute figure-8), scaled linearly for other lengths.
+    const double target_sec = 10.0 * n / 12000.0;
+    std::printf("batch      %d epochs: CPU build %.2f s + solve and marginals %.2f s; %s; antenna RMS %.2f cm; "
+                "target <= %.2f s, ratio %.2f\n",
+                n, push_sec, finish_sec, batch.report().BriefReport().c_str(), 100 * RmsError(est, poses), target_sec,
+                (push_sec + finish_sec) / target_sec);
   }
   return 0;
 }

@@ -12,3 +12,4 @@ adt_add_test(estimator_fault_search_test SOURCES fault_search_test.cc DEPS adt::
 adt_add_test(estimator_smoother_factors_test SOURCES smoother_factors_test.cc DEPS adt::estimator)
 adt_add_test(estimator_smoother_chain_test SOURCES smoother_chain_test.cc DEPS adt::estimator)
 adt_add_test(estimator_smoother_test SOURCES smoother_test.cc DEPS adt::estimator adt::estimator_synthetic)
+adt_add_test(estimator_smoother_options_test SOURCES smoother_options_test.cc DEPS adt::estimator)

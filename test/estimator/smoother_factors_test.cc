@@ -143,3 +143,106 @@ TEST(SmootherFactors, GaussMarkovReproducesStationaryVarianceAndCorrelation) {
 
 }  // namespace
 }  // namespace adt::est
+
+namespace adt::est {
+namespace {
+
+TransitionSigmas TruckSigmas() {
+  TransitionSigmas s = SomeSigmas();
+  s.truck_motion = true;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    const double psi = 0.3 + 0.2 * i;
+    Eigen::Matrix3d t = Eigen::Matrix3d::Identity();
+    t.topLeftCorner<2, 2>() << std::cos(psi), -std::sin(psi), std::sin(psi), std::cos(psi);
+    s.accel_psd_W[i] = t * Eigen::Vector3d(1e-3, 0.2, 0.02).asDiagonal() * t.transpose();
+    s.yaw_rate_radps[i] = 0.14 * (i < 2 ? 1.0 : 0.9);
+  }
+  return s;
+}
+
+TEST(SmootherFactors, TruckMotionTransitionJacobianAndNormalEquations) {
+  RandomStream rng(5, "smoother/jac/truck_motion");
+  const TransitionCost cost(0.05, TruckSigmas());
+  EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-3);
+  const SmootherState s0 = RandomState(&rng), s1 = RandomState(&rng);
+  Eigen::Matrix<double, kTransitionDim, kStateDim, Eigen::RowMajor> j0, j1;
+  Eigen::Matrix<double, kTransitionDim, 1> r;
+  const double* p[2] = {s0.data(), s1.data()};
+  double* jp[2] = {j0.data(), j1.data()};
+  cost.Evaluate(p, r.data(), jp);
+  SmootherMatrix h00 = SmootherMatrix::Zero(), h01 = SmootherMatrix::Zero(), h11 = SmootherMatrix::Zero();
+  SmootherState g0 = SmootherState::Zero(), g1 = SmootherState::Zero();
+  cost.AddNormal(s0, s1, &h00, &h01, &h11, &g0, &g1);
+  const double scale = (j0.transpose() * j0).cwiseAbs().maxCoeff();
+  EXPECT_LT((h00 - j0.transpose() * j0).cwiseAbs().maxCoeff(), 1e-11 * scale);
+  EXPECT_LT((h01 - j0.transpose() * j1).cwiseAbs().maxCoeff(), 1e-11 * scale);
+  EXPECT_LT((g1 - j1.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (j1.transpose() * r).cwiseAbs().maxCoeff());
+}
+
+// A velocity turned by exactly yaw_rate dt costs nothing in the velocity rows; the same velocity
+// unturned costs |v| yaw_rate dt across the heading.
+TEST(SmootherFactors, TruckMotionTurnsTheVelocityWithTheYawRate) {
+  TransitionSigmas s = TruckSigmas();
+  const double dt = 0.05, omega = s.yaw_rate_radps[0];
+  const TransitionCost cost(dt, s);
+  SmootherState s0 = SmootherState::Zero(), s1 = SmootherState::Zero();
+  const Eigen::Vector3d v0(2.0, 1.0, 0.0);
+  const Eigen::Vector3d v1(std::cos(omega * dt) * v0.x() - std::sin(omega * dt) * v0.y(),
+                           std::sin(omega * dt) * v0.x() + std::cos(omega * dt) * v0.y(), 0.0);
+  s0.segment<3>(kVelOffset) = v0;
+  s1.segment<3>(kPosOffset) = v0 * dt;
+  s1.segment<3>(kVelOffset) = v1;
+  Eigen::Matrix<double, kTransitionDim, 1> r;
+  const double* p[2] = {s0.data(), s1.data()};
+  cost.Evaluate(p, r.data(), nullptr);
+  EXPECT_LT(r.head<6>().norm(), 1e-9);
+  // Unturned: the residual is linear in the new state, so it is the whitening Jacobian applied to
+  // the velocity difference |v| omega dt (0.016 m/s here), and must not vanish.
+  Eigen::Matrix<double, kTransitionDim, kStateDim, Eigen::RowMajor> j0, j1;
+  double* jp[2] = {j0.data(), j1.data()};
+  cost.Evaluate(p, r.data(), jp);
+  const Eigen::Vector3d dv = v0 - v1;
+  EXPECT_NEAR(dv.norm(), v0.norm() * 2.0 * std::sin(omega * dt / 2.0), 1e-15);
+  s1.segment<3>(kVelOffset) = v0;
+  cost.Evaluate(p, r.data(), nullptr);
+  const double expected = (j1.middleCols<3>(kVelOffset) * dv).head<6>().norm();
+  EXPECT_GT(expected, 0.1);
+  EXPECT_NEAR(r.head<6>().norm(), expected, 1e-9 * expected);
+}
+
+// A section turning rigidly about a point on its axle's lateral line (the kinematic steady turn)
+// has no lateral axle velocity: residual 0. Adding a sideways slide u to both antennas gives
+// u / sigma. Jacobian against central differences.
+TEST(SmootherFactors, NonholonomicAxleHasNoLateralVelocityInASteadyTurn) {
+  const AntennaLayout layout;
+  const double sigma = 0.05;
+  for (const bool rear : {false, true}) {
+    const Eigen::Vector2d p_JP_S(rear ? -3.45 : 3.4, 0.0);
+    const NonholonomicCost cost(layout, rear, p_JP_S, sigma);
+    const double psi = 0.7, omega = 0.14, radius = 18.0;
+    const Eigen::Vector2d x_axle(4.0, -2.0);
+    const Eigen::Vector2d t(std::cos(psi), std::sin(psi)), n(-std::sin(psi), std::cos(psi));
+    const Eigen::Vector2d centre = x_axle + radius * n;  // on the axle's lateral line
+    SmootherState s = SmootherState::Zero();
+    const int a = rear ? 2 : 0;
+    for (const int i : {a, a + 1}) {
+      const Eigen::Vector2d r_S = layout.p_JA(i).head<2>() - p_JP_S;
+      const Eigen::Vector2d x = x_axle + r_S.x() * t + r_S.y() * n;
+      const Eigen::Vector2d rel = x - centre;
+      s.segment<2>(kPosOffset + 3 * i) = x;
+      s.segment<2>(kVelOffset + 3 * i) = omega * Eigen::Vector2d(-rel.y(), rel.x());
+    }
+    double r = 1.0;
+    const double* p[1] = {s.data()};
+    cost.Evaluate(p, &r, nullptr);
+    EXPECT_NEAR(r, 0.0, 1e-12) << (rear ? "rear" : "front");
+    const double u = 0.03;
+    for (const int i : {a, a + 1}) s.segment<2>(kVelOffset + 3 * i) += u * n;
+    cost.Evaluate(p, &r, nullptr);
+    EXPECT_NEAR(r, u / sigma, 1e-9);
+    EXPECT_LT(JacobianError(cost, {s}), 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace adt::est

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <vector>
 
-#include "core/angles.h"
 #include "core/rng.h"
 #include "estimator/synthetic_epoch.h"
 
@@ -24,7 +23,9 @@ std::vector<GnssEpoch> Drive(int n, double noise_scale, std::vector<SyntheticPos
   std::vector<GnssEpoch> out;
   for (int k = 0; k < n; ++k) {
     const double t = 0.05 * k;
-    SyntheticPose pose{{5.0 + 2.0 * t, -3.0 + 1.0 * t, 0.3}, std::atan2(1.0, 2.0), DegToRad(12)};
+    // Straight at constant velocity and articulation 0: a truck driving straight cannot hold an
+    // articulation (its rear axle would slide sideways, which the non-holonomic factor forbids).
+    SyntheticPose pose{{5.0 + 2.0 * t, -3.0 + 1.0 * t, 0.3}, std::atan2(1.0, 2.0), 0.0};
     GnssEpoch e = MakeSyntheticEpoch(layout, pose, noise, &rng);
     e.t_sec = t;
     out.push_back(e);
@@ -63,7 +64,7 @@ TEST(Smoother, BatchRecoversTruthFromExactData) {
   for (std::size_t k = 0; k < est.size(); ++k) EXPECT_EQ(est[k].t_sec, epochs[k].t_sec);
   EXPECT_LT(WorstAntennaError(est, poses), 1e-4);
   EXPECT_NEAR(est[100].heading_rad, std::atan2(1.0, 2.0), 1e-6);
-  EXPECT_NEAR(est[100].articulation_rad, DegToRad(12), 1e-6);
+  EXPECT_NEAR(est[100].articulation_rad, 0.0, 1e-6);
 }
 
 TEST(Smoother, FixedLagRecoversTruthFromExactData) {
@@ -91,6 +92,27 @@ TEST(Smoother, BatchCovarianceKeepsTheCommonBias) {
   // bias: sd >= 0.7 * 2.5 * sqrt(0.58) cm would fail for a smoother without bias states (~2 mm).
   EXPECT_GT(sd_e, 0.7 * 0.025 * std::sqrt(0.58));
   EXPECT_LT(sd_e, 0.025);
+}
+
+}  // namespace
+}  // namespace adt::est
+
+namespace adt::est {
+namespace {
+
+// (V - 1) / E of the information: 1 for a spanning tree, 1/2 for the six baselines of four
+// antennas (K4), 2/3 for a triangle; the per-pair part of the variance keeps its weight.
+TEST(Smoother, MovingBaseInformationScaleCountsEachAntennaOnce) {
+  auto problem = [](std::initializer_list<int> pairs) {
+    EpochProblem p;
+    for (const int m : pairs) p.Add(MovingBaseFactor(m, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), RobustKernel{}));
+    return p;
+  };
+  EXPECT_NEAR(MovingBaseInformationScale(problem({0, 1, 2, 3, 4, 5}), 1.0), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(MovingBaseInformationScale(problem({0, 1, 2}), 1.0), 1.0, 1e-12);  // 1-2, 1-3, 1-4: a tree
+  EXPECT_NEAR(MovingBaseInformationScale(problem({0, 1, 3}), 1.0), std::sqrt(2.0 / 3.0), 1e-12);  // 1-2, 1-3, 2-3
+  EXPECT_NEAR(MovingBaseInformationScale(problem({0, 1, 2, 3, 4, 5}), 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(MovingBaseInformationScale(problem({0, 1, 2, 3, 4, 5}), 0.5), 1.0 / std::sqrt(1.5), 1e-12);
 }
 
 }  // namespace
