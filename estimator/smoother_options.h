@@ -5,13 +5,14 @@
 //   CLAS_i = x_i + b_common + b_i + white_i,
 // b_common and b_i first-order Gauss-Markov processes (b[k+1] = phi b[k] + w, phi = exp(-dt/tau),
 // var(w) = (1 - phi^2) sigma^2). The split of the reported variance into common / per-antenna /
-// white follows the emulator's calibration (sim/gnss/gnss_options.h, ClasOptions), copied here
-// because the estimator never links the simulator: correlated sigma 2.442 cm H / 6.107 cm V, its
-// common share derived from EstimatorOptions::clas_shared_fraction (ClasSharedOfCorrelated), white 2 / 4 mm, moving: common x1.55, per-antenna (independent + white) x8 at
-// 1 m/s and above; taus 120 s common, 30 s per antenna. Only the fractions are used: the sigmas
+// white is the one CLAS error model (clas_error_model.h) with the default scenarios' calibration
+// (kDefaultScenarioClasHorizontal / Vertical): correlated sigma 2.40 cm H / 3.3 cm V, its common
+// share derived from EstimatorOptions::clas_shared_fraction (ClasSharedOfCorrelated), white
+// 2 / 4 mm not growing when moving; moving: common x1.0 H / x0.83 V, per-antenna x8.6 H / x1.0 V
+// at 1 m/s and above; taus 30 s common and per antenna. Only the fractions are used: the sigmas
 // of each epoch are those fractions of the reported covariance, so a scenario that scales CLAS
-// (e.g. figure8's vertical 3.8 cm) keeps the bias states honest up to the changed fractions;
-// set the keys to the scenario's numbers to match them exactly.
+// keeps the bias states honest up to the changed fractions; set the keys to the scenario's
+// numbers to match them exactly.
 //
 // Usage:
 //   adt::est::SmootherOptions s;            // defaults: the emulator's calibration
@@ -24,6 +25,7 @@
 #include <string>
 
 #include "core/fields.h"
+#include "estimator/clas_error_model.h"
 
 namespace adt::est {
 
@@ -47,15 +49,17 @@ struct SmootherOptions {
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
-  double clas_correlated_sigma_h_m = 0.02442;
-  double clas_correlated_sigma_v_m = 0.06107;
-  double clas_white_sigma_h_m = 0.002;
-  double clas_white_sigma_v_m = 0.004;
-  double clas_moving_common_factor = 1.55;
-  double clas_moving_independent_factor = 8.0;
+  double clas_correlated_sigma_h_m = kDefaultScenarioClasHorizontal.correlated_sigma_m;
+  double clas_correlated_sigma_v_m = kDefaultScenarioClasVertical.correlated_sigma_m;
+  double clas_white_sigma_h_m = kDefaultScenarioClasHorizontal.white_sigma_m;
+  double clas_white_sigma_v_m = kDefaultScenarioClasVertical.white_sigma_m;
+  double clas_moving_common_factor_h = kDefaultScenarioClasHorizontal.moving_common_factor;
+  double clas_moving_common_factor_v = kDefaultScenarioClasVertical.moving_common_factor;
+  double clas_moving_independent_factor_h = kDefaultScenarioClasHorizontal.moving_independent_factor;
+  double clas_moving_independent_factor_v = kDefaultScenarioClasVertical.moving_independent_factor;
   double clas_moving_speed_mps = 1.0;
-  double clas_common_tau_h_sec = 120.0;
-  double clas_common_tau_v_sec = 120.0;
+  double clas_common_tau_h_sec = 30.0;
+  double clas_common_tau_v_sec = 30.0;
   double clas_antenna_tau_sec = 30.0;
   // Speed used for the moving fractions: the per-epoch solution's mean antenna position over
   // this span (causal, so batch and fixed-lag see the same weights).
@@ -86,18 +90,22 @@ struct SmootherOptions {
     v("rear_axle_from_joint_m", rear_axle_from_joint_m,
       Field("m", "motion: rear bogie centre behind the articulation joint (the truck's l_r)").Positive());
     v("clas_correlated_sigma_h_m", clas_correlated_sigma_h_m,
-      Field("m", "CLAS correlated sigma per horizontal axis (emulator default 0.02442)").Positive());
+      Field("m", "CLAS correlated sigma per horizontal axis (default scenarios 0.024)").Positive());
     v("clas_correlated_sigma_v_m", clas_correlated_sigma_v_m,
-      Field("m", "CLAS correlated sigma vertical (emulator default 0.06107)").Positive());
+      Field("m", "CLAS correlated sigma vertical (default scenarios 0.033)").Positive());
     v("clas_white_sigma_h_m", clas_white_sigma_h_m, Field("m", "CLAS white noise per horizontal axis (emulator 0.002)").Positive());
     v("clas_white_sigma_v_m", clas_white_sigma_v_m, Field("m", "CLAS white noise vertical (emulator 0.004)").Positive());
-    v("clas_moving_common_factor", clas_moving_common_factor,
-      Field("-", "common CLAS error growth when moving (emulator 1.55)").Positive());
-    v("clas_moving_independent_factor", clas_moving_independent_factor,
-      Field("-", "per-antenna CLAS error growth when moving (emulator 8)").Positive());
+    v("clas_moving_common_factor_h", clas_moving_common_factor_h,
+      Field("-", "common CLAS error growth when moving, horizontal (default scenarios 1.0)").Positive());
+    v("clas_moving_common_factor_v", clas_moving_common_factor_v,
+      Field("-", "common CLAS error growth when moving, vertical (default scenarios 0.83)").Positive());
+    v("clas_moving_independent_factor_h", clas_moving_independent_factor_h,
+      Field("-", "per-antenna CLAS error growth when moving, horizontal (default scenarios 8.6)").Positive());
+    v("clas_moving_independent_factor_v", clas_moving_independent_factor_v,
+      Field("-", "per-antenna CLAS error growth when moving, vertical (default scenarios 1.0)").Positive());
     v("clas_moving_speed_mps", clas_moving_speed_mps, Field("m/s", "speed of the full moving growth (emulator 1)").Positive());
-    v("clas_common_tau_h_sec", clas_common_tau_h_sec, Field("s", "common bias correlation time, horizontal (emulator 120)").Positive());
-    v("clas_common_tau_v_sec", clas_common_tau_v_sec, Field("s", "common bias correlation time, vertical (emulator 120)").Positive());
+    v("clas_common_tau_h_sec", clas_common_tau_h_sec, Field("s", "common bias correlation time, horizontal (default scenarios 30)").Positive());
+    v("clas_common_tau_v_sec", clas_common_tau_v_sec, Field("s", "common bias correlation time, vertical (default scenarios 30)").Positive());
     v("clas_antenna_tau_sec", clas_antenna_tau_sec, Field("s", "per-antenna bias correlation time (emulator 30)").Positive());
     v("speed_window_sec", speed_window_sec, Field("s", "span of the speed that selects the moving fractions").Positive());
     v("window_sec", window_sec, Field("s", "fixed-lag smoother: window length (older states are marginalised)").Positive());
@@ -115,15 +123,15 @@ struct ClasFractions {
   Eigen::Vector3d antenna = Eigen::Vector3d::Zero();
   Eigen::Vector3d white = Eigen::Vector3d::Ones();
 };
-// shared_of_correlated: the common part of the correlated CLAS variance (the emulator's
-// shared_fraction, 0.98), from ClasSharedOfCorrelated.
+// shared_of_correlated: the common part of the correlated CLAS variance (the scenarios'
+// shared_fraction, 0.977), from ClasSharedOfCorrelated. The split is SplitClasVariance's.
 ClasFractions ClasErrorFractions(const SmootherOptions& options, double shared_of_correlated, double speed_mps);
 
 // The one definition of the CLAS common share is EstimatorOptions::clas_shared_fraction: the
 // common part of a fixed solution's total variance at standstill. The bias states need the
 // common part of the correlated (non-white) variance: s (1 + (white / correlated)^2), per axis
-// sigmas of the smoother's calibration (horizontal: 0.973 -> 0.980), at most 1 - 1e-6 (a
-// per-antenna bias always remains).
+// sigmas of the smoother's calibration (SharedFractionOfCorrelated; horizontal: 0.970 -> 0.977),
+// at most 1 - 1e-6 (a per-antenna bias always remains).
 double ClasSharedOfCorrelated(double shared_of_total, double correlated_sigma_m, double white_sigma_m);
 
 }  // namespace adt::est
