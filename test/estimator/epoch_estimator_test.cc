@@ -276,6 +276,8 @@ TEST(EpochEstimatorTest, PropagatedCovarianceMatchesMonteCarlo) {
     // The synthetic errors are independent per antenna and per pair: the error model says so.
     options.clas_shared_fraction = options.clas_shared_fraction_moving = 0.0;
     options.moving_base_antenna_fraction = 0.0;
+    // The synthetic sections have exactly the modelled attitude: no unmodelled tilt to add.
+    options.control_point_tilt_sigma_rad = options.control_point_tilt_sigma_moving_rad = SectionTiltSigmas{};
     EpochEstimator estimator(method, options, layout);
     SyntheticPose pose{{3, 4, 0}, DegToRad(33), DegToRad(17)};
     pose.pitch_front_rad = pose.pitch_rear_rad = model == ControlPointModel::kYawPitch ? DegToRad(6) : 0.0;
