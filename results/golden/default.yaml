@@ -30,19 +30,19 @@ cases:
         worse: higher
         values: [0.0543119202034998, 0.05478311812977776, 0.060086273848838495, 0.05486887538894966, 0.05584612713844216, 0.055434692734363945, 0.057816998891638605, 0.056448012431256134, 0.054542565523865605, 0.06081445635472878, 0.05275453994665046, 0.05370923268623893, 0.05990244298395085, 0.06148191540740141, 0.0577895553610542, 0.05545361039907066]
       truth.proposed.articulation_nees.mean:
-        mean: 0.814184245786144
-        std: 0.06661160854340155
+        mean: 0.8140912728355928
+        std: 0.06660329275241997
         rel_tol: 0.05
         abs_tol: 0
         worse: both
-        values: [0.7371647375873148, 0.7590599180870404, 0.8939443779624127, 0.756378683026764, 0.8159318338205488, 0.7947409753310904, 0.8355965363364514, 0.8186561655346712, 0.7500681524568203, 0.9014413934838578, 0.7294711930679616, 0.7563727141593152, 0.9178558629546372, 0.93101511758125, 0.8284518411622008, 0.8007984300259666]
+        values: [0.7370756412343283, 0.7589739615725989, 0.8938438652704497, 0.756292510066815, 0.8158361651133413, 0.7946527501454068, 0.8355026976201343, 0.8185552997326072, 0.7499850696763911, 0.9013381580077652, 0.7293908549307991, 0.7562894791511728, 0.9177506376804975, 0.9309053385567159, 0.828357659935549, 0.8007102766749115]
       truth.proposed.control_point_nees.mean:
-        mean: 4.535553605580515
-        std: 0.6007425816689212
+        mean: 3.815877534223843
+        std: 0.5101697886936141
         rel_tol: 0.05
         abs_tol: 0
         worse: both
-        values: [4.594337389106341, 4.163253937036828, 4.36925305138987, 3.6186366558215406, 5.3760008169606195, 4.238574623422354, 4.110004786618001, 4.326867278389245, 5.0395206569196525, 4.7866355547407995, 5.108698544111025, 3.901069498119838, 5.951100730264717, 4.003522129400575, 4.64032923559128, 4.341052801395563]
+        values: [4.373136994133686, 3.1918509031834024, 3.6952277573067858, 3.0513912790282927, 4.632075470754069, 3.4951803069190035, 3.3339579975444824, 3.7571117460537558, 4.082977749971578, 4.311843053532508, 4.1195727736170005, 3.2682063262721748, 4.697174182893486, 3.5068336270814933, 3.853298545124626, 3.684201834165132]
       truth.proposed.east_m.rms:
         mean: 0.03682001622281032
         std: 0.005124269182905201
@@ -65,12 +65,12 @@ cases:
         worse: higher
         values: [0.044146052426387146, 0.043369859239447264, 0.047264556869518, 0.049537034152880716, 0.04444207631361553, 0.045521586801163264, 0.04745853335862742, 0.046055820952837175, 0.045292876313097696, 0.048497039380068885, 0.044129290491677096, 0.04435858533279535, 0.050893795129363116, 0.04864384401123245, 0.04590265615729676, 0.04480921260311496]
       truth.proposed.heading_nees.mean:
-        mean: 0.7902387456573714
-        std: 0.061790363372955424
+        mean: 0.7901495432917575
+        std: 0.06178351957953725
         rel_tol: 0.05
         abs_tol: 0
         worse: both
-        values: [0.7196943832908836, 0.7060907623141507, 0.8140776171453045, 0.8759896384246166, 0.7518382206337423, 0.764463630827459, 0.8152571057335206, 0.7769946705489484, 0.7492376797263497, 0.8366908133609512, 0.7580464297141181, 0.7331638778017382, 0.9415035888801444, 0.8450882896049078, 0.7811496234743623, 0.7745335990367456]
+        values: [0.7196028735318919, 0.70601129640751, 0.8139869113401632, 0.8758909601473053, 0.7517536565644509, 0.7643798963458619, 0.8151661214063575, 0.7768989757306602, 0.7491554986926048, 0.8365959636262489, 0.7579643167657598, 0.7330835405094511, 0.9413958989227902, 0.8449926301774698, 0.7810635898959356, 0.7744505626036584]
       truth.proposed.north_m.rms:
         mean: 0.04087837808218982
         std: 0.0036770321646881605
@@ -88,15 +88,15 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "7609c2d291513721", lines: 469, blocks: ["7609c2d291513721"]}
+        resolved_scenario.yaml: {hash: "93df51db84579453", lines: 499, blocks: ["93df51db84579453"]}
         truth.csv: {hash: "9490b7ffc8ec3d50", lines: 12002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "9a6dc69f908ce9f1", "5384b597017dbea5", "75ccd6d9f403dda1", "0fdb7498b8828105", "b30953907eecfd38", "4d24e4897e0b201d", "1e596c710d613325"]}
         gnss.csv: {hash: "f4725c03cc0d671d", lines: 12002, blocks: ["d1066e3970b6baae", "d0e8b4d1d2b8a87a", "e97a1b84a7369e8f", "0b94a704102da646", "314914bac8ee5bd7", "0743d2c651584433", "04cc93ed4d078c92", "ee8aa50a9c6d25d0", "e2ae924cb3186348", "8af039e2d4034cd4", "90918c2ed320fd66", "75182533685d4ba1", "10ff336cb0d04c99"]}
         gnss_errors.csv: {hash: "5cb1fcd34a32ad1e", lines: 12002, blocks: ["d8045e5a3bc9e2ce", "792056c1fd7874ec", "fd12f62c465968a1", "ac92c84d501f8ad9", "064dfc85cae191b8", "e479b56e4fddebd0", "7be5cdcc90082eee", "e9bd11ca43467ca1", "1c5528b2b19de1fd", "16eaeb996d5f006a", "af57bc3a3203475a", "60922c2abb5e4198", "53378e43801633dc"]}
-        estimates.csv: {hash: "6839e3a53ebe5c2d", lines: 36004, blocks: ["f96115da19688cbb", "531eeb2f13150a87", "700da22790ee3d94", "b9a6949da61d2176", "ad6f35b8337b37ca", "22fa55b5d5db32d5", "a3e957cc2eec8e7e", "016f36f883036e42", "7ea212bff607b9c1", "fd7a532afe7736ca", "12785b70889940eb", "81175bc460cb2b25", "8f420333312fff0d", "fcb95ab9adf3ead2", "3a1f4f8e2482c26c", "f3f718d1eb767787", "28ba10cbaf70e0ca", "4080372056f68c68", "29cb84587dfaff59", "86964e7641ac401b", "49a48b898e32d37a", "4a497d22d85205b1", "bae166d969255e72", "00a89727478d5506", "1775362ca978db00", "2656068793d4dd1a", "55102aff3ef79a62", "584380c0300a3f2c", "d0d6a8cbcc8a52c6", "a3b90dde7eb4b836", "2f1a9b3a574d2c73", "bd3349f213325231", "0243cb2831423ecc", "e5d165a283c7515a", "668f4f955bc36562", "7d8e59378a89f142", "81d2ceb6edf2d0b0"]}
-        metrics.json: {hash: "2f4251a6c434b7d8", lines: 755, blocks: ["2f4251a6c434b7d8"]}
+        estimates.csv: {hash: "eceada1dccf1c884", lines: 36004, blocks: ["d1186ce3f33a9b9b", "8709161553187dc6", "6c7be42f3c073421", "8567c50d959188d0", "f63d29a23bd453f6", "6f1d4e91ecb661b9", "c5b55485b0632c35", "c513423651be2558", "dfc24026c99cd9d1", "0318154ac0a6a256", "668ab5ee484d2e84", "f27b51f302b16006", "f77fb2492494c5f5", "cb39b582be9dec8f", "321be592d4580a2e", "2e49edee3f546a6a", "95f44bf7801d8e3a", "f6aa96292714135a", "75104aca467074f4", "7b27ae86250fbbe0", "3cc1608f9d4f6ab3", "7d2112584cc43555", "4873ae25b274553d", "81604456e210672b", "f4176066e5adb3a3", "780e7af123646bcc", "a5f4e123afe0cf9f", "1f7ca46a47ad3c54", "8fb11c3581fcba51", "6c2cf82f813a028f", "b226992fc9d7af42", "a87f4d9381f8e578", "8c378844573aa8ed", "a43ba74a4ac64385", "09ab2714e6635989", "a2644588f68765d2", "3757240b8552700e"]}
+        metrics.json: {hash: "51b18bfbf4954d02", lines: 755, blocks: ["51b18bfbf4954d02"]}
         faults.json: {hash: "837502236af7f3aa", lines: 45, blocks: ["837502236af7f3aa"]}
-        metrics.csv: {hash: "4832a3cd3e39d7da", lines: 377, blocks: ["7f39b42209e8c552", "3d3a6bce235e71be", "6b8f4d63c4d66a86", "66d2ff8d3487e842", "34ec5214ed7f8da7", "98d5c28118c62f71", "61d32fd50cf565ae", "d5ddb454a3d8c873", "7b8652fba7bc1ca4", "b180a0c2fa14a829", "10dce56c71a9b4ac", "17249c3d931a36bc", "54fa58bbd0a7a29b", "fb75a9689e3fdf25", "c0ed58273c56e9dc", "605a389b205359b5", "0992a186acc0e25c", "49eff5d9f7bc85b4", "8c70acd4f455fba7"]}
-        summary.md: {hash: "71cc08ebe5e88f85", lines: 74, blocks: ["71cc08ebe5e88f85"]}
+        metrics.csv: {hash: "e8bd3466cc15b03c", lines: 377, blocks: ["7f39b42209e8c552", "3d3a6bce235e71be", "1a0bf88ac7778f7e", "244dd4e11c28c4ab", "34ec5214ed7f8da7", "98d5c28118c62f71", "11598bc73a87f4c1", "d5ddb454a3d8c873", "7b8652fba7bc1ca4", "18c6126bac73b3bd", "10dce56c71a9b4ac", "17249c3d931a36bc", "54fa58bbd0a7a29b", "fb75a9689e3fdf25", "c0ed58273c56e9dc", "605a389b205359b5", "0992a186acc0e25c", "49eff5d9f7bc85b4", "8c70acd4f455fba7"]}
+        summary.md: {hash: "715b0b6b858da617", lines: 74, blocks: ["715b0b6b858da617"]}
       values:
         truth.proposed.heading_deg.rms: 0.044146052426387146
         truth.proposed.articulation_deg.rms: 0.0543119202034998
@@ -106,9 +106,9 @@ cases:
         truth.proposed.heading_deg.p95: 0.07738621115961034
         truth.clas_only.heading_deg.rms: 0.8447515301965102
         ref.proposed.heading_deg.rms: 0.004878163198991412
-        truth.proposed.heading_nees.mean: 0.7196943832908836
-        truth.proposed.articulation_nees.mean: 0.7371647375873148
-        truth.proposed.control_point_nees.mean: 4.594337389106341
+        truth.proposed.heading_nees.mean: 0.7196028735318919
+        truth.proposed.articulation_nees.mean: 0.7370756412343283
+        truth.proposed.control_point_nees.mean: 4.373136994133686
         truth.proposed.heading_deg.availability_pct: 100
   static:
     seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
@@ -144,15 +144,15 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "5634e2e627c7a833", lines: 469, blocks: ["5634e2e627c7a833"]}
+        resolved_scenario.yaml: {hash: "8e8bd8b0f07bb97d", lines: 499, blocks: ["8e8bd8b0f07bb97d"]}
         truth.csv: {hash: "a805623143343300", lines: 6002, blocks: ["21422f980b841a2b", "bd1786084f327190", "ff085d849f2cd4d5", "c25824fa17dc82c3", "01eb72ffd27aa23f", "112c00819215da28", "04034ff430d6c70a"]}
         gnss.csv: {hash: "c55f762ae86f0402", lines: 6002, blocks: ["dc80ca79795325ab", "b08e849639f7ea1f", "33083e5f56b79b32", "9e3f7666e02b8461", "1d82c8dfc527cdc0", "03adf6d41e624fb2", "58b77b2bea17cafd"]}
         gnss_errors.csv: {hash: "46e2935d421a96fb", lines: 6002, blocks: ["d68a6980df6a1613", "76b4b8d6451d86e4", "6440fcbef6c416e6", "dfa4808c40be3548", "b5a9075785e79d68", "94be9a7c30cf6507", "e3c420370a5eb819"]}
-        estimates.csv: {hash: "fdd2d87075f06f4f", lines: 18004, blocks: ["67bef7c87c859195", "4e393d8bcc441981", "261c6e1d14a44003", "678408a93c4fdd9c", "49ee298f2e86f7bf", "dd9505222e80e4b6", "ed8387e4539fbb91", "6f7caa75e5e3fe20", "3d467d48e57390c0", "5be2677810326d48", "5676d6d7d931e2e2", "53e7079a0f8110bf", "2ec8f38ce5f84666", "cbf2717cf960f8b6", "f4ebc83298fa5c4c", "9ab428e268a5899c", "18053384889f951d", "26e0e0a987f6446a", "a4ef2df0becd24ee"]}
-        metrics.json: {hash: "799018c2e1d6e757", lines: 755, blocks: ["799018c2e1d6e757"]}
+        estimates.csv: {hash: "23cc94c946d7dc60", lines: 18004, blocks: ["bb0102362ff85c8f", "5b16e03c93cb5805", "93fa82ffd9966f4a", "fffdac79fbd4499f", "9f5dc92960760268", "ba500776ca39d7ce", "107c861f9204f974", "c1deab3052d4d794", "41d945543590de3f", "c95a06efd816fc32", "20cd9b993b334463", "18a93c2c52d87020", "819056264cd54dc2", "f2bce565d95073f3", "286268ec5623f91c", "2aad0991de0ecf34", "9f97849b32bc237f", "2febbaa5d1f9ebf8", "a21c5fec38316ecf"]}
+        metrics.json: {hash: "c0e8f7f57702741e", lines: 755, blocks: ["c0e8f7f57702741e"]}
         faults.json: {hash: "8cc51388b993fd2a", lines: 45, blocks: ["8cc51388b993fd2a"]}
-        metrics.csv: {hash: "7d0ffbaa8ccf2687", lines: 377, blocks: ["4e20602d48b445a6", "68569bd5a00f01dc", "d0d7956269de1091", "d4810f8b823986ef", "d791667f124d4324", "4b05b0ce52d6461f", "218015ed7d2b69f1", "b21f81a93538a5bc", "80e18e01d83e8edb", "30d13af31624b5db", "90d7f0456f4f15b8", "46dddc76579394da", "100dfbacab6a04e3", "b5e6ee0458b34e65", "b0d9db60b301351c", "b687a74f1c1c98c5", "236bba96bd2e46c9", "883a87e69010e2be", "656c80a40c69388b"]}
-        summary.md: {hash: "477f8e5579df7302", lines: 64, blocks: ["477f8e5579df7302"]}
+        metrics.csv: {hash: "192207bb46abf08a", lines: 377, blocks: ["4e20602d48b445a6", "68569bd5a00f01dc", "859ff6b24ce674b7", "c2cd750fcf2e3752", "d791667f124d4324", "4b05b0ce52d6461f", "c210e34be53e6efe", "b21f81a93538a5bc", "80e18e01d83e8edb", "71b8bc1a6401990e", "90d7f0456f4f15b8", "46dddc76579394da", "100dfbacab6a04e3", "b5e6ee0458b34e65", "b0d9db60b301351c", "b687a74f1c1c98c5", "236bba96bd2e46c9", "883a87e69010e2be", "656c80a40c69388b"]}
+        summary.md: {hash: "e38e30718acd433c", lines: 64, blocks: ["e38e30718acd433c"]}
       values:
         truth.proposed.heading_deg.std: 0.049881671536011765
         truth.proposed.articulation_deg.std: 0.06085419936431957
@@ -193,15 +193,15 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "d289dc60bf481c85", lines: 474, blocks: ["d289dc60bf481c85"]}
+        resolved_scenario.yaml: {hash: "d7b0f31b1c6644fb", lines: 504, blocks: ["d7b0f31b1c6644fb"]}
         truth.csv: {hash: "7971f6fb0d9c6e9a", lines: 6002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "05cc070054c304fe"]}
         gnss.csv: {hash: "4869540f3769e3a5", lines: 6002, blocks: ["96115ed1a464fa4d", "cfd2131410cdc676", "04512498dfa984d5", "e9eb7a5c75f78f40", "550f13d1f32f78ed", "651b8a620d058b02", "d881fef431408bee"]}
         gnss_errors.csv: {hash: "2ac1091d20930990", lines: 6002, blocks: ["f04f1ce7bfb2842c", "68dc725352a06483", "f5138eae0fcc7f4d", "ea28eca8c721451c", "82b63abfc98d9c4e", "41ef1b48533a92b1", "b6f3b6a741417db1"]}
-        estimates.csv: {hash: "4921dac1a5f686e7", lines: 18004, blocks: ["900c5f2aa14dea19", "d46cbfa9e93197c9", "a581afaa32066846", "07fc646b369d2ef3", "029c598274b9254d", "3e3170570ed3132d", "bb9fb3885131e309", "320cf81c5bb42047", "4c58e64f903d0426", "7bfb37b870672a8d", "0e8011f683b40ccf", "d6e53aab27d5f816", "ffce3f8e2291fc5a", "fcb95ab9adf3ead2", "73bf78da03b61321", "7bc7268f9135ae6e", "28ba10cbaf70e0ca", "1ed0f84b68b35599", "51bc7bb8cc7f8a1c"]}
-        metrics.json: {hash: "38f35db33f46f7d8", lines: 755, blocks: ["38f35db33f46f7d8"]}
+        estimates.csv: {hash: "edda24202ed4ce99", lines: 18004, blocks: ["2d3b7169f44ab163", "8d98eb8c3c938409", "12605cf473158d16", "55b3785ccf26114f", "c4c14aa22a8f6708", "2f901f02c82c636d", "1e9af6998b34c761", "2124b8dd203208bf", "6f5a886426c31ffa", "1744c29698267552", "b2577404dbbb1dab", "68e9d9a455693f4c", "2078ea7a659ac7d3", "cb39b582be9dec8f", "52a76212deb17832", "67eea3b1be692272", "95f44bf7801d8e3a", "f60d70049e6f4649", "01d0e37f69a1704d"]}
+        metrics.json: {hash: "dce8d008c0cea3ab", lines: 755, blocks: ["dce8d008c0cea3ab"]}
         faults.json: {hash: "b8c36532587192f4", lines: 45, blocks: ["b8c36532587192f4"]}
-        metrics.csv: {hash: "7803f4cd7f87bfff", lines: 377, blocks: ["69933f4ac04fda01", "532f84619ea9c01c", "7debcaa8c5821bd4", "73278327e8b63b8a", "ffd9a72ed20d958b", "443cbafc192601d0", "532516417515e284", "cac544e7c5f90ff5", "76829af6e2c38c72", "516f66d119de3181", "fac4f24d500740db", "d6e4ec67600711af", "1e8bd3ab8a9f1da0", "4f792fbcc6bb914c", "6e07c125c9c54121", "352e7913632ba0c9", "e9458b206a298496", "fbea174bc297af49", "90dd6d5d5b69114c"]}
-        summary.md: {hash: "6c54d021967fa103", lines: 74, blocks: ["6c54d021967fa103"]}
+        metrics.csv: {hash: "ca17a26746c81a86", lines: 377, blocks: ["69933f4ac04fda01", "532f84619ea9c01c", "5b8418d247af8d2d", "f053ac0937fcaa09", "ffd9a72ed20d958b", "443cbafc192601d0", "28881127546fca62", "cac544e7c5f90ff5", "76829af6e2c38c72", "c745638fb239c43e", "fac4f24d500740db", "d6e4ec67600711af", "1e8bd3ab8a9f1da0", "4f792fbcc6bb914c", "6e07c125c9c54121", "352e7913632ba0c9", "e9458b206a298496", "fbea174bc297af49", "90dd6d5d5b69114c"]}
+        summary.md: {hash: "15a2b7635f65c3a3", lines: 74, blocks: ["15a2b7635f65c3a3"]}
       values:
         truth.proposed.heading_deg.availability_pct: 87.86868855190802
         inputs.clas_all.fix_pct: 61.902182969505084
@@ -227,15 +227,15 @@ cases:
     exact:
       seed: 710
       files:
-        resolved_scenario.yaml: {hash: "d1cd95fa494aafcd", lines: 576, blocks: ["d1cd95fa494aafcd"]}
+        resolved_scenario.yaml: {hash: "cb96217549b3edd7", lines: 607, blocks: ["cb96217549b3edd7"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "6a04cac559796d45", lines: 2402, blocks: ["87fb8517e6b94aba", "78783ff51f895a26", "5c0f6d5958c85f4f"]}
         gnss_errors.csv: {hash: "439fed0e83cf5f52", lines: 2402, blocks: ["8e496ed98fee8ee8", "096e6621f026a7ca", "f16b519dbb16de96"]}
-        estimates.csv: {hash: "41d39247aa71e626", lines: 9605, blocks: ["661393be973c8248", "3fe7533538e4cb91", "e8f42445709ae4c4", "56124892cee8fc50", "207015f0a1246410", "5fa99995353cc068", "6c0e9b87527e9561", "b47cd73c43595c6d", "32819f4766095453", "91c3c03465b98f2f"]}
-        metrics.json: {hash: "18fb372be695b163", lines: 994, blocks: ["18fb372be695b163"]}
-        faults.json: {hash: "d4c9702bddf55b96", lines: 59, blocks: ["d4c9702bddf55b96"]}
-        metrics.csv: {hash: "907e5a6cf3c1aec8", lines: 509, blocks: ["7b0626a0d8e4722d", "66ddd1a06d1019b1", "7f65a5eed8e86727", "8a510ce67f1a8b5e", "6a2f83988a58cb99", "5b7da7883b6b87ae", "90381fe7e418dbb1", "e7dd876367dcd47c", "fb84113f37b889f3", "a17456fa28dd9054", "0c77ac928a2c058c", "5365bcb437bb6e00", "a3946ab77648586e", "5447e659679d6859", "031f9b8a4ce172d5", "17658fb7cfb4d9b6", "ffdf46fb73639db8", "1d5c30304be9a341", "a67e624c7869c50a", "0d48a0c43eeea20e", "b19d1b00f7bf1eaf", "30fc994c3d0e89cf", "7bc27b0f29e4709a", "b2faf175c9f30167", "9ffb6628b1bf5d17", "ba53cf571de1e310"]}
-        summary.md: {hash: "6544560966bb121f", lines: 81, blocks: ["6544560966bb121f"]}
+        estimates.csv: {hash: "dd59a65e0f73754d", lines: 9605, blocks: ["605c0f4763f98923", "fc76357ad3b11a36", "053c49ef984fb8b6", "385328b3f2cea630", "cec470594e1092df", "7dcd3ba98131704b", "d48d32fe676daa21", "14a7040b47c6489f", "88fe36f9add3886c", "297abb2ea8dd0741"]}
+        metrics.json: {hash: "771410047142179f", lines: 994, blocks: ["771410047142179f"]}
+        faults.json: {hash: "1db0b08386b088c4", lines: 59, blocks: ["1db0b08386b088c4"]}
+        metrics.csv: {hash: "6181c225ef0c2543", lines: 509, blocks: ["7b0626a0d8e4722d", "66ddd1a06d1019b1", "283fd6944a408ce4", "c2edd44d6e33d162", "6a2f83988a58cb99", "5b7da7883b6b87ae", "a493c9b8a2e3dc7f", "e7dd876367dcd47c", "fb84113f37b889f3", "b67cbb867fa22f66", "544513e35c9cf6e6", "c4dfcdd6907440f8", "3fbc395467d8439b", "5447e659679d6859", "031f9b8a4ce172d5", "17658fb7cfb4d9b6", "ffdf46fb73639db8", "1d5c30304be9a341", "5c1a7b61000b9737", "5f9dc2fdaf2c6609", "f18deaa5f759be64", "30fc994c3d0e89cf", "7bc27b0f29e4709a", "b2faf175c9f30167", "9ffb6628b1bf5d17", "5800801244f0ee4e"]}
+        summary.md: {hash: "1fb6efdf71503ab0", lines: 81, blocks: ["1fb6efdf71503ab0"]}
       values:
         truth.proposed.heading_deg.availability_pct: 95.8350687213661
         truth.proposed.heading_deg.rms: 0.38229422635144333
@@ -250,27 +250,27 @@ cases:
         worse: higher
         values: [0.5395158549420628, 0.6301847368155937, 0.9065453757980536, 0.8002627710199153, 0.2682013845286737, 1.0062289523236005, 0.963030404171798, 0.3008450351957545, 0.7869978085261443, 0.8174831283798929, 0.6337212389158047, 0.7956131089004193, 0.5869953976012575, 0.8717005959408627, 0.9758310589611673, 0.891693258681609]
       faults.proposed_robust.pair_1-3.heading_deg.max:
-        mean: 0.14301660772898506
-        std: 0.018357832904269854
+        mean: 0.1428360604059728
+        std: 0.018427577516155137
         rel_tol: 0.05
         abs_tol: 0
         worse: higher
-        values: [0.14718966304551287, 0.12959099624066386, 0.13857701480442677, 0.12760604150297306, 0.12036498907378775, 0.12121971500266486, 0.15787360103837658, 0.1514972512719942, 0.17777430663222982, 0.12859043260654365, 0.12262315292418131, 0.1565298844734853, 0.15165194667078347, 0.1353158494550858, 0.14466627275367627, 0.17719460616737562]
+        values: [0.1469815400184388, 0.12999910195844416, 0.14023878814370552, 0.12763005469520727, 0.1190742930111396, 0.11917160925929123, 0.158459025254651, 0.15186211624326193, 0.17711917302626765, 0.12762622859887596, 0.12279169754750813, 0.15678955665838087, 0.15196346979898592, 0.13532457415759278, 0.14468885348533944, 0.17565688463847437]
     exact:
       seed: 703
       files:
-        resolved_scenario.yaml: {hash: "e7ffb3a5551c6564", lines: 521, blocks: ["e7ffb3a5551c6564"]}
+        resolved_scenario.yaml: {hash: "253c01598d1191ee", lines: 552, blocks: ["253c01598d1191ee"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "f628360a632c4799", lines: 2402, blocks: ["2bfb0f9dd3823d3b", "8d42b8c937a68ab2", "9a323293626b2a24"]}
         gnss_errors.csv: {hash: "ec848f752334099f", lines: 2402, blocks: ["40acc9c1abe68c88", "d9192bc622294087", "62ce966736c23e22"]}
-        estimates.csv: {hash: "8ac1a4860273710f", lines: 9605, blocks: ["d70ef035d4ae330b", "d4b2d66ef899b035", "ffd10afb120fa803", "61fbd3d537b2f0ba", "bdde7d45a981d1f5", "c5c1e4944a16c0d6", "0e7a110b5f9269e9", "0ab801480146d3a3", "f92d6bc3b0686504", "cc21c92733e78ff4"]}
-        metrics.json: {hash: "cc292ec2675fb91e", lines: 994, blocks: ["cc292ec2675fb91e"]}
-        faults.json: {hash: "dfa7eed69d41cdde", lines: 83, blocks: ["dfa7eed69d41cdde"]}
-        metrics.csv: {hash: "79df0ad22df9655b", lines: 533, blocks: ["6e497770bdec8f36", "71dea2d554edecb5", "8d99196e0b131348", "1d810e65df00eeb7", "cff357fcd2073012", "8a89189da0d33fef", "19f7727a997055d2", "420a577374101d41", "4a447027ba9d2346", "a9666081290d8aea", "eb2b8f1ab3134604", "1fb69c487c12ec6f", "08cfd1e3431c078e", "3a0f00ed29cf188a", "89fd8071686d7981", "15d51c672c6a5f7a", "2205b364bc675b66", "b0104e65f8addc6f", "52bb326f6213f1f5", "a74fe9a3a8ceb2e9", "e400b4a15211a1f3", "3fd300567a2bf02c", "53e8a4cc6462ce64", "25c1a190790d79d6", "a71620b65899eb9d", "988eebc017b7bcb1", "66f85fd55f37c0bd"]}
-        summary.md: {hash: "170f079f04105911", lines: 81, blocks: ["170f079f04105911"]}
+        estimates.csv: {hash: "ce390c4c45c0f40e", lines: 9605, blocks: ["8d1efda6512dec4c", "26cf7fb2dabfc4f8", "920433a62668d2d6", "e05f41392cca7c29", "8afad854daf2971e", "87dae0e6df92ebb9", "3b55d94b2582926c", "2592efcfc8762e49", "a81218e01dfc3cd1", "8888f5b075609c2f"]}
+        metrics.json: {hash: "72cc550cf0ce0af1", lines: 994, blocks: ["72cc550cf0ce0af1"]}
+        faults.json: {hash: "c744ae322c30ee91", lines: 83, blocks: ["c744ae322c30ee91"]}
+        metrics.csv: {hash: "55d91d3ba5e7aedc", lines: 533, blocks: ["6e497770bdec8f36", "71dea2d554edecb5", "2b93b94dd204d682", "957834dff231b250", "cff357fcd2073012", "8a89189da0d33fef", "77377d04a9c852a8", "420a577374101d41", "4a447027ba9d2346", "d4a4c6413bcb73e2", "98e7832ce2df0480", "05bdf1e1dba4d11d", "748b61f8438cf94a", "3a0f00ed29cf188a", "89fd8071686d7981", "15d51c672c6a5f7a", "2205b364bc675b66", "b0104e65f8addc6f", "2326ca4f42de5921", "22dfd00c02043f18", "3f53a2da9b68ac93", "3fd300567a2bf02c", "53e8a4cc6462ce64", "25c1a190790d79d6", "a71620b65899eb9d", "0d1b52a7984bb010", "6b8150ed6df7c54b"]}
+        summary.md: {hash: "a4dd6c5be0c9181a", lines: 81, blocks: ["a4dd6c5be0c9181a"]}
       values:
         faults.proposed.pair_1-3.heading_deg.max: 0.5395158549420628
-        faults.proposed_robust.pair_1-3.heading_deg.max: 0.14718966304551287
+        faults.proposed_robust.pair_1-3.heading_deg.max: 0.1469815400184388
         faults.proposed_robust.pair_1-3.detected_pct: 100
         faults.proposed_robust.pair_1-3.time_to_detection_sec: 0
         faults.proposed_robust.excluded_pct: 100
@@ -287,15 +287,15 @@ cases:
     exact:
       seed: 705
       files:
-        resolved_scenario.yaml: {hash: "5cd4d855b7174a9b", lines: 521, blocks: ["5cd4d855b7174a9b"]}
+        resolved_scenario.yaml: {hash: "9da988dce01e0e65", lines: 552, blocks: ["9da988dce01e0e65"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "dc5b6161c4bb643d", lines: 2402, blocks: ["a598804ab495f8b3", "453110c35c635e03", "2e529cd7a9386421"]}
         gnss_errors.csv: {hash: "a118881ddd3a7ac6", lines: 2402, blocks: ["13e27e91bb7b4a1e", "11007a68da6c0af9", "aa125dc9637869ed"]}
-        estimates.csv: {hash: "c1386d3194015f1c", lines: 9605, blocks: ["e06a6e4cb39a6ff6", "b95415f226b636ac", "30a426a892775096", "fe9cf2960984a371", "20323f01e8626bc8", "2ff8cd7587a0c476", "8da8fed6f87c6eb2", "6bd7d30aad22b1d9", "f9aa088511c5a17c", "3ad138125a48771b"]}
-        metrics.json: {hash: "a4ae1cf126b61378", lines: 994, blocks: ["a4ae1cf126b61378"]}
-        faults.json: {hash: "c3e0bf0712b284af", lines: 83, blocks: ["c3e0bf0712b284af"]}
-        metrics.csv: {hash: "579e1223875e4ecf", lines: 533, blocks: ["78acca856f07eee4", "570b4f3ddd3e253a", "c78bb21c527d104d", "fcef89f4e582b878", "8745193137f3e6af", "e4a5b769a1aa1f7d", "d2b001e22d9e3e51", "d6a006c4b89963bb", "edd1b39efc2b48ac", "c19ebf011702a5ca", "66c17851bf0eb5ac", "7dd238877aa6ca17", "ae2d990a4f0e18f1", "907e0a4137e44fbd", "065355ca1161cfe6", "61715d865ec83d20", "6bbde7a67a8dc2c4", "7f9397aa23f53170", "0a44808e9c0283b0", "209ebe061066ed93", "517dfba6a0eb17fe", "41ac2ecadfc846bc", "1dd94fa52375a29e", "cbf63814c48cd52a", "156d1c05fe60bbe9", "e1a968316f5bbd4b", "27d3eac02821ffc2"]}
-        summary.md: {hash: "4cad9182c09ebb41", lines: 81, blocks: ["4cad9182c09ebb41"]}
+        estimates.csv: {hash: "9474323e97231b8a", lines: 9605, blocks: ["0dd3fd5987799e39", "61bc72541eabd6e0", "0db905c368b44952", "c168ef6951d5c1aa", "fcd0b22746e0eb4b", "9db46e0ae75e029e", "658044a9e8180ad2", "78102a819e421e75", "cdeb476f1e03557f", "b6917ac1d1cd3363"]}
+        metrics.json: {hash: "f24c5fb64d48a6b3", lines: 994, blocks: ["f24c5fb64d48a6b3"]}
+        faults.json: {hash: "f555ac285c2f00d7", lines: 83, blocks: ["f555ac285c2f00d7"]}
+        metrics.csv: {hash: "de2b04eef80930cf", lines: 533, blocks: ["78acca856f07eee4", "570b4f3ddd3e253a", "de0a812c65c600c8", "abd207ff9c6eb1da", "8745193137f3e6af", "e4a5b769a1aa1f7d", "907d6e7ef01c58bf", "d6a006c4b89963bb", "edd1b39efc2b48ac", "d82205cde93aa64d", "5d847547e0f54c9e", "8851aac9c159c873", "d2fa580644ffcd98", "907e0a4137e44fbd", "065355ca1161cfe6", "61715d865ec83d20", "6bbde7a67a8dc2c4", "7f9397aa23f53170", "bcbf9e019fe80bf5", "6501d5fe8086be15", "c165c9b6352f20ea", "41ac2ecadfc846bc", "1dd94fa52375a29e", "cbf63814c48cd52a", "156d1c05fe60bbe9", "05796a270a296569", "94c77e5b6c1bcbf4"]}
+        summary.md: {hash: "af641ad221ea50bc", lines: 81, blocks: ["af641ad221ea50bc"]}
       values:
         faults.proposed.horizontal_m.max: 0.11564673478104674
         faults.proposed.detected_pct: 100
@@ -303,32 +303,32 @@ cases:
     seeds: [700, 701, 702, 703, 704, 705, 706, 707, 708, 709, 710, 711, 712, 713, 714, 715]
     metrics:
       faults.proposed_robust.clean.false_flag_pct:
-        mean: 0.2753849829100966
-        std: 0.44498792559675354
+        mean: 0.06937740676771348
+        std: 0.24487302478436707
         rel_tol: 0.25
         abs_tol: 0
         worse: higher
-        values: [0.10437959378941417, 0.12672609683621744, 0.5436437176531989, 0.004371011452050004, 0, 0.44921278729992586, 0, 0.09602793539938892, 0.4699738903394256, 0, 0.030782761653474055, 0, 0.9268526173795745, 0.052169376575949916, 0, 1.6020199381829263]
+        values: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.13054262216613724, 0, 0, 0.9794958861172783]
       faults.proposed_robust.clean.heading_deg.rms:
-        mean: 0.06514971065758203
-        std: 0.06717003110916853
+        mean: 0.06514298724296126
+        std: 0.06717299448877864
         rel_tol: 0.03
         abs_tol: 0
         worse: higher
-        values: [0.039252437427304554, 0.04339108130744419, 0.04279808615704717, 0.3047345652000768, 0.042606515409080004, 0.04450798490347705, 0.0502355563693402, 0.04846122526450539, 0.040390740479040614, 0.04296254646035147, 0.1257517653680846, 0.04988248174226245, 0.04474783300209142, 0.04133408387960141, 0.04215170375687712, 0.03918676379472815]
+        values: [0.03922396586300202, 0.04340927822283025, 0.04274936852050104, 0.3047339035534055, 0.042627760415230496, 0.04460241425104691, 0.05028560860702074, 0.04832915259335976, 0.040297618656420876, 0.04296806666324027, 0.12576108141076683, 0.049862296408848525, 0.04474588189780558, 0.041327833710844565, 0.04217553468605033, 0.039188030427006415]
     exact:
       seed: 700
       files:
-        resolved_scenario.yaml: {hash: "1fb140a80c144dce", lines: 510, blocks: ["1fb140a80c144dce"]}
+        resolved_scenario.yaml: {hash: "ee693369c6d89a08", lines: 541, blocks: ["ee693369c6d89a08"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "39c313aee2f9644b", lines: 2402, blocks: ["be7da7ca29a7789a", "4da19feb95902ff4", "587051cb41aa4d65"]}
         gnss_errors.csv: {hash: "b54bf6f242f19ef1", lines: 2402, blocks: ["807cbd33b7e5aa5c", "8529180e438a4662", "52235a6b26173e57"]}
-        estimates.csv: {hash: "9f7d7a670cc3eb38", lines: 9605, blocks: ["db9a3ce095df910e", "025ac3c81e9a7b7a", "ce3175ed4901ecc7", "7c3255e05a1ff6a4", "7fedfb421e938f65", "edf37a3df5c71a20", "9d39703ca5a8f454", "0ae95b0d7dc4b853", "8afd6739ee71153b", "51389afbfc8b09d9"]}
-        metrics.json: {hash: "010f14358fd767a5", lines: 994, blocks: ["010f14358fd767a5"]}
-        faults.json: {hash: "4f573ca285243191", lines: 59, blocks: ["4f573ca285243191"]}
-        metrics.csv: {hash: "7f9992bbd7512c4d", lines: 509, blocks: ["5be29f539b9933ca", "7b2a7f80ca21c84e", "f61a2a8472f9b17f", "603308681d6c5ad9", "68a8ddcefc9af420", "ec675c0eb2f7a357", "e2ec0706514bc97c", "737ffe66a06879d0", "55e68b2ef135a3c7", "8f09b178d9740395", "706e5b47970b2430", "8377b30a43bd9783", "37f09b068616ba25", "6e0e0b7605999bae", "3f78046070e263fd", "14508ea368ea9957", "775e62023ca23194", "510979b7463a449e", "5be3a64fc3339de4", "84a79e8d36dff98f", "44f9255651d9ffeb", "8a52b7fcc1a8930e", "7bc27b0f29e4709a", "3ba739d8eb2c39be", "d31ddbccdd8a18d6", "b112a093d9ba7401"]}
-        summary.md: {hash: "d1cd57cc4de15a11", lines: 81, blocks: ["d1cd57cc4de15a11"]}
+        estimates.csv: {hash: "5ad75075f10150d2", lines: 9605, blocks: ["14860076999da33b", "5be8100a3d860ab5", "da3ea78a951ab5db", "97de54de65c89a76", "f6fa4aa2a72e974b", "aca7e48dfb01da9f", "f6af7c5e773f3aa4", "c033c910a2785de1", "6dfec75e176c5d5a", "f2f466149d7e77bb"]}
+        metrics.json: {hash: "7b6db4d0db381e86", lines: 994, blocks: ["7b6db4d0db381e86"]}
+        faults.json: {hash: "59feb834b71d84b0", lines: 59, blocks: ["59feb834b71d84b0"]}
+        metrics.csv: {hash: "86148efeb0d68fc8", lines: 509, blocks: ["5be29f539b9933ca", "7b2a7f80ca21c84e", "aafd536347638a01", "b8c3118798c51f8a", "68a8ddcefc9af420", "ec675c0eb2f7a357", "b23decc4d4846227", "737ffe66a06879d0", "55e68b2ef135a3c7", "2b92f18cecd34f65", "3f86af9c375bd350", "7c83f90595d946b4", "bb349305419f5e36", "6e0e0b7605999bae", "3f78046070e263fd", "14508ea368ea9957", "775e62023ca23194", "510979b7463a449e", "a401500aa890a492", "792285edb5af521c", "ef7ddbb50b8ff4de", "8a52b7fcc1a8930e", "7bc27b0f29e4709a", "3ba739d8eb2c39be", "d31ddbccdd8a18d6", "5558fa386372152a"]}
+        summary.md: {hash: "6640a7b991216cd3", lines: 81, blocks: ["6640a7b991216cd3"]}
       values:
-        faults.proposed_robust.clean.heading_deg.rms: 0.039252437427304554
-        faults.proposed_robust.clean.false_flag_pct: 0.10437959378941417
+        faults.proposed_robust.clean.heading_deg.rms: 0.03922396586300202
+        faults.proposed_robust.clean.false_flag_pct: 0
         faults.proposed_robust.clean.false_reject_pct: 0
