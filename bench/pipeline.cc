@@ -176,15 +176,15 @@ std::uint64_t EstimatedOutputBytes(const Scenario& scenario) {
   return static_cast<std::uint64_t>(epochs * per_epoch);
 }
 
-void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes) {
+void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes, const std::string& what) {
   struct statvfs st {};
   if (::statvfs(dir.c_str(), &st) != 0) return;  // unknown: the writes themselves will report
   const std::uint64_t free_bytes = static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize;
   if (needed_bytes > free_bytes) {
     char buf[256];
-    std::snprintf(buf, sizeof(buf), "the run writes about %.3g GB but only %.3g GB are free in '%s'",
+    std::snprintf(buf, sizeof(buf), ": about %.3g GB of output, but only %.3g GB are free in '%s'",
                   static_cast<double>(needed_bytes) / 1e9, static_cast<double>(free_bytes) / 1e9, dir.c_str());
-    throw RunError(std::string(buf) + " (turn off output.write_truth / write_gnss / write_estimates or free space)");
+    throw RunError(what + buf + " (turn off output.write_truth / write_gnss / write_estimates or free space)");
   }
 }
 

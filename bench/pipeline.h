@@ -113,6 +113,6 @@ void PrepareOutputDirectory(const std::string& dir, bool force = false);
 // Bytes a run of this scenario is expected to write (CSV outputs, from the epoch count), and a
 // RunError before any work if the file system of `dir` has less free space than that.
 std::uint64_t EstimatedOutputBytes(const Scenario& scenario);
-void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes);
+void CheckFreeSpace(const std::string& dir, std::uint64_t needed_bytes, const std::string& what = "the run");
 
 }  // namespace adt::bench

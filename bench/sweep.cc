@@ -275,7 +275,7 @@ std::vector<std::string> RunOverrides(const Sweep& sweep, const SweepRun& run) {
   return overrides;
 }
 
-void CheckSweep(const Sweep& sweep) {
+void CheckSweep(const Sweep& sweep, std::vector<std::uint64_t>* bytes_per_combination) {
   const std::string where = sweep.file + ": ";
   for (const auto& p : sweep.parameters) {
     if (p.key == "seed" || p.key == "name") {
@@ -302,6 +302,7 @@ void CheckSweep(const Sweep& sweep) {
     try {
       const Scenario scenario = LoadScenarioFile(sweep.base_path, RunOverrides(sweep, run));
       if (i == 0) first = scenario;
+      if (bytes_per_combination != nullptr) bytes_per_combination->push_back(EstimatedOutputBytes(scenario));
     } catch (const InputError& e) {
       std::string values;
       for (const auto& [key, value] : run.assignments) values += (values.empty() ? "" : ", ") + key + "=" + value;
@@ -396,10 +397,21 @@ SweepOutcome RunSweep(const SweepArgs& args, const std::atomic<bool>* cancel) {
     for (std::size_t i = shard.index; i < sweep.runs.size(); i += shard.count) selected.push_back(i);
   }
   // Everything a run would reject is rejected here, before any work (exit 2).
-  CheckSweep(sweep);
+  std::vector<std::uint64_t> bytes_per_combination;
+  CheckSweep(sweep, &bytes_per_combination);
 
   const fs::path out(args.out_dir);
   PrepareOutputDirectory(args.out_dir);
+  // Room for every selected run not yet written, before the first starts (each run checks again
+  // for itself): a sweep that would fill the disk after hours is refused up front.
+  std::uint64_t needed_bytes = 0;
+  std::size_t to_write = 0;
+  for (std::size_t i : selected) {
+    if (fs::exists(out / "runs" / RunDirName(i) / kRunMarkerFile)) continue;
+    needed_bytes += bytes_per_combination[i / static_cast<std::size_t>(sweep.repetitions)];
+    ++to_write;
+  }
+  CheckFreeSpace(args.out_dir, needed_bytes, "the sweep's " + std::to_string(to_write) + " runs to go");
   const std::string manifest = ManifestYaml(sweep);
   const fs::path manifest_path = out / kManifestFile;
   if (fs::exists(manifest_path) && ReadTextFile(manifest_path.string()) != manifest) {

@@ -55,8 +55,10 @@ struct Sweep {
 Sweep LoadSweepFile(const std::string& path);
 // Everything a run would reject, before the first run starts: every parameter combination loads
 // and builds (ValidateScenario), parameters do not repeat `set:` keys or the per-run seed/name,
-// and every summary metric is a key the runs produce. InputError naming the sweep file.
-void CheckSweep(const Sweep& sweep);
+// and every summary metric is a key the runs produce. InputError naming the sweep file. With
+// bytes_per_combination, the estimated output size of one run of each combination
+// (EstimatedOutputBytes), in the order of the runs.
+void CheckSweep(const Sweep& sweep, std::vector<std::uint64_t>* bytes_per_combination = nullptr);
 // The seed of run i.
 std::uint64_t SweepRunSeed(std::uint64_t base_seed, std::size_t index);
 // The overrides that turn the base scenario into run i ("key=value" strings, seed and name included).

@@ -191,6 +191,26 @@ TEST_F(SweepTest, ShardsMergeToTheUnsplitResultAndRerunsSkip) {
   EXPECT_EQ(r0.find("nan"), std::string::npos) << r0;
 }
 
+// 100000 day-long runs (~15 GB each with every CSV) fit on no disk: refused before the first
+// run, with the size and the free space; no run directory and no manifest are written.
+TEST_F(SweepTest, ASweepThatCannotFitOnTheDiskIsRefusedBeforeAnyRun) {
+  Write("day.yaml", "name: d\nduration_sec: 86400\nroute: {kind: circle}\noutput: {plots: false}\n");
+  SweepArgs args;
+  args.sweep_file = Write("big.yaml", "base: day.yaml\nseed: 1\nrepetitions: 100000\n");
+  args.out_dir = (dir_ / "big").string();
+  args.quiet = true;
+  try {
+    RunSweep(args, nullptr);
+    ADD_FAILURE() << "expected a free-space error";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("the sweep's 100000 runs to go: about"), std::string::npos) << what;
+    EXPECT_NE(what.find("GB are free in"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "big" / "runs"));
+  EXPECT_FALSE(fs::exists(dir_ / "big" / "sweep_manifest.yaml"));
+}
+
 TEST_F(SweepTest, ASeedParameterIsHonouredAndASeedInSetIsAnError) {
   Write("base.yaml", "name: b\nduration_sec: 1\n");
   const Sweep s = LoadSweepFile(Write("s.yaml", "base: base.yaml\nparameters:\n  - {key: seed, values: [7, 9]}\n"));
