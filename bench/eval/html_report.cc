@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -136,8 +137,12 @@ bool IsSeparatorRow(std::string_view line) {
 class TableBuilder {
  public:
   explicit TableBuilder(std::size_t max_rows) : max_rows_(max_rows) {}
+  // total_rows: the rows the source has (more than `rows` when its reader kept only the first
+  // max_rows(); 0 means rows.size()).
   std::string Build(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
-                    const std::string& id = {}, const std::vector<std::string>& row_classes = {}) {
+                    const std::string& id = {}, const std::vector<std::string>& row_classes = {},
+                    std::size_t total_rows = 0) {
+    total_rows = std::max(total_rows, rows.size());
     std::ostringstream os;
     os << "<table class=\"sortable\"" << (id.empty() ? "" : " id=\"" + id + "\"") << "><thead><tr>";
     for (const auto& h : header) os << "<th>" << Inline(h) << "</th>";
@@ -150,39 +155,55 @@ class TableBuilder {
       os << "</tr>\n";
     }
     os << "</tbody></table>\n";
-    if (rows.size() > n) {
-      os << "<p class=\"note\">" << rows.size() - n << " more rows are in the file (the page keeps "
+    if (total_rows > n) {
+      os << "<p class=\"note\">" << total_rows - n << " more rows are in the file (the page keeps "
          << max_rows_ << ").</p>\n";
     }
     ++count_;
     return os.str();
   }
   std::size_t count() const { return count_; }
+  std::size_t max_rows() const { return max_rows_; }
 
  private:
   std::size_t max_rows_;
   std::size_t count_ = 0;
 };
 
-std::string MarkdownToHtmlImpl(std::string_view markdown, TableBuilder* tables) {
-  std::vector<std::string> lines;
-  {
-    std::string line;
-    std::istringstream is{std::string(markdown)};
-    while (std::getline(is, line)) lines.push_back(line);
+// Lines of a Markdown text, one at a time with one line of look-ahead: a summary.md of a million
+// runs is converted without holding it (a table keeps only the rows the page shows).
+class MarkdownLines {
+ public:
+  explicit MarkdownLines(std::istream* in) : in_(in) { have_next_ = static_cast<bool>(std::getline(*in_, next_)); }
+  bool Next(std::string* line) {
+    if (!have_next_) return false;
+    line->swap(next_);
+    have_next_ = static_cast<bool>(std::getline(*in_, next_));
+    return true;
   }
+  const std::string* Peek() const { return have_next_ ? &next_ : nullptr; }
+
+ private:
+  std::istream* in_;
+  std::string next_;
+  bool have_next_ = false;
+};
+
+std::string MarkdownToHtmlImpl(std::istream* markdown, TableBuilder* tables) {
+  MarkdownLines lines(markdown);
   std::ostringstream out;
   std::string paragraph;
   auto flush_paragraph = [&] {
     if (!paragraph.empty()) out << "<p>" << Inline(paragraph) << "</p>\n";
     paragraph.clear();
   };
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string line = Trim(lines[i]);
+  std::string raw;
+  while (lines.Next(&raw)) {
+    const std::string line = Trim(raw);
     if (line.rfind("```", 0) == 0) {
       flush_paragraph();
       out << "<pre>";
-      for (++i; i < lines.size() && Trim(lines[i]).rfind("```", 0) != 0; ++i) out << EscapeHtml(lines[i]) << "\n";
+      while (lines.Next(&raw) && Trim(raw).rfind("```", 0) != 0) out << EscapeHtml(raw) << "\n";
       out << "</pre>\n";
       continue;
     }
@@ -200,24 +221,28 @@ std::string MarkdownToHtmlImpl(std::string_view markdown, TableBuilder* tables) 
         continue;
       }
     }
-    if (line.front() == '|' && i + 1 < lines.size() && IsSeparatorRow(lines[i + 1])) {
+    if (line.front() == '|' && lines.Peek() != nullptr && IsSeparatorRow(*lines.Peek())) {
       flush_paragraph();
       const std::vector<std::string> header = SplitRow(line);
+      lines.Next(&raw);  // the separator
       std::vector<std::vector<std::string>> rows;
-      for (i += 2; i < lines.size() && Trim(lines[i]).rfind('|', 0) == 0; ++i) rows.push_back(SplitRow(lines[i]));
-      --i;
-      out << tables->Build(header, rows);
+      std::size_t total = 0;
+      while (lines.Peek() != nullptr && Trim(*lines.Peek()).rfind('|', 0) == 0) {
+        lines.Next(&raw);
+        if (++total <= tables->max_rows()) rows.push_back(SplitRow(raw));
+      }
+      out << tables->Build(header, rows, {}, {}, total);
       continue;
     }
     if (line.rfind("- ", 0) == 0 || line.rfind("* ", 0) == 0) {
       flush_paragraph();
-      out << "<ul>\n";
-      for (; i < lines.size(); ++i) {
-        const std::string item = Trim(lines[i]);
+      out << "<ul>\n" << "<li>" << Inline(line.substr(2)) << "</li>\n";
+      while (lines.Peek() != nullptr) {
+        const std::string item = Trim(*lines.Peek());
         if (item.rfind("- ", 0) != 0 && item.rfind("* ", 0) != 0) break;
+        lines.Next(&raw);
         out << "<li>" << Inline(item.substr(2)) << "</li>\n";
       }
-      --i;
       out << "</ul>\n";
       continue;
     }
@@ -226,6 +251,42 @@ std::string MarkdownToHtmlImpl(std::string_view markdown, TableBuilder* tables) 
   }
   flush_paragraph();
   return out.str();
+}
+
+// The header and the first max_rows records of a CSV file, and how many records it has, read a
+// line at a time (a record with a quoted line break spans lines: it ends where its quotes balance).
+struct CsvHead {
+  CsvTable table;
+  std::size_t total_rows = 0;
+};
+CsvHead ReadCsvHead(const std::string& path, std::size_t max_rows) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::string head, line, record;
+  bool have_header = false;
+  std::size_t records = 0;
+  bool open_quote = false;
+  while (std::getline(in, line)) {
+    if (!open_quote && (Trim(line).empty() || line.front() == '#')) {
+      if (records <= max_rows) head += line + "\n";  // keeps Parse's line numbers
+      continue;
+    }
+    record += line;
+    record += '\n';
+    open_quote ^= (std::count(line.begin(), line.end(), '"') % 2) != 0;
+    if (open_quote) continue;
+    if (!have_header) {
+      have_header = true;
+    } else {
+      ++records;
+    }
+    if (records <= max_rows) head += record;
+    record.clear();
+  }
+  if (in.bad()) throw InputError(path + ": read error");
+  if (!record.empty()) head += record;  // an unclosed quote: Parse names its line
+  CsvHead h{CsvTable::Parse(head, path), records};
+  return h;
 }
 
 std::string FormatNumber(double x) {
@@ -394,7 +455,8 @@ std::string Base64(std::string_view bytes) {
 
 std::string MarkdownToHtml(std::string_view markdown) {
   TableBuilder tables(static_cast<std::size_t>(-1));
-  return MarkdownToHtmlImpl(markdown, &tables);
+  std::istringstream in{std::string(markdown)};
+  return MarkdownToHtmlImpl(&in, &tables);
 }
 
 HtmlReportSummary WriteHtmlReport(const std::string& dir_text, const HtmlReportOptions& options) {
@@ -429,7 +491,10 @@ HtmlReportSummary WriteHtmlReport(const std::string& dir_text, const HtmlReportO
   for (const char* md : {"summary.md", "report.md"}) {
     if (!IsFile(dir / md)) continue;
     section(std::string(md) == "summary.md" ? "summary" : "report", std::string(md) == "summary.md" ? "Summary" : "Report");
-    body << MarkdownToHtmlImpl(ReadTextFile((dir / md).string()), &tables);
+    std::ifstream in(dir / md, std::ios::binary);
+    if (!in) throw InputError((dir / md).string() + ": cannot open");
+    body << MarkdownToHtmlImpl(&in, &tables);
+    if (in.bad()) throw InputError((dir / md).string() + ": read error");
   }
   if (IsFile(dir / "junit.xml")) {
     std::vector<std::vector<std::string>> rows;
@@ -441,13 +506,14 @@ HtmlReportSummary WriteHtmlReport(const std::string& dir_text, const HtmlReportO
     body << tables.Build({"case", "criterion", "verdict", "time (s)", "message"}, rows, "verdicts", classes);
   }
   if (IsFile(dir / "summary.csv")) {
-    const CsvTable csv = CsvTable::Read((dir / "summary.csv").string());
+    const CsvHead head = ReadCsvHead((dir / "summary.csv").string(), tables.max_rows());
+    const CsvTable& csv = head.table;
     std::vector<std::vector<std::string>> rows(csv.rows());
     for (std::size_t r = 0; r < csv.rows(); ++r) {
       for (std::size_t c = 0; c < csv.header().size(); ++c) rows[r].push_back(csv.Text(r, c));
     }
     section("runs", "Runs");
-    body << tables.Build(csv.header(), rows, "runs");
+    body << tables.Build(csv.header(), rows, "runs", {}, head.total_rows);
   }
   for (const char* json : {"metrics.json", "faults.json"}) {
     if (!IsFile(dir / json)) continue;

@@ -120,6 +120,31 @@ TEST(HtmlReport, MergedSweepShowsEveryRunAndCapsHugeTables) {
   EXPECT_NE(html.find("2 more rows are in the file"), std::string::npos);
 }
 
+// The page keeps max_table_rows of each table and counts the rest without holding them: a table
+// after a capped one is whole, a quoted cell with a line break is one record, and a CSV row
+// count is records, not lines.
+TEST(HtmlReport, CappedTablesCountTheRestAndKeepWhatFollows) {
+  const fs::path dir = test::FreshTempDir("html_report_capped");
+  std::string md = "# Sweep s\n\n| index | v |\n|---|---|\n";
+  for (int i = 0; i < 25; ++i) md += "| " + std::to_string(i) + " | x |\n";
+  md += "\n## Mean\n\n| p | mean |\n|---|---|\n| a | 1.5 |\n| b | 2.5 |\n\n- done\n";
+  Write(dir / "summary.md", md);
+  std::string csv = "index,note\n0,\"two\nlines\"\n";
+  for (int i = 1; i < 8; ++i) csv += std::to_string(i) + ",n" + std::to_string(i) + "\n";
+  Write(dir / "summary.csv", csv);
+  HtmlReportOptions options;
+  options.max_table_rows = 5;
+  const std::string html = test::ReadFileText(WriteHtmlReport(dir.string(), options).path);
+  EXPECT_NE(html.find("<td>4</td><td>x</td>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("<td>5</td><td>x</td>"), std::string::npos);
+  EXPECT_NE(html.find("20 more rows are in the file"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>b</td><td>2.5</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<li>done</li>"), std::string::npos);
+  EXPECT_NE(html.find("<td>4</td><td>n4</td>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("<td>5</td><td>n5</td>"), std::string::npos);
+  EXPECT_NE(html.find("3 more rows are in the file"), std::string::npos) << html;
+}
+
 TEST(HtmlReport, BadDirectoriesAndFilesAreInputErrors) {
   const fs::path empty = test::FreshTempDir("html_report_empty");
   EXPECT_THROW(WriteHtmlReport(empty.string()), InputError);
