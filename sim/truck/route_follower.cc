@@ -33,17 +33,29 @@ FollowerCommand RouteFollower::Update(const FollowerPose& pose) {
   const Eigen::Vector2d& p = pose.p_WF_W;
   int best = nearest_index_;
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (int di = -20; di <= 300; ++di) {
-    int i = nearest_index_ + di;
-    if (path_.closed) {
-      i = ((i % n) + n) % n;
-    } else if (i < 0 || i >= n) {
-      continue;
+  // Window [nearest - 20, nearest + 300] in this order (the first of equal distances wins), as
+  // runs of consecutive indices: the follower runs at every physics step, and a modulo per point
+  // cost more than the distances themselves.
+  auto scan = [&](int from, int to) {  // indices [from, to), all inside the path
+    for (int i = from; i < to; ++i) {
+      const double d2 = (pts[i] - p).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = i;
+      }
     }
-    const double d2 = (pts[i] - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = i;
+  };
+  constexpr int kBehind = 20, kAhead = 300;
+  int k = nearest_index_ - kBehind;
+  const int end = nearest_index_ + kAhead + 1;
+  if (!path_.closed) {
+    scan(std::max(k, 0), std::min(end, n));
+  } else {
+    while (k < end) {
+      const int i = ((k % n) + n) % n;
+      const int run = std::min(end - k, n - i);
+      scan(i, i + run);
+      k += run;
     }
   }
   nearest_index_ = best;
