@@ -76,19 +76,28 @@ double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, co
   const int segments = closed ? n : n - 1;
   auto search = [&](int from, int to, int* best_i) {  // segment indices [from, to], wrapped if closed
     double best = std::numeric_limits<double>::infinity(), best_signed = 0.0;
-    for (int k = from; k <= to; ++k) {
-      int i = k;
-      if (closed) {
-        i = ((i % n) + n) % n;
-      } else if (i < 0 || i >= segments) {
-        continue;
+    // In runs of consecutive segments (no modulo per segment: this runs twice per epoch over
+    // 401 segments), in the order of [from, to] so the first of equal distances still wins.
+    auto scan = [&](int lo, int hi) {  // segments [lo, hi), all valid
+      for (int i = lo; i < hi; ++i) {
+        const int next = i + 1 == n ? 0 : i + 1;
+        double d = 0.0;
+        const double s = SegmentSigned(pts, i, next, p_W, &d);
+        if (d < best) {
+          best = d;
+          best_signed = s;
+          *best_i = i;
+        }
       }
-      double d = 0.0;
-      const double s = SegmentSigned(pts, i, (i + 1) % n, p_W, &d);
-      if (d < best) {
-        best = d;
-        best_signed = s;
-        *best_i = i;
+    };
+    if (!closed) {
+      scan(std::max(from, 0), std::min(to + 1, segments));
+    } else {
+      for (int k = from; k <= to;) {
+        const int i = ((k % n) + n) % n;
+        const int run = std::min(to + 1 - k, n - i);
+        scan(i, i + run);
+        k += run;
       }
     }
     return std::pair(best, best_signed);
