@@ -6,18 +6,26 @@
 namespace adt {
 
 namespace {
-double PercentileOfSorted(const std::vector<double>& sorted, double q) {
-  const double h = q * static_cast<double>(sorted.size() - 1);
+// Type-7 percentile from the order statistics lo = floor(q (n - 1)) and lo + 1, found by
+// selection (O(n)) instead of a whole sort: the run's metrics take two percentiles of every error
+// series, and sorting them was ~2 % of a run. The same two values as the sorted sample's, so the
+// same result. Reorders `values`.
+double PercentileBySelection(std::vector<double>& values, double q) {
+  const double h = q * static_cast<double>(values.size() - 1);
   const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  const auto at_lo = values.begin() + static_cast<std::ptrdiff_t>(lo);
+  std::nth_element(values.begin(), at_lo, values.end());
+  const double v_lo = *at_lo;
+  // Everything after lo is >= v_lo: its least element is order statistic lo + 1.
+  const double v_hi = hi == lo ? v_lo : *std::min_element(at_lo + 1, values.end());
+  return v_lo + (h - static_cast<double>(lo)) * (v_hi - v_lo);
 }
 }  // namespace
 
 double Percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  return PercentileOfSorted(values, q);
+  return PercentileBySelection(values, q);
 }
 
 SampleStats ComputeStats(std::span<const double> values) {
@@ -34,10 +42,9 @@ SampleStats ComputeStats(std::span<const double> values) {
   s.mean = running.mean();
   s.std = std::sqrt(running.variance());
   s.rms = std::sqrt(sum_sq / static_cast<double>(values.size()));
-  std::vector<double> sorted(values.begin(), values.end());
-  std::sort(sorted.begin(), sorted.end());
-  s.p50 = PercentileOfSorted(sorted, 0.5);
-  s.p95 = PercentileOfSorted(sorted, 0.95);
+  std::vector<double> work(values.begin(), values.end());
+  s.p50 = PercentileBySelection(work, 0.5);
+  s.p95 = PercentileBySelection(work, 0.95);
   return s;
 }
 

@@ -22,11 +22,12 @@ CrossTrackStats Stats(const std::vector<double>& xte) {
     abs_values.push_back(std::abs(e));
   }
   s.rms_m = std::sqrt(sum2 / static_cast<double>(xte.size()));
-  std::sort(abs_values.begin(), abs_values.end());
-  s.max_abs_m = abs_values.back();
-  // Nearest-rank 95th percentile.
+  s.max_abs_m = *std::max_element(abs_values.begin(), abs_values.end());
+  // Nearest-rank 95th percentile (selection: the same order statistic as a sort, in O(n)).
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(abs_values.size())));
-  s.p95_abs_m = abs_values[std::max<std::size_t>(rank, 1) - 1];
+  const auto at = abs_values.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
+  std::nth_element(abs_values.begin(), at, abs_values.end());
+  s.p95_abs_m = *at;
   return s;
 }
 
