@@ -6,6 +6,8 @@
 #include <limits>
 #include <utility>
 
+#include "core/polyline.h"
+
 namespace adt::sim {
 
 namespace {
@@ -24,7 +26,15 @@ Eigen::Vector2d FrontAxleFromControlPoint(const Eigen::Vector3d& p_WC_W, double 
 
 RouteFollower::RouteFollower(ReferencePath path, const RouteOptions& route, const GeometryOptions& geometry,
                              double articulation_limit_rad)
-    : path_(std::move(path)), route_(route), geometry_(geometry), limit_rad_(articulation_limit_rad) {}
+    : path_(std::move(path)),
+      route_(route),
+      geometry_(geometry),
+      limit_rad_(articulation_limit_rad),
+      max_segment_m_(MaxSegmentLength(path_.points_W, path_.closed)) {
+  const auto& pts = path_.points_W;
+  segment_m_.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) segment_m_[i] = (pts[i + 1 == pts.size() ? 0 : i + 1] - pts[i]).norm();
+}
 
 FollowerCommand RouteFollower::Update(const FollowerPose& pose) {
   FollowerCommand cmd;
@@ -36,6 +46,13 @@ FollowerCommand RouteFollower::Update(const FollowerPose& pose) {
   // Window [nearest - 20, nearest + 300] in this order (the first of equal distances wins), as
   // runs of consecutive indices: the follower runs at every physics step, and a modulo per point
   // cost more than the distances themselves.
+  // Far points are skipped without changing the answer: point i + m is at least
+  // |p - pts[i]| - m * max_segment_m_ from p, so while that stays above a distance some point of
+  // the window has (the last nearest point's, or the best so far; 1e-9 relative and 1e-9 m
+  // margins, far beyond rounding) it is not the window's nearest, nor tied with it.
+  const double step_m = max_segment_m_ * (1.0 + 1e-9);
+  const double last_d2 = nearest_index_ < n ? (pts[nearest_index_] - p).squaredNorm()
+                                            : std::numeric_limits<double>::infinity();
   auto scan = [&](int from, int to) {  // indices [from, to), all inside the path
     for (int i = from; i < to; ++i) {
       const double d2 = (pts[i] - p).squaredNorm();
@@ -43,6 +60,10 @@ FollowerCommand RouteFollower::Update(const FollowerPose& pose) {
         best_d2 = d2;
         best = i;
       }
+      if (!(step_m > 0.0)) continue;
+      const double gap_m = std::sqrt(d2) - (std::sqrt(std::min(best_d2, last_d2)) * (1.0 + 1e-9) + 1e-9);
+      const double skip = std::min(gap_m / step_m - 1.0, static_cast<double>(to - i));
+      if (skip >= 1.0) i += static_cast<int>(skip);
     }
   };
   constexpr int kBehind = 20, kAhead = 300;
@@ -73,7 +94,7 @@ FollowerCommand RouteFollower::Update(const FollowerPose& pose) {
       }
       next = 0;
     }
-    const double seg = (pts[next] - pts[i]).norm();
+    const double seg = segment_m_[i];  // (pts[next] - pts[i]).norm()
     if (seg >= remaining_lookahead) {
       target = pts[i] + (pts[next] - pts[i]) * (remaining_lookahead / seg);
       remaining_lookahead = 0.0;

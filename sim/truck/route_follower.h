@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <deque>
 #include <span>
+#include <vector>
 
 #include "core/fields.h"
 #include "core/types.h"
@@ -62,6 +63,9 @@ class RouteFollower {
   RouteOptions route_;
   GeometryOptions geometry_;
   double limit_rad_;
+  double max_segment_m_;  // MaxSegmentLength of the path: the bound the search skips far points by
+  // |pts[i + 1] - pts[i]| (the last one to pts[0]), computed once for the lookahead walk.
+  std::vector<double> segment_m_;
   int nearest_index_ = 0;
 };
 

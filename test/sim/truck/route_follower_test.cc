@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/angles.h"
+#include "core/rng.h"
 
 namespace adt::sim {
 namespace {
@@ -55,6 +57,74 @@ TEST(RouteFollowerTest, ArticulationCommandIsClampedAndOpenRouteSlowsBeforeItsEn
   pose.p_WF_W = {198.0, 0.0};
   // v = sqrt(2 a (remaining - 0.5)) with remaining 2 m and a = stop_decel_mps2 = 0.5.
   EXPECT_NEAR(near_end.Update(pose).speed_mps, std::sqrt(2.0 * 0.5 * 1.5), 1e-6);
+}
+
+// The plain scan of the window [last - 20, last + 300] (first of equal distances): what the
+// follower's nearest-point search, which skips points too far to be nearer, must return.
+int PlainWindowNearest(const ReferencePath& path, int last, const Eigen::Vector2d& p) {
+  const auto& pts = path.points_W;
+  const int n = static_cast<int>(pts.size());
+  int best = last;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int di = -20; di <= 300; ++di) {
+    int i = last + di;
+    if (path.closed) {
+      i = ((i % n) + n) % n;
+    } else if (i < 0 || i >= n) {
+      continue;
+    }
+    const double d2 = (pts[i] - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
+}
+
+void ExpectPlainWindowNearest(const ReferencePath& path, const RouteOptions& route, double spread_m,
+                              std::uint64_t seed) {
+  RouteFollower follower(path, route, GeometryOptions{}, DegToRad(45.0));
+  const int n = static_cast<int>(path.points_W.size());
+  RandomStream rng(seed, "route_follower_test/nearest");
+  int last = 0;
+  for (int k = 0; k < 3 * n; ++k) {
+    const double spread = k % 97 == 0 ? 6.0 : spread_m;
+    FollowerPose pose;
+    pose.p_WF_W = path.points_W[(k / 2) % n] + Eigen::Vector2d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+    const int expected = PlainWindowNearest(path, last, pose.p_WF_W);
+    follower.Update(pose);
+    ASSERT_EQ(follower.nearest_index(), expected) << "pose " << k;
+    last = expected;
+  }
+}
+
+// Along noisy drives the follower's nearest index is the plain window scan's: on the figure-8
+// (closed, crossing itself) and on a tight open serpentine whose legs 0.6 m apart bring the path
+// back near the truck many times inside one window (where a wrong skip would miss a nearer leg).
+TEST(RouteFollowerTest, NearestPointSearchMatchesThePlainWindowScan) {
+  RouteOptions route;
+  route.kind = RouteKind::kFigure8;
+  route.figure8_lobe_radius_m = 20.0;
+  ExpectPlainWindowNearest(BuildReferencePath(route), route, 0.8, 11);
+
+  ReferencePath serpentine;
+  for (int leg = 0; leg < 20; ++leg) {
+    const double y = 0.6 * leg;
+    for (int i = 0; i < 40; ++i) {
+      const double x = 0.1 * (leg % 2 == 0 ? i : 39 - i);
+      serpentine.points_W.emplace_back(x, y);
+    }
+    // Hairpin to the next leg: a half circle of radius 0.3 m in 9 points (spacing ~0.1 m).
+    const double cx = leg % 2 == 0 ? 3.9 : 0.0, dir = leg % 2 == 0 ? 1.0 : -1.0;
+    for (int j = 1; j < 10; ++j) {
+      const double a = -kPi / 2 + kPi * j / 10.0;
+      serpentine.points_W.emplace_back(cx + dir * 0.3 * std::cos(a), y + 0.3 + 0.3 * std::sin(a));
+    }
+  }
+  serpentine.closed = false;
+  RouteOptions straight = Straight();
+  ExpectPlainWindowNearest(serpentine, straight, 0.8, 12);
 }
 
 // Flat ground, integral empty: accel = clamp(kp * error) and force = m (accel + rr g).
