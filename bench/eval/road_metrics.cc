@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/angles.h"
+#include "core/polyline.h"
 
 namespace adt::eval {
 
@@ -71,14 +72,22 @@ bool RoadMetricsOptions::IsValid(std::string* why) const {
   return true;
 }
 
-double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, const Eigen::Vector2d& p_W, int* hint) {
+double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, const Eigen::Vector2d& p_W, int* hint,
+                        double max_segment_m) {
   const int n = static_cast<int>(pts.size());
   if (n < 2) return n == 1 ? (p_W - pts[0]).norm() : 0.0;
   const int segments = closed ? n : n - 1;
-  auto search = [&](int from, int to, int* best_i) {  // segment indices [from, to], wrapped if closed
+  // `known_m`: a distance some segment of [from, to] has (infinity if none is known), the skip bound.
+  auto search = [&](int from, int to, int* best_i, double known_m) {  // segment indices [from, to], wrapped if closed
     double best = std::numeric_limits<double>::infinity(), best_signed = 0.0;
     // In runs of consecutive segments (no modulo per segment: this runs twice per epoch over
     // 401 segments), in the order of [from, to] so the first of equal distances still wins.
+    // With max_segment_m (L) far segments are skipped without changing the answer: every point
+    // of segment i + m is within (m + 1) L of segment i's nearest point along the polyline, so
+    // segment i + m is at least d_i - (m + 1) L from p; while that stays above the best so far or
+    // known_m (1e-9 relative and 1e-9 m margins, far beyond rounding) it is not the nearest, nor
+    // tied with it.
+    const double step_m = max_segment_m * (1.0 + 1e-9);
     auto scan = [&](int lo, int hi) {  // segments [lo, hi), all valid
       for (int i = lo; i < hi; ++i) {
         const int next = i + 1 == n ? 0 : i + 1;
@@ -89,6 +98,10 @@ double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, co
           best_signed = s;
           *best_i = i;
         }
+        if (!(step_m > 0.0)) continue;
+        const double bound = std::min(best, known_m) * (1.0 + 1e-9) + 1e-9;
+        const double skip = std::min((d - bound) / step_m - 2.0, static_cast<double>(hi - i));
+        if (skip >= 1.0) i += static_cast<int>(skip);
       }
     };
     if (!closed) {
@@ -105,8 +118,12 @@ double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, co
   };
   int best_i = *hint;
   // 200 vertices (~20 m at the route's 0.1 m spacing) either side of the last answer.
-  auto [d, s] = search(*hint - 200, *hint + 200, &best_i);
-  if (d > 0.5) std::tie(d, s) = search(0, segments - 1, &best_i);
+  double known_m = std::numeric_limits<double>::infinity();  // the hint's own segment is in the window
+  if (max_segment_m > 0.0 && *hint >= 0 && *hint < segments) {
+    SegmentSigned(pts, *hint, *hint + 1 == n ? 0 : *hint + 1, p_W, &known_m);
+  }
+  auto [d, s] = search(*hint - 200, *hint + 200, &best_i, known_m);
+  if (d > 0.5) std::tie(d, s) = search(0, segments - 1, &best_i, d);
   *hint = best_i;
   return s;
 }
@@ -114,7 +131,12 @@ double SignedCrossTrack(const std::vector<Eigen::Vector2d>& pts, bool closed, co
 RoadMetricsAccumulator::RoadMetricsAccumulator(std::vector<Eigen::Vector2d> path_W, bool closed,
                                                RoadMetricsOptions options, double l_f_m, double l_r_m,
                                                double route_speed_mps)
-    : path_W_(std::move(path_W)), closed_(closed), options_(std::move(options)), l_f_m_(l_f_m), l_r_m_(l_r_m) {
+    : path_W_(std::move(path_W)),
+      closed_(closed),
+      max_segment_m_(MaxSegmentLength(path_W_, closed_)),
+      options_(std::move(options)),
+      l_f_m_(l_f_m),
+      l_r_m_(l_r_m) {
   m_.route_speed_mps = route_speed_mps;
   for (double w : options_.corridor_half_widths_m) m_.corridors.push_back({w, 0.0, 0.0, 0});
   outside_.assign(m_.corridors.size(), false);
@@ -125,8 +147,8 @@ void RoadMetricsAccumulator::Add(const TruthSample& truth, const RoadSample& sam
   // rear bogie centre l_r behind it along the rear section.
   const Eigen::Vector2d p_front = (truth.X_WF * Eigen::Vector3d(l_f_m_, 0.0, 0.0)).head<2>();
   const Eigen::Vector2d p_rear = (truth.X_WR * Eigen::Vector3d(-l_r_m_, 0.0, 0.0)).head<2>();
-  const double e_front = SignedCrossTrack(path_W_, closed_, p_front, &hint_front_);
-  const double e_rear = SignedCrossTrack(path_W_, closed_, p_rear, &hint_rear_);
+  const double e_front = SignedCrossTrack(path_W_, closed_, p_front, &hint_front_, max_segment_m_);
+  const double e_rear = SignedCrossTrack(path_W_, closed_, p_rear, &hint_rear_, max_segment_m_);
   series_.t_sec.push_back(truth.t_sec);
   series_.front_xte_m.push_back(e_front);
   series_.rear_xte_m.push_back(e_rear);

@@ -103,8 +103,11 @@ std::vector<std::pair<std::string, double>> RoadMetricKeys(const RoadMetrics& m)
 
 // Signed distance (left of the path direction positive) from p to a polyline; `hint` is the
 // index of the nearest vertex last time (updated): a window around it is searched first and
-// the whole polyline only when that window's answer is beyond 0.5 m.
-double SignedCrossTrack(const std::vector<Eigen::Vector2d>& path_W, bool closed, const Eigen::Vector2d& p_W, int* hint);
+// the whole polyline only when that window's answer is beyond 0.5 m. `max_segment_m` > 0 (the
+// path's MaxSegmentLength, core/polyline.h) lets the search skip segments too far to be nearer;
+// the answer is the same with or without it.
+double SignedCrossTrack(const std::vector<Eigen::Vector2d>& path_W, bool closed, const Eigen::Vector2d& p_W, int* hint,
+                        double max_segment_m = 0.0);
 
 class RoadMetricsAccumulator {
  public:
@@ -117,6 +120,7 @@ class RoadMetricsAccumulator {
  private:
   std::vector<Eigen::Vector2d> path_W_;
   bool closed_;
+  double max_segment_m_;  // MaxSegmentLength of the path (the cross-track search's skip bound)
   RoadMetricsOptions options_;
   double l_f_m_, l_r_m_;
   RoadMetrics m_;

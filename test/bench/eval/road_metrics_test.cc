@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "core/angles.h"
+#include "core/polyline.h"
+#include "core/rng.h"
 
 namespace adt::eval {
 namespace {
@@ -40,6 +42,36 @@ TEST(RoadMetricsTest, SignedCrossTrackIsLeftPositiveOnLinesAndCircles) {
   const double a = 0.3;
   const Eigen::Vector2d outside(20.5 * std::cos(a), 20.0 + 20.5 * std::sin(a));
   EXPECT_NEAR(SignedCrossTrack(circle, true, outside, &hint), -0.5, 1e-4);
+}
+
+// The skip bound (max_segment_m) only saves work: on a figure-8 with uneven spacing, points
+// walked along it with random offsets (some far off, so the whole-path search runs too) get
+// bit-identical answers and hints with and without it.
+TEST(RoadMetricsTest, SignedCrossTrackSkipBoundGivesTheSameAnswers) {
+  // Two 20 m lobes through the origin (left lobe CCW, right lobe CW): the path crosses itself.
+  std::vector<Eigen::Vector2d> pts = Circle(20.0);
+  for (const auto& q : Circle(20.0)) pts.emplace_back(q.x(), -q.y());
+  RandomStream rng(7, "road_metrics_test/skip");
+  for (auto& q : pts) q += Eigen::Vector2d(rng.Uniform(-0.03, 0.03), rng.Uniform(-0.03, 0.03));
+  const double step_m = MaxSegmentLength(pts, true);
+  int hint_plain = 0, hint_skip = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const Eigen::Vector2d& on = pts[(k * 7) % pts.size()];
+    const double spread = k % 50 == 0 ? 30.0 : 1.5;
+    const Eigen::Vector2d p = on + Eigen::Vector2d(rng.Uniform(-spread, spread), rng.Uniform(-spread, spread));
+    const double plain = SignedCrossTrack(pts, true, p, &hint_plain);
+    const double skip = SignedCrossTrack(pts, true, p, &hint_skip, step_m);
+    ASSERT_EQ(plain, skip) << "point " << k;
+    ASSERT_EQ(hint_plain, hint_skip) << "point " << k;
+  }
+  // An open path too.
+  const auto line = Line(100.0);
+  hint_plain = hint_skip = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector2d p(rng.Uniform(-5.0, 105.0), rng.Uniform(-3.0, 3.0));
+    ASSERT_EQ(SignedCrossTrack(line, false, p, &hint_plain), SignedCrossTrack(line, false, p, &hint_skip, 0.1));
+    ASSERT_EQ(hint_plain, hint_skip);
+  }
 }
 
 TruthSample Parallel(double t_sec, double x_front, double y, double l_f, double l_r) {
