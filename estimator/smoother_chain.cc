@@ -10,13 +10,39 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// S^-1 of an SPD S from its Cholesky factor L: T = L^-1 (lower triangular, by forward
+// substitution on T's columns) and S^-1 = T^T T (lower half by dots of T's columns, mirrored).
+// n^3 / 3 multiply-adds after the factorisation where solving L L^T X = I takes n^3 and
+// ignores the triangles: every epoch of every iteration inverts one S_k, most of a step's time.
 bool InvertSpd(const SmootherMatrix& s, SmootherMatrix* inv) {
+  constexpr int n = kStateDim;
   const Eigen::LLT<SmootherMatrix> llt(s);
   if (llt.info() != Eigen::Success) return false;
-  const auto d = llt.matrixLLT().diagonal();
+  const SmootherMatrix& l = llt.matrixLLT();  // L in the lower triangle
+  const auto d = l.diagonal();
   if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
-  *inv = llt.solve(SmootherMatrix::Identity());
-  *inv = 0.5 * (*inv + inv->transpose()).eval();
+  SmootherMatrix t;  // L^-1; only the lower triangle is written and read
+  for (int j = 0; j < n; ++j) {
+    t(j, j) = 1.0;
+    for (int k = j; k < n; ++k) {
+      const double y = t(k, j) / l(k, k);
+      t(k, j) = y;
+      if (k + 1 < n) {
+        if (k == j) {
+          t.col(j).segment(k + 1, n - k - 1) = -y * l.col(k).segment(k + 1, n - k - 1);
+        } else {
+          t.col(j).segment(k + 1, n - k - 1) -= y * l.col(k).segment(k + 1, n - k - 1);
+        }
+      }
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      const double v = t.col(i).segment(i, n - i).dot(t.col(j).segment(i, n - i));
+      (*inv)(i, j) = v;
+      (*inv)(j, i) = v;
+    }
+  }
   return true;
 }
 

@@ -58,6 +58,9 @@ TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(d
     m0_[i].topLeftCorner<3, 3>().setIdentity();
     m0_[i].topRightCorner<3, 3>() = dt_ * Eigen::Matrix3d::Identity();
     m0_[i].bottomRightCorner<3, 3>() = rz;
+    info_[i] = motion_sqrt_info_[i].transpose() * motion_sqrt_info_[i];
+    m0_info_[i] = m0_[i].transpose() * info_[i];
+    m0_info_m0_[i] = m0_info_[i] * m0_[i];
   }
   for (int axis = 0; axis < 3; ++axis) {
     common_phi_(axis) = GaussMarkovPhi(dt_, s.common_tau(axis));
@@ -146,15 +149,13 @@ double TransitionCost::AddNormal(const SmootherState& s0, const SmootherState& s
       x0(a) = s0(idx[a]);
       x1(a) = s1(idx[a]);
     }
-    const Eigen::Matrix<double, 6, 6>& l = motion_sqrt_info_[i];
-    const Eigen::Matrix<double, 6, 6> info = l.transpose() * l;
-    const Eigen::Matrix<double, 6, 6> m0_info = m0_[i].transpose() * info;
+    const Eigen::Matrix<double, 6, 6>& info = info_[i];
+    const Eigen::Matrix<double, 6, 6>& m0_info = m0_info_[i];
     const Eigen::Matrix<double, 6, 1> e = x1 - m0_[i] * x0;
     const Eigen::Matrix<double, 6, 1> info_e = info * e;
     cost += 0.5 * e.dot(info_e);
     const Eigen::Matrix<double, 6, 1> m0_info_e = m0_[i].transpose() * info_e;
-    Eigen::Matrix<double, 6, 6> m0_info_m0;
-    if (h00 != nullptr) m0_info_m0 = m0_info * m0_[i];
+    const Eigen::Matrix<double, 6, 6>& m0_info_m0 = m0_info_m0_[i];
     for (int a = 0; a < 6; ++a) {
       if (g0 != nullptr) (*g0)(idx[a]) -= m0_info_e(a);
       if (g1 != nullptr) (*g1)(idx[a]) += info_e(a);

@@ -119,6 +119,9 @@ class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kSt
   // 6x6 square-root information of its process noise.
   std::array<Eigen::Matrix<double, 6, 6>, kNumAntennas> m0_;
   std::array<Eigen::Matrix<double, 6, 6>, kNumAntennas> motion_sqrt_info_;
+  // The factor is linear: its information W = L^T L, M0^T W and M0^T W M0 are constants
+  // (AddNormal runs for every epoch of every iteration).
+  std::array<Eigen::Matrix<double, 6, 6>, kNumAntennas> info_, m0_info_, m0_info_m0_;
   Eigen::Vector3d common_phi_, common_inv_sigma_;
   std::array<Eigen::Vector3d, kNumAntennas> antenna_inv_sigma_;
   double antenna_phi_;
