@@ -278,17 +278,27 @@ bool SmootherChain::NewestMarginal(SmootherMatrix* cov) const {
 
 bool SmootherChain::MarginalizeFront() {
   if (size() < 2) return false;
-  SmootherMatrix a00 = SmootherMatrix::Zero(), a01 = SmootherMatrix::Zero(), a11 = SmootherMatrix::Zero();
+  // The coupling H_01 of the transition is constant and sparse (TransitionCost::coupling):
+  // H_10 H_00^-1 H_01 by the sparse products, as in Forward.
+  SmootherMatrix a00 = SmootherMatrix::Zero(), a11 = SmootherMatrix::Zero();
   SmootherState g0 = SmootherState::Zero(), g1 = SmootherState::Zero();
   AddUnaryNormal(0, false, &a00, &g0);
-  if (epochs_[0].to_next) epochs_[0].to_next->AddNormal(epochs_[0].x, epochs_[1].x, &a00, &a01, &a11, &g0, &g1);
+  const TransitionCost* t = epochs_[0].to_next.get();
+  if (t != nullptr) t->AddNormal(epochs_[0].x, epochs_[1].x, &a00, nullptr, &a11, &g0, &g1);
   SmootherMatrix inv;
   if (!InvertSpd(a00, &inv)) return false;
   GaussianPrior p;
   p.active = true;
-  p.h = a11 - a01.transpose() * inv * a01;
-  p.h = 0.5 * (p.h + p.h.transpose()).eval();
-  p.g = g1 - a01.transpose() * (inv * g0);
+  p.h = a11;
+  p.g = g1;
+  if (t != nullptr) {
+    SmootherMatrix g, btg;
+    SparseRight(inv, *t, &g);
+    SparseLeftTransposed(*t, g, &btg);
+    p.h -= btg;
+    p.h = 0.5 * (p.h + p.h.transpose()).eval();
+    p.g -= SparseTransposedTimes(*t, SmootherState(inv * g0));
+  }
   p.x_lin = epochs_[1].x;
   epochs_.pop_front();
   prior_ = p;
