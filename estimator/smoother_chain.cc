@@ -188,8 +188,13 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
   ChainSolveReport report;
   const int n = size();
   if (n == 0) return report;
-  std::vector<SmootherMatrix> s_inv;
-  std::vector<SmootherState> u, delta(n), saved(n);
+  // Scratch kept between calls: the fixed lag solves a window of the same size every epoch.
+  std::vector<SmootherMatrix>& s_inv = scratch_s_inv_;
+  std::vector<SmootherState>& u = scratch_u_;
+  std::vector<SmootherState>& delta = scratch_delta_;
+  std::vector<SmootherState>& saved = scratch_saved_;
+  delta.resize(n);
+  saved.resize(n);
   for (int it = 0; it < max_iterations; ++it) {
     const double cost = Forward(exact, &s_inv, &u);
     if (!std::isfinite(cost)) {
@@ -249,8 +254,12 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
 
 bool SmootherChain::PositionMarginals(std::vector<PositionCovariance>* cov) const {
   const int n = size();
-  std::vector<SmootherMatrix> s_inv;
-  std::vector<SmootherState> u;
+  // Solve's buffers (one set of S_k^-1 in memory at a time), released afterwards: this is the
+  // batch's last pass, and N of them are 12 KB each.
+  std::vector<SmootherMatrix> s_inv = std::move(scratch_s_inv_);
+  std::vector<SmootherState> u = std::move(scratch_u_);
+  scratch_s_inv_ = {};
+  scratch_u_ = {};
   cov->assign(n, PositionCovariance::Constant(kNaN));
   if (n == 0) return true;
   if (!std::isfinite(Forward(false, &s_inv, &u))) return false;

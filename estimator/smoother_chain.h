@@ -101,6 +101,10 @@ class SmootherChain {
 
   std::deque<ChainEpoch> epochs_;
   GaussianPrior prior_;
+  // Solve's per-epoch buffers, reused (PositionMarginals takes and frees the first two).
+  mutable std::vector<SmootherMatrix> scratch_s_inv_;
+  mutable std::vector<SmootherState> scratch_u_;
+  std::vector<SmootherState> scratch_delta_, scratch_saved_;
 };
 
 }  // namespace adt::est
