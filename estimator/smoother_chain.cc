@@ -158,23 +158,23 @@ double SmootherChain::Forward(bool exact, std::vector<SmootherMatrix>* s_inv, st
   const int n = size();
   s_inv->resize(n);
   u->resize(n);
-  SmootherMatrix carry_a = SmootherMatrix::Zero(), a, gk, btg;
-  SmootherState carry_g = SmootherState::Zero(), g;
+  SmootherMatrix a, gk;
+  SmootherState g;
   double cost = 0.0;
   for (int k = 0; k < n; ++k) {
-    a = carry_a;
-    g = carry_g;
-    cost += AddUnaryNormal(k, exact, &a, &g);
-    carry_a.setZero();
-    carry_g.setZero();
-    const TransitionCost* t = k + 1 < n ? epochs_[k].to_next.get() : nullptr;
-    if (t != nullptr) cost += t->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, nullptr, &carry_a, &g, &carry_g);
+    a.setZero();
+    g.setZero();
     const TransitionCost* t_prev = k > 0 ? epochs_[k - 1].to_next.get() : nullptr;
+    // The incoming transition's (k, k) blocks (its cost was counted at k - 1): they touch a few
+    // blocks, where carrying a full matrix from k - 1 copied and cleared all of it.
+    if (t_prev != nullptr) t_prev->AddNormal(epochs_[k - 1].x, epochs_[k].x, nullptr, nullptr, &a, nullptr, &g);
+    cost += AddUnaryNormal(k, exact, &a, &g);
+    const TransitionCost* t = k + 1 < n ? epochs_[k].to_next.get() : nullptr;
+    if (t != nullptr) cost += t->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, nullptr, nullptr, &g, nullptr);
     if (t_prev != nullptr) {
       // S_k = A_k - B^T S_(k-1)^-1 B, y_k = g_k - B^T u_(k-1), B the (k-1, k) coupling.
       SparseRight((*s_inv)[k - 1], *t_prev, &gk);
-      SparseLeftTransposed(*t_prev, gk, &btg);
-      a -= btg;
+      for (const auto& e : t_prev->coupling()) a.row(e.col) -= e.value * gk.row(e.row);  // a -= B^T gk
       g -= SparseTransposedTimes(*t_prev, (*u)[k - 1]);
     }
     if (!InvertSpd(a, &(*s_inv)[k])) return kNaN;
