@@ -10,13 +10,39 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// S^-1 of an SPD S from its Cholesky factor L: T = L^-1 (lower triangular, by forward
+// substitution on T's columns) and S^-1 = T^T T (lower half by dots of T's columns, mirrored).
+// n^3 / 3 multiply-adds after the factorisation where solving L L^T X = I takes n^3 and
+// ignores the triangles: every epoch of every iteration inverts one S_k, most of a step's time.
 bool InvertSpd(const SmootherMatrix& s, SmootherMatrix* inv) {
+  constexpr int n = kStateDim;
   const Eigen::LLT<SmootherMatrix> llt(s);
   if (llt.info() != Eigen::Success) return false;
-  const auto d = llt.matrixLLT().diagonal();
+  const SmootherMatrix& l = llt.matrixLLT();  // L in the lower triangle
+  const auto d = l.diagonal();
   if (!(d.minCoeff() > 1e-12 * d.maxCoeff())) return false;
-  *inv = llt.solve(SmootherMatrix::Identity());
-  *inv = 0.5 * (*inv + inv->transpose()).eval();
+  SmootherMatrix t;  // L^-1; only the lower triangle is written and read
+  for (int j = 0; j < n; ++j) {
+    t(j, j) = 1.0;
+    for (int k = j; k < n; ++k) {
+      const double y = t(k, j) / l(k, k);
+      t(k, j) = y;
+      if (k + 1 < n) {
+        if (k == j) {
+          t.col(j).segment(k + 1, n - k - 1) = -y * l.col(k).segment(k + 1, n - k - 1);
+        } else {
+          t.col(j).segment(k + 1, n - k - 1) -= y * l.col(k).segment(k + 1, n - k - 1);
+        }
+      }
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      const double v = t.col(i).segment(i, n - i).dot(t.col(j).segment(i, n - i));
+      (*inv)(i, j) = v;
+      (*inv)(j, i) = v;
+    }
+  }
   return true;
 }
 
@@ -132,23 +158,23 @@ double SmootherChain::Forward(bool exact, std::vector<SmootherMatrix>* s_inv, st
   const int n = size();
   s_inv->resize(n);
   u->resize(n);
-  SmootherMatrix carry_a = SmootherMatrix::Zero(), a, gk, btg;
-  SmootherState carry_g = SmootherState::Zero(), g;
+  SmootherMatrix a, gk;
+  SmootherState g;
   double cost = 0.0;
   for (int k = 0; k < n; ++k) {
-    a = carry_a;
-    g = carry_g;
-    cost += AddUnaryNormal(k, exact, &a, &g);
-    carry_a.setZero();
-    carry_g.setZero();
-    const TransitionCost* t = k + 1 < n ? epochs_[k].to_next.get() : nullptr;
-    if (t != nullptr) cost += t->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, nullptr, &carry_a, &g, &carry_g);
+    a.setZero();
+    g.setZero();
     const TransitionCost* t_prev = k > 0 ? epochs_[k - 1].to_next.get() : nullptr;
+    // The incoming transition's (k, k) blocks (its cost was counted at k - 1): they touch a few
+    // blocks, where carrying a full matrix from k - 1 copied and cleared all of it.
+    if (t_prev != nullptr) t_prev->AddNormal(epochs_[k - 1].x, epochs_[k].x, nullptr, nullptr, &a, nullptr, &g);
+    cost += AddUnaryNormal(k, exact, &a, &g);
+    const TransitionCost* t = k + 1 < n ? epochs_[k].to_next.get() : nullptr;
+    if (t != nullptr) cost += t->AddNormal(epochs_[k].x, epochs_[k + 1].x, &a, nullptr, nullptr, &g, nullptr);
     if (t_prev != nullptr) {
       // S_k = A_k - B^T S_(k-1)^-1 B, y_k = g_k - B^T u_(k-1), B the (k-1, k) coupling.
       SparseRight((*s_inv)[k - 1], *t_prev, &gk);
-      SparseLeftTransposed(*t_prev, gk, &btg);
-      a -= btg;
+      for (const auto& e : t_prev->coupling()) a.row(e.col) -= e.value * gk.row(e.row);  // a -= B^T gk
       g -= SparseTransposedTimes(*t_prev, (*u)[k - 1]);
     }
     if (!InvertSpd(a, &(*s_inv)[k])) return kNaN;
@@ -162,8 +188,13 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
   ChainSolveReport report;
   const int n = size();
   if (n == 0) return report;
-  std::vector<SmootherMatrix> s_inv;
-  std::vector<SmootherState> u, delta(n), saved(n);
+  // Scratch kept between calls: the fixed lag solves a window of the same size every epoch.
+  std::vector<SmootherMatrix>& s_inv = scratch_s_inv_;
+  std::vector<SmootherState>& u = scratch_u_;
+  std::vector<SmootherState>& delta = scratch_delta_;
+  std::vector<SmootherState>& saved = scratch_saved_;
+  delta.resize(n);
+  saved.resize(n);
   for (int it = 0; it < max_iterations; ++it) {
     const double cost = Forward(exact, &s_inv, &u);
     if (!std::isfinite(cost)) {
@@ -223,8 +254,12 @@ ChainSolveReport SmootherChain::Solve(int max_iterations, double step_tolerance,
 
 bool SmootherChain::PositionMarginals(std::vector<PositionCovariance>* cov) const {
   const int n = size();
-  std::vector<SmootherMatrix> s_inv;
-  std::vector<SmootherState> u;
+  // Solve's buffers (one set of S_k^-1 in memory at a time), released afterwards: this is the
+  // batch's last pass, and N of them are 12 KB each.
+  std::vector<SmootherMatrix> s_inv = std::move(scratch_s_inv_);
+  std::vector<SmootherState> u = std::move(scratch_u_);
+  scratch_s_inv_ = {};
+  scratch_u_ = {};
   cov->assign(n, PositionCovariance::Constant(kNaN));
   if (n == 0) return true;
   if (!std::isfinite(Forward(false, &s_inv, &u))) return false;
@@ -252,17 +287,27 @@ bool SmootherChain::NewestMarginal(SmootherMatrix* cov) const {
 
 bool SmootherChain::MarginalizeFront() {
   if (size() < 2) return false;
-  SmootherMatrix a00 = SmootherMatrix::Zero(), a01 = SmootherMatrix::Zero(), a11 = SmootherMatrix::Zero();
+  // The coupling H_01 of the transition is constant and sparse (TransitionCost::coupling):
+  // H_10 H_00^-1 H_01 by the sparse products, as in Forward.
+  SmootherMatrix a00 = SmootherMatrix::Zero(), a11 = SmootherMatrix::Zero();
   SmootherState g0 = SmootherState::Zero(), g1 = SmootherState::Zero();
   AddUnaryNormal(0, false, &a00, &g0);
-  if (epochs_[0].to_next) epochs_[0].to_next->AddNormal(epochs_[0].x, epochs_[1].x, &a00, &a01, &a11, &g0, &g1);
+  const TransitionCost* t = epochs_[0].to_next.get();
+  if (t != nullptr) t->AddNormal(epochs_[0].x, epochs_[1].x, &a00, nullptr, &a11, &g0, &g1);
   SmootherMatrix inv;
   if (!InvertSpd(a00, &inv)) return false;
   GaussianPrior p;
   p.active = true;
-  p.h = a11 - a01.transpose() * inv * a01;
-  p.h = 0.5 * (p.h + p.h.transpose()).eval();
-  p.g = g1 - a01.transpose() * (inv * g0);
+  p.h = a11;
+  p.g = g1;
+  if (t != nullptr) {
+    SmootherMatrix g, btg;
+    SparseRight(inv, *t, &g);
+    SparseLeftTransposed(*t, g, &btg);
+    p.h -= btg;
+    p.h = 0.5 * (p.h + p.h.transpose()).eval();
+    p.g -= SparseTransposedTimes(*t, SmootherState(inv * g0));
+  }
   p.x_lin = epochs_[1].x;
   epochs_.pop_front();
   prior_ = p;
