@@ -379,7 +379,7 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   }
   StateMatrix cov;
   Evaluate(*problem, *x, est, &cov);
-  if (method_.search_hold) UpdateHeldFaults(epoch, full, *x, r, held_now, *est);
+  if (method_.search_hold) UpdateHeldFaults(epoch, full, *x, r, held_now, *est, predicted ? &temporal : nullptr);
   // The chosen solution joins the temporal memory when it has all four antennas.
   bool all = true;
   for (bool v : est->antenna_valid) all = all && v;
@@ -388,6 +388,22 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
     chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov};
   }
   if (method_.search_stale_base_compensation) UpdateBaseTracks(epoch, mask, *problem, *est, compensated, age_used);
+  // Held baseline faults corrected by their offset enter the output only: the memory above
+  // (prediction, held offsets, base tracks) stays with the solution that leaves them out, so an
+  // error of a held offset cannot feed the prediction that checks it (a first version that fed
+  // it excluded correct baselines in bursts of wrong fixes).
+  std::array<bool, kNumPairs> held_compensated{};
+  if (method_.search_hold && method_.search_hold_compensation && !r.degraded) {
+    SlotMask still_held{};
+    for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+      still_held[slot] = held_now[slot] && held_[slot].active && held_[slot].release_count == 0;
+    }
+    CompensateHeldFaults(epoch, still_held, predicted ? &temporal : nullptr, problem, x, &held_compensated);
+    if (std::any_of(held_compensated.begin(), held_compensated.end(), [](bool b) { return b; })) {
+      est->report.final_cost = Cost(*problem, *x);
+      Evaluate(*problem, *x, est);
+    }
+  }
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     const FactorId id = SlotId(slot);
     const bool dropped = r.excluded[slot] || (VerdictOf(est, id) == FactorVerdict::kUsed && problem->Find(id) < 0 &&
@@ -407,12 +423,19 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
     VerdictOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorVerdict::kDownWeighted;
     ReasonOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorReason::kBaseAge;
   }
+  // So are held baseline faults used corrected by their offset (reason: held).
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (!held_compensated[m]) continue;
+    VerdictOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorVerdict::kDownWeighted;
+    ReasonOf(est, FactorId{FactorKind::kMovingBase, m}) = FactorReason::kTemporal;
+  }
   est->degraded = r.degraded;
   return true;
 }
 
 void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
-                                      const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est) {
+                                      const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est,
+                                      const TemporalPrior* temporal) {
   // The offset of a measurement against the chosen solution (world frame, m).
   auto offset = [&](FactorId id) -> Eigen::Vector3d {
     if (id.kind == FactorKind::kClas) return epoch.clas[id.index].p_W - est.p_WA_W[id.index];
@@ -446,7 +469,14 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
     if (!r.excluded[slot] || r.degraded || h.active) continue;
     const int k = full.Find(id);
     if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
-    h = HeldFault{true, offset(id), epoch.t_sec, 0};
+    h = HeldFault{true, offset(id), epoch.t_sec, 0, false};
+    if (id.kind == FactorKind::kMovingBase && temporal != nullptr && temporal->valid) {
+      // Against the predicted geometry: the solution that drops the baseline leaves its antenna
+      // to its CLAS (cm), the prediction from the last solutions is mm off over one epoch.
+      const AntennaPair& pair = kPairs[id.index];
+      h.offset_W = epoch.moving_base[id.index].b_W - (temporal->p_pred[pair.rover] - temporal->p_pred[pair.base]);
+      h.offset_predicted = true;
+    }
   }
 }
 
@@ -458,6 +488,67 @@ bool UsableBaseline(const BaselineSolution& b, const EstimatorOptions& options, 
 }
 
 }  // namespace
+
+void EpochEstimator::CompensateHeldFaults(const adt::GnssEpoch& epoch, const SlotMask& held_now,
+                                          const TemporalPrior* temporal, EpochProblem* problem, StateVector* x,
+                                          std::array<bool, kNumPairs>* compensated) const {
+  // A wrong fix is a wrong integer ambiguity: the baseline is off by a constant offset until the
+  // receiver re-fixes. Corrected by the offset held since the onset, it ties its antenna to the
+  // others again instead of leaving it to its CLAS. The corrected set must pass the search's
+  // test, each corrected baseline its own, and the solution the prediction (a re-fix jumps the
+  // measurement back by the offset: the corrected one then jumps away from the geometry).
+  // Greedy: all held baselines together, else one at a time.
+  std::array<int, kNumPairs> candidates{};
+  std::array<Eigen::Matrix3d, kNumPairs> w{};
+  int n = 0;
+  for (int m = 0; m < kNumPairs; ++m) {
+    const FactorId id{FactorKind::kMovingBase, m};
+    const HeldFault& h = held_[SlotIndex(id)];
+    const BaselineSolution& b = epoch.moving_base[m];
+    if (!held_now[SlotIndex(id)] || !h.active || !h.offset_predicted || problem->Find(id) >= 0) continue;
+    // A baseline against an old base epoch is not a constant offset (stale-base compensation).
+    if (std::isfinite(b.age_sec) && b.age_sec > 0.0) continue;
+    if (!problem->active[kPairs[m].base] || !problem->active[kPairs[m].rover]) continue;
+    if (!UsableBaseline(b, options_, &w[n])) continue;
+    candidates[n++] = m;
+  }
+  if (n == 0) return;
+  const bool use_temporal = temporal != nullptr && temporal->valid &&
+                            std::all_of(problem->active.begin(), problem->active.end(), [](bool a) { return a; });
+  auto attempt = [&](const std::array<bool, kNumPairs>& add) {
+    EpochProblem trial = *problem;
+    std::array<int, kNumPairs> index{};
+    int added = 0;
+    for (int j = 0; j < n; ++j) {
+      const int m = candidates[j];
+      if (!add[m]) continue;
+      index[added++] = trial.num_factors;
+      Factor& f = trial.Add(MovingBaseFactor(m, epoch.moving_base[m].b_W - held_[SlotIndex(FactorId{FactorKind::kMovingBase, m})].offset_W,
+                                             w[j], RobustKernel{method_.moving_base_loss, method_.moving_base_loss_sigmas}));
+      SetBaselineErrorModel(options_.moving_base_antenna_fraction, &f);
+    }
+    StateVector xt = *x;
+    SolveWith(options_.solver, trial, options_, &xt);
+    if (!xt.allFinite()) return false;
+    int dof = 0;
+    bool passes = Statistic(trial, xt, &dof) <= search_chi2_.Quantile(dof);
+    for (int k = 0; k < added; ++k) passes = passes && trial.factors[index[k]].SquaredNorm(xt) <= search_chi2_.Quantile(3);
+    if (use_temporal) passes = passes && TemporalStatistic(*temporal, xt) <= search_chi2_.Quantile(9);
+    if (!passes) return false;
+    *problem = trial;
+    *x = xt;
+    for (int m = 0; m < kNumPairs; ++m) (*compensated)[m] = (*compensated)[m] || add[m];
+    return true;
+  };
+  std::array<bool, kNumPairs> all{};
+  for (int j = 0; j < n; ++j) all[candidates[j]] = true;
+  if (attempt(all) || n == 1) return;
+  for (int j = 0; j < n; ++j) {
+    std::array<bool, kNumPairs> one{};
+    one[candidates[j]] = true;
+    attempt(one);
+  }
+}
 
 void EpochEstimator::BaseTrack::Push(double t_sec, const Eigen::Vector3d& p_W) {
   if (size == kTrackLength) {

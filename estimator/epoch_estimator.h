@@ -167,10 +167,16 @@ class EpochEstimator {
     Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();  // measurement - solution when excluded
     double t_last_sec = 0.0;
     int release_count = 0;  // consecutive epochs nearer no offset
+    bool offset_predicted = false;  // offset_W is against the predicted geometry (baselines only)
   };
   std::array<HeldFault, kNumFactorSlots> held_{};
   void UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
-                        const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est);
+                        const FaultSearchResult& r, const SlotMask& held_now, const adt::StateEstimate& est,
+                        const TemporalPrior* temporal);
+  // Puts held baseline faults back corrected by their held offset (method_.search_hold_compensation)
+  // when the corrected set passes the test and the prediction; sets compensated[m] for those.
+  void CompensateHeldFaults(const adt::GnssEpoch& epoch, const SlotMask& held_now, const TemporalPrior* temporal,
+                            EpochProblem* problem, StateVector* x, std::array<bool, kNumPairs>* compensated) const;
   // Trajectory of each antenna as a base, for the stale-base compensation: its positions when
   // its baselines were used as measured, and, while they are stale, where the rovers put it
   // (x_rover - b) at the time the base data is from. Neither depends on a compensated solution,

@@ -152,6 +152,11 @@ struct MethodOptions {
   // back corrected by that displacement from the estimator's own track of the base (age as
   // reported, else fitted along the track), if the corrected set passes the test.
   bool search_stale_base_compensation = true;
+  // A held wrong fix of a baseline is an integer ambiguity error: a constant offset until a
+  // re-fix. Its offset is taken at the onset against the predicted geometry (mm, not the CLAS
+  // the search falls back to), and the held baseline is used corrected by it while the
+  // corrected set passes the test and the prediction.
+  bool search_hold_compensation = true;
 
   template <class V>
   void VisitFields(V& v) {
@@ -221,6 +226,9 @@ struct MethodOptions {
     v("search_stale_base_compensation", search_stale_base_compensation,
       Field("", "fault search: dropped baselines of one base are used corrected by the base's own displacement "
                 "over the base age (reported, else fitted along the estimator's track) when that passes the test"));
+    v("search_hold_compensation", search_hold_compensation,
+      Field("", "fault search: a held baseline fault is used corrected by its offset against the geometry predicted "
+                "at its onset, while that passes the test and the prediction"));
   }
   bool IsValid(std::string* why) const;
 };

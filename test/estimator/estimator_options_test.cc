@@ -84,7 +84,7 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
-  EXPECT_EQ(cm.keys.size(), 42u);  // + search_stale_base_compensation
+  EXPECT_EQ(cm.keys.size(), 43u);  // + search_hold_compensation
   EXPECT_TRUE(cm.keys.count("clas_loss_sigmas"));
 }
 

@@ -343,8 +343,10 @@ TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfte
     const StateEstimate e = est.Solve(epoch);
     const int m12 = PairIndex(0, 1);
     if (fault) {
-      wrong_kept += e.moving_base_verdict[m12] != FactorVerdict::kRejected;
-      held += e.moving_base_reason[m12] == FactorReason::kTemporal;
+      // Held: excluded, or used corrected by the held offset (down-weighted, reason temporal).
+      const bool as_held = e.moving_base_reason[m12] == FactorReason::kTemporal;
+      wrong_kept += e.moving_base_verdict[m12] != FactorVerdict::kRejected && !as_held;
+      held += as_held;
       EXPECT_LT(std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))), 1.0) << "epoch " << k;
     } else if (k >= 80 && released_at < 0 && e.moving_base_verdict[m12] == FactorVerdict::kUsed) {
       released_at = k;
@@ -358,6 +360,71 @@ TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfte
   // Once the offset is gone the baselines go back to the search at once (not after the release
   // count): held out, correct baselines would leave antenna 2 to its CLAS for those epochs.
   EXPECT_LE(released_at, 81);
+}
+
+// Antenna 2's three baselines one L1 cycle off for 50 epochs while its CLAS carries a steady
+// 2.5 cm error across the front section (a slow CLAS term). Excluded, the baselines leave
+// antenna 2 to that CLAS (heading off by it for the whole fault); used corrected by the offset
+// held since the onset (taken against the predicted geometry), they tie it to the others.
+struct HeldCompensationResult {
+  double worst_heading_deg = 0.0;  // over the fault epochs after the onset
+  int compensated = 0;             // fault epochs with pair 1-2 used corrected
+  int wrong_used = 0;              // fault epochs with pair 1-2 used as measured
+};
+
+HeldCompensationResult HeldWrongFixWithSlowClas(const MethodOptions& method) {
+  const AntennaLayout layout;
+  EpochEstimator est(method, ModelOptions(), layout);
+  RandomStream rng(46, "fs/held_compensation");
+  const Eigen::Vector3d v(0.0, 0.1903, 0.06);
+  HeldCompensationResult r;
+  for (int k = 0; k < 110; ++k) {
+    const SyntheticPose pose = DrivingPose(k);
+    // CLAS errors slow as in the emulator (mm of white), as for the stale base below.
+    SyntheticNoise noise = ModelNoise();
+    noise.noise_scale = 0.1;
+    const double across = pose.heading_front_rad + 0.5 * kPi;
+    noise.clas_fault_W[1] = 0.025 * Eigen::Vector3d(std::cos(across), std::sin(across), 0.0);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+    epoch.t_sec = 0.1 * k;
+    const bool fault = k >= 30 && k < 80;
+    if (fault) {
+      for (int m = 0; m < kNumPairs; ++m) {
+        if (kPairs[m].rover == 1) epoch.moving_base[m].b_W += v;
+        if (kPairs[m].base == 1) epoch.moving_base[m].b_W -= v;
+      }
+    }
+    const StateEstimate e = est.Solve(epoch);
+    const int m12 = PairIndex(0, 1);
+    if (!fault) continue;
+    r.compensated += e.moving_base_verdict[m12] == FactorVerdict::kDownWeighted &&
+                     e.moving_base_reason[m12] == FactorReason::kTemporal;
+    r.wrong_used += e.moving_base_verdict[m12] == FactorVerdict::kUsed ||
+                    (e.moving_base_verdict[m12] == FactorVerdict::kDownWeighted &&
+                     e.moving_base_reason[m12] != FactorReason::kTemporal);
+    EXPECT_TRUE(e.heading_valid) << "epoch " << k;
+    if (k > 31) {
+      r.worst_heading_deg = std::max(r.worst_heading_deg, std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))));
+    }
+  }
+  return r;
+}
+
+TEST(FaultSearchTest, HeldWrongFixIsUsedCorrectedByItsOnsetOffset) {
+  MethodOptions off = ProposedRobustMethod();
+  off.search_hold_compensation = false;
+  const HeldCompensationResult with = HeldWrongFixWithSlowClas(ProposedRobustMethod());
+  const HeldCompensationResult without = HeldWrongFixWithSlowClas(off);
+  std::printf("antenna 2 wrong fix, CLAS 2 2.5 cm across: worst heading %.3f deg, compensated on %d / 50 "
+              "(without compensation %.3f deg)\n",
+              with.worst_heading_deg, with.compensated, without.worst_heading_deg);
+  EXPECT_EQ(with.wrong_used, 0);
+  EXPECT_EQ(without.wrong_used, 0);
+  EXPECT_GE(with.compensated, 45);  // all but the onset's
+  EXPECT_EQ(without.compensated, 0);
+  EXPECT_LT(with.worst_heading_deg, 0.25);
+  // Without it, antenna 2 is left to its CLAS (the failure this fixes).
+  EXPECT_GT(without.worst_heading_deg, 0.4);
 }
 
 // A stale base at antenna 1 on a 20 m circle at 2.78 m/s, 20 Hz: from epoch 40 on, the three
