@@ -469,12 +469,12 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
     if (!r.excluded[slot] || r.degraded || h.active) continue;
     const int k = full.Find(id);
     if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
-    h = HeldFault{true, offset(id), epoch.t_sec, 0, false};
+    h = HeldFault{true, offset(id), epoch.t_sec, 0, false, Eigen::Vector3d::Zero()};
     if (id.kind == FactorKind::kMovingBase && temporal != nullptr && temporal->valid) {
       // Against the predicted geometry: the solution that drops the baseline leaves its antenna
       // to its CLAS (cm), the prediction from the last solutions is mm off over one epoch.
       const AntennaPair& pair = kPairs[id.index];
-      h.offset_W = epoch.moving_base[id.index].b_W - (temporal->p_pred[pair.rover] - temporal->p_pred[pair.base]);
+      h.predicted_offset_W = epoch.moving_base[id.index].b_W - (temporal->p_pred[pair.rover] - temporal->p_pred[pair.base]);
       h.offset_predicted = true;
     }
   }
@@ -497,7 +497,14 @@ void EpochEstimator::CompensateHeldFaults(const adt::GnssEpoch& epoch, const Slo
   // others again instead of leaving it to its CLAS. The corrected set must pass the search's
   // test, each corrected baseline its own, and the solution the prediction (a re-fix jumps the
   // measurement back by the offset: the corrected one then jumps away from the geometry).
-  // Greedy: all held baselines together, else one at a time.
+  // Greedy: all held baselines together, else one at a time. Only baselines through an antenna
+  // that no baseline as measured ties to the others: where one does, a corrected baseline adds
+  // little, and an error of its offset would pull against it.
+  std::array<bool, kNumAntennas> tied{};
+  for (int k = 0; k < problem->num_factors; ++k) {
+    const Factor& f = problem->factors[k];
+    if (f.id.kind == FactorKind::kMovingBase) tied[f.variables[0]] = tied[f.variables[1]] = true;
+  }
   std::array<int, kNumPairs> candidates{};
   std::array<Eigen::Matrix3d, kNumPairs> w{};
   int n = 0;
@@ -509,6 +516,7 @@ void EpochEstimator::CompensateHeldFaults(const adt::GnssEpoch& epoch, const Slo
     // A baseline against an old base epoch is not a constant offset (stale-base compensation).
     if (std::isfinite(b.age_sec) && b.age_sec > 0.0) continue;
     if (!problem->active[kPairs[m].base] || !problem->active[kPairs[m].rover]) continue;
+    if (tied[kPairs[m].base] && tied[kPairs[m].rover]) continue;
     if (!UsableBaseline(b, options_, &w[n])) continue;
     candidates[n++] = m;
   }
@@ -523,7 +531,7 @@ void EpochEstimator::CompensateHeldFaults(const adt::GnssEpoch& epoch, const Slo
       const int m = candidates[j];
       if (!add[m]) continue;
       index[added++] = trial.num_factors;
-      Factor& f = trial.Add(MovingBaseFactor(m, epoch.moving_base[m].b_W - held_[SlotIndex(FactorId{FactorKind::kMovingBase, m})].offset_W,
+      Factor& f = trial.Add(MovingBaseFactor(m, epoch.moving_base[m].b_W - held_[SlotIndex(FactorId{FactorKind::kMovingBase, m})].predicted_offset_W,
                                              w[j], RobustKernel{method_.moving_base_loss, method_.moving_base_loss_sigmas}));
       SetBaselineErrorModel(options_.moving_base_antenna_fraction, &f);
     }

@@ -167,7 +167,10 @@ class EpochEstimator {
     Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();  // measurement - solution when excluded
     double t_last_sec = 0.0;
     int release_count = 0;  // consecutive epochs nearer no offset
-    bool offset_predicted = false;  // offset_W is against the predicted geometry (baselines only)
+    // A baseline's offset against the geometry predicted at the onset (for the compensation;
+    // the hold itself keeps offset_W, against the solution it is compared with).
+    bool offset_predicted = false;
+    Eigen::Vector3d predicted_offset_W = Eigen::Vector3d::Zero();
   };
   std::array<HeldFault, kNumFactorSlots> held_{};
   void UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,
