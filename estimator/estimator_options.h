@@ -154,8 +154,9 @@ struct MethodOptions {
   bool search_stale_base_compensation = true;
   // A held wrong fix of a baseline is an integer ambiguity error: a constant offset until a
   // re-fix. Its offset is taken at the onset against the predicted geometry (mm, not the CLAS
-  // the search falls back to), and the held baseline is used corrected by it while the
-  // corrected set passes the test and the prediction.
+  // the search falls back to), and a held baseline through an antenna no measured baseline ties
+  // is used corrected by it while the corrected set passes the test and the prediction (output
+  // only: the memory keeps the solution without it).
   bool search_hold_compensation = true;
 
   template <class V>
