@@ -266,7 +266,10 @@ CsvHead ReadCsvHead(const std::string& path, std::size_t max_rows) {
   bool have_header = false;
   std::size_t records = 0;
   bool open_quote = false;
+  std::size_t line_number = 0, record_line = 0;
   while (std::getline(in, line)) {
+    ++line_number;
+    if (!open_quote && record.empty()) record_line = line_number;
     if (!open_quote && (Trim(line).empty() || line.front() == '#')) {
       if (records <= max_rows) head += line + "\n";  // keeps Parse's line numbers
       continue;
@@ -284,7 +287,8 @@ CsvHead ReadCsvHead(const std::string& path, std::size_t max_rows) {
     record.clear();
   }
   if (in.bad()) throw InputError(path + ": read error");
-  if (!record.empty()) head += record;  // an unclosed quote: Parse names its line
+  // A truncated file (a quote never closed) is an error at the record's own line, wherever it is.
+  if (open_quote) throw InputError(path + ":" + std::to_string(record_line) + ": unclosed quote");
   CsvHead h{CsvTable::Parse(head, path), records};
   return h;
 }

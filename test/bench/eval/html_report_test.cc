@@ -143,6 +143,14 @@ TEST(HtmlReport, CappedTablesCountTheRestAndKeepWhatFollows) {
   EXPECT_NE(html.find("<td>4</td><td>n4</td>"), std::string::npos) << html;
   EXPECT_EQ(html.find("<td>5</td><td>n5</td>"), std::string::npos);
   EXPECT_NE(html.find("3 more rows are in the file"), std::string::npos) << html;
+  // Truncated inside a quoted cell past the page's rows: an error naming that record's line.
+  Write(dir / "summary.csv", csv + "8,\"cut off\n");
+  try {
+    WriteHtmlReport(dir.string(), options);
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.csv:11: unclosed quote"), std::string::npos) << e.what();
+  }
 }
 
 TEST(HtmlReport, BadDirectoriesAndFilesAreInputErrors) {
