@@ -5,7 +5,7 @@ base: figure8.yaml
 seed: 1800
 repetitions: 20
 set:
-  duration_sec: 120   # 600 / 300 s runs did not fit the shared machine's time (load ~17 on 2 cores)
+  duration_sec: 600   # the paper's 10-minute test
   output: {plots: false, write_gnss: false, write_truth: false, write_estimates: false}
 metrics:
   - truth.clas_only.heading_deg.rms

@@ -5,7 +5,7 @@ base: static.yaml
 seed: 1800
 repetitions: 20
 set:
-  duration_sec: 120   # 600 / 300 s runs did not fit the shared machine's time (load ~17 on 2 cores)
+  duration_sec: 300   # the paper's 5-minute static test
   output: {plots: false, write_gnss: false, write_truth: false, write_estimates: false}
 metrics:
   - truth.clas_only.heading_deg.rms
