@@ -40,7 +40,7 @@ int CommandRun(const RunArgs& args, const std::atomic<bool>* cancel) {
   config.wait_for_lock = args.wait_for_lock;
   const RunResult r = RunScenario(scenario, config);
   if (!args.quiet) {
-    std::cout << r.summary_text << "\n" << r.observation_report;
+    std::cout << r.summary_text << "\n" << r.observation_report << r.smoother_report;
     if (!r.observation_report.empty()) {
       const RunTiming& t = r.timing;
       const double obs_total = t.obs_emulate_sec + t.obs_rinex_sec + t.obs_rtklib_sec + t.obs_parse_sec;

@@ -364,6 +364,7 @@ RunResult RunScenario(const Scenario& scenario, const RunConfig& config) {
   }
   progress.Finish();
   result.epochs = epochs;
+  result.smoother_report = estimators.SmootherReports();
   result.metrics = metrics.Finish();
   result.faults = fault_metrics.Finish();
   result.metrics.road = road.Finish();

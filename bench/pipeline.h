@@ -76,6 +76,7 @@ struct RunResult {
   RunTiming timing;
   std::string scenario_hash;  // hash of the resolved scenario (hex), also in run.json
   std::string observation_report;  // observation-level moving base summary (empty when emulated)
+  std::string smoother_report;     // one line per smoother method (empty without smoothers)
 };
 
 // Names of the files a run writes, relative to its directory (the plots directory excluded).

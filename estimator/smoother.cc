@@ -80,8 +80,15 @@ MethodOptions SmootherFixedLagMethod() {
 std::string SmootherReport::BriefReport() const {
   std::ostringstream os;
   os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
-     << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU";
+     << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU, slip gains front " << slip_gain_s2pm[0]
+     << " rear " << slip_gain_s2pm[1] << " s^2/m";
   return os.str();
+}
+
+SmootherReport Smoother::report() const {
+  SmootherReport r = report_;
+  for (int section = 0; section < 2; ++section) r.slip_gain_s2pm[section] = slip_[section]->gain_s2pm;
+  return r;
 }
 
 Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const EstimatorOptions& options,
@@ -95,13 +102,22 @@ Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const Estimat
   sigmas_.common_tau = Eigen::Vector3d(smoother_.clas_common_tau_h_sec, smoother_.clas_common_tau_h_sec,
                                        smoother_.clas_common_tau_v_sec);
   sigmas_.antenna_tau = smoother_.clas_antenna_tau_sec;
+  for (int section = 0; section < 2; ++section) {
+    const bool rear = section == 1;
+    slip_[section] = std::make_shared<AxleSlip>();
+    const Eigen::Vector2d p_JP_S(rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0);
+    if (smoother_.nonholonomic_sigma_mps > 0.0) {
+      nonholonomic_[section] =
+          std::make_shared<NonholonomicCost>(layout_, rear, p_JP_S, smoother_.nonholonomic_sigma_mps, slip_[section]);
+    }
+  }
 }
 
-void Smoother::SetTruckMotion(const SmootherState& from) {
+void Smoother::SetTruckMotion(const SmootherState& from, double along_psd, TransitionSigmas* sigmas) const {
   // Each section's heading and yaw rate at the state the transition starts from (its two
   // antennas' positions and velocities; the heading relative to the pair's azimuth in the layout).
-  sigmas_.truck_motion = smoother_.accel_psd_along_m2ps3 > 0.0;
-  if (!sigmas_.truck_motion) return;
+  sigmas->truck_motion = smoother_.accel_psd_along_m2ps3 > 0.0;
+  if (!sigmas->truck_motion) return;
   for (int section = 0; section < 2; ++section) {
     const int a = 2 * section, b = a + 1;
     const Eigen::Vector2d d = (from.segment<3>(kPosOffset + 3 * b) - from.segment<3>(kPosOffset + 3 * a)).head<2>();
@@ -112,14 +128,67 @@ void Smoother::SetTruckMotion(const SmootherState& from) {
     Eigen::Matrix2d t;
     t << std::cos(psi), -std::sin(psi), std::sin(psi), std::cos(psi);
     Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
-    q.topLeftCorner<2, 2>() =
-        t * Eigen::Vector2d(smoother_.accel_psd_along_m2ps3, smoother_.accel_psd_h_m2ps3).asDiagonal() * t.transpose();
+    q.topLeftCorner<2, 2>() = t * Eigen::Vector2d(along_psd, smoother_.accel_psd_h_m2ps3).asDiagonal() * t.transpose();
     q(2, 2) = smoother_.accel_psd_v_m2ps3;
     for (const int i : {a, b}) {
-      sigmas_.accel_psd_W[i] = q;
-      sigmas_.yaw_rate_radps[i] = std::isfinite(omega) ? omega : 0.0;
+      sigmas->accel_psd_W[i] = q;
+      sigmas->yaw_rate_radps[i] = std::isfinite(omega) ? omega : 0.0;
     }
   }
+}
+
+void Smoother::LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,
+                           const std::array<Eigen::Vector3d, kNumAntennas>& now_W) {
+  // Positions at the middle of the span and velocities over it: over one epoch the CLAS noise
+  // would dominate the velocity; over 0.5 s the slip (cm/s) and accelerations stand out.
+  std::array<Eigen::Vector2d, kNumAntennas> x, v;
+  Eigen::Vector2d mean_v = Eigen::Vector2d::Zero();
+  for (int i = 0; i < kNumAntennas; ++i) {
+    x[i] = 0.5 * (then_W[i] + now_W[i]).head<2>();
+    v[i] = (now_W[i] - then_W[i]).head<2>() / span_sec;
+    mean_v += v[i] / kNumAntennas;
+  }
+  for (int section = 0; section < 2 && smoother_.axle_slip_gain_sigma_s2pm > 0.0 && nonholonomic_[section]; ++section) {
+    const int a = 2 * section, b = a + 1;
+    double u, lateral, omega;
+    nonholonomic_[section]->kinematics().Evaluate(x[a].data(), x[b].data(), v[a].data(), v[b].data(), &u, &lateral,
+                                                  &omega);
+    const double regressor = u * u * omega;
+    if (!std::isfinite(regressor) || !std::isfinite(lateral)) continue;
+    slip_xx_[section] += regressor * regressor;
+    slip_xy_[section] += regressor * lateral;
+    // The prior: one sample's noise (the factor's sigma) against the gain's sigma.
+    const double ratio = smoother_.nonholonomic_sigma_mps / smoother_.axle_slip_gain_sigma_s2pm;
+    slip_[section]->gain_s2pm = slip_xy_[section] / (slip_xx_[section] + ratio * ratio);
+  }
+  if (smoother_.acceleration_persistence_sec <= 0.0) return;
+  const double t_mid = t_sec - 0.5 * span_sec;
+  const double speed = mean_v.norm();
+  while (motion_speed_.size() >= 2 && t_mid - motion_speed_[1].first >= span_sec - 1e-9) motion_speed_.pop_front();
+  if (!motion_speed_.empty()) {
+    const double gap = t_mid - motion_speed_.front().first;
+    if (gap >= span_sec - 1e-9 && gap < 2.0 * span_sec) {
+      acceleration_.emplace_back(t_mid - 0.5 * gap, std::abs(speed - motion_speed_.front().second) / gap);
+    }
+  }
+  motion_speed_.emplace_back(t_mid, speed);
+  // The fixed lag needs the last seconds only (AlongPsd looks one second back).
+  constexpr double kKeepSec = 2.0;
+  while (kind_ != SmootherKind::kBatch && !acceleration_.empty() && t_sec - acceleration_.front().first > kKeepSec) {
+    acceleration_.pop_front();
+  }
+}
+
+double Smoother::AlongPsd(double t_sec, bool centred) const {
+  const double base = smoother_.accel_psd_along_m2ps3;
+  if (smoother_.acceleration_persistence_sec <= 0.0 || acceleration_.empty()) return base;
+  const double from = centred ? t_sec - 0.5 : t_sec - 1.0, to = centred ? t_sec + 0.5 : t_sec;
+  // acceleration_ is in time order: the first entry at or after `from` by binary search.
+  auto it = std::lower_bound(acceleration_.begin(), acceleration_.end(), from,
+                             [](const std::pair<double, double>& e, double t) { return e.first < t; });
+  double largest = 0.0;
+  for (; it != acceleration_.end() && it->first <= to; ++it) largest = std::max(largest, it->second);
+  return base + largest * largest * smoother_.acceleration_persistence_sec;
 }
 
 double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid) {
@@ -200,30 +269,36 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
       guess_history_.pop_front();
     }
     const double span = guess_history_.empty() ? 0.0 : epoch.t_sec - guess_history_.front().first;
-    if (kind_ == SmootherKind::kBatch && span > 0.5 * kGuessSpanSec && span < 4.0 * kGuessSpanSec) {
-      for (int i = 0; i < kNumAntennas; ++i) {
-        x.segment<3>(kVelOffset + 3 * i) = (p_now[i] - guess_history_.front().second[i]) / span;
+    if (span > 0.5 * kGuessSpanSec && span < 4.0 * kGuessSpanSec) {
+      if (kind_ == SmootherKind::kBatch) {
+        for (int i = 0; i < kNumAntennas; ++i) {
+          x.segment<3>(kVelOffset + 3 * i) = (p_now[i] - guess_history_.front().second[i]) / span;
+        }
       }
+      LearnMotion(epoch.t_sec, span, guess_history_.front().second, p_now);
     }
     guess_history_.emplace_back(epoch.t_sec, p_now);
   }
-  if (chain_.size() > 0) SetTruckMotion(chain_.epoch(chain_.size() - 1).x);
   chain_.PushEpoch(epoch.t_sec, x);
   const int k = chain_.size() - 1;
-  if (k > 0) chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
+  if (k > 0 && kind_ == SmootherKind::kBatch) {
+    pending_.push_back(PendingTransition{dt, sigmas_});  // built in Finish(), with the accelerations after it
+  } else if (k > 0) {
+    const ChainEpoch& prev = chain_.epoch(k - 1);
+    SetTruckMotion(prev.x, AlongPsd(epoch.t_sec, /*centred=*/false), &sigmas_);
+    chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
+  }
   if (first) {
     ChainUnary prior;
     prior.prior = std::make_shared<StatePriorCost>(smoother_.initial_velocity_sigma_mps, sigmas_);
     chain_.AddUnary(k, prior);
   }
 
-  if (smoother_.nonholonomic_sigma_mps > 0.0) {
-    for (const bool rear : {false, true}) {
-      ChainUnary u;
-      const Eigen::Vector2d p_JP_S(rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0);
-      u.motion = std::make_shared<NonholonomicCost>(layout_, rear, p_JP_S, smoother_.nonholonomic_sigma_mps);
-      chain_.AddUnary(k, u);
-    }
+  for (const auto& nonholonomic : nonholonomic_) {
+    if (!nonholonomic) continue;
+    ChainUnary u;
+    u.motion = nonholonomic;
+    chain_.AddUnary(k, u);
   }
 
   const double mb_scale = record.any_factor ? MovingBaseInformationScale(p, options_.moving_base_antenna_fraction) : 1.0;
@@ -350,6 +425,14 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   std::vector<adt::StateEstimate> out;
   if (kind_ != SmootherKind::kBatch) return out;
   const auto cpu = ThreadCpuClock::now();
+  // The transitions, each with the heading and yaw rate of its guess and the acceleration around it.
+  for (std::size_t k = 0; k < pending_.size(); ++k) {
+    PendingTransition& p = pending_[k];
+    SetTruckMotion(chain_.epoch(static_cast<int>(k)).x, AlongPsd(chain_.epoch(static_cast<int>(k)).t_sec, true),
+                   &p.sigmas);
+    chain_.SetTransition(static_cast<int>(k), std::make_shared<TransitionCost>(p.dt_sec, p.sigmas));
+  }
+  pending_ = {};
   const ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
   report_.iterations = r.iterations;
   report_.converged = r.converged;

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <deque>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -56,6 +57,8 @@ struct SmootherReport {
   bool converged = false;
   bool failed = false;
   double solve_sec = 0.0;  // CPU
+  // The identified tyre-slip gains (AxleSlip) of the front and rear sections at the end.
+  std::array<double, 2> slip_gain_s2pm{};
   std::string BriefReport() const;
 };
 
@@ -71,7 +74,7 @@ class Smoother {
   std::vector<adt::StateEstimate> Finish();
   bool buffers() const { return kind_ == SmootherKind::kBatch; }
   const std::string& name() const { return method_.name; }
-  const SmootherReport& report() const { return report_; }
+  SmootherReport report() const;  // with the slip gains identified so far
   int window_epochs() const { return chain_.size(); }
 
  private:
@@ -82,7 +85,16 @@ class Smoother {
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
   double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
-  void SetTruckMotion(const SmootherState& from);  // sigmas_' heading-aligned noise and yaw rates
+  // The heading-aligned noise and yaw rates of a transition from `from`, along-heading PSD
+  // `along_psd`.
+  void SetTruckMotion(const SmootherState& from, double along_psd, TransitionSigmas* sigmas) const;
+  // From the per-epoch positions now and `span` earlier (all four antennas): the slip-gain
+  // sums of both sections and the acceleration history.
+  void LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,
+                   const std::array<Eigen::Vector3d, kNumAntennas>& now_W);
+  // The along-heading PSD of a transition starting at t_sec: causal for the fixed lag (the
+  // largest acceleration centred within the last second), centred for the batch.
+  double AlongPsd(double t_sec, bool centred) const;
 
   SmootherKind kind_;
   MethodOptions method_;
@@ -100,6 +112,21 @@ class Smoother {
   std::deque<std::pair<double, Eigen::Vector3d>> speed_history_;
   std::deque<std::pair<double, std::array<Eigen::Vector3d, kNumAntennas>>> guess_history_;  // batch guesses
   double speed_mps_ = 0.0;
+  // Motion learnt from the per-epoch solution: per section the slip-gain least-squares sums
+  // (sum x^2, sum x y with x = u^2 omega, y the lateral axle velocity) and the gains the
+  // non-holonomic factors read; the speed and |acceleration| histories (centre time, value).
+  std::array<std::shared_ptr<AxleSlip>, 2> slip_;
+  std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
+  std::array<double, 2> slip_xx_{}, slip_xy_{};
+  std::deque<std::pair<double, double>> motion_speed_;
+  std::deque<std::pair<double, double>> acceleration_;  // fixed lag: the last seconds; batch: all
+  // Batch: the transitions' sigmas and steps, built into factors in Finish() (their along PSD
+  // uses the acceleration around them).
+  struct PendingTransition {
+    double dt_sec = 0.0;
+    TransitionSigmas sigmas;
+  };
+  std::vector<PendingTransition> pending_;
   SmootherReport report_;
 };
 

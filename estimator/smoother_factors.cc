@@ -204,26 +204,27 @@ bool StatePriorCost::Evaluate(double const* const* parameters, double* residuals
   return true;
 }
 
-NonholonomicCost::NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S,
-                                   double sigma_mps)
-    : inv_sigma_(1.0 / sigma_mps) {
-  const int a = rear ? 2 : 0, b = a + 1;
-  groups_ = {kPosOffset + 3 * a, kPosOffset + 3 * b, kVelOffset + 3 * a, kVelOffset + 3 * b};
-  const Eigen::Vector2d d = (layout.p_JA(b) - layout.p_JA(a)).head<2>();
+AxleKinematics::AxleKinematics(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S)
+    : a_(rear ? 2 : 0) {
+  const int b = a_ + 1;
+  const Eigen::Vector2d d = (layout.p_JA(b) - layout.p_JA(a_)).head<2>();
   pair_azimuth_S_rad_ = std::atan2(d.y(), d.x());
-  r_aP_S_ = p_JP_S - layout.p_JA(a).head<2>();
+  r_aP_S_ = p_JP_S - layout.p_JA(a_).head<2>();
+}
+
+NonholonomicCost::NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S,
+                                   double sigma_mps, std::shared_ptr<const AxleSlip> slip)
+    : kinematics_(layout, rear, p_JP_S), slip_(std::move(slip)), inv_sigma_(1.0 / sigma_mps) {
+  const int a = kinematics_.antenna_a(), b = a + 1;
+  groups_ = {kPosOffset + 3 * a, kPosOffset + 3 * b, kVelOffset + 3 * a, kVelOffset + 3 * b};
 }
 
 template <class T>
 T NonholonomicCost::Residual(const T* xa, const T* xb, const T* va, const T* vb) const {
-  using std::atan2, std::cos, std::sin;
-  const T dx = xb[0] - xa[0], dy = xb[1] - xa[1];
-  const T psi = atan2(dy, dx) - T(pair_azimuth_S_rad_);
-  const T c = cos(psi), s = sin(psi);
-  const T omega = (dx * (vb[1] - va[1]) - dy * (vb[0] - va[0])) / (dx * dx + dy * dy);
-  const T rx = c * r_aP_S_.x() - s * r_aP_S_.y(), ry = s * r_aP_S_.x() + c * r_aP_S_.y();
-  const T vpx = va[0] - omega * ry, vpy = va[1] + omega * rx;
-  return (-s * vpx + c * vpy) * T(inv_sigma_);  // along the section's y (left)
+  T u, lateral, omega;
+  kinematics_.Evaluate(xa, xb, va, vb, &u, &lateral, &omega);
+  const double k = slip_ ? slip_->gain_s2pm : 0.0;
+  return (lateral - T(k) * u * u * omega) * T(inv_sigma_);
 }
 
 bool NonholonomicCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {

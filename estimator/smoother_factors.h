@@ -21,8 +21,8 @@
 //                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows)
 //   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
 //   NonholonomicCost  one section (antennas 1-2 or 3-4): the velocity of its axle point (front
-//                     axle, rear bogie centre) has no lateral component, from the two antennas'
-//                     positions and velocities (the section moves rigidly; the tyres roll). With
+//                     axle, rear bogie centre) has no lateral component beyond the tyres' slip
+//                     (AxleSlip), from the two antennas' positions and velocities. With
 //                     both sections the speed follows from heading rate and articulation (the
 //                     articulated kinematics), which bridges a CLAS outage while the baselines
 //                     hold the geometry.
@@ -36,6 +36,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "core/antenna_layout.h"
@@ -138,26 +139,64 @@ class StatePriorCost final : public ceres::SizedCostFunction<kStatePriorDim, kSt
   Eigen::Matrix<double, 15, 1> inv_bias_sigma_;
 };
 
-// Lateral velocity of a section's axle point, whitened by sigma_mps (1 residual). Horizontal:
-// heights and vertical velocities do not enter. The section's heading is the azimuth of its
-// antenna pair minus that pair's azimuth in the section frame (the layout); the axle point is
-// p_JP_S (section frame, relative to the joint) and its velocity v_a + omega x (P - x_a), omega
-// the pair's yaw rate cross(d, v_b - v_a) / |d|^2.
-class NonholonomicCost final : public ceres::SizedCostFunction<1, kStateDim> {
+// The slip gain of one section's axle, k (s^2/m): its lateral velocity is k u^2 omega (u the axle
+// point's longitudinal speed, omega the section's yaw rate), i.e. a slip angle proportional to
+// the lateral acceleration u omega, as a tyre of linear cornering stiffness gives; 0 is pure
+// rolling. Shared between the factors of one section and the smoother that identifies it.
+struct AxleSlip {
+  double gain_s2pm = 0.0;
+};
+
+// The axle point's velocity of one section (horizontal) from its two antennas' positions and
+// velocities, in the section frame: longitudinal (forward) and lateral (left), and the pair's
+// yaw rate cross(d, v_b - v_a) / |d|^2. The section's heading is the azimuth of its antenna pair
+// minus that pair's azimuth in the section frame (the layout); the axle point is p_JP_S
+// (section frame, relative to the joint) and its velocity v_a + omega x (P - x_a).
+class AxleKinematics {
  public:
   // rear: the section of antennas 3, 4 (else 1, 2).
-  NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S, double sigma_mps);
+  AxleKinematics(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S);
+  template <class T>
+  void Evaluate(const T* xa, const T* xb, const T* va, const T* vb, T* longitudinal, T* lateral, T* yaw_rate) const {
+    using std::atan2, std::cos, std::sin;
+    const T dx = xb[0] - xa[0], dy = xb[1] - xa[1];
+    const T psi = atan2(dy, dx) - T(pair_azimuth_S_rad_);
+    const T c = cos(psi), s = sin(psi);
+    const T omega = (dx * (vb[1] - va[1]) - dy * (vb[0] - va[0])) / (dx * dx + dy * dy);
+    const T rx = c * r_aP_S_.x() - s * r_aP_S_.y(), ry = s * r_aP_S_.x() + c * r_aP_S_.y();
+    const T vpx = va[0] - omega * ry, vpy = va[1] + omega * rx;
+    *longitudinal = c * vpx + s * vpy;
+    *lateral = -s * vpx + c * vpy;
+    *yaw_rate = omega;
+  }
+  int antenna_a() const { return a_; }  // 0-based; the other is antenna_a() + 1
+
+ private:
+  int a_ = 0;
+  Eigen::Vector2d r_aP_S_;      // axle point relative to antenna a, section frame
+  double pair_azimuth_S_rad_;   // azimuth of antenna b - a in the section frame
+};
+
+// Lateral velocity of a section's axle point less its slip k u^2 omega (AxleSlip, read at each
+// evaluation and held constant in the Jacobian), whitened by sigma_mps (1 residual).
+// Horizontal: heights and vertical velocities do not enter.
+class NonholonomicCost final : public ceres::SizedCostFunction<1, kStateDim> {
+ public:
+  // rear: the section of antennas 3, 4 (else 1, 2). slip: null = pure rolling.
+  NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S, double sigma_mps,
+                   std::shared_ptr<const AxleSlip> slip = nullptr);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   int num_groups() const { return 4; }
   int group(int g) const { return groups_[g]; }
+  const AxleKinematics& kinematics() const { return kinematics_; }
 
+ private:
   template <class T>
   T Residual(const T* xa, const T* xb, const T* va, const T* vb) const;
 
- private:
+  AxleKinematics kinematics_;
+  std::shared_ptr<const AxleSlip> slip_;
   std::array<int, 4> groups_{};
-  Eigen::Vector2d r_aP_S_;      // axle point relative to antenna a, section frame
-  double pair_azimuth_S_rad_;   // azimuth of antenna b - a in the section frame
   double inv_sigma_;
 };
 

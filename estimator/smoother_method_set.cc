@@ -31,4 +31,12 @@ std::vector<std::pair<std::size_t, std::vector<adt::StateEstimate>>> MethodSet::
   return out;
 }
 
+std::string MethodSet::SmootherReports() const {
+  std::string out;
+  for (const Slot& s : slots_) {
+    if (s.smoother) out += s.smoother->name() + ": " + s.smoother->report().BriefReport() + "\n";
+  }
+  return out;
+}
+
 }  // namespace adt::est

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,8 @@ class MethodSet {
   // (method index, estimates of every epoch) of each batch method.
   std::vector<std::pair<std::size_t, std::vector<adt::StateEstimate>>> Finish();
   std::size_t size() const { return slots_.size(); }
+  // One line per smoother: its name and SmootherReport::BriefReport (empty without smoothers).
+  std::string SmootherReports() const;
 
  private:
   struct Slot {

@@ -15,10 +15,13 @@ bool SmootherOptions::IsValid(std::string* why) const {
       return false;
     }
   }
-  if (!(nonholonomic_sigma_mps >= 0.0) || !(nonholonomic_sigma_mps < 1e12) || !(accel_psd_along_m2ps3 >= 0.0) ||
-      !(accel_psd_along_m2ps3 < 1e12)) {
-    *why = "smoother: nonholonomic_sigma_mps and accel_psd_along_m2ps3 must be >= 0 and finite";
-    return false;
+  for (double x : {nonholonomic_sigma_mps, accel_psd_along_m2ps3, acceleration_persistence_sec,
+                   axle_slip_gain_sigma_s2pm}) {
+    if (!(x >= 0.0) || !(x < 1e12)) {
+      *why = "smoother: nonholonomic_sigma_mps, accel_psd_along_m2ps3, acceleration_persistence_sec and "
+             "axle_slip_gain_sigma_s2pm must be >= 0 and finite";
+      return false;
+    }
   }
   if (fixed_lag_iterations < 1 || max_iterations < 1) {
     *why = "smoother: iteration counts must be >= 1";

@@ -42,10 +42,23 @@ struct SmootherOptions {
   // ~4e-5 m^2/s^3 on the figure-8 (measured from truth, 1-30 s lags); 1e-3 leaves room for a
   // driver. 0: the isotropic constant-velocity model (accel_psd_h on both horizontal axes).
   double accel_psd_along_m2ps3 = 1e-3;
+  // A white acceleration of PSD q lets the speed drift by sqrt(q T) over T, far less than a driver's
+  // acceleration a over a few seconds (a start from rest: 1 m/s^2 for 3 s). With truck motion the
+  // along-heading PSD is accel_psd_along + a^2 * acceleration_persistence_sec, a the acceleration
+  // of the per-epoch solution's mean antenna position (0.5 s differences; the fixed lag the
+  // largest over the last second, the batch the largest within 0.5 s of the transition).
+  // 0: the fixed accel_psd_along_m2ps3.
+  double acceleration_persistence_sec = 2.0;
   // Articulated kinematics: the axle point of each section (front axle l_f ahead of the joint,
   // rear bogie centre l_r behind it, on the section's centreline) moves without lateral velocity
   // up to this sigma (tyre slip). 0 switches the factor off.
   double nonholonomic_sigma_mps = 0.05;
+  // Tyre slip: each axle point's lateral velocity is k u^2 omega (a slip angle proportional to the
+  // lateral acceleration; AxleSlip), k identified per section from the per-epoch solution (least
+  // squares of the lateral velocity on u^2 omega over the run so far, 0.5 s differences) with a
+  // zero-mean prior of this sigma. 0: pure rolling (k = 0). An ADT's front axle slides out in a
+  // turn (the emulated truck: k ~ -0.035 s^2/m, 3 cm/s at 2.8 m/s on a 20 m radius).
+  double axle_slip_gain_sigma_s2pm = 0.1;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
@@ -81,6 +94,14 @@ struct SmootherOptions {
     v("accel_psd_along_m2ps3", accel_psd_along_m2ps3,
       Field("m^2/s^3", "truck motion: acceleration PSD along each section's heading (velocities turn with the yaw "
                        "rate; accel_psd_h_m2ps3 is then across it); 0 = isotropic constant velocity")
+          .NonNegative());
+    v("acceleration_persistence_sec", acceleration_persistence_sec,
+      Field("s", "truck motion: the along-heading PSD grows by a^2 times this, a the measured acceleration "
+                 "(0 = fixed accel_psd_along_m2ps3)")
+          .NonNegative());
+    v("axle_slip_gain_sigma_s2pm", axle_slip_gain_sigma_s2pm,
+      Field("s^2/m", "motion: prior sigma of each section's identified tyre-slip gain (lateral axle velocity = "
+                     "gain * speed^2 * yaw rate; 0 = pure rolling)")
           .NonNegative());
     v("nonholonomic_sigma_mps", nonholonomic_sigma_mps,
       Field("m/s", "motion: lateral velocity sigma of each section's axle point (0 = no non-holonomic factor)")

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "core/rng.h"
@@ -242,6 +243,52 @@ TEST(SmootherFactors, NonholonomicAxleHasNoLateralVelocityInASteadyTurn) {
     EXPECT_NEAR(r, u / sigma, 1e-9);
     EXPECT_LT(JacobianError(cost, {s}), 1e-6);
   }
+}
+
+// A section sliding out of a steady turn by the slip model's k u^2 omega: the factor with that
+// gain reads 0 where pure rolling reads the slide in sigmas; a gain change after construction
+// (the smoother refines it) is seen at the next evaluation. Jacobian against central differences.
+TEST(SmootherFactors, NonholonomicSubtractsTheTyreSlip) {
+  const AntennaLayout layout;
+  const double sigma = 0.05, k = -0.035;
+  const Eigen::Vector2d p_JP_S(3.4, 0.0);
+  auto slip = std::make_shared<AxleSlip>();
+  const NonholonomicCost with_slip(layout, /*rear=*/false, p_JP_S, sigma, slip);
+  const NonholonomicCost rolling(layout, /*rear=*/false, p_JP_S, sigma);
+  // Rigid rotation at omega about a centre C: a point at r = P - C (section frame) moves at
+  // omega (-r_y, r_x), so the axle point at r = (k omega^2 R^2, -R) has u = omega R forward and
+  // k u^2 omega to the left.
+  const double psi = -0.4, omega = 0.15, radius = 17.0;
+  const Eigen::Vector2d t(std::cos(psi), std::sin(psi)), n(-std::sin(psi), std::cos(psi));
+  const Eigen::Vector2d x_axle(-3.0, 8.0);
+  const Eigen::Vector2d r_C = Eigen::Vector2d(k * omega * omega * radius * radius, -radius);  // P - C, section frame
+  const Eigen::Vector2d centre = x_axle - (r_C.x() * t + r_C.y() * n);
+  SmootherState s = SmootherState::Zero();
+  for (const int i : {0, 1}) {
+    const Eigen::Vector2d r_S = layout.p_JA(i).head<2>() - p_JP_S;
+    const Eigen::Vector2d x = x_axle + r_S.x() * t + r_S.y() * n;
+    const Eigen::Vector2d rel = x - centre;
+    s.segment<2>(kPosOffset + 3 * i) = x;
+    s.segment<2>(kVelOffset + 3 * i) = omega * Eigen::Vector2d(-rel.y(), rel.x());
+  }
+  const double* p[1] = {s.data()};
+  double r = 0.0;
+  const double slide = k * std::pow(omega * radius, 2) * omega;  // m/s to the left
+  rolling.Evaluate(p, &r, nullptr);
+  EXPECT_NEAR(r, slide / sigma, 1e-9);
+  ASSERT_GT(std::abs(slide / sigma), 0.5);  // the case separates the two models
+  with_slip.Evaluate(p, &r, nullptr);
+  EXPECT_NEAR(r, slide / sigma, 1e-9);  // gain still 0
+  slip->gain_s2pm = k;
+  with_slip.Evaluate(p, &r, nullptr);
+  EXPECT_NEAR(r, 0.0, 1e-9);
+  EXPECT_LT(JacobianError(with_slip, {s}), 1e-6);
+  double u = 0, lateral = 0, yaw_rate = 0;
+  with_slip.kinematics().Evaluate(s.data() + kPosOffset, s.data() + kPosOffset + 3, s.data() + kVelOffset,
+                                  s.data() + kVelOffset + 3, &u, &lateral, &yaw_rate);
+  EXPECT_NEAR(u, omega * radius, 1e-9);
+  EXPECT_NEAR(lateral, slide, 1e-9);
+  EXPECT_NEAR(yaw_rate, omega, 1e-12);
 }
 
 }  // namespace

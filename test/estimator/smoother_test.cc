@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "core/rng.h"
@@ -77,6 +79,97 @@ TEST(Smoother, FixedLagRecoversTruthFromExactData) {
   for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
   EXPECT_LE(s.window_epochs(), 22);
   EXPECT_LT(WorstAntennaError(est, poses), 1e-4);
+}
+
+// An articulated truck in a steady turn at yaw rate omega whose front axle slides out by
+// k u^2 omega (u = omega R, R the front axle's radius) and whose rear bogie rolls: both
+// sections rotate rigidly about one centre C, which lies on the rear axle's lateral line and
+// at r = (k omega^2 R^2, -R) from the front axle (front frame). The articulation is the root of
+// (C - P_rear) . e_rear = 0.
+std::vector<SyntheticPose> SteadyTurn(int n, double slip_gain, double* articulation) {
+  const double omega = 0.15, radius = 17.0, l_f = 3.4, l_r = 3.45;
+  const Eigen::Vector2d front_axle(0.0, 0.0), joint(-l_f, 0.0);
+  const Eigen::Vector2d centre = front_axle - Eigen::Vector2d(slip_gain * omega * omega * radius * radius, -radius);
+  auto miss = [&](double gamma) {
+    const Eigen::Vector2d e_r(std::cos(gamma), -std::sin(gamma));
+    return (centre - (joint - l_r * e_r)).dot(e_r);
+  };
+  double lo = 0.0, hi = 1.2;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (miss(lo) * miss(mid) <= 0.0 ? hi : lo) = mid;
+  }
+  *articulation = 0.5 * (lo + hi);
+  std::vector<SyntheticPose> poses;
+  for (int k = 0; k < n; ++k) {
+    const double a = omega * 0.05 * k;
+    const Eigen::Vector2d j = centre + Eigen::Rotation2Dd(a) * (joint - centre);
+    poses.push_back(SyntheticPose{{j.x(), j.y(), 0.3}, a, *articulation});
+  }
+  return poses;
+}
+
+// The slip gain is identified from the per-epoch solution: a planted front-axle gain of
+// -0.035 s^2/m (the emulated truck's) is found, the rolling rear bogie's is 0. With noise 0.3 of
+// the synthetic defaults the gain's sd over 100 s is ~8e-4 s^2/m (lateral velocity noise
+// ~1 cm/s per 0.5 s sample, 200 independent samples of u^2 omega ~ 1 m/s^2): 5e-3 is > 6 sd,
+// and pure rolling (gain 0) or a sign error misses by 0.035.
+TEST(Smoother, IdentifiesAPlantedAxleSlipGain) {
+  double articulation = 0.0;
+  const std::vector<SyntheticPose> poses = SteadyTurn(2000, -0.035, &articulation);
+  ASSERT_GT(articulation, 0.3);  // a real turn: ~20 deg
+  const AntennaLayout layout;
+  RandomStream rng(5, "smoother/slip");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.3;
+  Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, SmootherOptions{}, layout);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+    e.t_sec = 0.05 * static_cast<double>(k);
+    s.Push(e);
+  }
+  EXPECT_NEAR(s.report().slip_gain_s2pm[0], -0.035, 5e-3);
+  EXPECT_NEAR(s.report().slip_gain_s2pm[1], 0.0, 5e-3);
+  SmootherOptions off;
+  off.axle_slip_gain_sigma_s2pm = 0.0;  // pure rolling: nothing identified
+  Smoother rolling(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, off, layout);
+  for (std::size_t k = 0; k < 100; ++k) {
+    GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+    e.t_sec = 0.05 * static_cast<double>(k);
+    rolling.Push(e);
+  }
+  EXPECT_EQ(rolling.report().slip_gain_s2pm[0], 0.0);
+}
+
+// A start from rest (1 m/s^2 for 3 s, then constant speed), exact data: with the along-heading
+// PSD fixed at its cruise value the motion prior fights the acceleration and the batch's
+// antennas leave the truth by centimetres; with the PSD raised by the measured acceleration they
+// stay at the sub-millimetre level.
+TEST(Smoother, BatchFollowsAStartFromRest) {
+  const AntennaLayout layout;
+  const double heading = 0.6;
+  std::vector<SyntheticPose> poses;
+  std::vector<GnssEpoch> epochs;
+  RandomStream rng(8, "smoother/start");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.05 * k;
+    const double s = t < 3.0 ? 0.5 * t * t : 4.5 + 3.0 * (t - 3.0);
+    poses.push_back(SyntheticPose{{2.0 + s * std::cos(heading), -1.0 + s * std::sin(heading), 0.3}, heading, 0.0});
+    epochs.push_back(MakeSyntheticEpoch(layout, poses.back(), noise, &rng));
+    epochs.back().t_sec = t;
+  }
+  auto worst = [&](const SmootherOptions& o) {
+    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, o, layout);
+    for (const GnssEpoch& e : epochs) s.Push(e);
+    return WorstAntennaError(s.Finish(), poses);
+  };
+  SmootherOptions fixed;
+  fixed.acceleration_persistence_sec = 0.0;
+  const double adaptive_m = worst(SmootherOptions{}), fixed_m = worst(fixed);
+  EXPECT_LT(adaptive_m, 1e-3);  // measured 0.11 mm
+  EXPECT_GT(fixed_m, 0.02);     // measured 12 cm
 }
 
 // The common CLAS bias is not observable from the measurements: after 10 s of data the control
