@@ -38,7 +38,7 @@ EpochEstimator::EpochEstimator(const MethodOptions& method, const EstimatorOptio
 }
 
 bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, StateVector* x0,
-                                  adt::StateEstimate* est, const FactorMask* excluded) const {
+                                  adt::StateEstimate* est, const FactorMask* excluded, bool keep_unanchored) const {
   *p = EpochProblem();
   const FactorMask none;
   const FactorMask& mask = excluded != nullptr ? *excluded : none;
@@ -132,7 +132,7 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   for (int i = 0; i < kNumAntennas; ++i) {
     if (absolute[i]) component_absolute[find(i)] = true;
   }
-  for (int i = 0; i < kNumAntennas; ++i) p->active[i] = component_absolute[find(i)];
+  for (int i = 0; i < kNumAntennas; ++i) p->active[i] = keep_unanchored || component_absolute[find(i)];
   // Baselines inside an undetermined component have nothing to anchor them: left out (absent).
   for (int m = 0; m < kNumPairs; ++m) {
     if (!candidate[m] || !p->active[kPairs[m].base]) continue;
@@ -188,8 +188,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       ++n_active;
     }
   }
-  if (n_active == 0) return false;
-  origin /= n_active;
+  if (n_active == 0 && !(keep_unanchored && p->num_factors > 0)) return false;
+  if (n_active > 0) origin /= n_active;
   p->origin_W = origin;
   x0->setZero();
   for (int i = 0; i < kNumAntennas; ++i) {

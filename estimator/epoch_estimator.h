@@ -107,9 +107,12 @@ class EpochEstimator {
   // The problem Solve would minimise for `epoch` (measurements relative to problem->origin_W)
   // and its initial guess; verdicts for refused or absent factors are written to *estimate.
   // Exposed for tests, the benchmark and later robustness defences (gating, re-solves).
-  // Returns false if no antenna is determined.
+  // Returns false if no antenna is determined. keep_unanchored (the smoothers, whose states are
+  // anchored by the epochs around): baselines and lengths also where no absolute factor reaches
+  // their antennas (a CLAS outage), every antenna active; then true whenever a factor exists.
   bool BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* problem, StateVector* x0,
-                    adt::StateEstimate* estimate, const FactorMask* excluded = nullptr) const;
+                    adt::StateEstimate* estimate, const FactorMask* excluded = nullptr,
+                    bool keep_unanchored = false) const;
   // Fills positions, heading, articulation, control point, covariances and verdicts of *estimate
   // from the solution x (relative to problem.origin_W).
   // `cov` (optional): the solution covariance it used (12x12, m^2; identity if singular).

@@ -13,6 +13,9 @@ namespace adt::est {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Span of the heading difference that gives a transition's yaw rate: the heading's noise
+// (~0.05 deg per epoch from the baselines) over 0.25 s is ~5e-3 rad/s.
+constexpr double kYawSpanSec = 0.25;
 
 // Per-axis model variances (E, N, U) of the bias processes when no fixed CLAS has been seen: the
 // options' calibration at standstill.
@@ -22,6 +25,32 @@ void DefaultSigmas(const SmootherOptions& o, double shared, TransitionSigmas* s)
     s->common_sigma(axis) = std::sqrt(shared) * corr;
     for (auto& a : s->antenna_sigma) a(axis) = std::sqrt(1.0 - shared) * corr;
   }
+}
+
+// Every factor of an epoch problem by id: CLAS and RTK per antenna, the six baselines, the two
+// lengths.
+std::vector<FactorId> AllFactorIds() {
+  std::vector<FactorId> ids;
+  for (int i = 0; i < kNumAntennas; ++i) ids.push_back(FactorId{FactorKind::kClas, i});
+  for (int i = 0; i < kNumAntennas; ++i) ids.push_back(FactorId{FactorKind::kRtk, i});
+  for (int m = 0; m < kNumPairs; ++m) ids.push_back(FactorId{FactorKind::kMovingBase, m});
+  for (int k = 0; k < 2; ++k) ids.push_back(FactorId{FactorKind::kLength, k});
+  return ids;
+}
+
+// The factors a per-epoch solution's defences excluded or altered (not bad data, which
+// BuildProblem refuses itself, nor the kernel's down-weighting, which the smoother's own kernel
+// repeats).
+FactorMask DefendedMask(adt::StateEstimate* e) {
+  FactorMask mask;
+  for (const FactorId id : AllFactorIds()) {
+    const FactorVerdict v = VerdictOf(e, id);
+    const FactorReason r = ReasonOf(e, id);
+    const bool excluded = v == FactorVerdict::kRejected && r != FactorReason::kBadData && r != FactorReason::kNone;
+    const bool altered = v == FactorVerdict::kDownWeighted && r == FactorReason::kTemporal;
+    if (excluded || altered) mask.Set(id);
+  }
+  return mask;
 }
 
 void InvalidateOutputs(adt::StateEstimate* e) {
@@ -113,26 +142,44 @@ Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const Estimat
   }
 }
 
-void Smoother::SetTruckMotion(const SmootherState& from, double along_psd, TransitionSigmas* sigmas) const {
-  // Each section's heading and yaw rate at the state the transition starts from (its two
-  // antennas' positions and velocities; the heading relative to the pair's azimuth in the layout).
+double Smoother::SectionHeading(const SmootherState& x, int section) const {
+  // The azimuth of the section's antenna pair less that pair's azimuth in the layout.
+  const int a = 2 * section, b = a + 1;
+  const Eigen::Vector2d d = (x.segment<3>(kPosOffset + 3 * b) - x.segment<3>(kPosOffset + 3 * a)).head<2>();
+  const Eigen::Vector2d d_S = (layout_.p_JA(b) - layout_.p_JA(a)).head<2>();
+  return std::atan2(d.y(), d.x()) - std::atan2(d_S.y(), d_S.x());
+}
+
+std::array<double, 2> Smoother::YawRates(int from, int to) const {
+  // The heading change between two chain epochs (positions, which the baselines hold to the mm;
+  // the velocity states are only as good as the motion prior, which a CLAS outage leaves alone).
+  std::array<double, 2> rate{};
+  const double dt = chain_.epoch(to).t_sec - chain_.epoch(from).t_sec;
+  if (!(dt > 0.0)) return rate;
+  for (int section = 0; section < 2; ++section) {
+    const double d = std::remainder(SectionHeading(chain_.epoch(to).x, section) -
+                                        SectionHeading(chain_.epoch(from).x, section),
+                                    2.0 * M_PI);
+    rate[section] = std::isfinite(d) ? d / dt : 0.0;
+  }
+  return rate;
+}
+
+void Smoother::SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps,
+                              double along_psd, TransitionSigmas* sigmas) const {
+  // Each section's heading at the state the transition starts from; its yaw rate from around it.
   sigmas->truck_motion = smoother_.accel_psd_along_m2ps3 > 0.0;
   if (!sigmas->truck_motion) return;
   for (int section = 0; section < 2; ++section) {
-    const int a = 2 * section, b = a + 1;
-    const Eigen::Vector2d d = (from.segment<3>(kPosOffset + 3 * b) - from.segment<3>(kPosOffset + 3 * a)).head<2>();
-    const Eigen::Vector2d dv = (from.segment<3>(kVelOffset + 3 * b) - from.segment<3>(kVelOffset + 3 * a)).head<2>();
-    const Eigen::Vector2d d_S = (layout_.p_JA(b) - layout_.p_JA(a)).head<2>();
-    const double psi = std::atan2(d.y(), d.x()) - std::atan2(d_S.y(), d_S.x());
-    const double omega = d.squaredNorm() > 0.0 ? (d.x() * dv.y() - d.y() * dv.x()) / d.squaredNorm() : 0.0;
+    const double psi = SectionHeading(from, section);
     Eigen::Matrix2d t;
     t << std::cos(psi), -std::sin(psi), std::sin(psi), std::cos(psi);
     Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
     q.topLeftCorner<2, 2>() = t * Eigen::Vector2d(along_psd, smoother_.accel_psd_h_m2ps3).asDiagonal() * t.transpose();
     q(2, 2) = smoother_.accel_psd_v_m2ps3;
-    for (const int i : {a, b}) {
+    for (const int i : {2 * section, 2 * section + 1}) {
       sigmas->accel_psd_W[i] = q;
-      sigmas->yaw_rate_radps[i] = std::isfinite(omega) ? omega : 0.0;
+      sigmas->yaw_rate_radps[i] = yaw_rate_radps[section];
     }
   }
 }
@@ -210,7 +257,15 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   StateVector x0;
   EpochRecord record;
   record.verdicts.t_sec = epoch.t_sec;
-  record.any_factor = per_epoch_.BuildProblem(epoch, &p, &x0, &record.verdicts);
+  // The method's defences (fault search, checks) decide per epoch as in the per-epoch method: what
+  // they excluded, or altered (a held fix put back with its offset removed: its raw value is
+  // wrong), stays out of the window, with their reason.
+  adt::StateEstimate defended = e0;
+  const FactorMask mask = DefendedMask(&defended);
+  record.any_factor = per_epoch_.BuildProblem(epoch, &p, &x0, &record.verdicts, &mask, /*keep_unanchored=*/true);
+  for (const FactorId id : AllFactorIds()) {
+    if (mask.Has(id)) ReasonOf(&record.verdicts, id) = ReasonOf(&defended, id);
+  }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   bool all = true;
   for (int i = 0; i < kNumAntennas; ++i) {
@@ -220,8 +275,12 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
   const ClasFractions fractions = ClasErrorFractions(smoother_, shared_of_correlated_, speed);
   if (!have_origin_) {
-    if (!record.any_factor) {
-      records_.push_back(record);  // before the first measurement: no state, output invalid
+    bool absolute = false;
+    for (int n = 0; n < p.num_factors; ++n) {
+      absolute = absolute || p.factors[n].id.kind == FactorKind::kClas || p.factors[n].id.kind == FactorKind::kRtk;
+    }
+    if (!record.any_factor || !absolute) {
+      records_.push_back(record);  // before the first absolute measurement: no state, output invalid
       return;
     }
     origin_W_ = p.origin_W;
@@ -284,8 +343,11 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   if (k > 0 && kind_ == SmootherKind::kBatch) {
     pending_.push_back(PendingTransition{dt, sigmas_});  // built in Finish(), with the accelerations after it
   } else if (k > 0) {
-    const ChainEpoch& prev = chain_.epoch(k - 1);
-    SetTruckMotion(prev.x, AlongPsd(epoch.t_sec, /*centred=*/false), &sigmas_);
+    // The yaw rate over the last solved states (k - 1 and the one kYawSpanSec before it).
+    int back = k - 1;
+    while (back > 0 && chain_.epoch(k - 1).t_sec - chain_.epoch(back).t_sec < kYawSpanSec) --back;
+    const std::array<double, 2> yaw_rate = back < k - 1 ? YawRates(back, k - 1) : std::array<double, 2>{};
+    SetTruckMotion(chain_.epoch(k - 1).x, yaw_rate, AlongPsd(epoch.t_sec, /*centred=*/false), &sigmas_);
     chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
   }
   if (first) {
@@ -425,15 +487,32 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   std::vector<adt::StateEstimate> out;
   if (kind_ != SmootherKind::kBatch) return out;
   const auto cpu = ThreadCpuClock::now();
-  // The transitions, each with the heading and yaw rate of its guess and the acceleration around it.
-  for (std::size_t k = 0; k < pending_.size(); ++k) {
-    PendingTransition& p = pending_[k];
-    SetTruckMotion(chain_.epoch(static_cast<int>(k)).x, AlongPsd(chain_.epoch(static_cast<int>(k)).t_sec, true),
-                   &p.sigmas);
-    chain_.SetTransition(static_cast<int>(k), std::make_shared<TransitionCost>(p.dt_sec, p.sigmas));
+  // The transitions, each with the heading and yaw rate of the state it starts from and the
+  // acceleration around it: first the guesses', then (truck motion) the solution's, which the
+  // baselines keep right where the guesses are extrapolations (a CLAS outage).
+  auto build_transitions = [&] {
+    int lo = 0, hi = 0;  // the epochs kYawSpanSec / 2 before and after k (centred yaw rate)
+    for (std::size_t k = 0; k < pending_.size(); ++k) {
+      PendingTransition& p = pending_[k];
+      const ChainEpoch& from = chain_.epoch(static_cast<int>(k));
+      while (from.t_sec - chain_.epoch(lo).t_sec > 0.5 * kYawSpanSec) ++lo;
+      while (hi + 1 < chain_.size() && chain_.epoch(hi).t_sec - from.t_sec < 0.5 * kYawSpanSec) ++hi;
+      hi = std::max(hi, static_cast<int>(k) + 1);
+      SetTruckMotion(from.x, YawRates(lo, hi), AlongPsd(from.t_sec, true), &p.sigmas);
+      chain_.SetTransition(static_cast<int>(k), std::make_shared<TransitionCost>(p.dt_sec, p.sigmas));
+    }
+  };
+  build_transitions();
+  ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
+  int iterations = r.iterations;
+  const int passes = smoother_.accel_psd_along_m2ps3 > 0.0 ? smoother_.motion_relinearisations : 0;
+  for (int pass = 0; pass < passes && !r.failed; ++pass) {
+    build_transitions();
+    r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
+    iterations += r.iterations;
   }
   pending_ = {};
-  const ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
+  r.iterations = iterations;
   report_.iterations = r.iterations;
   report_.converged = r.converged;
   report_.failed = r.failed;

@@ -85,9 +85,13 @@ class Smoother {
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
   double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
-  // The heading-aligned noise and yaw rates of a transition from `from`, along-heading PSD
-  // `along_psd`.
-  void SetTruckMotion(const SmootherState& from, double along_psd, TransitionSigmas* sigmas) const;
+  // The heading-aligned noise of a transition from `from` (along-heading PSD `along_psd`) and
+  // its sections' yaw rates.
+  void SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps, double along_psd,
+                      TransitionSigmas* sigmas) const;
+  double SectionHeading(const SmootherState& x, int section) const;
+  // Front and rear yaw rates from the heading change between chain epochs from and to.
+  std::array<double, 2> YawRates(int from, int to) const;
   // From the per-epoch positions now and `span` earlier (all four antennas): the slip-gain
   // sums of both sections and the acceleration history.
   void LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,

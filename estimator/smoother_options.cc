@@ -23,8 +23,8 @@ bool SmootherOptions::IsValid(std::string* why) const {
       return false;
     }
   }
-  if (fixed_lag_iterations < 1 || max_iterations < 1) {
-    *why = "smoother: iteration counts must be >= 1";
+  if (fixed_lag_iterations < 1 || max_iterations < 1 || motion_relinearisations < 0) {
+    *why = "smoother: iteration counts must be >= 1 (motion_relinearisations >= 0)";
     return false;
   }
   return true;

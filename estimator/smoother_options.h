@@ -82,6 +82,9 @@ struct SmootherOptions {
   int fixed_lag_iterations = 1;  // Gauss-Newton iterations per new epoch (warm started; nearly linear)
   // Batch: Gauss-Newton iterations and convergence on the largest update.
   int max_iterations = 20;
+  // Batch with truck motion: the transitions' headings and yaw rates are taken from the guesses
+  // (per-epoch positions), then rebuilt from the solution and solved again this many times.
+  int motion_relinearisations = 1;
   double step_tolerance_m = 1e-6;  // 1 um: far below the mm-level outputs
 
   template <class V>
@@ -132,6 +135,8 @@ struct SmootherOptions {
     v("window_sec", window_sec, Field("s", "fixed-lag smoother: window length (older states are marginalised)").Positive());
     v("fixed_lag_iterations", fixed_lag_iterations, Field("-", "fixed-lag: Gauss-Newton iterations per epoch").Min(1));
     v("max_iterations", max_iterations, Field("-", "batch: Gauss-Newton iteration limit").Min(1));
+    v("motion_relinearisations", motion_relinearisations,
+      Field("-", "batch: solves again after rebuilding the truck-motion transitions from the solution").Min(0));
     v("step_tolerance_m", step_tolerance_m, Field("m", "batch: convergence on the largest update").Positive());
   }
   bool IsValid(std::string* why) const;

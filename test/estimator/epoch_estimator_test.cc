@@ -156,6 +156,34 @@ TEST(EpochEstimatorTest, NoAbsoluteFactorMeansNothingIsValid) {
   EXPECT_TRUE(std::isnan(e.p_WC_W.x()));
 }
 
+// The smoothers' problem keeps what the per-epoch one must leave out: in a CLAS outage the six
+// baselines and two lengths have no absolute anchor in the epoch, but the epochs around anchor
+// the smoother's state.
+TEST(EpochEstimatorTest, UnanchoredBaselinesAreKeptOnlyWhenAsked) {
+  const AntennaLayout layout;
+  RandomStream rng(15, "est/no_absolute");
+  SyntheticNoise noise;
+  noise.clas_status = FixStatus::kSingle;
+  const GnssEpoch epoch = MakeSyntheticEpoch(layout, SyntheticPose{}, noise, &rng);
+  EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
+  EpochProblem p;
+  StateVector x0;
+  StateEstimate e;
+  EXPECT_FALSE(proposed.BuildProblem(epoch, &p, &x0, &e));
+  EXPECT_EQ(p.num_factors, 0);
+  ASSERT_TRUE(proposed.BuildProblem(epoch, &p, &x0, &e, nullptr, /*keep_unanchored=*/true));
+  int baselines = 0, lengths = 0, absolute = 0;
+  for (int k = 0; k < p.num_factors; ++k) {
+    baselines += p.factors[k].id.kind == FactorKind::kMovingBase;
+    lengths += p.factors[k].id.kind == FactorKind::kLength;
+    absolute += p.factors[k].id.kind == FactorKind::kClas || p.factors[k].id.kind == FactorKind::kRtk;
+  }
+  EXPECT_EQ(baselines, kNumPairs);
+  EXPECT_EQ(lengths, 2);
+  EXPECT_EQ(absolute, 0);
+  for (int m = 0; m < kNumPairs; ++m) EXPECT_EQ(e.moving_base_verdict[m], FactorVerdict::kUsed);
+}
+
 TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
   const AntennaLayout layout;
   SyntheticNoise noise;

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -170,6 +169,78 @@ TEST(Smoother, BatchFollowsAStartFromRest) {
   const double adaptive_m = worst(SmootherOptions{}), fixed_m = worst(fixed);
   EXPECT_LT(adaptive_m, 1e-3);  // measured 0.11 mm
   EXPECT_GT(fixed_m, 0.02);     // measured 12 cm
+}
+
+// A CLAS outage of all four antennas (status single, 2 s) with the baselines kept: the window's
+// states keep them (the per-epoch problem alone has nothing to anchor them and leaves them out),
+// so the fixed lag's output stays valid and on the truth (exact data, straight drive).
+TEST(Smoother, BaselinesCarryTheFixedLagThroughAClasOutage) {
+  std::vector<SyntheticPose> poses;
+  std::vector<GnssEpoch> epochs = Drive(200, 0.0, &poses);
+  for (int k = 120; k < 160; ++k) {
+    for (auto& c : epochs[k].clas) c.status = FixStatus::kSingle;
+  }
+  Smoother s(SmootherKind::kFixedLag, SmootherFixedLagMethod(), EstimatorOptions{}, SmootherOptions{}, AntennaLayout{});
+  std::vector<StateEstimate> est;
+  for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
+  for (int k = 120; k < 160; ++k) {
+    for (int m = 0; m < kNumPairs; ++m) ASSERT_EQ(est[k].moving_base_verdict[m], FactorVerdict::kUsed) << k;
+    ASSERT_EQ(est[k].clas_verdict[0], FactorVerdict::kAbsent);
+    EXPECT_NEAR(est[k].heading_rad, std::atan2(1.0, 2.0), 1e-6);
+  }
+  EXPECT_LT(WorstAntennaError(est, poses), 1e-4);
+}
+
+// The method's defences decide inside the window: a 3 cm wrong fix held on pair 1-2 from epoch
+// 100 is excluded by the per-epoch fault search with its reason and kept out of the smoother,
+// whose heading then stays near its clean level; with the Huber kernel alone it is pulled by the
+// held offset for as long as it lasts.
+TEST(Smoother, MethodDefencesKeepAHeldWrongFixOutOfTheWindow) {
+  // Receivers as the emulator's defaults: mm baselines sharing per-antenna carrier errors, CLAS
+  // mostly common.
+  SyntheticNoise noise;
+  noise.mb_per_antenna = true;
+  noise.mb_sigma_h_m = 0.0025;
+  noise.mb_sigma_v_m = 0.007;
+  noise.clas_common_fraction = 0.97;
+  RandomStream rng(31, "smoother/held");
+  std::vector<SyntheticPose> poses;
+  std::vector<GnssEpoch> epochs;
+  for (int k = 0; k < 400; ++k) {
+    const double t = 0.05 * k;
+    poses.push_back(SyntheticPose{{5.0 + 2.0 * t, -3.0 + 1.0 * t, 0.3}, std::atan2(1.0, 2.0), 0.0});
+    epochs.push_back(MakeSyntheticEpoch(AntennaLayout{}, poses.back(), noise, &rng));
+    epochs.back().t_sec = t;
+    if (k >= 100) epochs.back().moving_base[0].b_W += Eigen::Vector3d(0.0, 0.03, 0.0);
+  }
+  // Heading RMS over the clean epochs 20..99 (after the start) and over the held span.
+  auto run = [&](bool defended, int* excluded, double* clean_rad) {
+    MethodOptions m = SmootherFixedLagMethod();
+    m.fault_search = defended;
+    Smoother s(SmootherKind::kFixedLag, m, EstimatorOptions{}, SmootherOptions{}, AntennaLayout{});
+    double sq = 0.0, clean_sq = 0.0;
+    *excluded = 0;
+    for (int k = 0; k < 400; ++k) {
+      const StateEstimate e = s.Push(epochs[k]);
+      const double d = std::remainder(e.heading_rad - poses[k].heading_front_rad, 2.0 * M_PI);
+      if (k >= 20 && k < 100) clean_sq += d * d;
+      if (k < 100) continue;
+      sq += d * d;
+      *excluded += e.moving_base_verdict[0] == FactorVerdict::kRejected &&
+                   e.moving_base_reason[0] != FactorReason::kBadData && e.moving_base_reason[0] != FactorReason::kNone;
+    }
+    *clean_rad = std::sqrt(clean_sq / 80.0);
+    return std::sqrt(sq / 300.0);
+  };
+  int excluded_defended = 0, excluded_kernel = 0;
+  double clean_defended = 0.0, clean_kernel = 0.0;
+  const double defended_rad = run(true, &excluded_defended, &clean_defended);
+  const double kernel_rad = run(false, &excluded_kernel, &clean_kernel);
+  EXPECT_GE(excluded_defended, 290);  // measured: all 300
+  EXPECT_EQ(excluded_kernel, 0);
+  // Measured: defended 1.14 x its clean RMS, kernel alone 2.31 x.
+  EXPECT_LT(defended_rad, 1.5 * clean_defended);
+  EXPECT_GT(kernel_rad, 1.8 * clean_kernel);
 }
 
 // The common CLAS bias is not observable from the measurements: after 10 s of data the control
