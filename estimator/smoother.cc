@@ -165,6 +165,19 @@ std::array<double, 2> Smoother::YawRates(int from, int to) const {
   return rate;
 }
 
+std::array<double, 2> Smoother::VelocityYawRates(const SmootherState& x) const {
+  // cross(d, v_b - v_a) / |d|^2 of each section's antenna pair.
+  std::array<double, 2> rate{};
+  for (int section = 0; section < 2; ++section) {
+    const int a = 2 * section, b = a + 1;
+    const Eigen::Vector2d d = (x.segment<3>(kPosOffset + 3 * b) - x.segment<3>(kPosOffset + 3 * a)).head<2>();
+    const Eigen::Vector2d dv = (x.segment<3>(kVelOffset + 3 * b) - x.segment<3>(kVelOffset + 3 * a)).head<2>();
+    const double omega = d.squaredNorm() > 0.0 ? (d.x() * dv.y() - d.y() * dv.x()) / d.squaredNorm() : 0.0;
+    rate[section] = std::isfinite(omega) ? omega : 0.0;
+  }
+  return rate;
+}
+
 void Smoother::SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps,
                               double along_psd, TransitionSigmas* sigmas) const {
   // Each section's heading at the state the transition starts from; its yaw rate from around it.
@@ -490,7 +503,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   // The transitions, each with the heading and yaw rate of the state it starts from and the
   // acceleration around it: first the guesses', then (truck motion) the solution's, which the
   // baselines keep right where the guesses are extrapolations (a CLAS outage).
-  auto build_transitions = [&] {
+  auto build_transitions = [&](bool from_guesses) {
     int lo = 0, hi = 0;  // the epochs kYawSpanSec / 2 before and after k (centred yaw rate)
     for (std::size_t k = 0; k < pending_.size(); ++k) {
       PendingTransition& p = pending_[k];
@@ -498,16 +511,19 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
       while (from.t_sec - chain_.epoch(lo).t_sec > 0.5 * kYawSpanSec) ++lo;
       while (hi + 1 < chain_.size() && chain_.epoch(hi).t_sec - from.t_sec < 0.5 * kYawSpanSec) ++hi;
       hi = std::max(hi, static_cast<int>(k) + 1);
-      SetTruckMotion(from.x, YawRates(lo, hi), AlongPsd(from.t_sec, true), &p.sigmas);
+      // The guesses' positions are extrapolations where the per-epoch solution is missing (their
+      // pair headings then mean nothing); their velocities carry the last yaw rates on.
+      SetTruckMotion(from.x, from_guesses ? VelocityYawRates(from.x) : YawRates(lo, hi), AlongPsd(from.t_sec, true),
+                     &p.sigmas);
       chain_.SetTransition(static_cast<int>(k), std::make_shared<TransitionCost>(p.dt_sec, p.sigmas));
     }
   };
-  build_transitions();
+  build_transitions(/*from_guesses=*/true);
   ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
   int iterations = r.iterations;
   const int passes = smoother_.accel_psd_along_m2ps3 > 0.0 ? smoother_.motion_relinearisations : 0;
   for (int pass = 0; pass < passes && !r.failed; ++pass) {
-    build_transitions();
+    build_transitions(/*from_guesses=*/false);
     r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
     iterations += r.iterations;
   }

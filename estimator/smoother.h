@@ -92,6 +92,8 @@ class Smoother {
   double SectionHeading(const SmootherState& x, int section) const;
   // Front and rear yaw rates from the heading change between chain epochs from and to.
   std::array<double, 2> YawRates(int from, int to) const;
+  // Front and rear yaw rates from a state's antenna velocities.
+  std::array<double, 2> VelocityYawRates(const SmootherState& x) const;
   // From the per-epoch positions now and `span` earlier (all four antennas): the slip-gain
   // sums of both sections and the acceleration history.
   void LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,
