@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/truck_state.h"
+#include "estimator/covariance.h"
 #include "estimator/cpu_clock.h"
 
 namespace adt::est {
@@ -286,6 +287,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     if (e0.antenna_valid[i]) mean += e0.p_WA_W[i];
   }
   const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
+  record.speed_mps = speed;
   const ClasFractions fractions = ClasErrorFractions(smoother_, shared_of_correlated_, speed);
   if (!have_origin_) {
     bool absolute = false;
@@ -450,8 +452,15 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   est.antenna_azimuth_diff_rad = est.articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
   est.control_point_valid = est.articulation_valid;
   est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
-  est.cov_WC_W = est.control_point_valid ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose())
-                                         : Eigen::Matrix3d::Constant(kNaN);
+  // Propagated antenna errors plus the attitude the control-point model ignores, as the
+  // per-epoch methods report it (EpochEstimator::Evaluate).
+  est.cov_WC_W = est.control_point_valid
+                     ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
+                                       ControlPointModelCovariance(options_.control_point_model, layout_,
+                                                                   state.heading_rad, state.heading_rear_rad,
+                                                                   TiltSigmasAt(options_, record.speed_mps),
+                                                                   options_.control_point_tilt_correlation))
+                     : Eigen::Matrix3d::Constant(kNaN);
   return est;
 }
 

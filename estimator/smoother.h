@@ -81,6 +81,7 @@ class Smoother {
   struct EpochRecord {  // what the output of an epoch needs besides the chain's state
     adt::StateEstimate verdicts;  // verdicts/reasons from BuildProblem
     bool any_factor = false;
+    double speed_mps = 0.0;  // of the per-epoch solution (the control-point model error's tilts)
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;

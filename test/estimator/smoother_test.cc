@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/rng.h"
+#include "estimator/covariance.h"
 #include "estimator/synthetic_epoch.h"
 
 namespace adt::est {
@@ -248,7 +249,10 @@ TEST(Smoother, MethodDefencesKeepAHeldWrongFixOutOfTheWindow) {
 // standstill scaled by the synthetic CLAS sigma), not shrink towards sigma / sqrt(200).
 TEST(Smoother, BatchCovarianceKeepsTheCommonBias) {
   const std::vector<GnssEpoch> epochs = Drive(200, 1.0, nullptr);
-  Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, SmootherOptions{}, AntennaLayout{});
+  // The synthetic sections have exactly the modelled attitude: no unmodelled tilt to add.
+  EstimatorOptions options;
+  options.control_point_tilt_sigma_rad = options.control_point_tilt_sigma_moving_rad = SectionTiltSigmas{};
+  Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), options, SmootherOptions{}, AntennaLayout{});
   for (const GnssEpoch& e : epochs) s.Push(e);
   const std::vector<StateEstimate> est = s.Finish();
   const double sd_e = std::sqrt(est[100].cov_WC_W(0, 0));
@@ -256,6 +260,30 @@ TEST(Smoother, BatchCovarianceKeepsTheCommonBias) {
   // bias: sd >= 0.7 * 2.5 * sqrt(0.58) cm would fail for a smoother without bias states (~2 mm).
   EXPECT_GT(sd_e, 0.7 * 0.025 * std::sqrt(0.58));
   EXPECT_LT(sd_e, 0.025);
+}
+
+// The control point's reported covariance carries the same model error (the sections' tilt the
+// control-point model ignores) as the per-epoch methods': with the default tilts it exceeds the
+// tilt-free one by exactly ControlPointModelCovariance at the epoch's headings and speed (the
+// synthetic truck drives at sqrt(5) m/s, above the full-growth speed).
+TEST(Smoother, ControlPointCovarianceCarriesTheModelError) {
+  const std::vector<GnssEpoch> epochs = Drive(200, 1.0, nullptr);
+  EstimatorOptions tilted, level;
+  level.control_point_tilt_sigma_rad = level.control_point_tilt_sigma_moving_rad = SectionTiltSigmas{};
+  auto solve = [&](const EstimatorOptions& o) {
+    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), o, SmootherOptions{}, AntennaLayout{});
+    for (const GnssEpoch& e : epochs) s.Push(e);
+    return s.Finish();
+  };
+  const std::vector<StateEstimate> a = solve(tilted), b = solve(level);
+  const StateEstimate& e = a[150];
+  ASSERT_TRUE(e.control_point_valid);
+  const Eigen::Matrix3d expected =
+      ControlPointModelCovariance(tilted.control_point_model, AntennaLayout{}, e.heading_rad,
+                                  e.heading_rad - e.articulation_rad, TiltSigmasAt(tilted, std::sqrt(5.0)),
+                                  tilted.control_point_tilt_correlation);
+  ASSERT_GT(expected.trace(), 1e-5);  // centimetres: the check can fail
+  EXPECT_LT((a[150].cov_WC_W - b[150].cov_WC_W - expected).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 }  // namespace
