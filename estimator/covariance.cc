@@ -85,6 +85,12 @@ SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& o, double speed_mps) {
   return out;
 }
 
+Eigen::Matrix3d ControlPointModelCovarianceAt(const EstimatorOptions& o, const AntennaLayout& layout,
+                                              double heading_front_rad, double heading_rear_rad, double speed_mps) {
+  return ControlPointModelCovariance(o.control_point_model, layout, heading_front_rad, heading_rear_rad,
+                                     TiltSigmasAt(o, speed_mps), o.control_point_tilt_correlation);
+}
+
 bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix* cov) {
   // Block-sparse: a factor touches at most two antennas, so its A_f = w J^T has at most two
   // non-zero 3x3 blocks; only the source sums v_s are full 12x3.

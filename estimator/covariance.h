@@ -65,6 +65,11 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
 // linear in between; an unknown speed (NaN) takes the larger of the two per entry.
 SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& options, double speed_mps);
 
+// The control-point model error a method reports (per-epoch methods and smoothers alike): the
+// options' model, tilt sigmas at the measured speed (TiltSigmasAt) and tilt correlation.
+Eigen::Matrix3d ControlPointModelCovarianceAt(const EstimatorOptions& options, const AntennaLayout& layout,
+                                              double heading_front_rad, double heading_rear_rad, double speed_mps);
+
 // The sandwich covariance of x (relative coordinates; inactive antennas get zero blocks).
 // False if the information matrix is singular.
 bool EstimateCovariance(const EpochProblem& problem, const StateVector& x, StateMatrix* cov);

@@ -252,9 +252,8 @@ void EpochEstimator::Evaluate(const EpochProblem& p, const StateVector& x, adt::
     est->p_WC_W = state.p_WC_W + p.origin_W;
     // Propagated antenna errors plus the attitude the control-point model ignores.
     est->cov_WC_W = jac.control_point * cov * jac.control_point.transpose() +
-                    ControlPointModelCovariance(options_.control_point_model, layout_, state.heading_rad,
-                                                state.heading_rear_rad, TiltSigmasAt(options_, speed_mps_),
-                                                options_.control_point_tilt_correlation);
+                    ControlPointModelCovarianceAt(options_, layout_, state.heading_rad, state.heading_rear_rad,
+                                                  speed_mps_);
   } else {
     est->p_WC_W = Eigen::Vector3d::Constant(kNaN);
     est->cov_WC_W = Eigen::Matrix3d::Constant(kNaN);

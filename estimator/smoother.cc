@@ -28,23 +28,13 @@ void DefaultSigmas(const SmootherOptions& o, double shared, TransitionSigmas* s)
   }
 }
 
-// Every factor of an epoch problem by id: CLAS and RTK per antenna, the six baselines, the two
-// lengths.
-std::vector<FactorId> AllFactorIds() {
-  std::vector<FactorId> ids;
-  for (int i = 0; i < kNumAntennas; ++i) ids.push_back(FactorId{FactorKind::kClas, i});
-  for (int i = 0; i < kNumAntennas; ++i) ids.push_back(FactorId{FactorKind::kRtk, i});
-  for (int m = 0; m < kNumPairs; ++m) ids.push_back(FactorId{FactorKind::kMovingBase, m});
-  for (int k = 0; k < 2; ++k) ids.push_back(FactorId{FactorKind::kLength, k});
-  return ids;
-}
-
 // The factors a per-epoch solution's defences excluded or altered (not bad data, which
 // BuildProblem refuses itself, nor the kernel's down-weighting, which the smoother's own kernel
 // repeats).
 FactorMask DefendedMask(adt::StateEstimate* e) {
   FactorMask mask;
-  for (const FactorId id : AllFactorIds()) {
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
     const FactorVerdict v = VerdictOf(e, id);
     const FactorReason r = ReasonOf(e, id);
     const bool excluded = v == FactorVerdict::kRejected && r != FactorReason::kBadData && r != FactorReason::kNone;
@@ -266,7 +256,7 @@ double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid
 }
 
 void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
-  const adt::StateEstimate e0 = per_epoch_.Solve(epoch);
+  adt::StateEstimate e0 = per_epoch_.Solve(epoch);
   EpochProblem p;
   StateVector x0;
   EpochRecord record;
@@ -274,11 +264,11 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   // The method's defences (fault search, checks) decide per epoch as in the per-epoch method: what
   // they excluded, or altered (a held fix put back with its offset removed: its raw value is
   // wrong), stays out of the window, with their reason.
-  adt::StateEstimate defended = e0;
-  const FactorMask mask = DefendedMask(&defended);
+  const FactorMask mask = DefendedMask(&e0);
   record.any_factor = per_epoch_.BuildProblem(epoch, &p, &x0, &record.verdicts, &mask, /*keep_unanchored=*/true);
-  for (const FactorId id : AllFactorIds()) {
-    if (mask.Has(id)) ReasonOf(&record.verdicts, id) = ReasonOf(&defended, id);
+  for (int slot = 0; slot < kNumFactorSlots; ++slot) {
+    const FactorId id = SlotId(slot);
+    if (mask.Has(id)) ReasonOf(&record.verdicts, id) = ReasonOf(&e0, id);
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   bool all = true;
@@ -456,10 +446,8 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   // per-epoch methods report it (EpochEstimator::Evaluate).
   est.cov_WC_W = est.control_point_valid
                      ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
-                                       ControlPointModelCovariance(options_.control_point_model, layout_,
-                                                                   state.heading_rad, state.heading_rear_rad,
-                                                                   TiltSigmasAt(options_, record.speed_mps),
-                                                                   options_.control_point_tilt_correlation))
+                                       ControlPointModelCovarianceAt(options_, layout_, state.heading_rad,
+                                                                     state.heading_rear_rad, record.speed_mps))
                      : Eigen::Matrix3d::Constant(kNaN);
   return est;
 }
