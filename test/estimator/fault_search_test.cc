@@ -37,6 +37,18 @@ SyntheticNoise ModelNoise() {
   return noise;
 }
 
+// Antenna a moved by v in every baseline through it (a slip at a, or a stale base): the rover
+// side gains v, the base side loses it, so every loop still closes. Returns the pairs touched.
+std::vector<int> MoveAntennaInBaselines(GnssEpoch* e, int a, const Eigen::Vector3d& v) {
+  std::vector<int> pairs;
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (kPairs[m].rover == a) e->moving_base[m].b_W += v;
+    if (kPairs[m].base == a) e->moving_base[m].b_W -= v;
+    if (kPairs[m].rover == a || kPairs[m].base == a) pairs.push_back(m);
+  }
+  return pairs;
+}
+
 struct Planted {
   std::vector<int> pairs;  // baselines that are wrong
   std::vector<int> clas;   // CLAS antennas that are wrong
@@ -107,13 +119,8 @@ TEST(FaultSearchTest, OneAntennasBaselinesAreExcludedTogether) {
   // A slip at antenna a moves it in all three of its baselines: every loop still closes.
   for (int a = 0; a < kNumAntennas; ++a) {
     const int exact = CountExact(50, "fs/antenna" + std::to_string(a), [a](GnssEpoch* e, RandomStream* rng) {
-      const Eigen::Vector3d v = RandomOffset(rng, 0.2, 1.0);
       Planted p;
-      for (int m = 0; m < kNumPairs; ++m) {
-        if (kPairs[m].rover == a) e->moving_base[m].b_W += v;
-        if (kPairs[m].base == a) e->moving_base[m].b_W -= v;
-        if (kPairs[m].rover == a || kPairs[m].base == a) p.pairs.push_back(m);
-      }
+      p.pairs = MoveAntennaInBaselines(e, a, RandomOffset(rng, 0.2, 1.0));
       return p;
     });
     EXPECT_GE(exact, 48) << "antenna " << a + 1;
@@ -330,12 +337,7 @@ TEST(FaultSearchTest, HeldFaultStaysExcludedWhileItsOffsetHoldsAndIsReleasedAfte
     GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, ModelNoise(), &rng);
     epoch.t_sec = 0.1 * k;
     const bool fault = k >= 30 && k < 80;
-    if (fault) {
-      for (int m = 0; m < kNumPairs; ++m) {
-        if (kPairs[m].rover == 1) epoch.moving_base[m].b_W += v;
-        if (kPairs[m].base == 1) epoch.moving_base[m].b_W -= v;
-      }
-    }
+    if (fault) MoveAntennaInBaselines(&epoch, 1, v);
     if (k >= 50 && k < 60) {
       epoch.clas[1].status = FixStatus::kFloat;
       epoch.clas[1].cov_W = Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.4 * 0.4).asDiagonal();
@@ -388,12 +390,7 @@ HeldCompensationResult HeldWrongFixWithSlowClas(const MethodOptions& method) {
     GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
     epoch.t_sec = 0.1 * k;
     const bool fault = k >= 30 && k < 80;
-    if (fault) {
-      for (int m = 0; m < kNumPairs; ++m) {
-        if (kPairs[m].rover == 1) epoch.moving_base[m].b_W += v;
-        if (kPairs[m].base == 1) epoch.moving_base[m].b_W -= v;
-      }
-    }
+    if (fault) MoveAntennaInBaselines(&epoch, 1, v);
     const StateEstimate e = est.Solve(epoch);
     const int m12 = PairIndex(0, 1);
     if (!fault) continue;
