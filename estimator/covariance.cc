@@ -111,16 +111,37 @@ bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix
     const double w = rho[1];
     if (!(w > 0.0)) continue;  // a redescending kernel far out: no information, no error either
     const int nv = f.num_variables;
-    Eigen::Matrix3d a[kMaxFactorVariables];  // blocks of A_f = w J^T (rows beyond dim are zero)
-    for (int q = 0; q < nv; ++q) a[q] = w * j[q].transpose();
     const double e = f.error_scale;
     double own = 1.0;
     for (int q = 0; q < 2; ++q) own -= f.source[q] >= 0 ? f.source_coef[q] * f.source_coef[q] : 0.0;
-    for (int u = 0; u < nv; ++u) {
-      for (int t = 0; t < nv; ++t) {
-        const int iu = 3 * f.variables[u], it = 3 * f.variables[t];
-        h.block<3, 3>(iu, it) += a[u] * j[t];
-        if (own > 0.0 && e > 0.0) m.block<3, 3>(iu, it) += (own * e * e) * (a[u] * a[t].transpose());
+    // Blocks of A_f = w J^T (rows beyond dim are zero); a relative factor's are -a and +a of its
+    // rover (negation is exact), so its products are formed once.
+    Eigen::Matrix3d a[kMaxFactorVariables];
+    const bool rel = nv == 2 && f.relative;
+    if (rel) {
+      a[1] = w * j[1].transpose();
+      a[0] = -a[1];
+      const int i0 = 3 * f.variables[0], i1 = 3 * f.variables[1];
+      const Eigen::Matrix3d hb = a[1] * j[1];
+      h.block<3, 3>(i0, i0) += hb;
+      h.block<3, 3>(i0, i1) -= hb;
+      h.block<3, 3>(i1, i0) -= hb;
+      h.block<3, 3>(i1, i1) += hb;
+      if (own > 0.0 && e > 0.0) {
+        const Eigen::Matrix3d mb = (own * e * e) * (a[1] * a[1].transpose());
+        m.block<3, 3>(i0, i0) += mb;
+        m.block<3, 3>(i0, i1) -= mb;
+        m.block<3, 3>(i1, i0) -= mb;
+        m.block<3, 3>(i1, i1) += mb;
+      }
+    } else {
+      for (int q = 0; q < nv; ++q) a[q] = w * j[q].transpose();
+      for (int u = 0; u < nv; ++u) {
+        for (int t = 0; t < nv; ++t) {
+          const int iu = 3 * f.variables[u], it = 3 * f.variables[t];
+          h.block<3, 3>(iu, it) += a[u] * j[t];
+          if (own > 0.0 && e > 0.0) m.block<3, 3>(iu, it) += (own * e * e) * (a[u] * a[t].transpose());
+        }
       }
     }
     for (int q = 0; q < 2; ++q) {
@@ -132,7 +153,7 @@ bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix
     }
   }
   for (int q = 0; q < kNumErrorSources; ++q) {
-    if (used[q]) m += v[q] * v[q].transpose();
+    if (used[q]) m += v[q].lazyProduct(v[q].transpose());  // 12x3 depth: Eigen's GEMM path costs more
   }
   for (int i = 0; i < kNumAntennas; ++i) {
     if (!p.active[i]) h.block<3, 3>(3 * i, 3 * i) = Eigen::Matrix3d::Identity();

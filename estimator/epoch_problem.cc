@@ -56,6 +56,19 @@ double Cost(const EpochProblem& p, const StateVector& x) {
   return 0.5 * cost;
 }
 
+namespace {
+
+// A relative factor's four Hessian blocks: +b on the diagonal, -b off it (b of its rover).
+void AddRelativeBlocks(const Factor& f, const Eigen::Matrix3d& b, StateMatrix* h) {
+  const int i0 = 3 * f.variables[0], i1 = 3 * f.variables[1];
+  h->block<3, 3>(i0, i0) += b;
+  h->block<3, 3>(i0, i1) -= b;
+  h->block<3, 3>(i1, i0) -= b;
+  h->block<3, 3>(i1, i1) += b;
+}
+
+}  // namespace
+
 double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, StateMatrix* hn, StateMatrix* hw) {
   g->setZero();
   if (hn != nullptr) hn->setZero();
@@ -67,11 +80,25 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
     const Factor& f = p.factors[k];
     f.Evaluate(x, r, j);
     const int nv = f.num_variables;
+    // A relative factor's blocks are +-(its rover block) exactly (negation is exact): formed once.
+    const bool rel = nv == 2 && f.relative;
     if (f.dim == 3) {
       const Eigen::Map<const Eigen::Vector3d> rv(r);
       const BlockWeights bw = Weigh(f.kernel, rv.squaredNorm());
       cost += bw.rho;
       Eigen::Vector3d wr[kMaxFactorVariables];  // J_v^T r
+      if (rel) {
+        wr[1] = j[1].transpose() * rv;
+        const Eigen::Vector3d gv = bw.w * wr[1];
+        g->segment<3>(3 * f.variables[0]) -= gv;
+        g->segment<3>(3 * f.variables[1]) += gv;
+        const Eigen::Matrix3d a_w = bw.w * (j[1].transpose() * j[1]);
+        if (hw != nullptr) AddRelativeBlocks(f, a_w, hw);
+        if (hn != nullptr) {
+          AddRelativeBlocks(f, bw.c == 0.0 ? a_w : Eigen::Matrix3d(a_w + bw.c * (wr[1] * wr[1].transpose())), hn);
+        }
+        continue;
+      }
       for (int v = 0; v < nv; ++v) {
         wr[v] = j[v].transpose() * rv;
         g->segment<3>(3 * f.variables[v]) += bw.w * wr[v];
@@ -81,13 +108,29 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
           const int iu = 3 * f.variables[u], iv = 3 * f.variables[v];
           const Eigen::Matrix3d a_w = bw.w * (j[u].transpose() * j[v]);
           if (hw != nullptr) hw->block<3, 3>(iu, iv) += a_w;
-          if (hn != nullptr) hn->block<3, 3>(iu, iv) += a_w + bw.c * (wr[u] * wr[v].transpose());
+          if (hn != nullptr) {
+            if (bw.c == 0.0) {
+              hn->block<3, 3>(iu, iv) += a_w;
+            } else {
+              hn->block<3, 3>(iu, iv) += a_w + bw.c * (wr[u] * wr[v].transpose());
+            }
+          }
         }
       }
     } else {  // 1-D: the weight multiplies the residual first
       const BlockWeights bw = Weigh(f.kernel, r[0] * r[0]);
       cost += bw.rho;
       Eigen::Vector3d jt[kMaxFactorVariables];  // J_v^T (one row)
+      if (rel) {
+        jt[1] = j[1].row(0).transpose();
+        const Eigen::Vector3d gv = bw.w * r[0] * jt[1];
+        g->segment<3>(3 * f.variables[0]) -= gv;
+        g->segment<3>(3 * f.variables[1]) += gv;
+        const Eigen::Matrix3d jj = jt[1] * jt[1].transpose();
+        if (hw != nullptr) AddRelativeBlocks(f, bw.w * jj, hw);
+        if (hn != nullptr) AddRelativeBlocks(f, (bw.w + bw.c * r[0] * r[0]) * jj, hn);
+        continue;
+      }
       for (int v = 0; v < nv; ++v) {
         jt[v] = j[v].row(0).transpose();
         g->segment<3>(3 * f.variables[v]) += bw.w * r[0] * jt[v];
@@ -158,10 +201,21 @@ SolveOutcome SolveNewton(const EpochProblem& p, const EstimatorOptions& options,
       const double slope = g.dot(dx);
       if (!(slope < 0.0)) continue;
       const StateVector x_full = *x + dx;
-      c_full = Linearize(p, x_full, &g_new, &hn_new, nullptr);
-      if (c_full <= cost + 1e-4 * slope) {
-        accepted = relinearized = true;
-        break;
+      if (dx.cwiseAbs().maxCoeff() < options.step_tolerance_m) {
+        // The last step: its linearisation would never be used, the cost alone decides.
+        const double c = Cost(p, x_full);
+        if (c <= cost + 1e-4 * slope) {
+          *x = x_full;
+          out.final_cost = c;
+          out.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
+          return out;
+        }
+      } else {
+        c_full = Linearize(p, x_full, &g_new, &hn_new, nullptr);
+        if (c_full <= cost + 1e-4 * slope) {
+          accepted = relinearized = true;
+          break;
+        }
       }
       double alpha = 0.5;
       for (int ls = 0; ls < 40; ++ls, alpha *= 0.5) {

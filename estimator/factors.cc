@@ -173,6 +173,7 @@ Factor MovingBaseFactor(int pair, const Eigen::Vector3d& b_W, const Eigen::Matri
   f.dim = 3;
   f.num_variables = 2;
   f.variables = {kPairs[pair].base, kPairs[pair].rover};
+  f.relative = true;
   f.z = b_W;
   f.sqrt_info = sqrt_info;
   f.kernel = kernel;
@@ -185,6 +186,7 @@ Factor LengthFactor(int index, int a, int b, double length_m, double sigma_m, co
   f.dim = 1;
   f.num_variables = 2;
   f.variables = {a, b};
+  f.relative = true;
   f.length_m = length_m;
   f.inv_sigma = 1.0 / sigma_m;
   f.kernel = kernel;

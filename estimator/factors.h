@@ -81,6 +81,9 @@ struct Factor {
   int dim = 3;
   int num_variables = 1;
   std::array<int, kMaxFactorVariables> variables{};  // antenna indices 0..3
+  // The residual depends only on x(variables[1]) - x(variables[0]), so j[0] = -j[1] exactly:
+  // the back-ends then form one Jacobian product instead of four (moving base, length).
+  bool relative = false;
   // Measurement: position z (kClas, kRtk; relative to the problem's origin) or baseline b
   // (kMovingBase), whitened by sqrt_info; length_m and inv_sigma for kLength.
   Eigen::Vector3d z = Eigen::Vector3d::Zero();

@@ -355,5 +355,35 @@ TEST(CovarianceTest, CovarianceModelNeverMovesTheProposedEstimate) {
   EXPECT_GT(covariance_differs, 290);
 }
 
+// The shortcut for relative factors (moving base, length: one product for four blocks) gives
+// the covariance bit for bit as the general per-block path, on the proposed problem.
+TEST(CovarianceTest, RelativeShortcutIsBitIdenticalToTheGeneralPath) {
+  const AntennaLayout layout;
+  EpochEstimator estimator(ProposedMethod(), EstimatorOptions(), layout);
+  SyntheticNoise noise;
+  noise.clas_common_fraction = 0.9;
+  noise.mb_per_antenna = true;
+  RandomStream rng(47, "covariance/relative_shortcut");
+  int relative_factors = 0;
+  for (int k = 0; k < 50; ++k) {
+    const GnssEpoch epoch = MakeSyntheticEpoch(layout, RandomPose(&rng), noise, &rng);
+    EpochProblem p;
+    StateVector x;
+    StateEstimate est;
+    ASSERT_TRUE(estimator.BuildProblem(epoch, &p, &x, &est));
+    SolveNewton(p, EstimatorOptions(), &x);
+    EpochProblem general = p;
+    for (int f = 0; f < general.num_factors; ++f) {
+      relative_factors += general.factors[f].relative;
+      general.factors[f].relative = false;
+    }
+    StateMatrix cov, cov_general;
+    ASSERT_TRUE(EstimateCovariance(p, x, &cov));
+    ASSERT_TRUE(EstimateCovariance(general, x, &cov_general));
+    EXPECT_TRUE((cov.array() == cov_general.array()).all()) << "epoch " << k;
+  }
+  EXPECT_EQ(relative_factors, 50 * (kNumPairs + 2));
+}
+
 }  // namespace
 }  // namespace adt::est

@@ -235,6 +235,60 @@ TEST(RobustKernelTest, DownWeightingBeyondThreshold) {
 }
 
 // Gradient and exact Hessian of the assembled problem against numeric derivatives of Cost.
+// A factor flagged relative depends on x(variables[1]) - x(variables[0]) only: its Jacobians
+// are exact negatives and a common translation leaves its residual unchanged.
+TEST(FactorsTest, RelativeFactorsDependOnTheDifferenceOnly) {
+  RandomStream rng(4, "factors/relative");
+  int relative = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    for (const Factor& f : EveryKind(&rng)) {
+      if (!f.relative) continue;
+      ++relative;
+      ASSERT_EQ(f.num_variables, 2) << ToString(f.id.kind);
+      StateVector x;
+      for (int i = 0; i < 12; ++i) x(i) = rng.Normal();
+      double r[kMaxFactorDim], r_shifted[kMaxFactorDim];
+      Eigen::Matrix3d j[kMaxFactorVariables];
+      f.Evaluate(x, r, j);
+      EXPECT_TRUE(j[0].cwiseEqual(-j[1]).all()) << ToString(f.id.kind);
+      StateVector shifted = x;
+      const Eigen::Vector3d t(rng.Normal(), rng.Normal(), rng.Normal());
+      for (int v = 0; v < 2; ++v) shifted.segment<3>(3 * f.variables[v]) += t;
+      f.Evaluate(shifted, r_shifted, nullptr);
+      for (int d = 0; d < f.dim; ++d) EXPECT_NEAR(r_shifted[d], r[d], 1e-12 * (1.0 + std::abs(r[d])));
+    }
+  }
+  EXPECT_EQ(relative, 2 * 20);  // moving base and length
+}
+
+// The back-ends' shortcut for relative factors (one Jacobian product for four blocks) gives
+// bit for bit what the general per-block path gives, for every kernel.
+TEST(EpochProblemTest, RelativeShortcutIsBitIdenticalToTheGeneralPath) {
+  RandomStream rng(5, "factors/relative_shortcut");
+  const EstimatorOptions options;
+  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    EpochProblem p;
+    p.active.fill(true);
+    for (int m = 0; m < kNumPairs; ++m) {
+      Eigen::Matrix3d w;
+      ASSERT_EQ(SqrtInformation(RandomCovariance(&rng), options, &w), CovarianceCheck::kOk);
+      p.Add(MovingBaseFactor(m, Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()), w, RobustKernel{loss, 2.0}));
+    }
+    p.Add(LengthFactor(0, 0, 1, 2.8, 0.05, RobustKernel{loss, 1.0}));
+    p.Add(LengthFactor(1, 2, 3, 2.6, 0.05, RobustKernel{loss, 1.0}));
+    EpochProblem general = p;
+    for (int k = 0; k < general.num_factors; ++k) general.factors[k].relative = false;
+    StateVector x;
+    for (int i = 0; i < 12; ++i) x(i) = rng.Normal(0.0, 0.5);
+    StateVector g, g_general;
+    StateMatrix hn, hw, hn_general, hw_general;
+    EXPECT_EQ(Linearize(p, x, &g, &hn, &hw), Linearize(general, x, &g_general, &hn_general, &hw_general));
+    EXPECT_TRUE((g.array() == g_general.array()).all()) << EnumToString(loss);
+    EXPECT_TRUE((hn.array() == hn_general.array()).all()) << EnumToString(loss);
+    EXPECT_TRUE((hw.array() == hw_general.array()).all()) << EnumToString(loss);
+  }
+}
+
 TEST(EpochProblemTest, LinearizeMatchesNumericDerivatives) {
   RandomStream rng(3, "factors/linearize");
   const EstimatorOptions options;
