@@ -21,18 +21,19 @@ if(NOT DEFINED PROJECT_NAME)
   endif()
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(Ceres 2.0 REQUIRED)
+  find_package(CLI11 REQUIRED CONFIG)
   add_executable(gn_lower_bound gn_lower_bound.cc)
   target_include_directories(gn_lower_bound PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(gn_lower_bound PRIVATE
     ${ADT_BUILD_DIR}/estimator/libadt_estimator_synthetic.a ${ADT_BUILD_DIR}/estimator/libadt_estimator.a
-    ${ADT_BUILD_DIR}/core/libadt_core.a Ceres::ceres Eigen3::Eigen)
+    ${ADT_BUILD_DIR}/core/libadt_core.a Ceres::ceres Eigen3::Eigen CLI11::CLI11)
   target_compile_options(gn_lower_bound PRIVATE -Wall -Wextra)
   return()
 endif()
 
 if(TARGET adt::estimator_synthetic)
   add_executable(gn_lower_bound gn_lower_bound.cc)
-  target_link_libraries(gn_lower_bound PRIVATE adt::estimator adt::estimator_synthetic)
+  target_link_libraries(gn_lower_bound PRIVATE adt::estimator adt::estimator_synthetic CLI11::CLI11)
   adt_target_defaults(gn_lower_bound)
 endif()
 # Whole-pipeline throughput of figure8 and haul_road (bench::RunScenario, no plots) against targets.

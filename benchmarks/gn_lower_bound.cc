@@ -11,13 +11,14 @@
 // solution (same problem check).
 //
 // Usage: gn_lower_bound [num_epochs=20000]
+#include <CLI/CLI.hpp>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -95,7 +96,12 @@ Vec12 SolveEpoch(const adt::GnssEpoch& e, double l12_m, double l34_m, double inv
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
+  CLI::App app{
+      "Lower bound of the per-epoch solve: a hand-written 12x12 Gauss-Newton on solve_benchmark's epochs, timed\n"
+      "interleaved with proposed's full EpochEstimator::Solve; prints both medians and their ratio (target 2)."};
+  int n = 20000;
+  app.add_option("num_epochs", n, "Synthetic epochs (solve_benchmark's, seed 2024)")->check(CLI::Range(1, 10000000));
+  CLI11_PARSE(app, argc, argv);
   const adt::AntennaLayout layout;
   // The epochs of solve_benchmark (jump_m = 0): same seed, stream name and draw order.
   adt::RandomStream rng(2024, "solve_benchmark/epochs");

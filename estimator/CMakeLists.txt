@@ -11,12 +11,12 @@ adt_add_library(estimator_synthetic
 
 if(ADT_BUILD_BENCHMARKS)
   add_executable(solve_benchmark solve_benchmark.cc)
-  target_link_libraries(solve_benchmark PRIVATE adt::estimator adt::estimator_synthetic)
+  target_link_libraries(solve_benchmark PRIVATE adt::estimator adt::estimator_synthetic CLI11::CLI11)
   adt_target_defaults(solve_benchmark)
 endif()
 
 if(ADT_BUILD_BENCHMARKS)
   add_executable(smoother_benchmark smoother_benchmark.cc)
-  target_link_libraries(smoother_benchmark PRIVATE adt::estimator adt::estimator_synthetic)
+  target_link_libraries(smoother_benchmark PRIVATE adt::estimator adt::estimator_synthetic CLI11::CLI11)
   adt_target_defaults(smoother_benchmark)
 endif()

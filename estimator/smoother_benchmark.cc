@@ -14,12 +14,13 @@
 // that the work is real.
 //
 // Usage: smoother_benchmark [epochs=12000] [window_sec=2.0] [both|fixed_lag|batch]
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -144,10 +145,16 @@ double Percentile(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 12000;
+  CLI::App app{
+      "Smoother benchmark on synthetic figure-8 epochs at 20 Hz: fixed-lag CPU time per epoch (target median\n"
+      "1 ms) and batch CPU time over the run (target 10 s for 12 000 epochs), each with its ratio to the target."};
+  int n = 12000;
   adt::est::SmootherOptions so;
-  if (argc > 2) so.window_sec = std::atof(argv[2]);
-  const std::string which = argc > 3 ? argv[3] : "both";
+  std::string which = "both";
+  app.add_option("epochs", n, "Epochs at 20 Hz")->check(CLI::Range(2, 10000000));
+  app.add_option("window_sec", so.window_sec, "Fixed-lag window in s")->check(CLI::Range(0.05, 600.0));
+  app.add_option("which", which, "Smoothers to run")->check(CLI::IsMember({"both", "fixed_lag", "batch"}));
+  CLI11_PARSE(app, argc, argv);
   std::vector<SyntheticPose> poses;
   const std::vector<adt::GnssEpoch> epochs = Figure8(n, so, &poses);
   const adt::est::EstimatorOptions options;

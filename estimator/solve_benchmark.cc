@@ -12,11 +12,12 @@
 //   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
 // "full" = EpochEstimator::Solve (assembly + solve + outputs + covariances); "solve" = the
 // back-end alone on a prebuilt problem. Times are thread CPU time (cpu_clock.h).
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -50,8 +51,15 @@ Row Summarise(const std::string& label, std::vector<double> t_us, double max_dev
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
-  const double jump_m = argc > 2 ? std::atof(argv[2]) : 0.0;
+  CLI::App app{
+      "Per-epoch solve time of the estimator on synthetic epochs (median and p99, thread CPU us): proposed with\n"
+      "each back-end, clas_only, rtk_reference, and proposed_robust on clean and faulty epochs."};
+  int n = 20000;
+  double jump_m = 0.0;
+  app.add_option("num_epochs", n, "Synthetic epochs (seed 2024)")->check(CLI::Range(1, 10000000));
+  app.add_option("jump_m", jump_m, "Per-antenna CLAS jump in m (pinwheel; > 0 makes Huber active everywhere)")
+      ->check(CLI::Range(0.0, 100.0));
+  CLI11_PARSE(app, argc, argv);
   const adt::AntennaLayout layout;
   adt::RandomStream rng(2024, "solve_benchmark/epochs");
   std::vector<adt::GnssEpoch> epochs;

@@ -7,7 +7,7 @@ adt_add_library(truck
 
 if(ADT_BUILD_BENCHMARKS)
   add_executable(physics_benchmark physics_benchmark.cc)
-  target_link_libraries(physics_benchmark PRIVATE adt::truck)
+  target_link_libraries(physics_benchmark PRIVATE adt::truck CLI11::CLI11)
   adt_target_defaults(physics_benchmark)
   add_executable(route_follower_benchmark route_follower_benchmark.cc)
   target_link_libraries(route_follower_benchmark PRIVATE adt::truck benchmark::benchmark)

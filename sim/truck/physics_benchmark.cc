@@ -4,10 +4,11 @@
 // 10-minute figure-8 sampled at 20 Hz (truth only), and the steady-turn error of yaw rate per
 // speed against the kinematic articulated model at 15 and 35 deg articulation.
 // Usage: physics_benchmark [sim_seconds=600]. Timings on a shared machine swing 2-3x.
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 
 #include "core/angles.h"
@@ -48,7 +49,12 @@ double SteadyTurnError(const adt::sim::TruckOptions& truck, double articulation_
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double sim_sec = argc > 1 ? std::atof(argv[1]) : 600.0;
+  CLI::App app{
+      "Physics steps per second and real-time factor of a figure-8 per stepper and step size (truth only, one\n"
+      "core), and the steady-turn yaw-rate error against the kinematic articulated model."};
+  double sim_sec = 600.0;
+  app.add_option("sim_seconds", sim_sec, "Simulated seconds per configuration")->check(CLI::Range(1.0, 86400.0));
+  CLI11_PARSE(app, argc, argv);
   struct Choice {
     Stepper stepper;
     double step_sec;
