@@ -108,7 +108,8 @@ bool SweepIsWriting(const fs::path& out) {
   return false;
 }
 
-void KillWhileWriting(pid_t pid, const fs::path& out) {
+// Kills the sweep with SIGKILL once it is writing; returns the moment it was reaped.
+fs::file_time_type KillWhileWriting(pid_t pid, const fs::path& out) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!SweepIsWriting(out) && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -117,7 +118,20 @@ void KillWhileWriting(pid_t pid, const fs::path& out) {
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the sweep ended before it was killed";
+  const fs::file_time_type killed = fs::file_time_type::clock::now();
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the sweep ended before it was killed";
+  return killed;
+}
+
+// Files under out/runs written after `after`: an orphaned run child would keep writing its run.
+std::vector<std::string> WrittenAfter(const fs::path& out, fs::file_time_type after) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(out / "runs", ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code fec;
+    if (it->is_regular_file(fec) && fs::last_write_time(it->path(), fec) > after) files.push_back(it->path().string());
+  }
+  return files;
 }
 
 std::size_t NulBytes(const std::string& bytes) {
@@ -163,13 +177,17 @@ TEST_F(Integrity, KillNineResumeKillAgainResumeEndsWithEveryChecksumVerified) {
   const fs::path out = fs::path(dir_) / "out";
   const std::vector<std::string> args = {"sweep", dir_ + "/s.yaml", "--out", out.string(), "-j", "2", "-q"};
 
-  KillWhileWriting(Spawn(args), out);
-  // The run children die with the sweep: nothing keeps writing into the run directories.
-  // (A child dies within milliseconds of the signal; an orphan would still have most of a run to do.)
-  EXPECT_EQ(WaitForNoProcesses(out.string(), 0.25), std::vector<int>{}) << "orphans after kill -9 of the sweep";
+  // The run children die with the sweep: nothing keeps writing into the run directories. A child
+  // dies within milliseconds of the signal (later only if the machine is loaded, and then it
+  // writes nothing more); an orphan would still have most of a run (~0.45 s of CPU) to write.
+  const auto grace = std::chrono::milliseconds(250);
+  fs::file_time_type killed = KillWhileWriting(Spawn(args), out);
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after kill -9 of the sweep";
+  EXPECT_EQ(WrittenAfter(out, killed + grace), std::vector<std::string>{}) << "written after kill -9 of the sweep";
 
-  KillWhileWriting(Spawn(args), out);  // the resumed sweep, killed again
-  EXPECT_EQ(WaitForNoProcesses(out.string(), 0.25), std::vector<int>{}) << "orphans after the second kill -9";
+  killed = KillWhileWriting(Spawn(args), out);  // the resumed sweep, killed again
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after the second kill -9";
+  EXPECT_EQ(WrittenAfter(out, killed + grace), std::vector<std::string>{}) << "written after the second kill -9";
 
   const Result final_resume = Adt(dir_, "sweep " + dir_ + "/s.yaml --out " + out.string() + " -j 2 -q");
   EXPECT_EQ(final_resume.code, 0) << final_resume.err;
