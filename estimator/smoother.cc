@@ -101,7 +101,7 @@ std::string SmootherReport::BriefReport() const {
   std::ostringstream os;
   os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
      << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU, slip gains front " << slip_gain_s2pm[0]
-     << " rear " << slip_gain_s2pm[1] << " s^2/m";
+     << " rear " << slip_gain_s2pm[1] << " s^2/m, standing " << standstill_epochs << " epochs";
   return os.str();
 }
 
@@ -255,6 +255,22 @@ double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid
   return speed_mps_;
 }
 
+bool Smoother::Standing(double t_sec) const {
+  const double window = smoother_.speed_window_sec;
+  if (!(smoother_.standstill_speed_mps > 0.0) || speed_history_.size() < 2 || t_sec - speed_history_.front().first < window - 1e-9) return false;
+  const Eigen::Vector3d& now = speed_history_.back().second;
+  // Horizontal: a truck drives on the ground, and the height is the noisiest axis of CLAS.
+  auto slow = [&](const std::pair<double, Eigen::Vector3d>& then) {
+    return (now - then.second).head<2>().norm() < smoother_.standstill_speed_mps * (t_sec - then.first);
+  };
+  if (!slow(speed_history_.front())) return false;
+  // The half window: a start from rest shows there first (the whole window lags).
+  for (auto it = speed_history_.rbegin(); it != speed_history_.rend(); ++it) {
+    if (t_sec - it->first >= 0.5 * window - 1e-9) return slow(*it);
+  }
+  return false;
+}
+
 void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   adt::StateEstimate e0 = per_epoch_.Solve(epoch);
   EpochProblem p;
@@ -278,6 +294,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   }
   const double speed = SpeedAt(epoch.t_sec, mean / kNumAntennas, all);
   record.speed_mps = speed;
+  record.standing = all && Standing(epoch.t_sec);
   const ClasFractions fractions = ClasErrorFractions(smoother_, shared_of_correlated_, speed);
   if (!have_origin_) {
     bool absolute = false;
@@ -353,7 +370,11 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     while (back > 0 && chain_.epoch(k - 1).t_sec - chain_.epoch(back).t_sec < kYawSpanSec) --back;
     const std::array<double, 2> yaw_rate = back < k - 1 ? YawRates(back, k - 1) : std::array<double, 2>{};
     SetTruckMotion(chain_.epoch(k - 1).x, yaw_rate, AlongPsd(epoch.t_sec, /*centred=*/false), &sigmas_);
-    chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas_));
+    // The fixed lag stands where the last second stood (the batch decides in Finish(), centred).
+    TransitionSigmas sigmas = sigmas_;
+    sigmas.standstill_sigma_mps = record.standing ? smoother_.standstill_sigma_mps : 0.0;
+    report_.standstill_epochs += record.standing;
+    chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas));
   }
   if (first) {
     ChainUnary prior;
@@ -515,6 +536,28 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
       chain_.SetTransition(static_cast<int>(k), std::make_shared<TransitionCost>(p.dt_sec, p.sigmas));
     }
   };
+  // Standstill, centred: an epoch stands where every per-epoch verdict over the next
+  // speed_window_sec (each looking one window back) does; a transition where both its ends do.
+  const int leading = static_cast<int>(records_.size()) - chain_.size();
+  std::vector<bool> stands(chain_.size(), false);
+  if (smoother_.standstill_speed_mps > 0.0) {
+    int until = 0;  // the first epoch from k on that does not stand or is beyond k's window
+    for (int k = 0; k < chain_.size(); ++k) {
+      until = std::max(until, k);
+      while (until < chain_.size() && records_[leading + until].standing &&
+             chain_.epoch(until).t_sec - chain_.epoch(k).t_sec <= smoother_.speed_window_sec + 1e-9) {
+        ++until;
+      }
+      stands[k] = records_[leading + k].standing &&
+                  (until == chain_.size() ||
+                   chain_.epoch(until).t_sec - chain_.epoch(k).t_sec > smoother_.speed_window_sec + 1e-9);
+    }
+  }
+  for (std::size_t k = 0; k < pending_.size(); ++k) {
+    const bool standing = stands[k] && stands[k + 1];
+    pending_[k].sigmas.standstill_sigma_mps = standing ? smoother_.standstill_sigma_mps : 0.0;
+    report_.standstill_epochs += standing;
+  }
   build_transitions(/*from_guesses=*/true);
   ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);
   int iterations = r.iterations;
@@ -531,7 +574,6 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   report_.failed = r.failed;
   std::vector<PositionCovariance> cov;
   if (r.failed || !chain_.PositionMarginals(&cov)) cov.assign(chain_.size(), PositionCovariance::Constant(kNaN));
-  const int leading = static_cast<int>(records_.size()) - chain_.size();
   out.reserve(records_.size());
   for (int k = 0; k < leading; ++k) {
     out.push_back(records_[k].verdicts);

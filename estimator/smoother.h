@@ -59,6 +59,7 @@ struct SmootherReport {
   double solve_sec = 0.0;  // CPU
   // The identified tyre-slip gains (AxleSlip) of the front and rear sections at the end.
   std::array<double, 2> slip_gain_s2pm{};
+  int standstill_epochs = 0;  // transitions of a standing truck (their ends stand)
   std::string BriefReport() const;
 };
 
@@ -82,10 +83,14 @@ class Smoother {
     adt::StateEstimate verdicts;  // verdicts/reasons from BuildProblem
     bool any_factor = false;
     double speed_mps = 0.0;  // of the per-epoch solution (the control-point model error's tilts)
+    bool standing = false;   // the per-epoch solution stood still up to this epoch (Standing)
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
   double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
+  // After SpeedAt: the per-epoch solution's mean antenna position moved slower than
+  // standstill_speed_mps horizontally over the last speed_window_sec and over its last half.
+  bool Standing(double t_sec) const;
   // The heading-aligned noise of a transition from `from` (along-heading PSD `along_psd`) and
   // its sections' yaw rates.
   void SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps, double along_psd,

@@ -18,7 +18,8 @@
 //   TransitionCost    epochs k, k+1: per antenna constant velocity with white acceleration
 //                     (6 rows; with truck motion the velocity turns at the section's yaw rate
 //                     and the acceleration is small along the heading), common and per-antenna Gauss-Markov bias between-factors
-//                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows)
+//                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows); a
+//                     standing truck: the mean antenna displacement is zero (3 rows, else zero)
 //   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
 //   NonholonomicCost  one section (antennas 1-2 or 3-4): the velocity of its axle point (front
 //                     axle, rear bogie centre) has no lateral component beyond the tyres' slip
@@ -93,9 +94,17 @@ struct TransitionSigmas {
       Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003),
       Eigen::Vector3d::Constant(0.003)};
   double antenna_tau = 30.0;
+  // > 0: the truck stands, and the mean of its four antennas' displacements over the transition
+  // is zero to this sigma times dt. The mean only: the translation stays put, so the slowly
+  // varying common CLAS bias averages out over a standstill (a position can no longer follow
+  // it), while each antenna's own motion noise leaves the rotation to the motion prior as when
+  // driving, so the moving-base errors (correlated in time, independent in the factors) are not
+  // averaged over the standstill. Constant velocity alone cannot hold a position: its white
+  // acceleration lets it walk by sqrt(q dt^3 / 12) per step even at zero velocity.
+  double standstill_sigma_mps = 0.0;
 };
 
-inline constexpr int kTransitionDim = 6 * kNumAntennas + 3 + 3 * kNumAntennas;  // 39
+inline constexpr int kTransitionDim = 6 * kNumAntennas + 3 + 3 * kNumAntennas + 3;  // 42
 
 class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kStateDim, kStateDim> {
  public:
@@ -126,6 +135,7 @@ class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kSt
   Eigen::Vector3d common_phi_, common_inv_sigma_;
   std::array<Eigen::Vector3d, kNumAntennas> antenna_inv_sigma_;
   double antenna_phi_;
+  double standstill_weight_ = 0.0;  // 1 / (4 sigma dt) on each antenna's displacement; 0: moving
 };
 
 inline constexpr int kStatePriorDim = 12 + 15;

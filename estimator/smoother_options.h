@@ -59,6 +59,15 @@ struct SmootherOptions {
   // zero-mean prior of this sigma. 0: pure rolling (k = 0). An ADT's front axle slides out in a
   // turn (the emulated truck: k ~ -0.035 s^2/m, 3 cm/s at 2.8 m/s on a 20 m radius).
   double axle_slip_gain_sigma_s2pm = 0.1;
+  // Standstill: where the per-epoch solution's mean antenna position moved horizontally slower
+  // than standstill_speed_mps over the last speed_window_sec and over its last half (the batch:
+  // at every epoch of the next speed_window_sec too), the transition holds the mean of the four
+  // antennas' displacements at zero to standstill_sigma_mps * dt (TransitionSigmas). The
+  // per-epoch displacement's noise over 0.5 s is
+  // ~5 mm horizontally (CLAS white 2 mm, common bias drift), a tenth of 0.05 m/s over 0.5 s; a
+  // start from rest at 1 m/s^2 exceeds it after 0.22 s. A truck at rest does not move. 0: off.
+  double standstill_speed_mps = 0.05;
+  double standstill_sigma_mps = 0.002;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
@@ -109,6 +118,12 @@ struct SmootherOptions {
     v("nonholonomic_sigma_mps", nonholonomic_sigma_mps,
       Field("m/s", "motion: lateral velocity sigma of each section's axle point (0 = no non-holonomic factor)")
           .NonNegative());
+    v("standstill_speed_mps", standstill_speed_mps,
+      Field("m/s", "motion: below this speed of the per-epoch solution the truck is standing (0 = no standstill factor)")
+          .NonNegative());
+    v("standstill_sigma_mps", standstill_sigma_mps,
+      Field("m/s", "motion: standing, the mean antenna displacement of a transition is zero to this times its dt")
+          .Positive());
     v("front_axle_from_joint_m", front_axle_from_joint_m,
       Field("m", "motion: front axle ahead of the articulation joint (the truck's l_f)").Positive());
     v("rear_axle_from_joint_m", rear_axle_from_joint_m,

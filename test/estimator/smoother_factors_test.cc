@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <memory>
 #include <vector>
 
+#include "core/antenna_layout.h"
 #include "core/rng.h"
 
 namespace adt::est {
@@ -59,11 +61,51 @@ double JacobianError(const ceres::CostFunction& cost, std::vector<SmootherState>
   return worst;
 }
 
+TransitionSigmas StandingSigmas() {
+  TransitionSigmas s = SomeSigmas();
+  s.standstill_sigma_mps = 0.002;
+  return s;
+}
+
 TEST(SmootherFactors, TransitionJacobianMatchesNumeric) {
   RandomStream rng(1, "smoother/jac/transition");
-  const TransitionCost cost(0.05, SomeSigmas());
-  // Whitened residuals reach ~1e4 per metre at 20 Hz: relative to that the error is tiny.
-  EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-4);
+  // Whitened residuals reach ~1e4 per metre at 20 Hz (standing: 2.5e3 more): relative to that
+  // the error is tiny.
+  for (const TransitionSigmas& sigmas : {SomeSigmas(), StandingSigmas()}) {
+    const TransitionCost cost(0.05, sigmas);
+    EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-4) << sigmas.standstill_sigma_mps;
+  }
+}
+
+// Standing, the transition holds the antennas' mean position: moving all four by d costs
+// 0.5 (|d| / (sigma dt))^2 more than when driving, a rotation about their centroid nothing more.
+TEST(SmootherFactors, StandstillHoldsTheTranslationNotTheRotation) {
+  const double dt = 0.05;
+  const TransitionCost moving(dt, SomeSigmas()), standing(dt, StandingSigmas());
+  const SmootherState s0 = [] {
+    SmootherState s = SmootherState::Zero();
+    const AntennaLayout layout;
+    for (int i = 0; i < kNumAntennas; ++i) s.segment<3>(kPosOffset + 3 * i) = layout.p_JA(i);
+    return s;
+  }();
+  auto extra = [&](const SmootherState& s1) {
+    return standing.AddNormal(s0, s1, nullptr, nullptr, nullptr, nullptr, nullptr) -
+           moving.AddNormal(s0, s1, nullptr, nullptr, nullptr, nullptr, nullptr);
+  };
+  const Eigen::Vector3d d(1e-3, -2e-3, 0.5e-3);
+  SmootherState shifted = s0;
+  for (int i = 0; i < kNumAntennas; ++i) shifted.segment<3>(kPosOffset + 3 * i) += d;
+  const double expected = 0.5 * d.squaredNorm() / std::pow(0.002 * dt, 2);
+  EXPECT_NEAR(extra(shifted), expected, 1e-9 * expected);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kNumAntennas; ++i) centroid += s0.segment<3>(kPosOffset + 3 * i) / kNumAntennas;
+  const Eigen::Matrix3d rz = Eigen::AngleAxisd(1e-3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  SmootherState rotated = s0;
+  for (int i = 0; i < kNumAntennas; ++i) {
+    rotated.segment<3>(kPosOffset + 3 * i) = centroid + rz * (s0.segment<3>(kPosOffset + 3 * i) - centroid);
+  }
+  EXPECT_NEAR(extra(rotated), 0.0, 1e-12 * expected);
+  EXPECT_GT(moving.AddNormal(s0, rotated, nullptr, nullptr, nullptr, nullptr, nullptr), 1.0);  // the rotation is seen
 }
 
 TEST(SmootherFactors, StatePriorJacobianMatchesNumeric) {
@@ -101,7 +143,8 @@ TEST(SmootherFactors, ClasWithBiasReadsAntennaPlusBiases) {
 
 TEST(SmootherFactors, TransitionNormalEquationsEqualJtJ) {
   RandomStream rng(4, "smoother/normal");
-  const TransitionCost cost(0.05, SomeSigmas());
+  for (const TransitionSigmas& sigmas : {SomeSigmas(), StandingSigmas()}) {
+  const TransitionCost cost(0.05, sigmas);
   const SmootherState s0 = RandomState(&rng), s1 = RandomState(&rng);
   Eigen::Matrix<double, kTransitionDim, kStateDim, Eigen::RowMajor> j0, j1;
   Eigen::Matrix<double, kTransitionDim, 1> r;
@@ -118,6 +161,7 @@ TEST(SmootherFactors, TransitionNormalEquationsEqualJtJ) {
   EXPECT_LT((h11 - j1.transpose() * j1).cwiseAbs().maxCoeff(), 1e-12 * scale);
   EXPECT_LT((g0 - j0.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (j0.transpose() * r).cwiseAbs().maxCoeff());
   EXPECT_LT((g1 - j1.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (j1.transpose() * r).cwiseAbs().maxCoeff());
+  }
 }
 
 // The process the between-factors define, b' = phi b + step_sigma w, sampled at dt = tau / 10:

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -260,6 +262,85 @@ TEST(Smoother, BatchCovarianceKeepsTheCommonBias) {
   // bias: sd >= 0.7 * 2.5 * sqrt(0.58) cm would fail for a smoother without bias states (~2 mm).
   EXPECT_GT(sd_e, 0.7 * 0.025 * std::sqrt(0.58));
   EXPECT_LT(sd_e, 0.025);
+}
+
+// A truck standing for 120 s (10 Hz) under a slowly varying common CLAS error the receivers do
+// not report (3 cm, period 60 s, like the common bias): with the standstill the smoothed control
+// point stays put, without it (the constant-velocity prior alone) it follows the error.
+std::string Fmt(const Eigen::Vector3d& v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.4f %.4f %.4f", v.x(), v.y(), v.z());
+  return buf;
+}
+
+std::vector<GnssEpoch> Stand(int n, double amplitude_m, std::vector<SyntheticPose>* poses) {
+  const AntennaLayout layout;
+  RandomStream rng(22, "smoother/stand");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.1;
+  std::vector<GnssEpoch> out;
+  for (int k = 0; k < n; ++k) {
+    const double t = 0.1 * k, w = 2.0 * M_PI * t / 60.0;
+    noise.clas_jump_W = amplitude_m * Eigen::Vector3d(std::sin(w), std::cos(w), 0.5 * std::sin(w));
+    const SyntheticPose pose{{12.0, -4.0, 0.3}, 0.4, 0.2};
+    GnssEpoch e = MakeSyntheticEpoch(layout, pose, noise, &rng);
+    e.t_sec = t;
+    out.push_back(e);
+    poses->push_back(pose);
+  }
+  return out;
+}
+
+TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
+  std::vector<SyntheticPose> poses;
+  const double amplitude = 0.03;
+  const std::vector<GnssEpoch> epochs = Stand(1200, amplitude, &poses);
+  const AntennaLayout layout;
+  for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    // Spread (largest minus smallest) of the control-point error per axis over the last 90 s.
+    auto spread = [&](double standstill_speed_mps, int* standing) {
+      SmootherOptions so;
+      so.standstill_speed_mps = standstill_speed_mps;
+      Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+                 EstimatorOptions(), so, layout);
+      std::vector<StateEstimate> est;
+      for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
+      if (kind == SmootherKind::kBatch) est = s.Finish();
+      *standing = s.report().standstill_epochs;
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+      for (std::size_t k = 300; k < est.size(); ++k) {
+        EXPECT_TRUE(est[k].control_point_valid);
+        const Eigen::Vector3d e = est[k].p_WC_W - poses[k].p_WJ_W;
+        lo = lo.cwiseMin(e);
+        hi = hi.cwiseMax(e);
+      }
+      return Eigen::Vector3d(hi - lo);
+    };
+    int standing = 0, none = 0;
+    const Eigen::Vector3d held = spread(SmootherOptions().standstill_speed_mps, &standing);
+    const Eigen::Vector3d followed = spread(0.0, &none);
+    const std::string name = kind == SmootherKind::kBatch ? "batch" : "fixed lag";
+    EXPECT_GT(standing, 1100) << name;  // all but the first second (the speed needs its window)
+    EXPECT_EQ(none, 0) << name;
+    // The error spans 2 x amplitude per horizontal axis; held, a fraction of it is left: the
+    // batch sees the whole standstill, the fixed lag (a filter) only its past, so its average
+    // still moves as the standstill goes on (measured: batch 0.1, fixed lag 0.67 x amplitude).
+    const double bound = kind == SmootherKind::kBatch ? 0.35 : 1.0;
+    EXPECT_LT(held.head<2>().maxCoeff(), bound * amplitude) << name << " held " << held.transpose();
+    std::printf("%s: spread held %s followed %s m\n", name.c_str(), Fmt(held).c_str(), Fmt(followed).c_str());
+    EXPECT_GT(followed.head<2>().minCoeff(), 1.0 * amplitude) << name << " followed " << followed.transpose();
+  }
+}
+
+TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
+  const std::vector<GnssEpoch> epochs = Drive(600, 1.0, nullptr);  // 2.2 m/s
+  for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+               EstimatorOptions(), SmootherOptions{}, AntennaLayout{});
+    for (const GnssEpoch& e : epochs) s.Push(e);
+    if (kind == SmootherKind::kBatch) s.Finish();
+    EXPECT_EQ(s.report().standstill_epochs, 0);
+  }
 }
 
 // The control point's reported covariance carries the same model error (the sections' tilt the
