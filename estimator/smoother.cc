@@ -271,6 +271,11 @@ bool Smoother::Standing(double t_sec) const {
   return false;
 }
 
+Eigen::Vector3d Smoother::HeldDisplacementSigmas(bool standing) const {
+  if (standing) return Eigen::Vector3d::Constant(smoother_.standstill_sigma_mps);
+  return Eigen::Vector3d(0.0, 0.0, smoother_.level_ground_sigma_mps);
+}
+
 void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   adt::StateEstimate e0 = per_epoch_.Solve(epoch);
   EpochProblem p;
@@ -372,7 +377,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     SetTruckMotion(chain_.epoch(k - 1).x, yaw_rate, AlongPsd(epoch.t_sec, /*centred=*/false), &sigmas_);
     // The fixed lag stands where the last second stood (the batch decides in Finish(), centred).
     TransitionSigmas sigmas = sigmas_;
-    sigmas.standstill_sigma_mps = record.standing ? smoother_.standstill_sigma_mps : 0.0;
+    sigmas.mean_displacement_sigma_mps = HeldDisplacementSigmas(record.standing);
     report_.standstill_epochs += record.standing;
     chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas));
   }
@@ -555,7 +560,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   }
   for (std::size_t k = 0; k < pending_.size(); ++k) {
     const bool standing = stands[k] && stands[k + 1];
-    pending_[k].sigmas.standstill_sigma_mps = standing ? smoother_.standstill_sigma_mps : 0.0;
+    pending_[k].sigmas.mean_displacement_sigma_mps = HeldDisplacementSigmas(standing);
     report_.standstill_epochs += standing;
   }
   build_transitions(/*from_guesses=*/true);

@@ -91,6 +91,8 @@ class Smoother {
   // After SpeedAt: the per-epoch solution's mean antenna position moved slower than
   // standstill_speed_mps horizontally over the last speed_window_sec and over its last half.
   bool Standing(double t_sec) const;
+  // Per W axis, the sigma of a transition's held mean antenna displacement (0: not held).
+  Eigen::Vector3d HeldDisplacementSigmas(bool standing) const;
   // The heading-aligned noise of a transition from `from` (along-heading PSD `along_psd`) and
   // its sections' yaw rates.
   void SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps, double along_psd,

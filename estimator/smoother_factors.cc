@@ -67,7 +67,10 @@ TransitionCost::TransitionCost(double dt_sec, const TransitionSigmas& s) : dt_(d
     common_inv_sigma_(axis) = 1.0 / GaussMarkovStepSigma(dt_, s.common_tau(axis), s.common_sigma(axis));
   }
   antenna_phi_ = GaussMarkovPhi(dt_, s.antenna_tau);
-  if (s.standstill_sigma_mps > 0.0) standstill_weight_ = 1.0 / (kNumAntennas * s.standstill_sigma_mps * dt_);
+  for (int axis = 0; axis < 3; ++axis) {
+    const double sigma = s.mean_displacement_sigma_mps(axis);
+    if (sigma > 0.0) hold_weight_(axis) = 1.0 / (kNumAntennas * sigma * dt_);
+  }
   for (int i = 0; i < kNumAntennas; ++i) {
     for (int axis = 0; axis < 3; ++axis) {
       antenna_inv_sigma_[i](axis) = 1.0 / GaussMarkovStepSigma(dt_, s.antenna_tau, s.antenna_sigma[i](axis));
@@ -135,15 +138,16 @@ bool TransitionCost::Evaluate(double const* const* parameters, double* residuals
       if (j1) jacobians[1][row * kStateDim + c] = w;
     }
   }
-  // Standstill: the mean displacement, whitened (zero rows while moving).
-  const int stand_row = bias_row + 3 + 3 * kNumAntennas;
+  // The held mean displacement, whitened (zero rows where not held).
+  const int hold_row = bias_row + 3 + 3 * kNumAntennas;
   for (int axis = 0; axis < 3; ++axis) {
+    const double w = hold_weight_(axis);
     double d = 0.0;
     for (int i = 0; i < kNumAntennas; ++i) d += s1(kPosOffset + 3 * i + axis) - s0(kPosOffset + 3 * i + axis);
-    r(stand_row + axis) = standstill_weight_ * d;
-    for (int i = 0; i < kNumAntennas && standstill_weight_ > 0.0; ++i) {
-      if (j0) jacobians[0][(stand_row + axis) * kStateDim + kPosOffset + 3 * i + axis] = -standstill_weight_;
-      if (j1) jacobians[1][(stand_row + axis) * kStateDim + kPosOffset + 3 * i + axis] = standstill_weight_;
+    r(hold_row + axis) = w * d;
+    for (int i = 0; i < kNumAntennas && w > 0.0; ++i) {
+      if (j0) jacobians[0][(hold_row + axis) * kStateDim + kPosOffset + 3 * i + axis] = -w;
+      if (j1) jacobians[1][(hold_row + axis) * kStateDim + kPosOffset + 3 * i + axis] = w;
     }
   }
   return true;
@@ -193,24 +197,24 @@ double TransitionCost::AddNormal(const SmootherState& s0, const SmootherState& s
       scalar(kAntennaBiasOffset + 3 * i + axis, antenna_phi_, antenna_inv_sigma_[i](axis));
     }
   }
-  if (standstill_weight_ > 0.0) {
-    // r = w sum_i (p1_i - p0_i) per axis: J1 = w [I I I I], J0 = -J1 on the positions.
-    const double w2 = standstill_weight_ * standstill_weight_;
-    for (int axis = 0; axis < 3; ++axis) {
-      double d = 0.0;
-      for (int i = 0; i < kNumAntennas; ++i) d += s1(kPosOffset + 3 * i + axis) - s0(kPosOffset + 3 * i + axis);
-      const double r = standstill_weight_ * d;
-      cost += 0.5 * r * r;
-      for (int i = 0; i < kNumAntennas; ++i) {
-        const int ci = kPosOffset + 3 * i + axis;
-        if (g0 != nullptr) (*g0)(ci) -= standstill_weight_ * r;
-        if (g1 != nullptr) (*g1)(ci) += standstill_weight_ * r;
-        for (int j = 0; j < kNumAntennas; ++j) {
-          const int cj = kPosOffset + 3 * j + axis;
-          if (h00 != nullptr) (*h00)(ci, cj) += w2;
-          if (h01 != nullptr) (*h01)(ci, cj) -= w2;
-          if (h11 != nullptr) (*h11)(ci, cj) += w2;
-        }
+  // Held mean displacement: r = w sum_i (p1_i - p0_i) per axis, J1 = w [I I I I], J0 = -J1.
+  for (int axis = 0; axis < 3; ++axis) {
+    const double w = hold_weight_(axis);
+    if (!(w > 0.0)) continue;
+    const double w2 = w * w;
+    double d = 0.0;
+    for (int i = 0; i < kNumAntennas; ++i) d += s1(kPosOffset + 3 * i + axis) - s0(kPosOffset + 3 * i + axis);
+    const double r = w * d;
+    cost += 0.5 * r * r;
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const int ci = kPosOffset + 3 * i + axis;
+      if (g0 != nullptr) (*g0)(ci) -= w * r;
+      if (g1 != nullptr) (*g1)(ci) += w * r;
+      for (int j = 0; j < kNumAntennas; ++j) {
+        const int cj = kPosOffset + 3 * j + axis;
+        if (h00 != nullptr) (*h00)(ci, cj) += w2;
+        if (h01 != nullptr) (*h01)(ci, cj) -= w2;
+        if (h11 != nullptr) (*h11)(ci, cj) += w2;
       }
     }
   }

@@ -19,7 +19,8 @@
 //                     (6 rows; with truck motion the velocity turns at the section's yaw rate
 //                     and the acceleration is small along the heading), common and per-antenna Gauss-Markov bias between-factors
 //                     r = (b' - phi b) / (sigma sqrt(1 - phi^2)), phi = exp(-dt / tau) (15 rows); a
-//                     standing truck: the mean antenna displacement is zero (3 rows, else zero)
+//                     standing truck (or a level site, vertically): the mean antenna displacement
+//                     is zero (3 rows, zero where not held)
 //   StatePriorCost    first epoch: biases at their stationary sigma, weak velocity prior
 //   NonholonomicCost  one section (antennas 1-2 or 3-4): the velocity of its axle point (front
 //                     axle, rear bogie centre) has no lateral component beyond the tyres' slip
@@ -94,14 +95,15 @@ struct TransitionSigmas {
       Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003), Eigen::Vector3d::Constant(0.003),
       Eigen::Vector3d::Constant(0.003)};
   double antenna_tau = 30.0;
-  // > 0: the truck stands, and the mean of its four antennas' displacements over the transition
-  // is zero to this sigma times dt. The mean only: the translation stays put, so the slowly
-  // varying common CLAS bias averages out over a standstill (a position can no longer follow
-  // it), while each antenna's own motion noise leaves the rotation to the motion prior as when
-  // driving, so the moving-base errors (correlated in time, independent in the factors) are not
-  // averaged over the standstill. Constant velocity alone cannot hold a position: its white
-  // acceleration lets it walk by sqrt(q dt^3 / 12) per step even at zero velocity.
-  double standstill_sigma_mps = 0.0;
+  // Per W axis, > 0: the mean of the four antennas' displacements over the transition is zero to
+  // this sigma times dt (a standing truck: every axis; a level site: the height). The mean
+  // only: the translation stays put, so the slowly varying common CLAS bias averages out (a
+  // position can no longer follow it), while each antenna's own motion noise leaves the
+  // rotation to the motion prior, so the moving-base errors (correlated in time, independent in
+  // the factors) are not averaged more than while driving. Constant velocity alone cannot hold
+  // a position: its white acceleration lets it walk by sqrt(q dt^3 / 12) per step even at zero
+  // velocity.
+  Eigen::Vector3d mean_displacement_sigma_mps = Eigen::Vector3d::Zero();
 };
 
 inline constexpr int kTransitionDim = 6 * kNumAntennas + 3 + 3 * kNumAntennas + 3;  // 42
@@ -135,7 +137,7 @@ class TransitionCost final : public ceres::SizedCostFunction<kTransitionDim, kSt
   Eigen::Vector3d common_phi_, common_inv_sigma_;
   std::array<Eigen::Vector3d, kNumAntennas> antenna_inv_sigma_;
   double antenna_phi_;
-  double standstill_weight_ = 0.0;  // 1 / (4 sigma dt) on each antenna's displacement; 0: moving
+  Eigen::Vector3d hold_weight_ = Eigen::Vector3d::Zero();  // per axis 1 / (4 sigma dt); 0: not held
 };
 
 inline constexpr int kStatePriorDim = 12 + 15;

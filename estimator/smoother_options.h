@@ -68,6 +68,11 @@ struct SmootherOptions {
   // start from rest at 1 m/s^2 exceeds it after 0.22 s. A truck at rest does not move. 0: off.
   double standstill_speed_mps = 0.05;
   double standstill_sigma_mps = 0.002;
+  // A level site (a test yard, a loading area): while driving, the mean antenna height is held
+  // as a standing truck's position is, to this sigma (m/s) times each transition's dt. The
+  // emulated truck on the flat figure-8: the mean of its antenna heights moves at 0.3 mm/s RMS
+  // (1 mm/s at most; body roll and pitch). 0: off (a site with grades; the default).
+  double level_ground_sigma_mps = 0.0;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
@@ -124,6 +129,10 @@ struct SmootherOptions {
     v("standstill_sigma_mps", standstill_sigma_mps,
       Field("m/s", "motion: standing, the mean antenna displacement of a transition is zero to this times its dt")
           .Positive());
+    v("level_ground_sigma_mps", level_ground_sigma_mps,
+      Field("m/s", "motion: a level site: the mean antenna height of a transition changes by at most this times its "
+                   "dt (0 = off, for sites with grades)")
+          .NonNegative());
     v("front_axle_from_joint_m", front_axle_from_joint_m,
       Field("m", "motion: front axle ahead of the articulation joint (the truck's l_f)").Positive());
     v("rear_axle_from_joint_m", rear_axle_from_joint_m,

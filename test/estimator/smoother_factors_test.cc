@@ -63,7 +63,7 @@ double JacobianError(const ceres::CostFunction& cost, std::vector<SmootherState>
 
 TransitionSigmas StandingSigmas() {
   TransitionSigmas s = SomeSigmas();
-  s.standstill_sigma_mps = 0.002;
+  s.mean_displacement_sigma_mps = Eigen::Vector3d::Constant(0.002);
   return s;
 }
 
@@ -73,7 +73,7 @@ TEST(SmootherFactors, TransitionJacobianMatchesNumeric) {
   // the error is tiny.
   for (const TransitionSigmas& sigmas : {SomeSigmas(), StandingSigmas()}) {
     const TransitionCost cost(0.05, sigmas);
-    EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-4) << sigmas.standstill_sigma_mps;
+    EXPECT_LT(JacobianError(cost, {RandomState(&rng), RandomState(&rng)}), 1e-4) << sigmas.mean_displacement_sigma_mps.transpose();
   }
 }
 

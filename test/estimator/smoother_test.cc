@@ -19,7 +19,9 @@
 namespace adt::est {
 namespace {
 
-std::vector<GnssEpoch> Drive(int n, double noise_scale, std::vector<SyntheticPose>* poses) {
+// vertical_error_m: an unreported common CLAS height error of this amplitude, period 60 s.
+std::vector<GnssEpoch> Drive(int n, double noise_scale, std::vector<SyntheticPose>* poses,
+                             double vertical_error_m = 0.0) {
   const AntennaLayout layout;
   RandomStream rng(21, "smoother/drive");
   SyntheticNoise noise;
@@ -27,6 +29,7 @@ std::vector<GnssEpoch> Drive(int n, double noise_scale, std::vector<SyntheticPos
   std::vector<GnssEpoch> out;
   for (int k = 0; k < n; ++k) {
     const double t = 0.05 * k;
+    noise.clas_jump_W = Eigen::Vector3d(0.0, 0.0, vertical_error_m * std::sin(2.0 * M_PI * t / 60.0));
     // Straight at constant velocity and articulation 0: a truck driving straight cannot hold an
     // articulation (its rear axle would slide sideways, which the non-holonomic factor forbids).
     SyntheticPose pose{{5.0 + 2.0 * t, -3.0 + 1.0 * t, 0.3}, std::atan2(1.0, 2.0), 0.0};
@@ -330,6 +333,34 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
     std::printf("%s: spread held %s followed %s m\n", name.c_str(), Fmt(held).c_str(), Fmt(followed).c_str());
     EXPECT_GT(followed.head<2>().minCoeff(), 1.0 * amplitude) << name << " followed " << followed.transpose();
   }
+}
+
+// On a level site the smoothers hold the mean antenna height while driving: an unreported 3 cm
+// common CLAS height error of 60 s period moves the batch's control point by a fraction of it
+// (level_ground_sigma_mps), and by most of it without (nothing else measures height).
+TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
+  std::vector<SyntheticPose> poses;
+  const double amplitude = 0.03;
+  const std::vector<GnssEpoch> epochs = Drive(2400, 0.1, &poses, amplitude);
+  auto spread_u = [&](double level_sigma_mps) {
+    SmootherOptions so;
+    so.level_ground_sigma_mps = level_sigma_mps;
+    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions(), so, AntennaLayout{});
+    for (const GnssEpoch& e : epochs) s.Push(e);
+    const std::vector<StateEstimate> est = s.Finish();
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t k = 600; k < est.size(); ++k) {
+      EXPECT_TRUE(est[k].control_point_valid);
+      const double e = est[k].p_WC_W.z() - poses[k].p_WJ_W.z();
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+    return hi - lo;
+  };
+  const double held = spread_u(0.002), followed = spread_u(0.0);
+  std::printf("level ground: height spread held %.4f followed %.4f m\n", held, followed);
+  EXPECT_LT(held, 0.35 * amplitude);
+  EXPECT_GT(followed, 1.0 * amplitude);
 }
 
 TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
