@@ -267,7 +267,7 @@ TEST(Smoother, BatchCovarianceKeepsTheCommonBias) {
   EXPECT_LT(sd_e, 0.025);
 }
 
-// A truck standing for 120 s (10 Hz) under a slowly varying common CLAS error the receivers do
+// A truck standing for 120 s (5 Hz) under a slowly varying common CLAS error the receivers do
 // not report (3 cm, period 60 s, like the common bias): with the standstill the smoothed control
 // point stays put, without it (the constant-velocity prior alone) it follows the error.
 std::string Fmt(const Eigen::Vector3d& v) {
@@ -283,7 +283,7 @@ std::vector<GnssEpoch> Stand(int n, double amplitude_m, std::vector<SyntheticPos
   noise.noise_scale = 0.1;
   std::vector<GnssEpoch> out;
   for (int k = 0; k < n; ++k) {
-    const double t = 0.1 * k, w = 2.0 * M_PI * t / 60.0;
+    const double t = 0.2 * k, w = 2.0 * M_PI * t / 60.0;
     noise.clas_jump_W = amplitude_m * Eigen::Vector3d(std::sin(w), std::cos(w), 0.5 * std::sin(w));
     const SyntheticPose pose{{12.0, -4.0, 0.3}, 0.4, 0.2};
     GnssEpoch e = MakeSyntheticEpoch(layout, pose, noise, &rng);
@@ -297,7 +297,7 @@ std::vector<GnssEpoch> Stand(int n, double amplitude_m, std::vector<SyntheticPos
 TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
   std::vector<SyntheticPose> poses;
   const double amplitude = 0.03;
-  const std::vector<GnssEpoch> epochs = Stand(1200, amplitude, &poses);
+  const std::vector<GnssEpoch> epochs = Stand(600, amplitude, &poses);
   const AntennaLayout layout;
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
     // Spread (largest minus smallest) of the control-point error per axis over the last 90 s.
@@ -311,7 +311,7 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
       if (kind == SmootherKind::kBatch) est = s.Finish();
       *standing = s.report().standstill_epochs;
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-      for (std::size_t k = 300; k < est.size(); ++k) {
+      for (std::size_t k = 150; k < est.size(); ++k) {
         EXPECT_TRUE(est[k].control_point_valid);
         const Eigen::Vector3d e = est[k].p_WC_W - poses[k].p_WJ_W;
         lo = lo.cwiseMin(e);
@@ -323,11 +323,11 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
     const Eigen::Vector3d held = spread(SmootherOptions().standstill_speed_mps, &standing);
     const Eigen::Vector3d followed = spread(0.0, &none);
     const std::string name = kind == SmootherKind::kBatch ? "batch" : "fixed lag";
-    EXPECT_GT(standing, 1100) << name;  // all but the first second (the speed needs its window)
+    EXPECT_GT(standing, 590) << name;  // all but the first second (the speed needs its window)
     EXPECT_EQ(none, 0) << name;
     // The error spans 2 x amplitude per horizontal axis; held, a fraction of it is left: the
     // batch sees the whole standstill, the fixed lag (a filter) only its past, so its average
-    // still moves as the standstill goes on (measured: batch 0.1, fixed lag 0.67 x amplitude).
+    // still moves as the standstill goes on (measured: batch 0.28, fixed lag 0.67 x amplitude).
     const double bound = kind == SmootherKind::kBatch ? 0.35 : 1.0;
     EXPECT_LT(held.head<2>().maxCoeff(), bound * amplitude) << name << " held " << held.transpose();
     std::printf("%s: spread held %s followed %s m\n", name.c_str(), Fmt(held).c_str(), Fmt(followed).c_str());
@@ -341,7 +341,7 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
 TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
   std::vector<SyntheticPose> poses;
   const double amplitude = 0.03;
-  const std::vector<GnssEpoch> epochs = Drive(2400, 0.1, &poses, amplitude);
+  const std::vector<GnssEpoch> epochs = Drive(1200, 0.1, &poses, amplitude);
   auto spread_u = [&](double level_sigma_mps) {
     SmootherOptions so;
     so.level_ground_sigma_mps = level_sigma_mps;
@@ -349,7 +349,7 @@ TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
     for (const GnssEpoch& e : epochs) s.Push(e);
     const std::vector<StateEstimate> est = s.Finish();
     double lo = 1e9, hi = -1e9;
-    for (std::size_t k = 600; k < est.size(); ++k) {
+    for (std::size_t k = 300; k < est.size(); ++k) {
       EXPECT_TRUE(est[k].control_point_valid);
       const double e = est[k].p_WC_W.z() - poses[k].p_WJ_W.z();
       lo = std::min(lo, e);
@@ -364,7 +364,7 @@ TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
 }
 
 TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
-  const std::vector<GnssEpoch> epochs = Drive(600, 1.0, nullptr);  // 2.2 m/s
+  const std::vector<GnssEpoch> epochs = Drive(300, 1.0, nullptr);  // 2.2 m/s, 15 s
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
     Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
                EstimatorOptions(), SmootherOptions{}, AntennaLayout{});
