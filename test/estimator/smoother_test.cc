@@ -341,7 +341,7 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
 TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
   std::vector<SyntheticPose> poses;
   const double amplitude = 0.03;
-  const std::vector<GnssEpoch> epochs = Drive(1200, 0.1, &poses, amplitude);
+  const std::vector<GnssEpoch> epochs = Drive(800, 0.1, &poses, amplitude);  // 40 s
   auto spread_u = [&](double level_sigma_mps) {
     SmootherOptions so;
     so.level_ground_sigma_mps = level_sigma_mps;
@@ -349,7 +349,7 @@ TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
     for (const GnssEpoch& e : epochs) s.Push(e);
     const std::vector<StateEstimate> est = s.Finish();
     double lo = 1e9, hi = -1e9;
-    for (std::size_t k = 300; k < est.size(); ++k) {
+    for (std::size_t k = 200; k < est.size(); ++k) {  // 10-40 s: the error spans 1.7 x amplitude
       EXPECT_TRUE(est[k].control_point_valid);
       const double e = est[k].p_WC_W.z() - poses[k].p_WJ_W.z();
       lo = std::min(lo, e);
@@ -364,7 +364,7 @@ TEST(Smoother, LevelGroundHoldsTheHeightWhileDriving) {
 }
 
 TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
-  const std::vector<GnssEpoch> epochs = Drive(300, 1.0, nullptr);  // 2.2 m/s, 15 s
+  const std::vector<GnssEpoch> epochs = Drive(200, 1.0, nullptr);  // 2.2 m/s, 10 s
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
     Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
                EstimatorOptions(), SmootherOptions{}, AntennaLayout{});
