@@ -121,19 +121,8 @@ bool EstimateCovariance(const EpochProblem& p, const StateVector& x, StateMatrix
     if (rel) {
       a[1] = w * j[1].transpose();
       a[0] = -a[1];
-      const int i0 = 3 * f.variables[0], i1 = 3 * f.variables[1];
-      const Eigen::Matrix3d hb = a[1] * j[1];
-      h.block<3, 3>(i0, i0) += hb;
-      h.block<3, 3>(i0, i1) -= hb;
-      h.block<3, 3>(i1, i0) -= hb;
-      h.block<3, 3>(i1, i1) += hb;
-      if (own > 0.0 && e > 0.0) {
-        const Eigen::Matrix3d mb = (own * e * e) * (a[1] * a[1].transpose());
-        m.block<3, 3>(i0, i0) += mb;
-        m.block<3, 3>(i0, i1) -= mb;
-        m.block<3, 3>(i1, i0) -= mb;
-        m.block<3, 3>(i1, i1) += mb;
-      }
+      AddRelativeBlocks(f, a[1] * j[1], &h);
+      if (own > 0.0 && e > 0.0) AddRelativeBlocks(f, (own * e * e) * (a[1] * a[1].transpose()), &m);
     } else {
       for (int q = 0; q < nv; ++q) a[q] = w * j[q].transpose();
       for (int u = 0; u < nv; ++u) {

@@ -56,19 +56,6 @@ double Cost(const EpochProblem& p, const StateVector& x) {
   return 0.5 * cost;
 }
 
-namespace {
-
-// A relative factor's four Hessian blocks: +b on the diagonal, -b off it (b of its rover).
-void AddRelativeBlocks(const Factor& f, const Eigen::Matrix3d& b, StateMatrix* h) {
-  const int i0 = 3 * f.variables[0], i1 = 3 * f.variables[1];
-  h->block<3, 3>(i0, i0) += b;
-  h->block<3, 3>(i0, i1) -= b;
-  h->block<3, 3>(i1, i0) -= b;
-  h->block<3, 3>(i1, i1) += b;
-}
-
-}  // namespace
-
 double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, StateMatrix* hn, StateMatrix* hw) {
   g->setZero();
   if (hn != nullptr) hn->setZero();
@@ -94,9 +81,7 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
         g->segment<3>(3 * f.variables[1]) += gv;
         const Eigen::Matrix3d a_w = bw.w * (j[1].transpose() * j[1]);
         if (hw != nullptr) AddRelativeBlocks(f, a_w, hw);
-        if (hn != nullptr) {
-          AddRelativeBlocks(f, bw.c == 0.0 ? a_w : Eigen::Matrix3d(a_w + bw.c * (wr[1] * wr[1].transpose())), hn);
-        }
+        if (hn != nullptr) AddRelativeBlocks(f, a_w + bw.c * (wr[1] * wr[1].transpose()), hn);
         continue;
       }
       for (int v = 0; v < nv; ++v) {
@@ -108,13 +93,7 @@ double Linearize(const EpochProblem& p, const StateVector& x, StateVector* g, St
           const int iu = 3 * f.variables[u], iv = 3 * f.variables[v];
           const Eigen::Matrix3d a_w = bw.w * (j[u].transpose() * j[v]);
           if (hw != nullptr) hw->block<3, 3>(iu, iv) += a_w;
-          if (hn != nullptr) {
-            if (bw.c == 0.0) {
-              hn->block<3, 3>(iu, iv) += a_w;
-            } else {
-              hn->block<3, 3>(iu, iv) += a_w + bw.c * (wr[u] * wr[v].transpose());
-            }
-          }
+          if (hn != nullptr) hn->block<3, 3>(iu, iv) += a_w + bw.c * (wr[u] * wr[v].transpose());
         }
       }
     } else {  // 1-D: the weight multiplies the residual first

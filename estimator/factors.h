@@ -105,6 +105,16 @@ struct Factor {
   double SquaredNorm(const StateVector& x) const;
 };
 
+// Adds a relative factor's normal-equation block b at its four places: +b on the diagonal
+// blocks of its two antennas, -b off them (b formed from its rover's Jacobian; the base's is -J).
+inline void AddRelativeBlocks(const Factor& f, const Eigen::Matrix3d& b, StateMatrix* h) {
+  const int i0 = 3 * f.variables[0], i1 = 3 * f.variables[1];
+  h->block<3, 3>(i0, i0) += b;
+  h->block<3, 3>(i0, i1) -= b;
+  h->block<3, 3>(i1, i0) -= b;
+  h->block<3, 3>(i1, i1) += b;
+}
+
 Factor PositionFactor(FactorKind kind, int antenna, const Eigen::Vector3d& z_W, const Eigen::Matrix3d& sqrt_info,
                       const RobustKernel& kernel);
 Factor MovingBaseFactor(int pair, const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info,

@@ -101,7 +101,7 @@ std::string SmootherReport::BriefReport() const {
   std::ostringstream os;
   os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
      << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU, slip gains front " << slip_gain_s2pm[0]
-     << " rear " << slip_gain_s2pm[1] << " s^2/m, standing " << standstill_epochs << " epochs";
+     << " rear " << slip_gain_s2pm[1] << " s^2/m, standing " << standing_transitions << " transitions";
   return os.str();
 }
 
@@ -257,7 +257,10 @@ double Smoother::SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid
 
 bool Smoother::Standing(double t_sec) const {
   const double window = smoother_.speed_window_sec;
-  if (!(smoother_.standstill_speed_mps > 0.0) || speed_history_.size() < 2 || t_sec - speed_history_.front().first < window - 1e-9) return false;
+  if (!(smoother_.standstill_speed_mps > 0.0) || speed_history_.size() < 2 ||
+      t_sec - speed_history_.front().first < window - 1e-9) {
+    return false;
+  }
   const Eigen::Vector3d& now = speed_history_.back().second;
   // Horizontal: a truck drives on the ground, and the height is the noisiest axis of CLAS.
   auto slow = [&](const std::pair<double, Eigen::Vector3d>& then) {
@@ -378,7 +381,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     // The fixed lag stands where the last second stood (the batch decides in Finish(), centred).
     TransitionSigmas sigmas = sigmas_;
     sigmas.mean_displacement_sigma_mps = HeldDisplacementSigmas(record.standing);
-    report_.standstill_epochs += record.standing;
+    report_.standing_transitions += record.standing;
     chain_.SetTransition(k - 1, std::make_shared<TransitionCost>(dt, sigmas));
   }
   if (first) {
@@ -561,7 +564,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   for (std::size_t k = 0; k < pending_.size(); ++k) {
     const bool standing = stands[k] && stands[k + 1];
     pending_[k].sigmas.mean_displacement_sigma_mps = HeldDisplacementSigmas(standing);
-    report_.standstill_epochs += standing;
+    report_.standing_transitions += standing;
   }
   build_transitions(/*from_guesses=*/true);
   ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);

@@ -59,7 +59,7 @@ struct SmootherReport {
   double solve_sec = 0.0;  // CPU
   // The identified tyre-slip gains (AxleSlip) of the front and rear sections at the end.
   std::array<double, 2> slip_gain_s2pm{};
-  int standstill_epochs = 0;  // transitions of a standing truck (their ends stand)
+  int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
   std::string BriefReport() const;
 };
 

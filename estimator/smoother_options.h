@@ -62,10 +62,10 @@ struct SmootherOptions {
   // Standstill: where the per-epoch solution's mean antenna position moved horizontally slower
   // than standstill_speed_mps over the last speed_window_sec and over its last half (the batch:
   // at every epoch of the next speed_window_sec too), the transition holds the mean of the four
-  // antennas' displacements at zero to standstill_sigma_mps * dt (TransitionSigmas). The
-  // per-epoch displacement's noise over 0.5 s is
-  // ~5 mm horizontally (CLAS white 2 mm, common bias drift), a tenth of 0.05 m/s over 0.5 s; a
-  // start from rest at 1 m/s^2 exceeds it after 0.22 s. A truck at rest does not move. 0: off.
+  // antennas' displacements at zero to standstill_sigma_mps * dt (TransitionSigmas). Standing
+  // (static seed 1, proposed) the per-epoch displacement over 0.5 s is 6.4 mm RMS, 18 mm at most,
+  // against the threshold's 25 mm; a start from rest at 1 m/s^2 crosses it after 0.22 s
+  // (a t^2 / 2 over 0.5 s). A truck at rest does not move. 0: off.
   double standstill_speed_mps = 0.05;
   double standstill_sigma_mps = 0.002;
   // A level site (a test yard, a loading area): while driving, the mean antenna height is held

@@ -31,6 +31,15 @@ EstimatorOptions LevelTruck() {
   return o;
 }
 
+// CLAS 90 % common to the four antennas and baselines made of per-antenna carrier errors: both
+// dependences the covariance model carries.
+SyntheticNoise DependentNoise() {
+  SyntheticNoise noise;
+  noise.clas_common_fraction = 0.9;
+  noise.mb_per_antenna = true;
+  return noise;
+}
+
 struct Ratios {
   double heading, articulation;
   std::array<double, 3> control_point;
@@ -334,9 +343,7 @@ TEST(CovarianceTest, CovarianceModelNeverMovesTheProposedEstimate) {
   a.control_point_tilt_sigma_rad = a.control_point_tilt_sigma_moving_rad = SectionTiltSigmas{};
   const EstimatorOptions b;  // today's defaults
   EpochEstimator ea(ProposedMethod(), a, layout), eb(ProposedMethod(), b, layout);
-  SyntheticNoise noise;
-  noise.clas_common_fraction = 0.9;
-  noise.mb_per_antenna = true;
+  const SyntheticNoise noise = DependentNoise();
   RandomStream rng(46, "covariance/estimate_unchanged");
   int covariance_differs = 0;
   for (int k = 0; k < 300; ++k) {
@@ -360,9 +367,7 @@ TEST(CovarianceTest, CovarianceModelNeverMovesTheProposedEstimate) {
 TEST(CovarianceTest, RelativeShortcutIsBitIdenticalToTheGeneralPath) {
   const AntennaLayout layout;
   EpochEstimator estimator(ProposedMethod(), EstimatorOptions(), layout);
-  SyntheticNoise noise;
-  noise.clas_common_fraction = 0.9;
-  noise.mb_per_antenna = true;
+  const SyntheticNoise noise = DependentNoise();
   RandomStream rng(47, "covariance/relative_shortcut");
   int relative_factors = 0;
   for (int k = 0; k < 50; ++k) {

@@ -309,7 +309,7 @@ TEST(Smoother, StandstillHoldsTheControlPointAgainstASlowCommonError) {
       std::vector<StateEstimate> est;
       for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
       if (kind == SmootherKind::kBatch) est = s.Finish();
-      *standing = s.report().standstill_epochs;
+      *standing = s.report().standing_transitions;
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
       for (std::size_t k = 150; k < est.size(); ++k) {
         EXPECT_TRUE(est[k].control_point_valid);
@@ -370,7 +370,7 @@ TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
                EstimatorOptions(), SmootherOptions{}, AntennaLayout{});
     for (const GnssEpoch& e : epochs) s.Push(e);
     if (kind == SmootherKind::kBatch) s.Finish();
-    EXPECT_EQ(s.report().standstill_epochs, 0);
+    EXPECT_EQ(s.report().standing_transitions, 0);
   }
 }
 
