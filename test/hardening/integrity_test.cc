@@ -373,7 +373,9 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
            std::chrono::steady_clock::now() - sent < std::chrono::seconds(15)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    const std::vector<int> left = WaitForNoProcesses(out.string(), 0.5);
+    // Children die within milliseconds of the sweep; a loaded machine can take longer to show it,
+    // while a child that kept its 2 h run would still be there after seconds.
+    const std::vector<int> left = WaitForNoProcesses(out.string(), 5.0);
     const double stop_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
     if (done == 0) {  // still running: end it (its children die with it) before failing
       ::kill(sweep, SIGKILL);
