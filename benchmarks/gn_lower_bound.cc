@@ -7,7 +7,8 @@
 // It times EpochEstimator::Solve of `proposed` on the same epochs in the same run, interleaved
 // epoch by epoch with the bound (load on a shared machine hits both alike), and prints both
 // medians and their ratio, plus the timer's own cost (one clock read, included in every sample)
-// and the ratio with it subtracted. It also prints the largest distance to the `proposed`
+// and the ratio with it subtracted, then the same ratio timed in batches of 50 epochs per clock
+// read (no timer inside a sample). It also prints the largest distance to the `proposed`
 // solution (same problem check).
 //
 // Usage: gn_lower_bound [num_epochs=20000]
@@ -134,6 +135,28 @@ int main(int argc, char** argv) {
       max_dev_m = std::max(max_dev_m, (e.p_WA_W[i] - solutions[k].segment<3>(3 * i)).norm());
     }
   }
+  // The same epochs again, timed in batches of kBatch epochs per clock read: where the thread CPU
+  // clock is a system call (1.2 us on the 2-core VM, half a bound sample) each sample carries that
+  // call and the cache state it leaves; a batch spreads one read over kBatch solves. Batches of the
+  // bound and of Solve alternate on the same epochs, so load hits both alike.
+  constexpr int kBatch = 50;
+  const int num_batches = n / kBatch;
+  std::vector<double> batch_bound_us(num_batches), batch_full_us(num_batches);
+  adt::est::EpochEstimator batch_estimator(adt::est::ProposedMethod(), options, layout);
+  double sink = 0.0;
+  for (int b = 0; b < num_batches; ++b) {
+    const int k0 = b * kBatch;
+    auto start = Clock::now();
+    for (int k = k0; k < k0 + kBatch; ++k) {
+      sink += SolveEpoch(epochs[k], layout.length_12_m(), layout.length_34_m(), inv_sigma)(0);
+    }
+    auto stop = Clock::now();
+    batch_bound_us[b] = std::chrono::duration<double, std::micro>(stop - start).count() / kBatch;
+    start = Clock::now();
+    for (int k = k0; k < k0 + kBatch; ++k) sink += batch_estimator.Solve(epochs[k]).p_WA_W[0].x();
+    stop = Clock::now();
+    batch_full_us[b] = std::chrono::duration<double, std::micro>(stop - start).count() / kBatch;
+  }
   const double bound = adt::Percentile(t_us, 0.5), full = adt::Percentile(full_us, 0.5);
   const double clock = adt::Percentile(clock_us, 0.5);
   std::printf("gn_lower_bound: %d synthetic epochs (solve_benchmark's), timed interleaved in one run\n\n", n);
@@ -146,7 +169,13 @@ int main(int argc, char** argv) {
               adt::Percentile(clock_us, 0.99));
   std::printf("\nratio proposed / bound (medians): %.2f; with the timer subtracted from both: %.2f\n", full / bound,
               (full - clock) / std::max(bound - clock, 1e-3));
+  if (num_batches > 0) {
+    const double bb = adt::Percentile(batch_bound_us, 0.5), bf = adt::Percentile(batch_full_us, 0.5);
+    std::printf("in batches of %d epochs per clock read (%d batches, median of the batch means): bound %.2f us, "
+                "proposed %.2f us, ratio %.2f (target 2)\n",
+                kBatch, num_batches, bb, bf, bf / bb);
+  }
   std::printf("largest antenna distance bound vs proposed: %.3e mm (Huber inactive on clean epochs)\n",
               max_dev_m * 1e3);
-  return 0;
+  return sink == 0.123456789 ? 1 : 0;  // the batch solves' results are used, so they are not optimised away
 }
