@@ -96,6 +96,7 @@ std::string_view ToString(FactorReason reason) {
     case FactorReason::kKernel: return "kernel";
     case FactorReason::kHypothesis: return "hypothesis";
     case FactorReason::kBaseAge: return "base_age";
+    case FactorReason::kCorrelationShrunk: return "correlation_shrunk";
   }
   return "none";
 }

@@ -159,8 +159,9 @@ enum class FactorReason : std::uint8_t {
   kKernel = 9,       // used, down-weighted by the robust kernel
   kHypothesis = 10,  // excluded by the fault-hypothesis search
   kBaseAge = 11,     // excluded: fix against an old base epoch (stale base) the search blamed
+  kCorrelationShrunk = 12,  // used, its reported correlations shrunk until the covariance is one
 };
-inline constexpr int kNumFactorReasons = 12;
+inline constexpr int kNumFactorReasons = 13;
 std::string_view ToString(FactorReason reason);
 // Parses the names ToString gives; false on anything else.
 bool ParseFactorReason(std::string_view text, FactorReason* reason);

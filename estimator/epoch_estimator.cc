@@ -63,6 +63,7 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   auto accept = [&](FactorId id, CovarianceCheck check) {
     VerdictOf(est, id) = FactorVerdict::kUsed;
     if (check == CovarianceCheck::kFloored) ReasonOf(est, id) = FactorReason::kSigmaFloor;
+    if (check == CovarianceCheck::kShrunk) ReasonOf(est, id) = FactorReason::kCorrelationShrunk;
   };
   auto add_absolute = [&](FactorKind kind, const std::array<PositionSolution, kNumAntennas>& source, RobustLoss loss,
                           double k) {

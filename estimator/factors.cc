@@ -34,19 +34,40 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(sym, Eigen::EigenvaluesOnly);  // vectors only when a floor is applied
-  const Eigen::Vector3d ev = eig.eigenvalues();
+  Eigen::Vector3d ev = eig.eigenvalues();
   if (ev(2) > options.max_sigma_m * options.max_sigma_m) return CovarianceCheck::kOutOfRange;
-  // Rounding of printed terms makes small negative eigenvalues (~1e-7 m^2); more than the floor
-  // plus 1 % of the largest is not rounding.
-  if (ev(0) < -(floor2 + 0.01 * std::max(ev(2), 0.0))) return CovarianceCheck::kNotPositiveDefinite;
   CovarianceCheck result = CovarianceCheck::kOk;
+  // Rounding of printed terms makes small negative eigenvalues (~1e-7 m^2). Beyond the floor plus
+  // 1 % of the largest the cross terms are not those of a covariance (RTKLIB prints correlations
+  // up to 10 on good fixes, its horizontal sds being a mm): the variances are kept and the
+  // correlation matrix R moves toward I, I + alpha (R - I) with alpha = 1 / (1 - lambda_min(R)),
+  // the least shrinkage that makes it positive semidefinite; the floor below makes it definite.
+  if (ev(0) < -(floor2 + 0.01 * std::max(ev(2), 0.0))) {
+    Eigen::Vector3d s;
+    for (int i = 0; i < 3; ++i) {
+      if (!(sym(i, i) >= -floor2)) return CovarianceCheck::kNotPositiveDefinite;
+      s(i) = std::sqrt(std::max(sym(i, i), floor2));
+    }
+    Eigen::Matrix3d r = s.cwiseInverse().asDiagonal() * sym * s.cwiseInverse().asDiagonal();
+    r.diagonal().setOnes();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig_r;
+    eig_r.computeDirect(r, Eigen::EigenvaluesOnly);
+    const double mu = eig_r.eigenvalues()(0);
+    const double alpha = mu < 0.0 ? 1.0 / (1.0 - mu) : 1.0;
+    const Eigen::Matrix3d shrunk = Eigen::Matrix3d::Identity() + alpha * (r - Eigen::Matrix3d::Identity());
+    sym = s.asDiagonal() * shrunk * s.asDiagonal();
+    sym = 0.5 * (sym + sym.transpose()).eval();
+    eig.computeDirect(sym, Eigen::EigenvaluesOnly);
+    ev = eig.eigenvalues();
+    result = CovarianceCheck::kShrunk;
+  }
   // A reported value at the floor itself (the emulator floors at 1 mm too) is not "floored":
   // the eigen solver may return it a few ulps low.
   if (!(ev(0) >= floor2 * (1.0 - 1e-9))) {
     eig.computeDirect(sym, Eigen::ComputeEigenvectors);
     sym = eig.eigenvectors() * eig.eigenvalues().cwiseMax(floor2).asDiagonal() * eig.eigenvectors().transpose();
     sym = 0.5 * (sym + sym.transpose()).eval();
-    result = CovarianceCheck::kFloored;
+    if (result == CovarianceCheck::kOk) result = CovarianceCheck::kFloored;
   }
   // cov = L L^T  =>  cov^-1 = L^-T L^-1, so W = L^-1.
   Eigen::LLT<Eigen::Matrix3d> llt(sym);

@@ -37,18 +37,25 @@ using StateMatrix = Eigen::Matrix<double, 12, 12>;
 enum class CovarianceCheck {
   kOk,
   kFloored,              // usable after raising eigenvalues below sigma_floor_m^2 to the floor
+  kShrunk,               // usable after shrinking indefinite correlations (then floored as kFloored)
   kNotFinite,
   kNotSymmetric,
   kNotPositiveDefinite,  // nothing positive left (e.g. all negative), or strongly indefinite
   kOutOfRange,           // a sigma above options.max_sigma_m
 };
-inline bool Usable(CovarianceCheck c) { return c == CovarianceCheck::kOk || c == CovarianceCheck::kFloored; }
+inline bool Usable(CovarianceCheck c) {
+  return c == CovarianceCheck::kOk || c == CovarianceCheck::kFloored || c == CovarianceCheck::kShrunk;
+}
 
 // Square-root information W (lower triangular, W^T W = cov^-1) of a reported 3x3 covariance in
 // m^2, or the reason it was refused (then *sqrt_info is untouched). Eigenvalues below
 // options.sigma_floor_m^2 (RTKLIB prints sd with 4 decimals: 0.0000 on good fixes; printed cross
 // terms can make the matrix slightly indefinite) are raised to the floor: kFloored. A matrix
-// with a negative eigenvalue beyond floor^2 + 1 % of its largest is refused (all zero: floored).
+// with a negative eigenvalue beyond floor^2 + 1 % of its largest keeps its variances and has its
+// correlations shrunk toward zero until it is positive semidefinite, then floored: kShrunk
+// (RTKLIB's printed moving-base covariances of good open-sky fixes are indefinite ~30 % of the
+// time, half of them beyond rounding; 4 % print a correlation above 1). Refused: non-finite,
+// asymmetric, a sigma above options.max_sigma_m, or a variance below -floor^2.
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
                                 Eigen::Matrix3d* sqrt_info);
 

@@ -1,5 +1,6 @@
 #include "sim/gnss_obs/moving_base_source.h"
 
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -66,7 +67,7 @@ std::string ObservationMovingBase::BriefReport() const {
     if (!p.correct_fix_vs_oracle_m.empty()) {
       os << ", |fix - oracle| p99 " << 1e3 * Percentile(p.correct_fix_vs_oracle_m, 0.99) << " mm";
     }
-    os << ", cross terms dropped on " << p.diagonal_covariance << " epochs\n";
+    os << ", printed covariance indefinite on " << p.indefinite_covariance << " epochs\n";
   }
   os << "  timing: emulate " << timing.emulate_sec << " s, RINEX " << timing.rinex_sec << " s, rnx2rtkp "
      << timing.rtklib_sec << " s, parse + oracle " << timing.parse_sec << " s\n";
@@ -141,18 +142,10 @@ ObservationMovingBase RunObservationMovingBase(const ObservationOptions& options
       b.b_W = R_WEnu * r.value;
       Eigen::Matrix3d cov = r.Covariance();
       for (int i = 0; i < 3; ++i) cov(i, i) = std::max(cov(i, i), floor2);
-      // RTKLIB prints sd with 4 decimals: small sds round to 0.0000 while their cross terms do
-      // not, and the rebuilt matrix is then (nearly) singular or indefinite. Keep the cross terms
-      // only when every correlation stays below 0.9; otherwise use the diagonal.
-      bool keep_cross = true;
-      for (int i = 0; i < 3; ++i) {
-        for (int j = i + 1; j < 3; ++j) {
-          if (std::fabs(cov(i, j)) > 0.9 * std::sqrt(cov(i, i) * cov(j, j))) keep_cross = false;
-        }
-      }
-      if (!keep_cross) {
-        cov = Eigen::Matrix3d(cov.diagonal().asDiagonal());
-        ++sum.diagonal_covariance;
+      // RTKLIB's printed covariance goes on as printed, indefinite or not (~30 % of good open-sky
+      // fixes): the estimator's one input rule repairs it, as for an imported .pos file.
+      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues()(0) < 0.0) {
+        ++sum.indefinite_covariance;
       }
       b.cov_W = R_WEnu * cov * R_WEnu.transpose();
       b.num_satellites = r.ns;

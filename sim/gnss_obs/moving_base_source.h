@@ -33,7 +33,7 @@ struct PairSummary {
   std::size_t epochs = 0, fix = 0, float_ = 0, none = 0;
   std::size_t wrong_integer = 0, wrong_stale = 0;  // wrong-fix epochs by cause
   std::size_t spans = 0;                           // contiguous wrong spans
-  std::size_t diagonal_covariance = 0;  // epochs whose printed cross terms were dropped (see .cc)
+  std::size_t indefinite_covariance = 0;  // epochs whose printed covariance is not positive semidefinite
   double max_wrong_m = 0.0;
   std::vector<double> correct_fix_error_W[3];  // RTKLIB fix - truth, E N U, correct fixes only
   std::vector<double> correct_fix_vs_oracle_m;  // |RTKLIB fix - oracle| of correct fixes

@@ -201,7 +201,6 @@ TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
       {"inf covariance", [](PositionSolution* s) { s->cov_W(1, 1) = kInf; }},
       {"negative covariance", [](PositionSolution* s) { s->cov_W = -s->cov_W; }},
       {"non-symmetric covariance", [](PositionSolution* s) { s->cov_W(0, 1) = 3e-4; }},
-      {"indefinite covariance", [](PositionSolution* s) { s->cov_W(0, 1) = s->cov_W(1, 0) = 1e-2; }},
   };
   for (const Case& c : cases) {
     RandomStream rng(16, c.what);
@@ -220,6 +219,27 @@ TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
     EXPECT_FALSE(f.heading_valid) << c.what;
     EXPECT_TRUE(f.antenna_valid[0] && f.antenna_valid[2] && f.antenna_valid[3]) << c.what;
   }
+}
+
+// An indefinite reported covariance with sane variances (RTKLIB prints such cross terms on good
+// fixes) is used with its correlations shrunk, and says so; the solution is unharmed.
+TEST(EpochEstimatorTest, IndefiniteCovarianceIsUsedWithItsCorrelationsShrunk) {
+  const AntennaLayout layout;
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  const SyntheticPose pose{{-20, 30, 2}, DegToRad(-60), DegToRad(-10)};
+  RandomStream rng(16, "indefinite covariance");
+  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  epoch.clas[1].cov_W(0, 1) = epoch.clas[1].cov_W(1, 0) = 1e-2;  // a correlation of ~17
+  epoch.moving_base[2].cov_W(1, 2) = epoch.moving_base[2].cov_W(2, 1) = 3.0 * epoch.moving_base[2].cov_W(2, 2);
+  EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
+  const StateEstimate e = proposed.Solve(epoch);
+  EXPECT_EQ(e.clas_verdict[1], FactorVerdict::kUsed);
+  EXPECT_EQ(e.clas_reason[1], FactorReason::kCorrelationShrunk);
+  EXPECT_EQ(e.moving_base_verdict[2], FactorVerdict::kUsed);
+  EXPECT_EQ(e.moving_base_reason[2], FactorReason::kCorrelationShrunk);
+  EXPECT_EQ(e.clas_reason[0], FactorReason::kNone);
+  ExpectRecovers(e, layout, pose, "proposed with shrunk correlations");
 }
 
 TEST(EpochEstimatorTest, BadBaselineIsRejectedAndEverythingBadGivesInvalidEpoch) {

@@ -172,7 +172,7 @@ TEST(FactorsTest, SqrtInformationRefusesBadCovariances) {
   c(0, 1) = 5e-5;  // c(1, 0) stays 0
   EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kNotSymmetric);
   c = good;
-  c(0, 1) = c(1, 0) = 3e-4;  // symmetric, eigenvalues 4e-4 and -2e-4: strongly indefinite
+  c(1, 1) = -5e-6;  // a negative variance beyond rounding is not printing
   EXPECT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kNotPositiveDefinite);
   EXPECT_EQ(SqrtInformation(-good - 1e-3 * Eigen::Matrix3d::Ones(), options, &w), CovarianceCheck::kNotPositiveDefinite);
   EXPECT_EQ(SqrtInformation(1e9 * Eigen::Matrix3d::Identity(), options, &w), CovarianceCheck::kOutOfRange);
@@ -197,6 +197,57 @@ TEST(FactorsTest, SqrtInformationFloorsSmallAndZeroSigmas) {
   EXPECT_TRUE(w.allFinite());
   // At the floor exactly (the emulator floors too): not flagged.
   EXPECT_EQ(SqrtInformation(1e-6 * Eigen::Matrix3d::Identity(), options, &w), CovarianceCheck::kOk);
+}
+
+// The covariance SqrtInformation uses, W^-1 W^-T.
+Eigen::Matrix3d CovarianceOf(const Eigen::Matrix3d& w) {
+  const Eigen::Matrix3d w_inv = w.inverse();
+  return w_inv * w_inv.transpose();
+}
+
+// A good open-sky fix as RTKLIB printed it (pair 1-2, sde sdn sdu sden sdnu sdue = 0.0012 0.0013
+// 0.0103 0.0009 -0.0050 0.0031: the n-u correlation is -1.87, eigenvalue -5.4e-6 m^2). It is used:
+// its variances stay, its correlations shrink by the least factor that makes it a covariance.
+TEST(FactorsTest, SqrtInformationShrinksIndefiniteCorrelationsKeepingTheVariances) {
+  EstimatorOptions options;
+  options.sigma_floor_m = 0.001;
+  auto sq = [](double v) { return v < 0.0 ? -v * v : v * v; };
+  Eigen::Matrix3d c;
+  c << sq(0.0012), sq(0.0009), sq(0.0031), sq(0.0009), sq(0.0013), sq(-0.0050), sq(0.0031), sq(-0.0050), sq(0.0103);
+  ASSERT_LT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues()(0), -5e-6);
+  Eigen::Matrix3d w;
+  ASSERT_EQ(SqrtInformation(c, options, &w), CovarianceCheck::kShrunk);
+  const Eigen::Matrix3d used = CovarianceOf(w);
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(used).eigenvalues();
+  // Shrunk to the boundary (singular), then floored: the smallest eigenvalue is the floor's.
+  EXPECT_NEAR(ev(0), 1e-6, 1e-9);
+  // The variances move only by the floor along the singular direction (<= floor^2 each).
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(used(i, i), c(i, i) - 1e-12) << i;
+    EXPECT_LE(used(i, i), c(i, i) + 1e-6) << i;
+  }
+  // The correlations shrink by 1 / (1 - lambda_min(R)) = 0.446 (lambda_min = -1.243), then the floor
+  // raises the singular direction.
+  auto rho = [](const Eigen::Matrix3d& m, int i, int j) { return m(i, j) / std::sqrt(m(i, i) * m(j, j)); };
+  // The floor may move the small horizontal terms more; every correlation is smaller than printed.
+  const double ratio = rho(used, 1, 2) / rho(c, 1, 2);
+  EXPECT_GT(ratio, 0.3);
+  EXPECT_LE(ratio, 0.446 + 1e-3);
+  for (auto [i, j] : {std::pair{0, 1}, std::pair{0, 2}, std::pair{1, 2}}) {
+    EXPECT_LT(std::abs(rho(used, i, j)), std::abs(rho(c, i, j))) << i << j;
+  }
+  // A strongly indefinite matrix (1 cm sigmas, correlation 3): used, at the boundary.
+  Eigen::Matrix3d big = 1e-4 * Eigen::Matrix3d::Identity();
+  big(0, 1) = big(1, 0) = 3e-4;  // correlation 3, eigenvalue -2e-4
+  ASSERT_EQ(SqrtInformation(big, options, &w), CovarianceCheck::kShrunk);
+  const Eigen::Matrix3d big_used = CovarianceOf(w);
+  EXPECT_NEAR(big_used(0, 0), 1e-4, 1e-6);
+  EXPECT_NEAR(big_used(1, 1), 1e-4, 1e-6);
+  EXPECT_NEAR(rho(big_used, 0, 1), 1.0, 0.01);  // shrunk exactly to the boundary, then floored
+  // A matrix indefinite only by rounding is floored, not shrunk (its correlations are believed).
+  Eigen::Matrix3d slight = 1e-4 * Eigen::Matrix3d::Identity();
+  slight(0, 1) = slight(1, 0) = 1.0001e-4;
+  EXPECT_EQ(SqrtInformation(slight, options, &w), CovarianceCheck::kFloored);
 }
 
 TEST(RobustKernelTest, DerivativesMatchNumericAndAreContinuous) {
