@@ -44,5 +44,13 @@ observation:
     elevation_mask_deg: 30
     ar_mode: continuous
     ratio_threshold: 3.0
+# The paper's three methods and the recommended defence against wrong fixes (proposed_robust,
+# docs/ROBUSTNESS.md): real RTKLIB moving base is where its wrong fixes come from.
+estimator:
+  methods:
+    - {name: clas_only, use_clas: true}
+    - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
+    - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
 output:
   table: kinematic

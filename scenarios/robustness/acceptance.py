@@ -24,6 +24,10 @@ for path in scen:
         valid = {}
         for r in csv.DictReader(open(os.path.join(out, 'estimates.csv'))):
             valid.setdefault(r['method'], []).append((r['heading_valid'] == '1', r['articulation_valid'] == '1'))
+        for meth in ('clas_only', 'proposed', 'proposed_robust'):
+            if meth not in valid:
+                sys.exit('%s: method %s is not in estimator.methods (the acceptance compares clas_only, proposed and '
+                         'proposed_robust)' % (path, meth))
         inv = sum(1 for c, p in zip(valid['clas_only'], valid['proposed_robust']) if (c[0] and not p[0]) or (c[1] and not p[1]))
         g = lambda meth, q, s: f.get('faults.%s.%s_deg.%s' % (meth, q, s), float('nan'))
         r = dict(scenario=name + ('' if seed is None else ' s%d' % seed), spans=f.get('faults.spans', 0))
