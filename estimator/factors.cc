@@ -37,12 +37,15 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
   Eigen::Vector3d ev = eig.eigenvalues();
   if (ev(2) > options.max_sigma_m * options.max_sigma_m) return CovarianceCheck::kOutOfRange;
   CovarianceCheck result = CovarianceCheck::kOk;
-  // Rounding of printed terms makes small negative eigenvalues (~1e-7 m^2). Beyond the floor plus
-  // 1 % of the largest the cross terms are not those of a covariance (RTKLIB prints correlations
-  // up to 10 on good fixes, its horizontal sds being a mm): the variances are kept and the
-  // correlation matrix R moves toward I, I + alpha (R - I) with alpha = 1 / (1 - lambda_min(R)),
-  // the least shrinkage that makes it positive semidefinite; the floor below makes it definite.
-  if (ev(0) < -(floor2 + 0.01 * std::max(ev(2), 0.0))) {
+  // An indefinite matrix is judged in correlation space, where the scales of the axes (a mm
+  // horizontally, a cm vertically) do not hide a small variance's share: with the variances
+  // (floored) as they are, R = S^-1 C S^-1. Rounding of printed terms leaves lambda_min(R) a little
+  // below 0 (> -0.01): the floor below is enough. Beyond, the cross terms are not those of a
+  // covariance (RTKLIB prints correlations up to 10 on good fixes): R moves toward I,
+  // I + alpha (R - I) with alpha = 1 / (1 - lambda_min(R)), the least shrinkage that makes it
+  // positive semidefinite, and the floor makes it definite. Flooring such a matrix instead would
+  // move its negative eigenvalue into the small variances (0.9 mm printed, 3.6 mm used).
+  if (ev(0) < 0.0) {
     Eigen::Vector3d s;
     for (int i = 0; i < 3; ++i) {
       if (!(sym(i, i) >= -floor2)) return CovarianceCheck::kNotPositiveDefinite;
@@ -53,13 +56,14 @@ CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptio
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig_r;
     eig_r.computeDirect(r, Eigen::EigenvaluesOnly);
     const double mu = eig_r.eigenvalues()(0);
-    const double alpha = mu < 0.0 ? 1.0 / (1.0 - mu) : 1.0;
-    const Eigen::Matrix3d shrunk = Eigen::Matrix3d::Identity() + alpha * (r - Eigen::Matrix3d::Identity());
-    sym = s.asDiagonal() * shrunk * s.asDiagonal();
-    sym = 0.5 * (sym + sym.transpose()).eval();
-    eig.computeDirect(sym, Eigen::EigenvaluesOnly);
-    ev = eig.eigenvalues();
-    result = CovarianceCheck::kShrunk;
+    if (mu < -0.01) {
+      const double alpha = 1.0 / (1.0 - mu);
+      sym = s.asDiagonal() * (Eigen::Matrix3d::Identity() + alpha * (r - Eigen::Matrix3d::Identity())) * s.asDiagonal();
+      sym = 0.5 * (sym + sym.transpose()).eval();
+      eig.computeDirect(sym, Eigen::EigenvaluesOnly);
+      ev = eig.eigenvalues();
+      result = CovarianceCheck::kShrunk;
+    }
   }
   // A reported value at the floor itself (the emulator floors at 1 mm too) is not "floored":
   // the eigen solver may return it a few ulps low.

@@ -51,8 +51,8 @@ inline bool Usable(CovarianceCheck c) {
 // m^2, or the reason it was refused (then *sqrt_info is untouched). Eigenvalues below
 // options.sigma_floor_m^2 (RTKLIB prints sd with 4 decimals: 0.0000 on good fixes; printed cross
 // terms can make the matrix slightly indefinite) are raised to the floor: kFloored. A matrix
-// with a negative eigenvalue beyond floor^2 + 1 % of its largest keeps its variances and has its
-// correlations shrunk toward zero until it is positive semidefinite, then floored: kShrunk
+// whose correlation matrix has an eigenvalue below -0.01 (beyond rounding) keeps its variances and
+// has its correlations shrunk toward zero until it is positive semidefinite, then floored: kShrunk
 // (RTKLIB's printed moving-base covariances of good open-sky fixes are indefinite ~30 % of the
 // time, half of them beyond rounding; 4 % print a correlation above 1). Refused: non-finite,
 // asymmetric, a sigma above options.max_sigma_m, or a variance below -floor^2.

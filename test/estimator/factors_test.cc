@@ -250,6 +250,44 @@ TEST(FactorsTest, SqrtInformationShrinksIndefiniteCorrelationsKeepingTheVariance
   EXPECT_EQ(SqrtInformation(slight, options, &w), CovarianceCheck::kFloored);
 }
 
+// Printed covariances of any consistency (sds 0.5 mm to 5 cm, correlations up to 5, RTKLIB's
+// 4 decimals): every one with non-negative variances is usable, and what is used is a covariance
+// at or above the floor that keeps the printed variances (up to the floor's share).
+TEST(FactorsTest, SqrtInformationMakesEveryPrintedCovarianceWithSaneVariancesUsable) {
+  EstimatorOptions options;
+  options.sigma_floor_m = 0.001;
+  const double floor2 = 1e-6;
+  RandomStream rng(3, "factors/printed_covariances");
+  auto printed = [](double v) { return std::round(v * 1e4) / 1e4; };
+  int shrunk = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double sd[3], cross[3];
+    for (double& v : sd) v = printed(std::exp(rng.Uniform(std::log(5e-4), std::log(0.05))));
+    const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
+    for (int k = 0; k < 3; ++k) {
+      const double c = rng.Uniform(-5.0, 5.0) * sd[pairs[k][0]] * sd[pairs[k][1]];
+      cross[k] = printed(c < 0.0 ? -std::sqrt(-c) : std::sqrt(c));
+    }
+    Eigen::Matrix3d c = Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], sd[2] * sd[2]).asDiagonal();
+    for (int k = 0; k < 3; ++k) {
+      const double v = cross[k] < 0.0 ? -cross[k] * cross[k] : cross[k] * cross[k];
+      c(pairs[k][0], pairs[k][1]) = c(pairs[k][1], pairs[k][0]) = v;
+    }
+    Eigen::Matrix3d w;
+    const CovarianceCheck check = SqrtInformation(c, options, &w);
+    ASSERT_TRUE(Usable(check)) << trial << "\n" << c;
+    shrunk += check == CovarianceCheck::kShrunk;
+    ASSERT_TRUE(w.allFinite()) << trial;
+    const Eigen::Matrix3d used = CovarianceOf(w);
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(used).eigenvalues()(0), floor2 * (1.0 - 1e-6)) << trial;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_GE(used(i, i), std::max(c(i, i), 0.0) - 1e-9 * c(i, i)) << trial << " " << i;
+      EXPECT_LE(used(i, i), std::max(c(i, i), floor2) + floor2 * (1.0 + 1e-6)) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(shrunk, 500);  // correlations up to 5: most trials are not covariances as printed
+}
+
 TEST(RobustKernelTest, DerivativesMatchNumericAndAreContinuous) {
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy, RobustLoss::kGemanMcClure,
                           RobustLoss::kDcs}) {
