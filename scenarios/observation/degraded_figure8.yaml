@@ -44,13 +44,16 @@ observation:
     elevation_mask_deg: 30
     ar_mode: continuous
     ratio_threshold: 3.0
-# The paper's three methods and the recommended defence against wrong fixes (proposed_robust,
-# docs/ROBUSTNESS.md): real RTKLIB moving base is where its wrong fixes come from.
+# The paper's three methods, the recommended defence against wrong fixes (proposed_robust,
+# docs/ROBUSTNESS.md) and the robust smoothers: real RTKLIB moving base is where wrong fixes come from.
 estimator:
   methods:
     - {name: clas_only, use_clas: true}
     - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
     - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
     - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
+    # The smoothers with the same defence inside their window (docs/SMOOTHER.md).
+    - {name: smoother_fixed_lag_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
+    - {name: smoother_batch_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
 output:
   table: kinematic
