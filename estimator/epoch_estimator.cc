@@ -118,7 +118,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   if (method_.use_moving_base) {
     for (int m = 0; m < kNumPairs; ++m) {
       const BaselineSolution& s = epoch.moving_base[m];
-      if (s.status != FixStatus::kFix) continue;
+      const bool float_used = method_.use_float_baselines && s.status == FixStatus::kFloat;
+      if (s.status != FixStatus::kFix && !float_used) continue;
       const FactorId id{FactorKind::kMovingBase, m};
       if (mask.Has(id) || !FiniteAndBounded(s.b_W, bound) ||
           !Usable(mb_check[m] = SqrtInformation(s.cov_W, options_, &mb_w[m]))) {
@@ -745,7 +746,8 @@ void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMas
   for (int m = 0; m < kNumPairs; ++m) {
     const BaselineSolution& s = epoch.moving_base[m];
     Eigen::Matrix3d w;
-    c.present[m] = s.status == FixStatus::kFix && !mask->moving_base[m] &&
+    const bool status_ok = s.status == FixStatus::kFix || (method_.use_float_baselines && s.status == FixStatus::kFloat);
+    c.present[m] = status_ok && !mask->moving_base[m] &&
                    FiniteAndBounded(s.b_W, options_.max_abs_coordinate_m) &&
                    Usable(SqrtInformation(s.cov_W, options_, &w));
     if (c.present[m]) {
@@ -879,7 +881,7 @@ adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const Fact
   if (method_.check_temporal) {
     for (int m = 0; m < kNumPairs; ++m) {
       const FactorVerdict v = est.moving_base_verdict[m];
-      if (v == FactorVerdict::kUsed || v == FactorVerdict::kDownWeighted) {
+      if ((v == FactorVerdict::kUsed || v == FactorVerdict::kDownWeighted) && epoch.moving_base[m].status == FixStatus::kFix) {
         baseline_memory_.Accept(m, epoch.moving_base[m].b_W, epoch.t_sec);
       }
     }

@@ -75,6 +75,9 @@ struct MethodOptions {
   bool use_rtk = false;              // reference-station RTK position factors (float or fix)
   bool use_moving_base = false;      // moving-base baseline factors (status fix only)
   bool use_baseline_length = false;  // |x2 - x1| = L12 and |x4 - x3| = L34 priors
+  // Moving-base float solutions too, weighted by their reported covariance (the paper: fixes only).
+  // They never feed the temporal memory, which keeps fixed values only.
+  bool use_float_baselines = false;
   RobustLoss clas_loss = RobustLoss::kHuber;
   double clas_loss_sigmas = 2.8;     // 95% point of the norm of a 3-D standard normal
   RobustLoss rtk_loss = RobustLoss::kHuber;
@@ -166,6 +169,8 @@ struct MethodOptions {
     v("use_rtk", use_rtk, Field("", "add reference-station RTK position factors (float or fix)"));
     v("use_moving_base", use_moving_base, Field("", "add moving-base baseline factors (status fix)"));
     v("use_baseline_length", use_baseline_length, Field("", "add the rigid 1-2 and 3-4 length priors"));
+    v("use_float_baselines", use_float_baselines,
+      Field("", "with use_moving_base: also use float baselines, weighted by their reported covariance"));
     v("clas_loss", clas_loss, Field("", "robust kernel on the CLAS blocks"));
     v("clas_loss_sigmas", clas_loss_sigmas,
       Field("sigma", "kernel threshold in whitened sigmas (2.8 = 95% of a 3-D block)").Positive());

@@ -141,6 +141,31 @@ TEST(EpochEstimatorTest, MissingClasOnOneAntennaIsBridgedByFixedBaselines) {
   EXPECT_TRUE(e.antenna_valid[2] && e.antenna_valid[3]);
 }
 
+// Float baselines are left out unless the method asks for them; then they bridge an antenna
+// that has no CLAS, weighted by their reported covariance.
+TEST(EpochEstimatorTest, FloatBaselinesAreUsedOnlyWhenAsked) {
+  const AntennaLayout layout;
+  RandomStream rng(14, "est/float_baselines");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  const SyntheticPose pose{{10, -3, 1}, DegToRad(40), DegToRad(15)};
+  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  epoch.clas[2].status = FixStatus::kNone;
+  for (int m = 0; m < kNumPairs; ++m) {
+    if (kPairs[m].base == 2 || kPairs[m].rover == 2) epoch.moving_base[m].status = FixStatus::kFloat;
+  }
+  EpochEstimator fixes_only(ProposedMethod(), EstimatorOptions(), layout);
+  StateEstimate e = fixes_only.Solve(epoch);
+  EXPECT_EQ(e.moving_base_verdict[1], FactorVerdict::kAbsent);  // pair 1-3, float
+  EXPECT_FALSE(e.antenna_valid[2]);
+  MethodOptions with_floats = ProposedMethod();
+  with_floats.use_float_baselines = true;
+  EpochEstimator floats(with_floats, EstimatorOptions(), layout);
+  e = floats.Solve(epoch);
+  for (int m = 0; m < kNumPairs; ++m) EXPECT_EQ(e.moving_base_verdict[m], FactorVerdict::kUsed) << PairLabel(m);
+  ExpectRecovers(e, layout, pose, "proposed with float baselines, antenna 3 bridged by them");
+}
+
 TEST(EpochEstimatorTest, NoAbsoluteFactorMeansNothingIsValid) {
   const AntennaLayout layout;
   RandomStream rng(15, "est/no_absolute");
