@@ -84,7 +84,8 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
-  EXPECT_EQ(cm.keys.size(), 43u);  // + search_hold_compensation
+  EXPECT_EQ(cm.keys.size(), 44u);  // + search_hold_compensation, use_float_baselines
+  EXPECT_TRUE(cm.keys.count("use_float_baselines"));
   EXPECT_TRUE(cm.keys.count("clas_loss_sigmas"));
 }
 
