@@ -177,5 +177,7 @@ int main(int argc, char** argv) {
   }
   std::printf("largest antenna distance bound vs proposed: %.3e mm (Huber inactive on clean epochs)\n",
               max_dev_m * 1e3);
-  return sink == 0.123456789 ? 1 : 0;  // the batch solves' results are used, so they are not optimised away
+  volatile double keep = sink;  // the batch bound solves' results are used, so they are not optimised away
+  (void)keep;
+  return 0;
 }

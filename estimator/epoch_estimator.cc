@@ -19,6 +19,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool Usable(FixStatus s) { return s == FixStatus::kFloat || s == FixStatus::kFix; }
 
+// A moving-base solution enters when fixed, or float for a method that asks for floats.
+bool BaselineStatusUsed(const MethodOptions& method, FixStatus s) {
+  return s == FixStatus::kFix || (method.use_float_baselines && s == FixStatus::kFloat);
+}
+
 bool FiniteAndBounded(const Eigen::Vector3d& v, double bound) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
 }
@@ -118,8 +123,7 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   if (method_.use_moving_base) {
     for (int m = 0; m < kNumPairs; ++m) {
       const BaselineSolution& s = epoch.moving_base[m];
-      const bool float_used = method_.use_float_baselines && s.status == FixStatus::kFloat;
-      if (s.status != FixStatus::kFix && !float_used) continue;
+      if (!BaselineStatusUsed(method_, s.status)) continue;
       const FactorId id{FactorKind::kMovingBase, m};
       if (mask.Has(id) || !FiniteAndBounded(s.b_W, bound) ||
           !Usable(mb_check[m] = SqrtInformation(s.cov_W, options_, &mb_w[m]))) {
@@ -746,8 +750,7 @@ void EpochEstimator::RunConsistencyChecks(const adt::GnssEpoch& epoch, FactorMas
   for (int m = 0; m < kNumPairs; ++m) {
     const BaselineSolution& s = epoch.moving_base[m];
     Eigen::Matrix3d w;
-    const bool status_ok = s.status == FixStatus::kFix || (method_.use_float_baselines && s.status == FixStatus::kFloat);
-    c.present[m] = status_ok && !mask->moving_base[m] &&
+    c.present[m] = BaselineStatusUsed(method_, s.status) && !mask->moving_base[m] &&
                    FiniteAndBounded(s.b_W, options_.max_abs_coordinate_m) &&
                    Usable(SqrtInformation(s.cov_W, options_, &w));
     if (c.present[m]) {

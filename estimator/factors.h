@@ -40,7 +40,7 @@ enum class CovarianceCheck {
   kShrunk,               // usable after shrinking indefinite correlations (then floored as kFloored)
   kNotFinite,
   kNotSymmetric,
-  kNotPositiveDefinite,  // nothing positive left (e.g. all negative), or strongly indefinite
+  kNotPositiveDefinite,  // a variance below -sigma_floor_m^2 (indefinite cross terms are shrunk)
   kOutOfRange,           // a sigma above options.max_sigma_m
 };
 inline bool Usable(CovarianceCheck c) {
@@ -53,8 +53,8 @@ inline bool Usable(CovarianceCheck c) {
 // terms can make the matrix slightly indefinite) are raised to the floor: kFloored. A matrix
 // whose correlation matrix has an eigenvalue below -0.01 (beyond rounding) keeps its variances and
 // has its correlations shrunk toward zero until it is positive semidefinite, then floored: kShrunk
-// (RTKLIB's printed moving-base covariances of good open-sky fixes are indefinite ~30 % of the
-// time, half of them beyond rounding; 4 % print a correlation above 1). Refused: non-finite,
+// (RTKLIB's printed moving-base covariances of good open-sky fixes are indefinite 30 % of the
+// time, nearly all beyond rounding; 4 % print a correlation above 1). Refused: non-finite,
 // asymmetric, a sigma above options.max_sigma_m, or a variance below -floor^2.
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
                                 Eigen::Matrix3d* sqrt_info);

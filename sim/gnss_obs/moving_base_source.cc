@@ -142,8 +142,9 @@ ObservationMovingBase RunObservationMovingBase(const ObservationOptions& options
       b.b_W = R_WEnu * r.value;
       Eigen::Matrix3d cov = r.Covariance();
       for (int i = 0; i < 3; ++i) cov(i, i) = std::max(cov(i, i), floor2);
-      // RTKLIB's printed covariance goes on as printed, indefinite or not (~30 % of good open-sky
-      // fixes): the estimator's one input rule repairs it, as for an imported .pos file.
+      // Beyond the sigma floor every emulated receiver applies, RTKLIB's printed covariance goes on
+      // as printed, indefinite or not (30 % of good open-sky fixes): the estimator's one input rule
+      // (SqrtInformation) repairs it, as for an imported .pos file.
       if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues()(0) < 0.0) {
         ++sum.indefinite_covariance;
       }

@@ -101,7 +101,7 @@ TEST(EpochEstimatorTest, HeadingAndArticulationSignConventions) {
   EXPECT_NEAR(RadToDeg(e.articulation_rad), 30.0, 1e-6);
 }
 
-TEST(EpochEstimatorTest, MissingClasOnOneAntennaIsBridgedByFixedBaselines) {
+TEST(EpochEstimatorTest, MissingClasOnOneAntennaIsBridgedByFixesAndByFloatsOnlyWhenAsked) {
   const AntennaLayout layout;
   RandomStream rng(14, "est/missing");
   SyntheticNoise noise;
@@ -129,6 +129,14 @@ TEST(EpochEstimatorTest, MissingClasOnOneAntennaIsBridgedByFixedBaselines) {
   EXPECT_FALSE(e.control_point_valid);
   EXPECT_EQ(e.length_verdict[1], FactorVerdict::kAbsent);  // 3-4 length left out
   EXPECT_EQ(e.length_verdict[0], FactorVerdict::kUsed);
+  EXPECT_EQ(e.moving_base_verdict[1], FactorVerdict::kAbsent);  // pair 1-3, float
+  // A method that takes float baselines bridges it with them (weighted by their covariance).
+  MethodOptions with_floats = ProposedMethod();
+  with_floats.use_float_baselines = true;
+  EpochEstimator floats(with_floats, EstimatorOptions(), layout);
+  const StateEstimate f = floats.Solve(epoch);
+  for (int m = 0; m < kNumPairs; ++m) EXPECT_EQ(f.moving_base_verdict[m], FactorVerdict::kUsed) << PairLabel(m);
+  ExpectRecovers(f, layout, pose, "proposed with float baselines, antenna 3 bridged by them");
 
   // clas_only has no baselines: a missing CLAS on antenna 1 kills the heading.
   epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
@@ -139,31 +147,6 @@ TEST(EpochEstimatorTest, MissingClasOnOneAntennaIsBridgedByFixedBaselines) {
   EXPECT_FALSE(e.heading_valid);
   EXPECT_TRUE(std::isnan(e.heading_rad));
   EXPECT_TRUE(e.antenna_valid[2] && e.antenna_valid[3]);
-}
-
-// Float baselines are left out unless the method asks for them; then they bridge an antenna
-// that has no CLAS, weighted by their reported covariance.
-TEST(EpochEstimatorTest, FloatBaselinesAreUsedOnlyWhenAsked) {
-  const AntennaLayout layout;
-  RandomStream rng(14, "est/float_baselines");
-  SyntheticNoise noise;
-  noise.noise_scale = 0.0;
-  const SyntheticPose pose{{10, -3, 1}, DegToRad(40), DegToRad(15)};
-  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
-  epoch.clas[2].status = FixStatus::kNone;
-  for (int m = 0; m < kNumPairs; ++m) {
-    if (kPairs[m].base == 2 || kPairs[m].rover == 2) epoch.moving_base[m].status = FixStatus::kFloat;
-  }
-  EpochEstimator fixes_only(ProposedMethod(), EstimatorOptions(), layout);
-  StateEstimate e = fixes_only.Solve(epoch);
-  EXPECT_EQ(e.moving_base_verdict[1], FactorVerdict::kAbsent);  // pair 1-3, float
-  EXPECT_FALSE(e.antenna_valid[2]);
-  MethodOptions with_floats = ProposedMethod();
-  with_floats.use_float_baselines = true;
-  EpochEstimator floats(with_floats, EstimatorOptions(), layout);
-  e = floats.Solve(epoch);
-  for (int m = 0; m < kNumPairs; ++m) EXPECT_EQ(e.moving_base_verdict[m], FactorVerdict::kUsed) << PairLabel(m);
-  ExpectRecovers(e, layout, pose, "proposed with float baselines, antenna 3 bridged by them");
 }
 
 TEST(EpochEstimatorTest, NoAbsoluteFactorMeansNothingIsValid) {
