@@ -181,6 +181,42 @@ TEST(TruckState, JacobianMatchesCentralDifferences) {
   }
 }
 
+// Each section puts the joint where it is on level sections of any layout, the kYaw control
+// point is the mean of the two, and the Jacobian matches central differences off the rigid set.
+TEST(TruckState, SectionJointIsWhereEachLevelSectionPutsTheJoint) {
+  RandomStream rng(11, "truck_state_section_joint");
+  for (const AntennaLayout& layout : AsymmetricLayouts()) {
+    for (int k = 0; k < 20; ++k) {
+      Pose pose;
+      pose.R_WF = Rz(rng.Uniform(-kPi, kPi));
+      pose.R_WR = Rz(rng.Uniform(-kPi, kPi));
+      std::array<Eigen::Vector3d, kNumAntennas> p = Antennas(layout, pose);
+      for (int s = 0; s < 2; ++s) {
+        EXPECT_LT((SectionJoint(p[2 * s], p[2 * s + 1], layout, s) - pose.p_WJ_W).norm(), 1e-12) << s;
+      }
+      for (auto& v : p) v += Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()) * 0.05;
+      const Eigen::Vector3d mean = 0.5 * (SectionJoint(p[0], p[1], layout, 0) + SectionJoint(p[2], p[3], layout, 1));
+      EXPECT_LT((mean - TruckStateFromAntennas(p, layout, ControlPointRotation::kYaw).p_WC_W).norm(), 1e-12);
+      for (int s = 0; s < 2; ++s) {
+        Eigen::Matrix<double, 3, 6> jac;
+        SectionJoint(p[2 * s], p[2 * s + 1], layout, s, &jac);
+        const double h = 1e-6;
+        for (int c = 0; c < 6; ++c) {
+          auto plus = p, minus = p;
+          plus[2 * s + c / 3][c % 3] += h;
+          minus[2 * s + c / 3][c % 3] -= h;
+          const Eigen::Vector3d d = (SectionJoint(plus[2 * s], plus[2 * s + 1], layout, s) -
+                                     SectionJoint(minus[2 * s], minus[2 * s + 1], layout, s)) / (2 * h);
+          EXPECT_LT((jac.col(c) - d).norm(), 1e-7) << s << " " << c;
+        }
+      }
+    }
+  }
+  // Coincident antennas (horizontally): undefined, NaN.
+  const Eigen::Vector3d a(1.0, 2.0, 3.0);
+  EXPECT_TRUE(SectionJoint(a, a + Eigen::Vector3d(0, 0, 1), AntennaLayout(), 0).hasNaN());
+}
+
 Eigen::Matrix3d Rx(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 Eigen::Matrix3d Ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 
