@@ -198,6 +198,7 @@ struct StateEstimate {
   std::array<FactorVerdict, kNumPairs> moving_base_verdict{};
   std::array<FactorVerdict, 2> length_verdict{};  // pairs 1-2 and 3-4
   std::array<FactorVerdict, kNumAntennas> rtk_verdict{};
+  FactorVerdict hinge_verdict = FactorVerdict::kAbsent;  // the two sections' joint (MethodOptions::use_hinge)
   // The paper's raw antenna angles from the estimated positions (valid with heading_valid and
   // articulation_valid); see TruthSample.
   double antenna_azimuth_12_rad = std::numeric_limits<double>::quiet_NaN();
@@ -208,6 +209,7 @@ struct StateEstimate {
   std::array<FactorReason, kNumPairs> moving_base_reason{};
   std::array<FactorReason, 2> length_reason{};
   std::array<FactorReason, kNumAntennas> rtk_reason{};
+  FactorReason hinge_reason = FactorReason::kNone;
   // The method could not keep a consistent set of baselines: the angles come from its
   // CLAS-only fallback (valid wherever clas_only is).
   bool degraded = false;

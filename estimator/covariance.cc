@@ -43,10 +43,18 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const AntennaLayout& layout,
-                                            double heading_front_rad, double heading_rear_rad,
-                                            const SectionTiltSigmas& sigma_rad, double correlation) {
-  if (model == ControlPointModel::kAttitude) return Eigen::Matrix3d::Zero();
+namespace {
+
+// The joint displacement each section's unmodelled tilts make, as covariance blocks: A_s = G_s S_s
+// G_s^T of section s alone and the cross block X = G_F S_FR G_R^T, with G_s = Rz(heading_s)
+// [m_s]x (m_s: the section's mean lever arm) and S_s, S_FR the tilt covariances in the section
+// frames (the tilt axes the model ignores: `projection`).
+struct TiltBlocks {
+  Eigen::Matrix3d a[2];
+  Eigen::Matrix3d cross;
+};
+TiltBlocks SectionTiltBlocks(ControlPointModel model, const AntennaLayout& layout, double heading_front_rad,
+                             double heading_rear_rad, const SectionTiltSigmas& sigma_rad, double correlation) {
   const double heading[2] = {heading_front_rad, heading_rear_rad};
   Eigen::Matrix3d g[2];
   Eigen::Vector3d sd[2];  // roll, pitch, (yaw: estimated) sd of each section
@@ -54,7 +62,7 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
   for (int s = 0; s < 2; ++s) {
     const int a = 2 * s, b = 2 * s + 1;
     const Eigen::Vector3d m = 0.5 * (layout.p_JA(a) + layout.p_JA(b));
-    g[s] = -0.5 * Eigen::AngleAxisd(heading[s], Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
+    g[s] = Eigen::AngleAxisd(heading[s], Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
     sd[s] = Eigen::Vector3d(sigma_rad[2 * s], sigma_rad[2 * s + 1], 0.0);
     if (model == ControlPointModel::kYawPitch) {
       const double alpha = InSectionAngle(layout, s);
@@ -66,12 +74,32 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
   }
   // Tilt covariances in the section frames: S_s = P_s D_s D_s P_s^T, S_FR = rho P_F D_F D_R P_R^T.
   const Eigen::Matrix3d d_f = sd[0].asDiagonal(), d_r = sd[1].asDiagonal();
-  const Eigen::Matrix3d s_f = p[0] * d_f * d_f * p[0].transpose();
-  const Eigen::Matrix3d s_r = p[1] * d_r * d_r * p[1].transpose();
-  const Eigen::Matrix3d s_fr = correlation * p[0] * d_f * d_r * p[1].transpose();
-  const Eigen::Matrix3d cross = g[0] * s_fr * g[1].transpose();
-  Eigen::Matrix3d cov = g[0] * s_f * g[0].transpose() + g[1] * s_r * g[1].transpose() + cross + cross.transpose();
+  TiltBlocks out;
+  out.a[0] = g[0] * (p[0] * d_f * d_f * p[0].transpose()) * g[0].transpose();
+  out.a[1] = g[1] * (p[1] * d_r * d_r * p[1].transpose()) * g[1].transpose();
+  out.cross = g[0] * (correlation * p[0] * d_f * d_r * p[1].transpose()) * g[1].transpose();
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const AntennaLayout& layout,
+                                            double heading_front_rad, double heading_rear_rad,
+                                            const SectionTiltSigmas& sigma_rad, double correlation) {
+  if (model == ControlPointModel::kAttitude) return Eigen::Matrix3d::Zero();
+  // The control point is the mean of the two sections' joints.
+  const TiltBlocks t = SectionTiltBlocks(model, layout, heading_front_rad, heading_rear_rad, sigma_rad, correlation);
+  const Eigen::Matrix3d cov = 0.25 * (t.a[0] + t.a[1] + t.cross + t.cross.transpose());
   return 0.5 * (cov + cov.transpose());
+}
+
+Eigen::Matrix3d HingeMismatchCovariance(const EstimatorOptions& o, const AntennaLayout& layout,
+                                        double heading_front_rad, double heading_rear_rad, double speed_mps) {
+  // The hinge factor's sections are level (SectionJoint): every tilt is ignored.
+  const TiltBlocks t = SectionTiltBlocks(ControlPointModel::kYaw, layout, heading_front_rad, heading_rear_rad,
+                                         TiltSigmasAt(o, speed_mps), o.control_point_tilt_correlation);
+  const Eigen::Matrix3d cov = t.a[0] + t.a[1] - t.cross - t.cross.transpose();
+  return 0.5 * (cov + cov.transpose()) + o.hinge_sigma_m * o.hinge_sigma_m * Eigen::Matrix3d::Identity();
 }
 
 SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& o, double speed_mps) {

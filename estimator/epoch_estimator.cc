@@ -55,6 +55,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
   est->rtk_reason.fill(FactorReason::kNone);
   est->moving_base_reason.fill(FactorReason::kNone);
   est->length_reason.fill(FactorReason::kNone);
+  est->hinge_verdict = FactorVerdict::kAbsent;
+  est->hinge_reason = FactorReason::kNone;
   const double bound = options_.max_abs_coordinate_m;
 
   std::array<bool, kNumAntennas> absolute{};
@@ -178,6 +180,28 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       } else if (guessed[rover] && !guessed[base]) {
         guess[base] = guess[rover] - f.z;
         guessed[base] = changed = true;
+      }
+    }
+  }
+  // The joint, once all four antennas are solved for and have a guess (its weight depends on
+  // the sections' headings: the roll each section ignores moves its joint sideways).
+  if (method_.use_hinge) {
+    bool all = true;
+    for (int i = 0; i < kNumAntennas; ++i) all = all && p->active[i] && (guessed[i] || previous_valid_[i]);
+    const FactorId id{FactorKind::kHinge, 0};
+    if (all && mask.Has(id)) {
+      refuse(id, true);
+    } else if (all) {
+      std::array<Eigen::Vector3d, kNumAntennas> g;
+      for (int i = 0; i < kNumAntennas; ++i) g[i] = guessed[i] ? guess[i] : previous_p_WA_W_[i];
+      const adt::TruckState s = adt::TruckStateFromAntennas(g, layout_, adt::ControlPointRotation::kYaw);
+      Eigen::Matrix3d w;
+      if (s.front_valid && s.rear_valid &&
+          Usable(SqrtInformation(HingeMismatchCovariance(options_, layout_, s.heading_rad, s.heading_rear_rad, speed_mps_),
+                                 options_, &w))) {
+        Factor& f = p->Add(HingeFactor(layout_, w, RobustKernel{}));
+        f.error_scale = 1.0;  // its own error (the tilts), independent of every measurement
+        if (!p->DropHingeWithoutBaseline()) accept(id, CovarianceCheck::kOk);
       }
     }
   }
@@ -370,6 +394,9 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
     r = SearchFaults(full, x0, priors, search_chi2_, method_.search_cost_per_dim, options_, problem, x,
                      predicted ? &temporal : nullptr);
   }
+  // Every hypothesis is scored with the hinge (dropping it would make leaving out baselines
+  // cheaper); the chosen set keeps it only beside a baseline.
+  if (problem->DropHingeWithoutBaseline()) SolveWith(options_.solver, *problem, options_, x);
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
@@ -781,7 +808,7 @@ bool EpochEstimator::GateOnce(const EpochProblem& p, const StateVector& x, Facto
   // A position factor is gated only while another one remains (the epoch keeps an anchor).
   for (int k = 0; k < p.num_factors; ++k) {
     const FactorKind kind = p.factors[k].id.kind;
-    if (kind == FactorKind::kLength) continue;
+    if (kind == FactorKind::kLength || kind == FactorKind::kHinge) continue;  // the truck's model, not a measurement
     if (kind != FactorKind::kMovingBase && num_absolute <= 1) continue;
     if (n[k] / q3 > worst) {
       worst = n[k] / q3;
@@ -870,8 +897,9 @@ adt::StateEstimate EpochEstimator::Solve(const adt::GnssEpoch& epoch, const Fact
     const FactorId id = SlotId(slot);
     if (VerdictOf(&est, id) != FactorVerdict::kRejected) continue;
     FactorReason& reason = ReasonOf(&est, id);
-    if (reason == FactorReason::kNone) reason = id.kind == FactorKind::kLength ? FactorReason::kCaller : defence_.Get(id);
-    if (id.kind != FactorKind::kLength) defence_.Set(id, reason);
+    const bool model = id.kind == FactorKind::kLength || id.kind == FactorKind::kHinge;  // only a caller masks them
+    if (reason == FactorReason::kNone) reason = model ? FactorReason::kCaller : defence_.Get(id);
+    if (!model) defence_.Set(id, reason);
   }
 
   for (int i = 0; i < kNumAntennas; ++i) {

@@ -51,6 +51,7 @@ struct FactorMask {
   std::array<bool, kNumAntennas> rtk{};
   std::array<bool, kNumPairs> moving_base{};
   std::array<bool, 2> length{};  // pairs 1-2 and 3-4
+  bool hinge = false;
 
   bool Has(FactorId id) const { return const_cast<FactorMask*>(this)->Slot(id); }
   void Set(FactorId id, bool excluded = true) { Slot(id) = excluded; }
@@ -61,6 +62,7 @@ struct FactorMask {
       case FactorKind::kClas: return clas[id.index];
       case FactorKind::kRtk: return rtk[id.index];
       case FactorKind::kMovingBase: return moving_base[id.index];
+      case FactorKind::kHinge: return hinge;
       case FactorKind::kLength: break;
     }
     return length[id.index];
@@ -73,13 +75,14 @@ struct DefenceReport {
   std::array<RejectReason, kNumAntennas> rtk{};
   std::array<RejectReason, kNumPairs> moving_base{};
   int gate_resolves = 0;      // re-solves after a gate exclusion
-  // Reason of a CLAS, RTK or moving-base factor (length factors: kNone, only a caller masks them).
+  // Reason of a CLAS, RTK or moving-base factor (length and hinge: kNone, only a caller masks them).
   RejectReason Get(FactorId id) const {
     switch (id.kind) {
       case FactorKind::kClas: return clas[id.index];
       case FactorKind::kRtk: return rtk[id.index];
       case FactorKind::kMovingBase: return moving_base[id.index];
-      case FactorKind::kLength: break;
+      case FactorKind::kLength:
+      case FactorKind::kHinge: break;
     }
     return RejectReason::kNone;
   }

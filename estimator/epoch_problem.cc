@@ -40,6 +40,17 @@ int EpochProblem::Find(FactorId id) const {
   return -1;
 }
 
+bool EpochProblem::DropHingeWithoutBaseline() {
+  const int h = Find(FactorId{FactorKind::kHinge, 0});
+  if (h < 0) return false;
+  for (int k = 0; k < num_factors; ++k) {
+    if (factors[k].id.kind == FactorKind::kMovingBase) return false;
+  }
+  for (int k = h + 1; k < num_factors; ++k) factors[k - 1] = factors[k];
+  --num_factors;
+  return true;
+}
+
 FactorNorms SquaredNorms(const EpochProblem& p, const StateVector& x) {
   FactorNorms out{};
   for (int k = 0; k < p.num_factors; ++k) out[k] = p.factors[k].SquaredNorm(x);

@@ -28,8 +28,8 @@
 
 namespace adt::est {
 
-// At most: 4 CLAS, 4 RTK, 6 baselines, 2 lengths.
-inline constexpr int kMaxFactors = 2 * kNumAntennas + kNumPairs + 2;
+// At most: 4 CLAS, 4 RTK, 6 baselines, 2 lengths, the hinge.
+inline constexpr int kMaxFactors = 2 * kNumAntennas + kNumPairs + 2 + 1;
 
 struct EpochProblem {
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
@@ -40,6 +40,11 @@ struct EpochProblem {
   Factor& Add(const Factor& f) { return factors[num_factors++] = f; }
   // Index of the factor with `id` in factors, -1 if absent.
   int Find(FactorId id) const;
+  // The hinge factor stays only beside a moving-base factor: without one the angles are the
+  // CLAS-only answer (the fault search's fallback promises it), which the joint would tie to the
+  // sections' absolute CLAS errors (refix biases, float errors differ per antenna). True if the
+  // hinge was dropped.
+  bool DropHingeWithoutBaseline();
 };
 
 // Squared whitened norm |r|^2 of each factor at x, in factor order.

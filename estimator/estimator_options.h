@@ -78,6 +78,9 @@ struct MethodOptions {
   // Moving-base float solutions too, weighted by their reported covariance (the paper: fixes only).
   // They never feed the temporal memory, which keeps fixed values only.
   bool use_float_baselines = false;
+  // The articulated truck's joint: the front pair and the rear pair must put it at one place
+  // (factors.h, kHinge), up to the tilts the level sections ignore. Not in the paper.
+  bool use_hinge = false;
   RobustLoss clas_loss = RobustLoss::kHuber;
   double clas_loss_sigmas = 2.8;     // 95% point of the norm of a 3-D standard normal
   RobustLoss rtk_loss = RobustLoss::kHuber;
@@ -171,6 +174,8 @@ struct MethodOptions {
     v("use_baseline_length", use_baseline_length, Field("", "add the rigid 1-2 and 3-4 length priors"));
     v("use_float_baselines", use_float_baselines,
       Field("", "with use_moving_base: also use float baselines, weighted by their reported covariance"));
+    v("use_hinge", use_hinge,
+      Field("", "add the joint factor: both sections put the articulation joint at one place (not in the paper)"));
     v("clas_loss", clas_loss, Field("", "robust kernel on the CLAS blocks"));
     v("clas_loss_sigmas", clas_loss_sigmas,
       Field("sigma", "kernel threshold in whitened sigmas (2.8 = 95% of a 3-D block)").Positive());
@@ -264,6 +269,9 @@ struct EstimatorOptions {
   SectionTiltSigmas control_point_tilt_sigma_rad = {0.0, 0.009058, 0.0, 0.009058};
   SectionTiltSigmas control_point_tilt_sigma_moving_rad = {0.019129, 0.006632, 0.000524, 0.011589};
   double control_point_tilt_correlation = 1.0;
+  // The hinge factor (MethodOptions::use_hinge): its covariance is the joint mismatch these tilts
+  // make (both sections taken level) plus this sigma per axis (lever-arm survey, joint play).
+  double hinge_sigma_m = 0.01;
   int max_iterations = 50;
   // Converged when the largest position update is below this (m) or the gradient is negligible.
   double step_tolerance_m = 1e-10;
@@ -317,6 +325,8 @@ struct EstimatorOptions {
           .NonNegative());
     v("control_point_tilt_correlation", control_point_tilt_correlation,
       Field("-", "correlation of the two sections' same-axis tilts in the control-point model error").Fraction());
+    v("hinge_sigma_m", hinge_sigma_m,
+      Field("m", "hinge factor: sigma per axis beside the mismatch of the ignored tilts (survey, joint play)").Positive());
     v("max_iterations", max_iterations, Field("-", "iteration limit of every solver").Min(1));
     v("step_tolerance_m", step_tolerance_m, Field("m", "convergence: largest update").Positive());
     v("gradient_tolerance", gradient_tolerance, Field("-", "convergence: whitened gradient").Positive());

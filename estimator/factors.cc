@@ -1,10 +1,14 @@
 #include "estimator/factors.h"
 
+#include "core/truck_state.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "core/truck_state.h"
 
 namespace adt::est {
 
@@ -86,6 +90,7 @@ std::string_view ToString(FactorKind kind) {
     case FactorKind::kRtk: return "rtk";
     case FactorKind::kMovingBase: return "moving_base";
     case FactorKind::kLength: return "length";
+    case FactorKind::kHinge: return "hinge";
   }
   return "?";
 }
@@ -96,6 +101,7 @@ int NumSlots(FactorKind kind) {
     case FactorKind::kRtk: return kNumAntennas;
     case FactorKind::kMovingBase: return kNumPairs;
     case FactorKind::kLength: return 2;
+    case FactorKind::kHinge: return 1;
   }
   return 0;
 }
@@ -120,6 +126,7 @@ FactorVerdict& VerdictOf(adt::StateEstimate* e, FactorId id) {
     case FactorKind::kClas: return e->clas_verdict[id.index];
     case FactorKind::kRtk: return e->rtk_verdict[id.index];
     case FactorKind::kMovingBase: return e->moving_base_verdict[id.index];
+    case FactorKind::kHinge: return e->hinge_verdict;
     case FactorKind::kLength: break;
   }
   return e->length_verdict[id.index];
@@ -130,6 +137,7 @@ adt::FactorReason& ReasonOf(adt::StateEstimate* e, FactorId id) {
     case FactorKind::kClas: return e->clas_reason[id.index];
     case FactorKind::kRtk: return e->rtk_reason[id.index];
     case FactorKind::kMovingBase: return e->moving_base_reason[id.index];
+    case FactorKind::kHinge: return e->hinge_reason;
     case FactorKind::kLength: break;
   }
   return e->length_reason[id.index];
@@ -166,6 +174,20 @@ void Factor::Evaluate(const StateVector& x, double* r, Eigen::Matrix3d* j) const
         j[1].setZero();
         j[0].row(0) = -jb.transpose();
         j[1].row(0) = jb.transpose();
+      }
+      return;
+    }
+    case FactorKind::kHinge: {
+      Eigen::Matrix<double, 3, 6> jf, jr;
+      const Eigen::Vector3d d = adt::SectionJoint(x.segment<3>(0), x.segment<3>(3), layout, 0, j != nullptr ? &jf : nullptr) -
+                                adt::SectionJoint(x.segment<3>(6), x.segment<3>(9), layout, 1, j != nullptr ? &jr : nullptr);
+      Eigen::Map<Eigen::Vector3d> rv(r);
+      rv = sqrt_info * d;
+      if (j != nullptr) {
+        j[0] = sqrt_info * jf.leftCols<3>();
+        j[1] = sqrt_info * jf.rightCols<3>();
+        j[2] = -(sqrt_info * jr.leftCols<3>());
+        j[3] = -(sqrt_info * jr.rightCols<3>());
       }
       return;
     }
@@ -214,6 +236,18 @@ Factor LengthFactor(int index, int a, int b, double length_m, double sigma_m, co
   f.relative = true;
   f.length_m = length_m;
   f.inv_sigma = 1.0 / sigma_m;
+  f.kernel = kernel;
+  return f;
+}
+
+Factor HingeFactor(const adt::AntennaLayout& layout, const Eigen::Matrix3d& sqrt_info, const RobustKernel& kernel) {
+  Factor f;
+  f.id = FactorId{FactorKind::kHinge, 0};
+  f.dim = 3;
+  f.num_variables = kNumAntennas;
+  f.variables = {0, 1, 2, 3};
+  f.sqrt_info = sqrt_info;
+  f.layout = layout;
   f.kernel = kernel;
   return f;
 }

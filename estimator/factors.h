@@ -6,6 +6,8 @@
 //   kClas, kRtk    r = W (x_i - z)                  3-D, variables [i]      position solutions
 //   kMovingBase    r = W (x_rover - x_base - b)     3-D, variables [base, rover]
 //   kLength        r = (|x_b - x_a| - L) / sigma    1-D, variables [a, b]   rigid pairs 1-2, 3-4
+//   kHinge         r = W (J_F(x1, x2) - J_R(x3, x4)) 3-D, variables [0..3]  both sections' joint
+//                  (SectionJoint, core/truck_state.h; W from the tilts the level model ignores)
 //
 // W is lower triangular (W = L^-1 for C = L L^T) with W^T W = C^-1 (C the reported covariance),
 // so |r|^2 is the Mahalanobis norm and robust thresholds are in sigmas.
@@ -25,6 +27,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "core/antenna_layout.h"
 #include "core/types.h"
 #include "estimator/estimator_options.h"
 #include "estimator/robust_kernel.h"
@@ -59,12 +62,12 @@ inline bool Usable(CovarianceCheck c) {
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
                                 Eigen::Matrix3d* sqrt_info);
 
-enum class FactorKind : std::uint8_t { kClas = 0, kRtk = 1, kMovingBase = 2, kLength = 3 };
-inline constexpr int kNumFactorKinds = 4;
+enum class FactorKind : std::uint8_t { kClas = 0, kRtk = 1, kMovingBase = 2, kLength = 3, kHinge = 4 };
+inline constexpr int kNumFactorKinds = 5;
 std::string_view ToString(FactorKind kind);
 
 // A factor's identity across the estimator: kind + index (antenna for kClas / kRtk, pair index
-// into kPairs for kMovingBase, 0 = pair 1-2 / 1 = pair 3-4 for kLength).
+// into kPairs for kMovingBase, 0 = pair 1-2 / 1 = pair 3-4 for kLength, 0 for kHinge).
 struct FactorId {
   FactorKind kind = FactorKind::kClas;
   int index = 0;
@@ -72,7 +75,7 @@ struct FactorId {
 };
 // Slot count of each kind, and a dense index over all slots (for per-factor tables).
 int NumSlots(FactorKind kind);
-inline constexpr int kNumFactorSlots = 2 * kNumAntennas + kNumPairs + 2;
+inline constexpr int kNumFactorSlots = 2 * kNumAntennas + kNumPairs + 2 + 1;
 int SlotIndex(FactorId id);
 FactorId SlotId(int slot);
 
@@ -81,13 +84,13 @@ FactorVerdict& VerdictOf(adt::StateEstimate* estimate, FactorId id);
 adt::FactorReason& ReasonOf(adt::StateEstimate* estimate, FactorId id);
 
 inline constexpr int kMaxFactorDim = 3;
-inline constexpr int kMaxFactorVariables = 2;
+inline constexpr int kMaxFactorVariables = kNumAntennas;
 
 struct Factor {
   FactorId id;
   int dim = 3;
   int num_variables = 1;
-  std::array<int, kMaxFactorVariables> variables{};  // antenna indices 0..3
+  std::array<int, kMaxFactorVariables> variables{};  // antenna indices 0..3 (the first num_variables)
   // The residual depends only on x(variables[1]) - x(variables[0]), so j[0] = -j[1] exactly:
   // the back-ends then form one Jacobian product instead of four (moving base, length).
   bool relative = false;
@@ -97,6 +100,7 @@ struct Factor {
   Eigen::Matrix3d sqrt_info = Eigen::Matrix3d::Identity();
   double length_m = 1.0;
   double inv_sigma = 1.0;
+  adt::AntennaLayout layout;  // kHinge: the lever arms
   RobustKernel kernel;
   // Error model of the measurement in whitened units (covariance.h): total sd error_scale (0 for
   // an exact prior such as a rigid length), of which the variance fraction source_coef[k]^2 comes
@@ -127,6 +131,9 @@ Factor PositionFactor(FactorKind kind, int antenna, const Eigen::Vector3d& z_W, 
 Factor MovingBaseFactor(int pair, const Eigen::Vector3d& b_W, const Eigen::Matrix3d& sqrt_info,
                         const RobustKernel& kernel);
 Factor LengthFactor(int index, int a, int b, double length_m, double sigma_m, const RobustKernel& kernel);
+// The joint as the front pair puts it against the joint as the rear pair puts it, whitened by
+// sqrt_info (of the mismatch the sections' unmodelled tilts make; HingeMismatchCovariance).
+Factor HingeFactor(const adt::AntennaLayout& layout, const Eigen::Matrix3d& sqrt_info, const RobustKernel& kernel);
 
 // A Factor as a ceres::CostFunction on its antennas' 3-D parameter blocks (in variables order).
 class FactorCost final : public ceres::CostFunction {

@@ -76,7 +76,7 @@ class EpochFactorCost final : public ceres::SizedCostFunction<ceres::DYNAMIC, kS
   Factor factor_;
   bool with_bias_;
   int num_groups_ = 0;
-  std::array<int, 3> groups_{};
+  std::array<int, kMaxFactorVariables + 2> groups_{};  // its antennas, then (with_bias) the two biases
 };
 
 // Per-axis process sigmas of one transition (E, N, U).

@@ -116,6 +116,8 @@ void VisitEstimate(StateEstimate& e, F& f) {
   f(Name<F>("len34_reason"), e.length_reason[1]);
   for (int i = 0; i < kNumAntennas; ++i) f(Name<F>("rtk", Digit(i + 1), "_reason"), e.rtk_reason[i]);
   f(Name<F>("degraded"), e.degraded);
+  f(Name<F>("hinge_verdict"), e.hinge_verdict);
+  f(Name<F>("hinge_reason"), e.hinge_reason);
 }
 
 struct NameCollector {

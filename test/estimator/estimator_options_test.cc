@@ -76,16 +76,16 @@ TEST(EstimatorOptionsTest, VisitFieldsListsEveryKeyOnce) {
   EstimatorOptions options;
   KeyCollector c;
   options.VisitFields(c);
-  EXPECT_EQ(c.keys.size(), 22u);  // + smoother (smoother_options.h), + the attitude control point's two, + 3 tilt
+  EXPECT_EQ(c.keys.size(), 23u);  // + smoother (smoother_options.h), + the attitude control point's two, + 3 tilt, + hinge_sigma_m
   EXPECT_TRUE(c.keys.count("attitude_roll_prior_sigma_rad") && c.keys.count("attitude_joint_mismatch_sigma_m"));
   EXPECT_TRUE(c.keys.count("control_point_tilt_sigma_rad") && c.keys.count("control_point_tilt_sigma_moving_rad") &&
-              c.keys.count("control_point_tilt_correlation"));
+              c.keys.count("control_point_tilt_correlation") && c.keys.count("hinge_sigma_m"));
   EXPECT_TRUE(c.keys.count("methods") && c.keys.count("solver") && c.keys.count("baseline_length_sigma_m") && c.keys.count("smoother"));
   MethodOptions m;
   KeyCollector cm;
   m.VisitFields(cm);
-  EXPECT_EQ(cm.keys.size(), 44u);  // + search_hold_compensation, use_float_baselines
-  EXPECT_TRUE(cm.keys.count("use_float_baselines"));
+  EXPECT_EQ(cm.keys.size(), 45u);  // + search_hold_compensation, use_float_baselines, use_hinge
+  EXPECT_TRUE(cm.keys.count("use_float_baselines") && cm.keys.count("use_hinge"));
   EXPECT_TRUE(cm.keys.count("clas_loss_sigmas"));
 }
 

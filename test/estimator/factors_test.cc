@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <memory>
 #include <vector>
 
@@ -72,6 +73,9 @@ std::vector<Factor> EveryKind(RandomStream* rng) {
         break;
       case FactorKind::kLength:
         out.push_back(LengthFactor(1, 2, 3, 2.8, 0.01, RobustKernel{}));
+        break;
+      case FactorKind::kHinge:
+        out.push_back(HingeFactor(AntennaLayout(), random_w(), RobustKernel{}));
         break;
     }
   }
@@ -143,7 +147,33 @@ TEST(FactorsTest, BaselineLengthResidualIsLengthErrorInSigmas) {
 
 TEST(FactorsTest, SlotsCoverEveryFactorIdOnce) {
   for (int slot = 0; slot < kNumFactorSlots; ++slot) EXPECT_EQ(SlotIndex(SlotId(slot)), slot);
-  EXPECT_EQ(SlotId(kNumFactorSlots - 1), (FactorId{FactorKind::kLength, 1}));
+  EXPECT_EQ(SlotId(kNumFactorSlots - 1), (FactorId{FactorKind::kHinge, 0}));
+}
+
+// On a rigid articulated truck (any heading, articulation, joint position) both pairs put the
+// joint at one place; the rear section moved sideways off the joint by s gives r = -W s.
+TEST(FactorsTest, HingeResidualIsZeroOnARigidTruckAndTheRearsOffsetOtherwise) {
+  RandomStream rng(3, "factors/hinge");
+  const AntennaLayout layout;
+  const Eigen::Matrix3d w = Eigen::Vector3d(20.0, 30.0, 10.0).asDiagonal();
+  const Factor f = HingeFactor(layout, w, RobustKernel{});
+  for (int trial = 0; trial < 20; ++trial) {
+    const double yaw_f = rng.Uniform(-3.1, 3.1), yaw_r = yaw_f - rng.Uniform(-0.7, 0.7);
+    const Eigen::Vector3d p_J(rng.Normal(), rng.Normal(), rng.Normal());
+    StateVector x;
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const double yaw = AntennaLayout::OnFront(i) ? yaw_f : yaw_r;
+      x.segment<3>(3 * i) = p_J + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * layout.p_JA(i);
+    }
+    double r[3];
+    f.Evaluate(x, r, nullptr);
+    EXPECT_LT(Eigen::Map<Eigen::Vector3d>(r).norm(), 1e-12);
+    const Eigen::Vector3d s(-0.1 * std::sin(yaw_r), 0.1 * std::cos(yaw_r), 0.02);  // 10 cm left, 2 cm up
+    x.segment<3>(6) += s;
+    x.segment<3>(9) += s;
+    f.Evaluate(x, r, nullptr);
+    EXPECT_LT((Eigen::Map<Eigen::Vector3d>(r) + w * s).norm(), 1e-9);
+  }
 }
 
 TEST(FactorsTest, SqrtInformationWhitens) {

@@ -219,6 +219,46 @@ TEST(FaultSearchTest, CorrectClasBesideWrongBaselinesIsKept) {
   EXPECT_GE(search_found, n - 2);
 }
 
+// Pairs 1-2, 2-3 and 1-4 fixed, CLAS float (20 cm): no loop covers a wrong 1-4, and the float
+// CLAS barely sees a metre. The joint does: antenna 4 moved off its section's place moves the
+// joint the rear pair puts. With use_hinge the search must exclude exactly 1-4 on >= 45 of 50
+// epochs and keep the articulation within 3 deg on >= 48; without it (the 3-4 length prior finds
+// most of them) antenna 4 is left to its float CLAS and the articulation errs beyond 3 deg on at
+// least 10 (measured: 41 excluded, 24 beyond 3 deg; with the hinge 50 and 0).
+TEST(FaultSearchTest, WrongPairNoLoopCoversIsFoundThroughTheHinge) {
+  const AntennaLayout layout;
+  auto run = [&](bool hinge) {
+    MethodOptions method = ProposedRobustMethod();
+    method.use_hinge = hinge;
+    EpochEstimator est(method, ModelOptions(), layout);
+    RandomStream rng(45, "fs/hinge");
+    SyntheticNoise noise = ModelNoise();
+    noise.clas_common_fraction = 0.0;  // float: the per-antenna error swamps the common part
+    noise.clas_status = FixStatus::kFloat;
+    noise.clas_sigma_h_m = 0.2;
+    noise.clas_sigma_v_m = 0.4;
+    int exact = 0, articulation_bad = 0;
+    for (int k = 0; k < 50; ++k) {
+      const SyntheticPose pose = RandomPose(&rng);
+      GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+      epoch.t_sec = 10.0 * k;
+      for (int m : {1, 4, 5}) epoch.moving_base[m].status = FixStatus::kNone;  // 1-3, 2-4, 3-4
+      epoch.moving_base[2].b_W += RandomOffset(&rng, 0.5, 1.5);                 // 1-4 wrong
+      const StateEstimate e = est.Solve(epoch);
+      const Planted got = Excluded(e);
+      exact += got.pairs == std::vector<int>{2} && got.clas.empty();
+      articulation_bad += !(std::abs(RadToDeg(WrapToPi(e.articulation_rad - pose.articulation_rad))) < 3.0);
+    }
+    std::printf("use_hinge %d: 1-4 excluded alone on %d of 50, articulation beyond 3 deg on %d\n", hinge, exact,
+                articulation_bad);
+    return std::make_pair(exact, articulation_bad);
+  };
+  const auto with = run(true), without = run(false);
+  EXPECT_GE(with.first, 45);
+  EXPECT_LE(with.second, 2);
+  EXPECT_GE(without.second, 10);
+}
+
 TEST(FaultSearchTest, CleanEpochsExcludeAtMostOnePerMille) {
   // 2000 epochs x 10 factors. The chosen set is tested at 1e-4 per epoch: ~0.2 epochs expected
   // to trigger the search; the limit of 0.1 % of the factors is 20.
@@ -240,9 +280,14 @@ TEST(FaultSearchTest, CleanEpochsExcludeAtMostOnePerMille) {
 
 // Every baseline wrong in its own way: nothing consistent, so the CLAS-only answer (with the
 // exact length priors), flagged degraded, valid wherever clas_only is.
+// With use_hinge the fallback is the same answer: the joint is left out with the baselines
+// (scored with every hypothesis, kept only beside a baseline).
 TEST(FaultSearchTest, NothingConsistentFallsBackToClasAndFlagsDegraded) {
   const AntennaLayout layout;
   EpochEstimator est(ProposedRobustMethod(), ModelOptions(), layout);
+  MethodOptions hinge_method = ProposedRobustMethod();
+  hinge_method.use_hinge = true;
+  EpochEstimator hinge(hinge_method, ModelOptions(), layout);
   EpochEstimator clas_only(ClasOnlyMethod(), ModelOptions(), layout);
   RandomStream rng(45, "fs/fallback");
   for (int k = 0; k < 20; ++k) {
@@ -251,6 +296,12 @@ TEST(FaultSearchTest, NothingConsistentFallsBackToClasAndFlagsDegraded) {
     for (auto& b : epoch.moving_base) b.b_W += RandomOffset(&rng, 0.5, 3.0);
     const StateEstimate e = est.Solve(epoch);
     const StateEstimate c = clas_only.Solve(epoch);
+    const StateEstimate h = hinge.Solve(epoch);
+    EXPECT_TRUE(h.degraded);
+    EXPECT_EQ(h.hinge_verdict, FactorVerdict::kRejected);
+    EXPECT_EQ(e.hinge_verdict, FactorVerdict::kAbsent);
+    EXPECT_LT(std::abs(WrapToPi(h.heading_rad - e.heading_rad)), 1e-9);
+    EXPECT_LT(std::abs(WrapToPi(h.articulation_rad - e.articulation_rad)), 1e-9);
     EXPECT_TRUE(e.degraded);
     EXPECT_EQ(e.heading_valid, c.heading_valid);
     EXPECT_EQ(e.articulation_valid, c.articulation_valid);

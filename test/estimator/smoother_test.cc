@@ -86,6 +86,25 @@ TEST(Smoother, FixedLagRecoversTruthFromExactData) {
   EXPECT_LT(WorstAntennaError(est, poses), 1e-4);
 }
 
+// The hinge factor (four antennas in one per-epoch factor) inside both smoothers' epochs.
+TEST(Smoother, BothKindsWithTheHingeRecoverTruthFromExactData) {
+  std::vector<SyntheticPose> poses;
+  const std::vector<GnssEpoch> epochs = Drive(200, 0.0, &poses);
+  SmootherOptions so;
+  so.window_sec = 1.0;
+  for (SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    MethodOptions method = kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod();
+    method.use_hinge = true;
+    Smoother s(kind, method, EstimatorOptions{}, so, AntennaLayout{});
+    std::vector<StateEstimate> est;
+    for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
+    if (kind == SmootherKind::kBatch) est = s.Finish();
+    ASSERT_EQ(est.size(), epochs.size());
+    EXPECT_EQ(est[100].hinge_verdict, FactorVerdict::kUsed);
+    EXPECT_LT(WorstAntennaError(est, poses), 1e-4);
+  }
+}
+
 // An articulated truck in a steady turn at yaw rate omega whose front axle slides out by
 // k u^2 omega (u = omega R, R the front axle's radius) and whose rear bogie rolls: both
 // sections rotate rigidly about one centre C, which lies on the rear axle's lateral line and
