@@ -157,7 +157,9 @@ struct TiltResult {
   double mean_nees = 0.0;
 };
 
-TiltResult TiltMonteCarlo(const TiltCase& c, const Eigen::Matrix3d& predicted, std::uint64_t seed) {
+// The control point's error under the tilts, or (hinge) the joint mismatch J_F - J_R the two
+// tilted sections' pairs put (SectionJoint), the hinge factor's residual on a rigid truck.
+TiltResult TiltMonteCarlo(const TiltCase& c, const Eigen::Matrix3d& predicted, std::uint64_t seed, bool hinge = false) {
   RandomStream rng(seed, "covariance/control_point_tilt");
   const Eigen::Vector3d p_WJ(5.0, -2.0, 1.0);
   const double yaw[2] = {c.heading_rad, c.heading_rad - c.articulation_rad};
@@ -182,8 +184,11 @@ TiltResult TiltMonteCarlo(const TiltCase& c, const Eigen::Matrix3d& predicted, s
                                     .toRotationMatrix();
       p_A[i] = p_WJ + r * c.layout.p_JA(i);
     }
-    const TruckState st = TruckStateFromAntennas(p_A, c.layout, RotationOf(c.model));
-    errors.push_back(st.p_WC_W - p_WJ);
+    if (hinge) {
+      errors.push_back(SectionJoint(p_A[0], p_A[1], c.layout, 0) - SectionJoint(p_A[2], p_A[3], c.layout, 1));
+    } else {
+      errors.push_back(TruckStateFromAntennas(p_A, c.layout, RotationOf(c.model)).p_WC_W - p_WJ);
+    }
     mean += errors.back();
   }
   mean /= n;
@@ -264,6 +269,34 @@ TEST(CovarianceTest, IgnoringTheSectionsTiltCorrelationIsCaught) {
   EXPECT_NEAR(r.sample(0, 0) / right(0, 0), 1.0, 0.06);
   EXPECT_GT(r.sample(0, 0) / wrong(0, 0), 1.6);         // along x: (a + b)^2 vs a^2 + b^2
   EXPECT_LT(r.sample(2, 2) / wrong(2, 2), 0.3);         // vertical: (a - b)^2 vs a^2 + b^2
+}
+
+// The hinge factor's weight: the joint mismatch of two level-taken sections under the moving
+// tilts (correlated 0.5) against the Monte Carlo of tilted rigid trucks, within 6 %, and
+// hinge_sigma_m^2 on the diagonal beside it.
+TEST(CovarianceTest, HingeMismatchMatchesMonteCarloOfTiltedTrucks) {
+  EstimatorOptions o;
+  o.control_point_tilt_sigma_moving_rad = {0.019129, 0.006632, 0.005, 0.011589};
+  o.control_point_tilt_correlation = 0.5;
+  TiltCase c;
+  c.sigma_rad = o.control_point_tilt_sigma_moving_rad;
+  c.correlation = o.control_point_tilt_correlation;
+  c.heading_rad = DegToRad(35);
+  c.articulation_rad = DegToRad(-28);
+  const double floor = o.hinge_sigma_m * o.hinge_sigma_m;
+  const Eigen::Matrix3d model = HingeMismatchCovariance(o, c.layout, c.heading_rad, c.heading_rad - c.articulation_rad,
+                                                        2.0 * o.clas_moving_speed_mps);
+  const Eigen::Matrix3d tilt = model - floor * Eigen::Matrix3d::Identity();
+  const TiltResult r = TiltMonteCarlo(c, model, 45, /*hinge=*/true);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.sample(a, a) / tilt(a, a), 1.0, 0.06) << "axis " << a;
+  EXPECT_LT((r.sample - tilt).norm(), 0.06 * tilt.norm());
+  // The cross term enters with the opposite sign to the control point's (a difference, not a mean).
+  const Eigen::Matrix3d uncorrelated = [&] {
+    EstimatorOptions u = o;
+    u.control_point_tilt_correlation = 0.0;
+    return HingeMismatchCovariance(u, c.layout, c.heading_rad, c.heading_rad - c.articulation_rad, 2.0);
+  }();
+  EXPECT_GT((uncorrelated - model).norm(), 0.1 * tilt.norm());
 }
 
 TEST(CovarianceTest, TiltSigmasFollowTheMeasuredSpeed) {
