@@ -88,11 +88,11 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "df1e4df93920e085", lines: 511, blocks: ["df1e4df93920e085"]}
+        resolved_scenario.yaml: {hash: "ead8acfe6e01ab1a", lines: 515, blocks: ["ead8acfe6e01ab1a"]}
         truth.csv: {hash: "9490b7ffc8ec3d50", lines: 12002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "9a6dc69f908ce9f1", "5384b597017dbea5", "75ccd6d9f403dda1", "0fdb7498b8828105", "b30953907eecfd38", "4d24e4897e0b201d", "1e596c710d613325"]}
         gnss.csv: {hash: "f4725c03cc0d671d", lines: 12002, blocks: ["d1066e3970b6baae", "d0e8b4d1d2b8a87a", "e97a1b84a7369e8f", "0b94a704102da646", "314914bac8ee5bd7", "0743d2c651584433", "04cc93ed4d078c92", "ee8aa50a9c6d25d0", "e2ae924cb3186348", "8af039e2d4034cd4", "90918c2ed320fd66", "75182533685d4ba1", "10ff336cb0d04c99"]}
         gnss_errors.csv: {hash: "5cb1fcd34a32ad1e", lines: 12002, blocks: ["d8045e5a3bc9e2ce", "792056c1fd7874ec", "fd12f62c465968a1", "ac92c84d501f8ad9", "064dfc85cae191b8", "e479b56e4fddebd0", "7be5cdcc90082eee", "e9bd11ca43467ca1", "1c5528b2b19de1fd", "16eaeb996d5f006a", "af57bc3a3203475a", "60922c2abb5e4198", "53378e43801633dc"]}
-        estimates.csv: {hash: "eceada1dccf1c884", lines: 36004, blocks: ["d1186ce3f33a9b9b", "8709161553187dc6", "6c7be42f3c073421", "8567c50d959188d0", "f63d29a23bd453f6", "6f1d4e91ecb661b9", "c5b55485b0632c35", "c513423651be2558", "dfc24026c99cd9d1", "0318154ac0a6a256", "668ab5ee484d2e84", "f27b51f302b16006", "f77fb2492494c5f5", "cb39b582be9dec8f", "321be592d4580a2e", "2e49edee3f546a6a", "95f44bf7801d8e3a", "f6aa96292714135a", "75104aca467074f4", "7b27ae86250fbbe0", "3cc1608f9d4f6ab3", "7d2112584cc43555", "4873ae25b274553d", "81604456e210672b", "f4176066e5adb3a3", "780e7af123646bcc", "a5f4e123afe0cf9f", "1f7ca46a47ad3c54", "8fb11c3581fcba51", "6c2cf82f813a028f", "b226992fc9d7af42", "a87f4d9381f8e578", "8c378844573aa8ed", "a43ba74a4ac64385", "09ab2714e6635989", "a2644588f68765d2", "3757240b8552700e"]}
+        estimates.csv: {hash: "2c4cb8694a155eaa", lines: 36004, blocks: ["10b0718d6b50a1d1", "ec2b1b4b761f6974", "f29b0fb3323bad35", "d9e3b365ecd2dd16", "778a0e0e8976709c", "dff518fac8a1b26b", "c4bb678568e3db9b", "66737ec6563ee5f2", "51bf20d3c298a7bb", "7887f8aab2f4a612", "f2684342b37c5dba", "9ad229d47c72d240", "77bb9bdef1140bd5", "1588219389353b4d", "955a8d415c2dd7f8", "92a94bf999eadaa8", "3a6eaec16110313e", "b7c183c738b6c480", "9f2a2853bee64188", "f074eafecd2b31b4", "8ce16ce9685dcbe3", "b723c0d5c42fb331", "d3b768c0d014a3c7", "1e44ed16e6419ddd", "c981a8ce9af05b73", "1ec53791491a11de", "60ad6889b9f25357", "5948402e07e15396", "2cced9f24631f5c1", "6eef9100896239bf", "09c45fa8701abb2e", "bbfb57dd3d9e46b8", "0a860c16018b330d", "2a2305e60f1a487f", "4255f418dc4ab0b5", "81c827944e65eaac", "5b1524fc13110a40"]}
         metrics.json: {hash: "49d4a1e8368fb286", lines: 758, blocks: ["49d4a1e8368fb286"]}
         faults.json: {hash: "837502236af7f3aa", lines: 45, blocks: ["837502236af7f3aa"]}
         metrics.csv: {hash: "e8bd3466cc15b03c", lines: 377, blocks: ["7f39b42209e8c552", "3d3a6bce235e71be", "1a0bf88ac7778f7e", "244dd4e11c28c4ab", "34ec5214ed7f8da7", "98d5c28118c62f71", "11598bc73a87f4c1", "d5ddb454a3d8c873", "7b8652fba7bc1ca4", "18c6126bac73b3bd", "10dce56c71a9b4ac", "17249c3d931a36bc", "54fa58bbd0a7a29b", "fb75a9689e3fdf25", "c0ed58273c56e9dc", "605a389b205359b5", "0992a186acc0e25c", "49eff5d9f7bc85b4", "8c70acd4f455fba7"]}
@@ -144,11 +144,11 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "0d3c829dfe67502b", lines: 511, blocks: ["0d3c829dfe67502b"]}
+        resolved_scenario.yaml: {hash: "eb6bd478e6f62ca4", lines: 515, blocks: ["eb6bd478e6f62ca4"]}
         truth.csv: {hash: "a805623143343300", lines: 6002, blocks: ["21422f980b841a2b", "bd1786084f327190", "ff085d849f2cd4d5", "c25824fa17dc82c3", "01eb72ffd27aa23f", "112c00819215da28", "04034ff430d6c70a"]}
         gnss.csv: {hash: "c55f762ae86f0402", lines: 6002, blocks: ["dc80ca79795325ab", "b08e849639f7ea1f", "33083e5f56b79b32", "9e3f7666e02b8461", "1d82c8dfc527cdc0", "03adf6d41e624fb2", "58b77b2bea17cafd"]}
         gnss_errors.csv: {hash: "46e2935d421a96fb", lines: 6002, blocks: ["d68a6980df6a1613", "76b4b8d6451d86e4", "6440fcbef6c416e6", "dfa4808c40be3548", "b5a9075785e79d68", "94be9a7c30cf6507", "e3c420370a5eb819"]}
-        estimates.csv: {hash: "23cc94c946d7dc60", lines: 18004, blocks: ["bb0102362ff85c8f", "5b16e03c93cb5805", "93fa82ffd9966f4a", "fffdac79fbd4499f", "9f5dc92960760268", "ba500776ca39d7ce", "107c861f9204f974", "c1deab3052d4d794", "41d945543590de3f", "c95a06efd816fc32", "20cd9b993b334463", "18a93c2c52d87020", "819056264cd54dc2", "f2bce565d95073f3", "286268ec5623f91c", "2aad0991de0ecf34", "9f97849b32bc237f", "2febbaa5d1f9ebf8", "a21c5fec38316ecf"]}
+        estimates.csv: {hash: "00d0ab613db3117e", lines: 18004, blocks: ["b2e5ff12a1eb2fd1", "067011990c4f38c7", "49a96d26f28b241a", "41712798959493c3", "4c59f51549e85f56", "ed1db497edf92ede", "e8a901d6c2bc15fc", "40676462401c9c0a", "9cf54f9237cc876b", "f267262c8cdfeec0", "ee35a42fdfafc6a1", "a5330da434066a74", "9537211d9dcde788", "aea37f3dd4b9eec7", "ea7bdf5eee51f80c", "1a2727fb2ece1d24", "75dbc95b37a035c5", "f433407e51f8d726", "e1e3dee71a624e2f"]}
         metrics.json: {hash: "4dd8059cb6406ce4", lines: 758, blocks: ["4dd8059cb6406ce4"]}
         faults.json: {hash: "8cc51388b993fd2a", lines: 45, blocks: ["8cc51388b993fd2a"]}
         metrics.csv: {hash: "192207bb46abf08a", lines: 377, blocks: ["4e20602d48b445a6", "68569bd5a00f01dc", "859ff6b24ce674b7", "c2cd750fcf2e3752", "d791667f124d4324", "4b05b0ce52d6461f", "c210e34be53e6efe", "b21f81a93538a5bc", "80e18e01d83e8edb", "71b8bc1a6401990e", "90d7f0456f4f15b8", "46dddc76579394da", "100dfbacab6a04e3", "b5e6ee0458b34e65", "b0d9db60b301351c", "b687a74f1c1c98c5", "236bba96bd2e46c9", "883a87e69010e2be", "656c80a40c69388b"]}
@@ -193,11 +193,11 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "5392b9c8bb6e523d", lines: 516, blocks: ["5392b9c8bb6e523d"]}
+        resolved_scenario.yaml: {hash: "ea82b156fc81a052", lines: 520, blocks: ["ea82b156fc81a052"]}
         truth.csv: {hash: "7971f6fb0d9c6e9a", lines: 6002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "05cc070054c304fe"]}
         gnss.csv: {hash: "4869540f3769e3a5", lines: 6002, blocks: ["96115ed1a464fa4d", "cfd2131410cdc676", "04512498dfa984d5", "e9eb7a5c75f78f40", "550f13d1f32f78ed", "651b8a620d058b02", "d881fef431408bee"]}
         gnss_errors.csv: {hash: "2ac1091d20930990", lines: 6002, blocks: ["f04f1ce7bfb2842c", "68dc725352a06483", "f5138eae0fcc7f4d", "ea28eca8c721451c", "82b63abfc98d9c4e", "41ef1b48533a92b1", "b6f3b6a741417db1"]}
-        estimates.csv: {hash: "edda24202ed4ce99", lines: 18004, blocks: ["2d3b7169f44ab163", "8d98eb8c3c938409", "12605cf473158d16", "55b3785ccf26114f", "c4c14aa22a8f6708", "2f901f02c82c636d", "1e9af6998b34c761", "2124b8dd203208bf", "6f5a886426c31ffa", "1744c29698267552", "b2577404dbbb1dab", "68e9d9a455693f4c", "2078ea7a659ac7d3", "cb39b582be9dec8f", "52a76212deb17832", "67eea3b1be692272", "95f44bf7801d8e3a", "f60d70049e6f4649", "01d0e37f69a1704d"]}
+        estimates.csv: {hash: "32d2a00c9ab328bb", lines: 18004, blocks: ["f6e9bda7a427eea3", "1970ae7b8024779d", "40f9f66608ea4006", "e20cad5328806323", "54ef45246268f816", "3b22298b7aacb177", "325055ea9bf08d1b", "1a0af847c0530caf", "1d27092c510540a6", "3222c54a75d384b0", "57c10cb6b89beaeb", "bd28188614957efa", "599b5642ea93a419", "1588219389353b4d", "affbd285b16b2f6a", "681ba78fd61f43e8", "3a6eaec16110313e", "3efbf271b5aade5f", "423b4c4c472eaab9"]}
         metrics.json: {hash: "d060eb6517ab2a21", lines: 758, blocks: ["d060eb6517ab2a21"]}
         faults.json: {hash: "b8c36532587192f4", lines: 45, blocks: ["b8c36532587192f4"]}
         metrics.csv: {hash: "ca17a26746c81a86", lines: 377, blocks: ["69933f4ac04fda01", "532f84619ea9c01c", "5b8418d247af8d2d", "f053ac0937fcaa09", "ffd9a72ed20d958b", "443cbafc192601d0", "28881127546fca62", "cac544e7c5f90ff5", "76829af6e2c38c72", "c745638fb239c43e", "fac4f24d500740db", "d6e4ec67600711af", "1e8bd3ab8a9f1da0", "4f792fbcc6bb914c", "6e07c125c9c54121", "352e7913632ba0c9", "e9458b206a298496", "fbea174bc297af49", "90dd6d5d5b69114c"]}
@@ -227,11 +227,11 @@ cases:
     exact:
       seed: 710
       files:
-        resolved_scenario.yaml: {hash: "1daa30e56969b102", lines: 621, blocks: ["1daa30e56969b102"]}
+        resolved_scenario.yaml: {hash: "f3b854c66792da67", lines: 626, blocks: ["f3b854c66792da67"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "6a04cac559796d45", lines: 2402, blocks: ["87fb8517e6b94aba", "78783ff51f895a26", "5c0f6d5958c85f4f"]}
         gnss_errors.csv: {hash: "439fed0e83cf5f52", lines: 2402, blocks: ["8e496ed98fee8ee8", "096e6621f026a7ca", "f16b519dbb16de96"]}
-        estimates.csv: {hash: "dd59a65e0f73754d", lines: 9605, blocks: ["605c0f4763f98923", "fc76357ad3b11a36", "053c49ef984fb8b6", "385328b3f2cea630", "cec470594e1092df", "7dcd3ba98131704b", "d48d32fe676daa21", "14a7040b47c6489f", "88fe36f9add3886c", "297abb2ea8dd0741"]}
+        estimates.csv: {hash: "fecaf4b0280fe95a", lines: 9605, blocks: ["0c781793e9eff093", "273f689581d3d720", "a710790de2f5d214", "76632052e1ca7970", "8e33a364caed505d", "6358a609c8370d61", "397f1828927175bf", "eb8c0187e21ef247", "f0f645a55408253c", "dd406cb47d603900"]}
         metrics.json: {hash: "7bb4a7e725982413", lines: 998, blocks: ["7bb4a7e725982413"]}
         faults.json: {hash: "1db0b08386b088c4", lines: 59, blocks: ["1db0b08386b088c4"]}
         metrics.csv: {hash: "6181c225ef0c2543", lines: 509, blocks: ["7b0626a0d8e4722d", "66ddd1a06d1019b1", "283fd6944a408ce4", "c2edd44d6e33d162", "6a2f83988a58cb99", "5b7da7883b6b87ae", "a493c9b8a2e3dc7f", "e7dd876367dcd47c", "fb84113f37b889f3", "b67cbb867fa22f66", "544513e35c9cf6e6", "c4dfcdd6907440f8", "3fbc395467d8439b", "5447e659679d6859", "031f9b8a4ce172d5", "17658fb7cfb4d9b6", "ffdf46fb73639db8", "1d5c30304be9a341", "5c1a7b61000b9737", "5f9dc2fdaf2c6609", "f18deaa5f759be64", "30fc994c3d0e89cf", "7bc27b0f29e4709a", "b2faf175c9f30167", "9ffb6628b1bf5d17", "5800801244f0ee4e"]}
@@ -259,11 +259,11 @@ cases:
     exact:
       seed: 703
       files:
-        resolved_scenario.yaml: {hash: "152e3e595b54e3d5", lines: 566, blocks: ["152e3e595b54e3d5"]}
+        resolved_scenario.yaml: {hash: "b0243e2b5533a768", lines: 571, blocks: ["b0243e2b5533a768"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "f628360a632c4799", lines: 2402, blocks: ["2bfb0f9dd3823d3b", "8d42b8c937a68ab2", "9a323293626b2a24"]}
         gnss_errors.csv: {hash: "ec848f752334099f", lines: 2402, blocks: ["40acc9c1abe68c88", "d9192bc622294087", "62ce966736c23e22"]}
-        estimates.csv: {hash: "ce390c4c45c0f40e", lines: 9605, blocks: ["8d1efda6512dec4c", "26cf7fb2dabfc4f8", "920433a62668d2d6", "e05f41392cca7c29", "8afad854daf2971e", "87dae0e6df92ebb9", "3b55d94b2582926c", "2592efcfc8762e49", "a81218e01dfc3cd1", "8888f5b075609c2f"]}
+        estimates.csv: {hash: "53305d4b9249e0a1", lines: 9605, blocks: ["f797e7ddb91ab978", "9f36e28d7a672164", "ba2628f5624b6562", "3f7ac9ed567cbd71", "d20c67eeebbf2756", "383b3441068e0599", "a9cf69b1df9c4e38", "7d975595f513a8ef", "e38201a24c9468b1", "f0a9ddfaa37ca2de"]}
         metrics.json: {hash: "67aac9a9f6a0cfd7", lines: 998, blocks: ["67aac9a9f6a0cfd7"]}
         faults.json: {hash: "c744ae322c30ee91", lines: 83, blocks: ["c744ae322c30ee91"]}
         metrics.csv: {hash: "55d91d3ba5e7aedc", lines: 533, blocks: ["6e497770bdec8f36", "71dea2d554edecb5", "2b93b94dd204d682", "957834dff231b250", "cff357fcd2073012", "8a89189da0d33fef", "77377d04a9c852a8", "420a577374101d41", "4a447027ba9d2346", "d4a4c6413bcb73e2", "98e7832ce2df0480", "05bdf1e1dba4d11d", "748b61f8438cf94a", "3a0f00ed29cf188a", "89fd8071686d7981", "15d51c672c6a5f7a", "2205b364bc675b66", "b0104e65f8addc6f", "2326ca4f42de5921", "22dfd00c02043f18", "3f53a2da9b68ac93", "3fd300567a2bf02c", "53e8a4cc6462ce64", "25c1a190790d79d6", "a71620b65899eb9d", "0d1b52a7984bb010", "6b8150ed6df7c54b"]}
@@ -287,11 +287,11 @@ cases:
     exact:
       seed: 705
       files:
-        resolved_scenario.yaml: {hash: "b534c5f04b4b84e8", lines: 566, blocks: ["b534c5f04b4b84e8"]}
+        resolved_scenario.yaml: {hash: "f00427ceb247cf19", lines: 571, blocks: ["f00427ceb247cf19"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "dc5b6161c4bb643d", lines: 2402, blocks: ["a598804ab495f8b3", "453110c35c635e03", "2e529cd7a9386421"]}
         gnss_errors.csv: {hash: "a118881ddd3a7ac6", lines: 2402, blocks: ["13e27e91bb7b4a1e", "11007a68da6c0af9", "aa125dc9637869ed"]}
-        estimates.csv: {hash: "9474323e97231b8a", lines: 9605, blocks: ["0dd3fd5987799e39", "61bc72541eabd6e0", "0db905c368b44952", "c168ef6951d5c1aa", "fcd0b22746e0eb4b", "9db46e0ae75e029e", "658044a9e8180ad2", "78102a819e421e75", "cdeb476f1e03557f", "b6917ac1d1cd3363"]}
+        estimates.csv: {hash: "70f74001e819ea6f", lines: 9605, blocks: ["21d686a42a80175f", "f4ef12a866c7d208", "6d5ac8340813c954", "524f37022697c6da", "85f7795df9d4b937", "32426ea2b8f12c98", "1316f99b5e367ce8", "c9981dd08560b32b", "8353d67bac66c707", "c518d68ee0826e80"]}
         metrics.json: {hash: "d0c5710ff3dca4a3", lines: 998, blocks: ["d0c5710ff3dca4a3"]}
         faults.json: {hash: "f555ac285c2f00d7", lines: 83, blocks: ["f555ac285c2f00d7"]}
         metrics.csv: {hash: "de2b04eef80930cf", lines: 533, blocks: ["78acca856f07eee4", "570b4f3ddd3e253a", "de0a812c65c600c8", "abd207ff9c6eb1da", "8745193137f3e6af", "e4a5b769a1aa1f7d", "907d6e7ef01c58bf", "d6a006c4b89963bb", "edd1b39efc2b48ac", "d82205cde93aa64d", "5d847547e0f54c9e", "8851aac9c159c873", "d2fa580644ffcd98", "907e0a4137e44fbd", "065355ca1161cfe6", "61715d865ec83d20", "6bbde7a67a8dc2c4", "7f9397aa23f53170", "bcbf9e019fe80bf5", "6501d5fe8086be15", "c165c9b6352f20ea", "41ac2ecadfc846bc", "1dd94fa52375a29e", "cbf63814c48cd52a", "156d1c05fe60bbe9", "05796a270a296569", "94c77e5b6c1bcbf4"]}
@@ -319,11 +319,11 @@ cases:
     exact:
       seed: 700
       files:
-        resolved_scenario.yaml: {hash: "6e4ba7c332e64acf", lines: 555, blocks: ["6e4ba7c332e64acf"]}
+        resolved_scenario.yaml: {hash: "a55ada8d7e6a98e6", lines: 560, blocks: ["a55ada8d7e6a98e6"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "39c313aee2f9644b", lines: 2402, blocks: ["be7da7ca29a7789a", "4da19feb95902ff4", "587051cb41aa4d65"]}
         gnss_errors.csv: {hash: "b54bf6f242f19ef1", lines: 2402, blocks: ["807cbd33b7e5aa5c", "8529180e438a4662", "52235a6b26173e57"]}
-        estimates.csv: {hash: "5ad75075f10150d2", lines: 9605, blocks: ["14860076999da33b", "5be8100a3d860ab5", "da3ea78a951ab5db", "97de54de65c89a76", "f6fa4aa2a72e974b", "aca7e48dfb01da9f", "f6af7c5e773f3aa4", "c033c910a2785de1", "6dfec75e176c5d5a", "f2f466149d7e77bb"]}
+        estimates.csv: {hash: "461e43c0609b36e9", lines: 9605, blocks: ["38aa121b24332ffb", "45ec58d79254ed83", "42d56c3dcd0cac15", "b246500ea02957c0", "7e71d562a9585e1f", "6efdcb351187f271", "ea0ecbedc6a97d0e", "c633e42161dd1863", "5fd5979bf7b8fa22", "1b7c7c524402ab40"]}
         metrics.json: {hash: "c15455cf7920cb66", lines: 998, blocks: ["c15455cf7920cb66"]}
         faults.json: {hash: "59feb834b71d84b0", lines: 59, blocks: ["59feb834b71d84b0"]}
         metrics.csv: {hash: "86148efeb0d68fc8", lines: 509, blocks: ["5be29f539b9933ca", "7b2a7f80ca21c84e", "aafd536347638a01", "b8c3118798c51f8a", "68a8ddcefc9af420", "ec675c0eb2f7a357", "b23decc4d4846227", "737ffe66a06879d0", "55e68b2ef135a3c7", "2b92f18cecd34f65", "3f86af9c375bd350", "7c83f90595d946b4", "bb349305419f5e36", "6e0e0b7605999bae", "3f78046070e263fd", "14508ea368ea9957", "775e62023ca23194", "510979b7463a449e", "a401500aa890a492", "792285edb5af521c", "ef7ddbb50b8ff4de", "8a52b7fcc1a8930e", "7bc27b0f29e4709a", "3ba739d8eb2c39be", "d31ddbccdd8a18d6", "5558fa386372152a"]}
