@@ -44,7 +44,7 @@ EpochEstimator::EpochEstimator(const MethodOptions& method, const EstimatorOptio
 
 bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, StateVector* x0,
                                   adt::StateEstimate* est, const FactorMask* excluded, bool keep_unanchored) const {
-  *p = EpochProblem();
+  p->Clear();
   const FactorMask none;
   const FactorMask& mask = excluded != nullptr ? *excluded : none;
   est->clas_verdict.fill(FactorVerdict::kAbsent);

@@ -38,6 +38,12 @@ struct EpochProblem {
   int num_factors = 0;
 
   Factor& Add(const Factor& f) { return factors[num_factors++] = f; }
+  // Empty again (the factor slots past num_factors are never read: cheaper than a new problem).
+  void Clear() {
+    origin_W.setZero();
+    active.fill(false);
+    num_factors = 0;
+  }
   // Index of the factor with `id` in factors, -1 if absent.
   int Find(FactorId id) const;
   // The hinge factor stays only beside a moving-base factor: without one the angles are the
