@@ -201,7 +201,7 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
                                  options_, &w))) {
         Factor& f = p->Add(HingeFactor(layout_, w, RobustKernel{}));
         f.error_scale = 1.0;  // its own error (the tilts), independent of every measurement
-        if (!p->DropHingeWithoutBaseline()) accept(id, CovarianceCheck::kOk);
+        if (!p->DropHingeWithoutSectionBaseline()) accept(id, CovarianceCheck::kOk);
       }
     }
   }
@@ -395,8 +395,8 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
                      predicted ? &temporal : nullptr);
   }
   // Every hypothesis is scored with the hinge (dropping it would make leaving out baselines
-  // cheaper); the chosen set keeps it only beside a baseline.
-  if (problem->DropHingeWithoutBaseline()) SolveWith(options_.solver, *problem, options_, x);
+  // cheaper); the chosen set keeps it only beside a baseline inside a section.
+  if (problem->DropHingeWithoutSectionBaseline()) SolveWith(options_.solver, *problem, options_, x);
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;

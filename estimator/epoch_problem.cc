@@ -40,11 +40,12 @@ int EpochProblem::Find(FactorId id) const {
   return -1;
 }
 
-bool EpochProblem::DropHingeWithoutBaseline() {
+bool EpochProblem::DropHingeWithoutSectionBaseline() {
   const int h = Find(FactorId{FactorKind::kHinge, 0});
   if (h < 0) return false;
   for (int k = 0; k < num_factors; ++k) {
-    if (factors[k].id.kind == FactorKind::kMovingBase) return false;
+    const Factor& f = factors[k];
+    if (f.id.kind == FactorKind::kMovingBase && AntennaLayout::OnFront(f.variables[0]) == AntennaLayout::OnFront(f.variables[1])) return false;
   }
   for (int k = h + 1; k < num_factors; ++k) factors[k - 1] = factors[k];
   --num_factors;

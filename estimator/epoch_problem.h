@@ -46,11 +46,13 @@ struct EpochProblem {
   }
   // Index of the factor with `id` in factors, -1 if absent.
   int Find(FactorId id) const;
-  // The hinge factor stays only beside a moving-base factor: without one the angles are the
-  // CLAS-only answer (the fault search's fallback promises it), which the joint would tie to the
-  // sections' absolute CLAS errors (refix biases, float errors differ per antenna). True if the
-  // hinge was dropped.
-  bool DropHingeWithoutBaseline();
+  // The hinge factor stays only beside a baseline inside a section (1-2 or 3-4), which fixes
+  // that section's heading for the joint to carry to the other. Without any baseline the angles
+  // are the CLAS-only answer (the fault search's fallback promises it), which the joint would tie
+  // to the sections' absolute CLAS errors (refix biases, float errors differ per antenna); with
+  // cross baselines only, one wrong fix nothing can refute would move both sections through the
+  // joint. True if the hinge was dropped.
+  bool DropHingeWithoutSectionBaseline();
 };
 
 // Squared whitened norm |r|^2 of each factor at x, in factor order.

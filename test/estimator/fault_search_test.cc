@@ -259,6 +259,28 @@ TEST(FaultSearchTest, WrongPairNoLoopCoversIsFoundThroughTheHinge) {
   EXPECT_GE(without.second, 10);
 }
 
+// The joint only beside a baseline inside a section: with 1-4 alone it stays out (one wrong
+// cross fix nothing refutes would otherwise turn both sections), with 1-2 beside it, it is used;
+// the same for the paper's factors (no search) and for the search.
+TEST(FaultSearchTest, HingeIsUsedOnlyBesideABaselineInsideASection) {
+  const AntennaLayout layout;
+  for (bool search : {false, true}) {
+    MethodOptions method = search ? ProposedRobustMethod() : ProposedMethod();
+    method.use_hinge = true;
+    EpochEstimator est(method, ModelOptions(), layout);
+    RandomStream rng(46, "fs/hinge_rule");
+    for (int k = 0; k < 10; ++k) {
+      GnssEpoch epoch = MakeSyntheticEpoch(layout, RandomPose(&rng), ModelNoise(), &rng);
+      epoch.t_sec = 10.0 * k;
+      for (int m : {0, 1, 3, 4, 5}) epoch.moving_base[m].status = FixStatus::kNone;  // 1-4 alone
+      EXPECT_EQ(est.Solve(epoch).hinge_verdict, FactorVerdict::kAbsent) << search;
+      epoch.moving_base[0].status = FixStatus::kFix;  // and 1-2
+      epoch.t_sec += 1.0;
+      EXPECT_EQ(est.Solve(epoch).hinge_verdict, FactorVerdict::kUsed) << search;
+    }
+  }
+}
+
 TEST(FaultSearchTest, CleanEpochsExcludeAtMostOnePerMille) {
   // 2000 epochs x 10 factors. The chosen set is tested at 1e-4 per epoch: ~0.2 epochs expected
   // to trigger the search; the limit of 0.1 % of the factors is 20.
