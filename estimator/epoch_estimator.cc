@@ -342,7 +342,7 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   SlotMask held_now{};
   // Copies of the problem without held faults, made only when some are held.
   EpochProblem unheld;
-  StateVector unheld_x0;
+  StateVector unheld_x0 = StateVector::Zero();
   adt::StateEstimate unheld_est;
   if (method_.search_hold) {
     for (int slot = 0; slot < kNumFactorSlots; ++slot) {
@@ -396,7 +396,8 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   }
   // Every hypothesis is scored with the hinge (dropping it would make leaving out baselines
   // cheaper); the chosen set keeps it only beside a baseline inside a section.
-  if (problem->DropHingeWithoutSectionBaseline()) SolveWith(options_.solver, *problem, options_, x);
+  const bool hinge_dropped = problem->DropHingeWithoutSectionBaseline();
+  if (hinge_dropped) SolveWith(options_.solver, *problem, options_, x);
   last_search_ = r;
   est->report.iterations = r.solves;  // solves, for the search (each a few Newton steps)
   est->report.termination = x->allFinite() ? SolveTermination::kConverged : SolveTermination::kFailed;
@@ -445,6 +446,10 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
     const bool stale = id.kind == FactorKind::kMovingBase && std::isfinite(epoch.moving_base[id.index].age_sec) &&
                        epoch.moving_base[id.index].age_sec > 0.0;
     ReasonOf(est, id) = stale ? FactorReason::kBaseAge : FactorReason::kHypothesis;
+  }
+  if (hinge_dropped) {  // left out by its rule, as BuildProblem leaves it out: not a fault
+    VerdictOf(est, FactorId{FactorKind::kHinge, 0}) = FactorVerdict::kAbsent;
+    ReasonOf(est, FactorId{FactorKind::kHinge, 0}) = FactorReason::kNone;
   }
   for (int slot = 0; slot < kNumFactorSlots; ++slot) {
     if (held_now[slot]) ReasonOf(est, SlotId(slot)) = FactorReason::kTemporal;

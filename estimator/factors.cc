@@ -1,7 +1,5 @@
 #include "estimator/factors.h"
 
-#include "core/truck_state.h"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
