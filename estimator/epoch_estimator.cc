@@ -183,9 +183,10 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       }
     }
   }
-  // The joint, once all four antennas are solved for and have a guess (its weight depends on
-  // the sections' headings: the roll each section ignores moves its joint sideways).
-  if (method_.use_hinge) {
+  // The joint, beside a baseline inside a section, once all four antennas are solved for and have
+  // a guess (its weight depends on the sections' headings: the roll each section ignores moves its
+  // joint sideways).
+  if (method_.use_hinge && p->HasSectionBaseline()) {
     bool all = true;
     for (int i = 0; i < kNumAntennas; ++i) all = all && p->active[i] && (guessed[i] || previous_valid_[i]);
     const FactorId id{FactorKind::kHinge, 0};
@@ -199,9 +200,8 @@ bool EpochEstimator::BuildProblem(const adt::GnssEpoch& epoch, EpochProblem* p, 
       if (s.front_valid && s.rear_valid &&
           Usable(SqrtInformation(HingeMismatchCovariance(options_, layout_, s.heading_rad, s.heading_rear_rad, speed_mps_),
                                  options_, &w))) {
-        Factor& f = p->Add(HingeFactor(layout_, w, RobustKernel{}));
-        f.error_scale = 1.0;  // its own error (the tilts), independent of every measurement
-        if (!p->DropHingeWithoutSectionBaseline()) accept(id, CovarianceCheck::kOk);
+        p->Add(HingeFactor(layout_, w, RobustKernel{}));  // its error (the tilts) is its own
+        accept(id, CovarianceCheck::kOk);
       }
     }
   }

@@ -40,13 +40,19 @@ int EpochProblem::Find(FactorId id) const {
   return -1;
 }
 
-bool EpochProblem::DropHingeWithoutSectionBaseline() {
-  const int h = Find(FactorId{FactorKind::kHinge, 0});
-  if (h < 0) return false;
+bool EpochProblem::HasSectionBaseline() const {
   for (int k = 0; k < num_factors; ++k) {
     const Factor& f = factors[k];
-    if (f.id.kind == FactorKind::kMovingBase && AntennaLayout::OnFront(f.variables[0]) == AntennaLayout::OnFront(f.variables[1])) return false;
+    if (f.id.kind == FactorKind::kMovingBase && AntennaLayout::OnFront(f.variables[0]) == AntennaLayout::OnFront(f.variables[1])) {
+      return true;
+    }
   }
+  return false;
+}
+
+bool EpochProblem::DropHingeWithoutSectionBaseline() {
+  const int h = Find(FactorId{FactorKind::kHinge, 0});
+  if (h < 0 || HasSectionBaseline()) return false;
   for (int k = h + 1; k < num_factors; ++k) factors[k - 1] = factors[k];
   --num_factors;
   return true;

@@ -51,7 +51,8 @@ struct EpochProblem {
   // are the CLAS-only answer (the fault search's fallback promises it), which the joint would tie
   // to the sections' absolute CLAS errors (refix biases, float errors differ per antenna); with
   // cross baselines only, one wrong fix nothing can refute would move both sections through the
-  // joint. True if the hinge was dropped.
+  // joint. HasSectionBaseline is the rule; the drop applies it, true if the hinge was dropped.
+  bool HasSectionBaseline() const;
   bool DropHingeWithoutSectionBaseline();
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <vector>
@@ -192,6 +193,14 @@ TEST(EpochEstimatorTest, UnanchoredBaselinesAreKeptOnlyWhenAsked) {
   for (int m = 0; m < kNumPairs; ++m) EXPECT_EQ(e.moving_base_verdict[m], FactorVerdict::kUsed);
 }
 
+// A noise-free epoch of `pose` (honest, non-zero reported covariances), its stream named.
+GnssEpoch ExactEpoch(const AntennaLayout& layout, const SyntheticPose& pose, std::uint64_t seed, const char* stream) {
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  RandomStream rng(seed, stream);
+  return MakeSyntheticEpoch(layout, pose, noise, &rng);
+}
+
 TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
   const AntennaLayout layout;
   SyntheticNoise noise;
@@ -233,11 +242,8 @@ TEST(EpochEstimatorTest, BadClasDataIsRejectedAndTheRestStillSolves) {
 // fixes) is used with its correlations shrunk, and says so; the solution is unharmed.
 TEST(EpochEstimatorTest, IndefiniteCovarianceIsUsedWithItsCorrelationsShrunk) {
   const AntennaLayout layout;
-  SyntheticNoise noise;
-  noise.noise_scale = 0.0;
   const SyntheticPose pose{{-20, 30, 2}, DegToRad(-60), DegToRad(-10)};
-  RandomStream rng(16, "indefinite covariance");
-  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  GnssEpoch epoch = ExactEpoch(layout, pose, 16, "indefinite covariance");
   epoch.clas[1].cov_W(0, 1) = epoch.clas[1].cov_W(1, 0) = 1e-2;  // a correlation of ~17
   epoch.moving_base[2].cov_W(1, 2) = epoch.moving_base[2].cov_W(2, 1) = 3.0 * epoch.moving_base[2].cov_W(2, 2);
   EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
@@ -252,11 +258,8 @@ TEST(EpochEstimatorTest, IndefiniteCovarianceIsUsedWithItsCorrelationsShrunk) {
 
 TEST(EpochEstimatorTest, BadBaselineIsRejectedAndEverythingBadGivesInvalidEpoch) {
   const AntennaLayout layout;
-  SyntheticNoise noise;
-  noise.noise_scale = 0.0;
   const SyntheticPose pose{{1, 2, 3}, DegToRad(10), DegToRad(5)};
-  RandomStream rng(17, "est/bad_baseline");
-  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  GnssEpoch epoch = ExactEpoch(layout, pose, 17, "est/bad_baseline");
   epoch.moving_base[0].b_W.z() = kNaN;
   epoch.moving_base[5].cov_W = -epoch.moving_base[5].cov_W;
   epoch.moving_base[3].status = static_cast<FixStatus>(200);  // garbage status: not a fix
@@ -283,11 +286,8 @@ TEST(EpochEstimatorTest, BadBaselineIsRejectedAndEverythingBadGivesInvalidEpoch)
 // A printed sd of 0.0000 is a good fix: used at the floor sigma, with the reason written.
 TEST(EpochEstimatorTest, ZeroReportedSigmaIsUsedAtTheFloorWithItsReason) {
   const AntennaLayout layout;
-  SyntheticNoise noise;
-  noise.noise_scale = 0.0;
   const SyntheticPose pose{{5, -7, 1}, DegToRad(40), DegToRad(-20)};
-  RandomStream rng(18, "est/floor");
-  GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+  GnssEpoch epoch = ExactEpoch(layout, pose, 18, "est/floor");
   epoch.moving_base[2].cov_W.setZero();
   epoch.clas[3].cov_W(2, 2) = 0.0;
   EpochEstimator proposed(ProposedMethod(), EstimatorOptions(), layout);
