@@ -96,6 +96,7 @@ MethodOptions ProposedRobustMethod() {
   MethodOptions m = ProposedMethod();
   m.name = "proposed_robust";
   m.fault_search = true;
+  m.use_hinge = true;
   return m;
 }
 

@@ -227,15 +227,15 @@ cases:
     exact:
       seed: 710
       files:
-        resolved_scenario.yaml: {hash: "f3b854c66792da67", lines: 626, blocks: ["f3b854c66792da67"]}
+        resolved_scenario.yaml: {hash: "a64a9d3482f0f356", lines: 626, blocks: ["a64a9d3482f0f356"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "6a04cac559796d45", lines: 2402, blocks: ["87fb8517e6b94aba", "78783ff51f895a26", "5c0f6d5958c85f4f"]}
         gnss_errors.csv: {hash: "439fed0e83cf5f52", lines: 2402, blocks: ["8e496ed98fee8ee8", "096e6621f026a7ca", "f16b519dbb16de96"]}
-        estimates.csv: {hash: "fecaf4b0280fe95a", lines: 9605, blocks: ["0c781793e9eff093", "273f689581d3d720", "a710790de2f5d214", "76632052e1ca7970", "8e33a364caed505d", "6358a609c8370d61", "397f1828927175bf", "eb8c0187e21ef247", "f0f645a55408253c", "dd406cb47d603900"]}
-        metrics.json: {hash: "7bb4a7e725982413", lines: 998, blocks: ["7bb4a7e725982413"]}
-        faults.json: {hash: "1db0b08386b088c4", lines: 59, blocks: ["1db0b08386b088c4"]}
-        metrics.csv: {hash: "6181c225ef0c2543", lines: 509, blocks: ["7b0626a0d8e4722d", "66ddd1a06d1019b1", "283fd6944a408ce4", "c2edd44d6e33d162", "6a2f83988a58cb99", "5b7da7883b6b87ae", "a493c9b8a2e3dc7f", "e7dd876367dcd47c", "fb84113f37b889f3", "b67cbb867fa22f66", "544513e35c9cf6e6", "c4dfcdd6907440f8", "3fbc395467d8439b", "5447e659679d6859", "031f9b8a4ce172d5", "17658fb7cfb4d9b6", "ffdf46fb73639db8", "1d5c30304be9a341", "5c1a7b61000b9737", "5f9dc2fdaf2c6609", "f18deaa5f759be64", "30fc994c3d0e89cf", "7bc27b0f29e4709a", "b2faf175c9f30167", "9ffb6628b1bf5d17", "5800801244f0ee4e"]}
-        summary.md: {hash: "1fb6efdf71503ab0", lines: 81, blocks: ["1fb6efdf71503ab0"]}
+        estimates.csv: {hash: "e62c9703cca8f136", lines: 9605, blocks: ["88e2303127ef5aac", "13fa8982da0c2739", "4e8b16393af4c079", "aab27eaddb8c886e", "8cbdf050b12c20cd", "6358a609c8370d61", "397f1828927175bf", "772f756399e097a4", "b89838d3dc1c51c8", "e474f5a57735f6ee"]}
+        metrics.json: {hash: "a1f940e0982cbaea", lines: 998, blocks: ["a1f940e0982cbaea"]}
+        faults.json: {hash: "83e270f6b8ddecf1", lines: 59, blocks: ["83e270f6b8ddecf1"]}
+        metrics.csv: {hash: "97aa8981d1da271f", lines: 509, blocks: ["7b0626a0d8e4722d", "66ddd1a06d1019b1", "283fd6944a408ce4", "c2edd44d6e33d162", "6a2f83988a58cb99", "5b7da7883b6b87ae", "a493c9b8a2e3dc7f", "e7dd876367dcd47c", "fb84113f37b889f3", "116173eaa8d95c9e", "5dc42308eebf1c84", "f6213e1e14fc9983", "0aa909c264293758", "5447e659679d6859", "031f9b8a4ce172d5", "17658fb7cfb4d9b6", "ffdf46fb73639db8", "1d5c30304be9a341", "f3fa818fb11d25d8", "1f6a2ea266e0e807", "cc16fffe56e9fa0a", "30fc994c3d0e89cf", "7bc27b0f29e4709a", "b2faf175c9f30167", "9ffb6628b1bf5d17", "8ea20ea2a3883965"]}
+        summary.md: {hash: "fc2178f5fa70cac1", lines: 81, blocks: ["fc2178f5fa70cac1"]}
       values:
         truth.proposed.heading_deg.availability_pct: 95.8350687213661
         truth.proposed.heading_deg.rms: 0.38229422635144333
@@ -250,27 +250,27 @@ cases:
         worse: higher
         values: [0.5395158549420628, 0.6301847368155937, 0.9065453757980536, 0.8002627710199153, 0.2682013845286737, 1.0062289523236005, 0.963030404171798, 0.3008450351957545, 0.7869978085261443, 0.8174831283798929, 0.6337212389158047, 0.7956131089004193, 0.5869953976012575, 0.8717005959408627, 0.9758310589611673, 0.891693258681609]
       faults.proposed_robust.pair_1-3.heading_deg.max:
-        mean: 0.1428360604059728
-        std: 0.018427577516155137
+        mean: 0.14280928706725876
+        std: 0.018811453902686785
         rel_tol: 0.05
         abs_tol: 0
         worse: higher
-        values: [0.1469815400184388, 0.12999910195844416, 0.14023878814370552, 0.12763005469520727, 0.1190742930111396, 0.11917160925929123, 0.158459025254651, 0.15186211624326193, 0.17711917302626765, 0.12762622859887596, 0.12279169754750813, 0.15678955665838087, 0.15196346979898592, 0.13532457415759278, 0.14468885348533944, 0.17565688463847437]
+        values: [0.14823078735452083, 0.12861220735674567, 0.13874369253207622, 0.12671007363898623, 0.1171021558191489, 0.12063780152603062, 0.15662734505223136, 0.1500073031510701, 0.17849563546586095, 0.1261770927786018, 0.12448884385904642, 0.1556521653189715, 0.15366716710088452, 0.13631620920044152, 0.14626924878028613, 0.17721086414123677]
     exact:
       seed: 703
       files:
-        resolved_scenario.yaml: {hash: "b0243e2b5533a768", lines: 571, blocks: ["b0243e2b5533a768"]}
+        resolved_scenario.yaml: {hash: "90d6138687195b37", lines: 571, blocks: ["90d6138687195b37"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "f628360a632c4799", lines: 2402, blocks: ["2bfb0f9dd3823d3b", "8d42b8c937a68ab2", "9a323293626b2a24"]}
         gnss_errors.csv: {hash: "ec848f752334099f", lines: 2402, blocks: ["40acc9c1abe68c88", "d9192bc622294087", "62ce966736c23e22"]}
-        estimates.csv: {hash: "53305d4b9249e0a1", lines: 9605, blocks: ["f797e7ddb91ab978", "9f36e28d7a672164", "ba2628f5624b6562", "3f7ac9ed567cbd71", "d20c67eeebbf2756", "383b3441068e0599", "a9cf69b1df9c4e38", "7d975595f513a8ef", "e38201a24c9468b1", "f0a9ddfaa37ca2de"]}
-        metrics.json: {hash: "67aac9a9f6a0cfd7", lines: 998, blocks: ["67aac9a9f6a0cfd7"]}
-        faults.json: {hash: "c744ae322c30ee91", lines: 83, blocks: ["c744ae322c30ee91"]}
-        metrics.csv: {hash: "55d91d3ba5e7aedc", lines: 533, blocks: ["6e497770bdec8f36", "71dea2d554edecb5", "2b93b94dd204d682", "957834dff231b250", "cff357fcd2073012", "8a89189da0d33fef", "77377d04a9c852a8", "420a577374101d41", "4a447027ba9d2346", "d4a4c6413bcb73e2", "98e7832ce2df0480", "05bdf1e1dba4d11d", "748b61f8438cf94a", "3a0f00ed29cf188a", "89fd8071686d7981", "15d51c672c6a5f7a", "2205b364bc675b66", "b0104e65f8addc6f", "2326ca4f42de5921", "22dfd00c02043f18", "3f53a2da9b68ac93", "3fd300567a2bf02c", "53e8a4cc6462ce64", "25c1a190790d79d6", "a71620b65899eb9d", "0d1b52a7984bb010", "6b8150ed6df7c54b"]}
-        summary.md: {hash: "a4dd6c5be0c9181a", lines: 81, blocks: ["a4dd6c5be0c9181a"]}
+        estimates.csv: {hash: "01148adb1d9c7ed7", lines: 9605, blocks: ["5ebc368293789bfa", "01c83624e7ec5c2a", "94bc6c147f269548", "e4311b08158e3571", "1bdb4024d9b21ac9", "d6a94a68c8b686ec", "bb08bd9fefb3e52e", "d48e8242e85ea2eb", "97bfb2de8740542b", "c916d347db79bf84"]}
+        metrics.json: {hash: "6540b69582a09982", lines: 998, blocks: ["6540b69582a09982"]}
+        faults.json: {hash: "61eff26f83799b11", lines: 83, blocks: ["61eff26f83799b11"]}
+        metrics.csv: {hash: "0015783400ffa413", lines: 533, blocks: ["6e497770bdec8f36", "71dea2d554edecb5", "2b93b94dd204d682", "957834dff231b250", "cff357fcd2073012", "8a89189da0d33fef", "77377d04a9c852a8", "420a577374101d41", "4a447027ba9d2346", "fb0969422efeb92d", "dbb1f8abcd9d1a4e", "d1e41e8fde6be221", "4701828e3c61e571", "3a0f00ed29cf188a", "89fd8071686d7981", "15d51c672c6a5f7a", "2205b364bc675b66", "b0104e65f8addc6f", "d49e2463c5e2a612", "101c010aad184446", "f3606300eb20cd41", "3fd300567a2bf02c", "53e8a4cc6462ce64", "25c1a190790d79d6", "a71620b65899eb9d", "93988a73d587990f", "b44bfe7d7d1bfef4"]}
+        summary.md: {hash: "45631b0ee19df11a", lines: 81, blocks: ["45631b0ee19df11a"]}
       values:
         faults.proposed.pair_1-3.heading_deg.max: 0.5395158549420628
-        faults.proposed_robust.pair_1-3.heading_deg.max: 0.1469815400184388
+        faults.proposed_robust.pair_1-3.heading_deg.max: 0.14823078735452083
         faults.proposed_robust.pair_1-3.detected_pct: 100
         faults.proposed_robust.pair_1-3.time_to_detection_sec: 0
         faults.proposed_robust.excluded_pct: 100
@@ -287,15 +287,15 @@ cases:
     exact:
       seed: 705
       files:
-        resolved_scenario.yaml: {hash: "f00427ceb247cf19", lines: 571, blocks: ["f00427ceb247cf19"]}
+        resolved_scenario.yaml: {hash: "057499a0dc5d9c60", lines: 571, blocks: ["057499a0dc5d9c60"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "dc5b6161c4bb643d", lines: 2402, blocks: ["a598804ab495f8b3", "453110c35c635e03", "2e529cd7a9386421"]}
         gnss_errors.csv: {hash: "a118881ddd3a7ac6", lines: 2402, blocks: ["13e27e91bb7b4a1e", "11007a68da6c0af9", "aa125dc9637869ed"]}
-        estimates.csv: {hash: "70f74001e819ea6f", lines: 9605, blocks: ["21d686a42a80175f", "f4ef12a866c7d208", "6d5ac8340813c954", "524f37022697c6da", "85f7795df9d4b937", "32426ea2b8f12c98", "1316f99b5e367ce8", "c9981dd08560b32b", "8353d67bac66c707", "c518d68ee0826e80"]}
-        metrics.json: {hash: "d0c5710ff3dca4a3", lines: 998, blocks: ["d0c5710ff3dca4a3"]}
-        faults.json: {hash: "f555ac285c2f00d7", lines: 83, blocks: ["f555ac285c2f00d7"]}
-        metrics.csv: {hash: "de2b04eef80930cf", lines: 533, blocks: ["78acca856f07eee4", "570b4f3ddd3e253a", "de0a812c65c600c8", "abd207ff9c6eb1da", "8745193137f3e6af", "e4a5b769a1aa1f7d", "907d6e7ef01c58bf", "d6a006c4b89963bb", "edd1b39efc2b48ac", "d82205cde93aa64d", "5d847547e0f54c9e", "8851aac9c159c873", "d2fa580644ffcd98", "907e0a4137e44fbd", "065355ca1161cfe6", "61715d865ec83d20", "6bbde7a67a8dc2c4", "7f9397aa23f53170", "bcbf9e019fe80bf5", "6501d5fe8086be15", "c165c9b6352f20ea", "41ac2ecadfc846bc", "1dd94fa52375a29e", "cbf63814c48cd52a", "156d1c05fe60bbe9", "05796a270a296569", "94c77e5b6c1bcbf4"]}
-        summary.md: {hash: "af641ad221ea50bc", lines: 81, blocks: ["af641ad221ea50bc"]}
+        estimates.csv: {hash: "48ea69576d91bf89", lines: 9605, blocks: ["bcf55ff74ab1c83c", "ba4749aa610fbce3", "1dc8fc460b156c32", "ee7615ce6a746255", "a7649f3e4401cbfb", "62d30741a47bcd84", "ab239ee8921ab3a6", "b8048bb5de0b0e4b", "8bfdc071e1ac7516", "cf8b0bee59544fee"]}
+        metrics.json: {hash: "029e82bdb6b9e2d2", lines: 998, blocks: ["029e82bdb6b9e2d2"]}
+        faults.json: {hash: "a2f6dadc97c01b0d", lines: 83, blocks: ["a2f6dadc97c01b0d"]}
+        metrics.csv: {hash: "3bd0c0614766d856", lines: 533, blocks: ["78acca856f07eee4", "570b4f3ddd3e253a", "de0a812c65c600c8", "abd207ff9c6eb1da", "8745193137f3e6af", "e4a5b769a1aa1f7d", "907d6e7ef01c58bf", "d6a006c4b89963bb", "edd1b39efc2b48ac", "2cf3208327be11f1", "615b9e3d8b0094d9", "6a9d2f87375dc16b", "89ff7456254935c4", "907e0a4137e44fbd", "065355ca1161cfe6", "61715d865ec83d20", "6bbde7a67a8dc2c4", "7f9397aa23f53170", "a3a965f61104fecd", "407b234464d919fb", "8cd9ecb7a5d74d2e", "41ac2ecadfc846bc", "1dd94fa52375a29e", "cbf63814c48cd52a", "156d1c05fe60bbe9", "aab1c31bcd36ab17", "d005a2ef47899000"]}
+        summary.md: {hash: "09489005d7c73658", lines: 81, blocks: ["09489005d7c73658"]}
       values:
         faults.proposed.horizontal_m.max: 0.11564673478104674
         faults.proposed.detected_pct: 100
@@ -310,25 +310,25 @@ cases:
         worse: higher
         values: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.13054262216613724, 0, 0, 0.9794958861172783]
       faults.proposed_robust.clean.heading_deg.rms:
-        mean: 0.06514298724296126
-        std: 0.06717299448877864
+        mean: 0.04412437560862048
+        std: 0.0036677100522922346
         rel_tol: 0.03
         abs_tol: 0
         worse: higher
-        values: [0.03922396586300202, 0.04340927822283025, 0.04274936852050104, 0.3047339035534055, 0.042627760415230496, 0.04460241425104691, 0.05028560860702074, 0.04832915259335976, 0.040297618656420876, 0.04296806666324027, 0.12576108141076683, 0.049862296408848525, 0.04474588189780558, 0.041327833710844565, 0.04217553468605033, 0.039188030427006415]
+        values: [0.03918268096210356, 0.043662226682118735, 0.04249445543846855, 0.05011944635430613, 0.04240583343309201, 0.04432063592105562, 0.049938098147233406, 0.04803600756509471, 0.04035049713258608, 0.04262530693326636, 0.04558689898602924, 0.04976339424028328, 0.04480298560349152, 0.041245762291232294, 0.0421790703959894, 0.0392767096515768]
     exact:
       seed: 700
       files:
-        resolved_scenario.yaml: {hash: "a55ada8d7e6a98e6", lines: 560, blocks: ["a55ada8d7e6a98e6"]}
+        resolved_scenario.yaml: {hash: "d3634c05d4bc0f1d", lines: 560, blocks: ["d3634c05d4bc0f1d"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "39c313aee2f9644b", lines: 2402, blocks: ["be7da7ca29a7789a", "4da19feb95902ff4", "587051cb41aa4d65"]}
         gnss_errors.csv: {hash: "b54bf6f242f19ef1", lines: 2402, blocks: ["807cbd33b7e5aa5c", "8529180e438a4662", "52235a6b26173e57"]}
-        estimates.csv: {hash: "461e43c0609b36e9", lines: 9605, blocks: ["38aa121b24332ffb", "45ec58d79254ed83", "42d56c3dcd0cac15", "b246500ea02957c0", "7e71d562a9585e1f", "6efdcb351187f271", "ea0ecbedc6a97d0e", "c633e42161dd1863", "5fd5979bf7b8fa22", "1b7c7c524402ab40"]}
-        metrics.json: {hash: "c15455cf7920cb66", lines: 998, blocks: ["c15455cf7920cb66"]}
-        faults.json: {hash: "59feb834b71d84b0", lines: 59, blocks: ["59feb834b71d84b0"]}
-        metrics.csv: {hash: "86148efeb0d68fc8", lines: 509, blocks: ["5be29f539b9933ca", "7b2a7f80ca21c84e", "aafd536347638a01", "b8c3118798c51f8a", "68a8ddcefc9af420", "ec675c0eb2f7a357", "b23decc4d4846227", "737ffe66a06879d0", "55e68b2ef135a3c7", "2b92f18cecd34f65", "3f86af9c375bd350", "7c83f90595d946b4", "bb349305419f5e36", "6e0e0b7605999bae", "3f78046070e263fd", "14508ea368ea9957", "775e62023ca23194", "510979b7463a449e", "a401500aa890a492", "792285edb5af521c", "ef7ddbb50b8ff4de", "8a52b7fcc1a8930e", "7bc27b0f29e4709a", "3ba739d8eb2c39be", "d31ddbccdd8a18d6", "5558fa386372152a"]}
-        summary.md: {hash: "6640a7b991216cd3", lines: 81, blocks: ["6640a7b991216cd3"]}
+        estimates.csv: {hash: "086a7163e17782cf", lines: 9605, blocks: ["db06f391839cf40d", "6cf702363020582b", "8330ff8314295e96", "35e093150e939d01", "e8b6e81fdc82f1b2", "735be9736a1bd5bf", "8f479d017cd8ef7e", "99381f675b0317c0", "004dde3135fd6476", "c142be7e58bbf672"]}
+        metrics.json: {hash: "410d127b990407e7", lines: 998, blocks: ["410d127b990407e7"]}
+        faults.json: {hash: "86553f4a10332c18", lines: 59, blocks: ["86553f4a10332c18"]}
+        metrics.csv: {hash: "8f948c4ebacf2748", lines: 509, blocks: ["5be29f539b9933ca", "7b2a7f80ca21c84e", "aafd536347638a01", "b8c3118798c51f8a", "68a8ddcefc9af420", "ec675c0eb2f7a357", "b23decc4d4846227", "737ffe66a06879d0", "55e68b2ef135a3c7", "dd1319731e5bc588", "642251e5e679fdcb", "1e020e15ccacf998", "7c8b8dcc3ccd13f5", "6e0e0b7605999bae", "3f78046070e263fd", "14508ea368ea9957", "775e62023ca23194", "510979b7463a449e", "ed163fea955e1503", "cdb7f8fe598bdf73", "34c587840d5782cf", "8a52b7fcc1a8930e", "7bc27b0f29e4709a", "3ba739d8eb2c39be", "d31ddbccdd8a18d6", "98b48dfa4a20a30c"]}
+        summary.md: {hash: "61d8fbc460cf713e", lines: 81, blocks: ["61d8fbc460cf713e"]}
       values:
-        faults.proposed_robust.clean.heading_deg.rms: 0.03922396586300202
+        faults.proposed_robust.clean.heading_deg.rms: 0.03918268096210356
         faults.proposed_robust.clean.false_flag_pct: 0
         faults.proposed_robust.clean.false_reject_pct: 0

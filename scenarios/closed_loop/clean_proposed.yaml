@@ -20,7 +20,7 @@ estimator:
     - {name: clas_only, use_clas: true}
     - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
     - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
-    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true, use_hinge: true}
 gnss:
   clas:
     correlated_sigma_v_m: 0.038

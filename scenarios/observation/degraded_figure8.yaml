@@ -51,9 +51,9 @@ estimator:
     - {name: clas_only, use_clas: true}
     - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
     - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
-    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
-    # The same with the joint factor (docs/ROBUSTNESS.md, "Hinge factor"): better articulation here, off by default.
-    - {name: proposed_robust_hinge, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true, use_hinge: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true, use_hinge: true}
+    # The same without the joint factor (docs/ROBUSTNESS.md, "Hinge factor"): what the joint buys on real RTKLIB output.
+    - {name: proposed_robust_no_hinge, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
     # The smoothers with the same defence inside their window (docs/SMOOTHER.md).
     - {name: smoother_fixed_lag_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
     - {name: smoother_batch_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}

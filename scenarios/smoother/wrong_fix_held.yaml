@@ -49,6 +49,6 @@ estimator:
     - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
     - {name: smoother_fixed_lag, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber}
     - {name: smoother_batch, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber}
-    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true}
+    - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, fault_search: true, use_hinge: true}
     - {name: smoother_fixed_lag_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
     - {name: smoother_batch_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}

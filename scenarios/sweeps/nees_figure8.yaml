@@ -15,7 +15,7 @@ set:
       - {name: proposed, use_clas: true, use_moving_base: true, use_baseline_length: true}
       - {name: rtk_reference, use_rtk: true, use_moving_base: true, use_baseline_length: true}
       - {name: proposed_robust, use_clas: true, use_moving_base: true, use_baseline_length: true,
-         fault_search: true}
+         fault_search: true, use_hinge: true}
 metrics:
   - truth.clas_only.heading_nees.mean
   - truth.clas_only.heading_nees.inside_95_pct

@@ -4,6 +4,7 @@
 // predict.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -71,7 +72,14 @@ double Horizontal(const AntennaLayout& l, int section) {
 
 double YawOfXAxis(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
 
+// Every factor but the hinge is exact on zero-noise data, so those methods recover the truck to
+// rounding. The hinge (proposed_robust's joint factor) puts each section's joint with the section
+// level; the compliant truck's tilts move the two joints apart by centimetres, which its weight
+// carries as model error. On exact data that mismatch is a small bias, and the test bounds it by
+// what the method itself reports: below 5 % of its 1-sigma at every epoch (it then moves a NEES by
+// well under 1 %).
 TEST(AntennaLayoutRuns, ZeroNoiseRecoversTheTruckForEveryLayoutAndMethod) {
+  constexpr double kHingeBiasOfSigma = 0.05;
   for (const NamedLayout& nl : AsymmetricLayouts()) {
     SCOPED_TRACE(nl.name);
     Scenario s = Figure8(nl.layout, {"duration_sec=40", "gnss.noise_scale=0"});
@@ -79,33 +87,49 @@ TEST(AntennaLayoutRuns, ZeroNoiseRecoversTheTruckForEveryLayoutAndMethod) {
     const RunData run = RunAndRead(s, nl.name);
     ASSERT_EQ(run.methods.size(), 4u);
     double worst_heading_deg = 0, worst_articulation_deg = 0, worst_cp_m = 0, worst_cp_model_m = 0;
+    double worst_hinge_bias_of_sigma = 0;
     for (std::size_t m = 0; m < run.methods.size(); ++m) {
+      SCOPED_TRACE(run.methods[m]);
+      const bool hinge = s.estimator.methods[m].use_hinge;
       for (std::size_t k = 0; k < run.truth.size(); ++k) {
         const TruthSample& t = run.truth[k];
         const StateEstimate& e = run.estimates[m][k];
-        ASSERT_TRUE(e.heading_valid && e.articulation_valid && e.control_point_valid) << run.methods[m];
-        worst_heading_deg = std::max(worst_heading_deg, std::abs(RadToDeg(WrapToPi(e.heading_rad - t.heading_rad))));
-        worst_articulation_deg =
-            std::max(worst_articulation_deg, std::abs(RadToDeg(WrapToPi(e.articulation_rad - t.articulation_rad))));
+        ASSERT_TRUE(e.heading_valid && e.articulation_valid && e.control_point_valid);
+        const double heading_err = WrapToPi(e.heading_rad - t.heading_rad);
+        const double articulation_err = WrapToPi(e.articulation_rad - t.articulation_rad);
+        // The raw antenna angles travel beside the truck's (each is one of them plus a constant).
+        const double azimuth_12_err = WrapToPi(e.antenna_azimuth_12_rad - t.antenna_azimuth_12_rad);
+        const double azimuth_diff_err = WrapToPi(e.antenna_azimuth_diff_rad - t.antenna_azimuth_diff_rad);
         // The control-point formula on the TRUE antennas is what a perfect estimator outputs; its
         // distance to the joint is the formula's own model error (yaw-only lever arms, tilt).
         const Eigen::Vector3d formula =
             TruckStateFromAntennas(t.p_WA_W, nl.layout, ControlPointRotation::kYaw).p_WC_W;
         worst_cp_m = std::max(worst_cp_m, (e.p_WC_W - formula).norm());
         worst_cp_model_m = std::max(worst_cp_model_m, (formula - t.p_WC_W).norm());
-        // Raw antenna angles travel beside the truck's.
-        ASSERT_NEAR(WrapToPi(e.antenna_azimuth_12_rad - t.antenna_azimuth_12_rad), 0.0, 1e-6);
-        ASSERT_NEAR(WrapToPi(e.antenna_azimuth_diff_rad - t.antenna_azimuth_diff_rad), 0.0, 1e-6);
+        if (hinge) {
+          const double heading_sd = std::sqrt(e.heading_var_rad2), articulation_sd = std::sqrt(e.articulation_var_rad2);
+          worst_hinge_bias_of_sigma = std::max({worst_hinge_bias_of_sigma, std::abs(heading_err) / heading_sd,
+                                                std::abs(articulation_err) / articulation_sd,
+                                                std::abs(azimuth_12_err) / heading_sd});
+          ASSERT_LT(std::abs(azimuth_diff_err), kHingeBiasOfSigma * (heading_sd + articulation_sd)) << "epoch " << k;
+        } else {
+          worst_heading_deg = std::max(worst_heading_deg, std::abs(RadToDeg(heading_err)));
+          worst_articulation_deg = std::max(worst_articulation_deg, std::abs(RadToDeg(articulation_err)));
+          ASSERT_NEAR(azimuth_12_err, 0.0, 1e-6) << "epoch " << k;
+          ASSERT_NEAR(azimuth_diff_err, 0.0, 1e-6) << "epoch " << k;
+        }
       }
     }
     EXPECT_LT(worst_heading_deg, 1e-3);
     EXPECT_LT(worst_articulation_deg, 1e-3);
+    EXPECT_LT(worst_hinge_bias_of_sigma, kHingeBiasOfSigma);
     EXPECT_LT(worst_cp_m, 1e-4);
     // |lever arm| <= 6 m x tilt (compliant truck: front roll <= 1.4 deg, pitch <= 0.75 deg), averaged.
     EXPECT_LT(worst_cp_model_m, 0.06);
-    std::printf("[measured] %-30s zero noise, 4 methods: max |heading err| %.2e deg, |articulation err| %.2e deg, "
-                "|control point - formula| %.2e m; formula model error %.4f m\n",
-                nl.name, worst_heading_deg, worst_articulation_deg, worst_cp_m, worst_cp_model_m);
+    std::printf("[measured] %-30s zero noise: exact methods max |heading err| %.2e deg, |articulation err| %.2e deg; "
+                "hinge bias <= %.3f sigma; |control point - formula| %.2e m; formula model error %.4f m\n",
+                nl.name, worst_heading_deg, worst_articulation_deg, worst_hinge_bias_of_sigma, worst_cp_m,
+                worst_cp_model_m);
   }
 }
 

@@ -378,20 +378,29 @@ SequenceResult WrongClasAcrossThePair(const MethodOptions& method, int fault_epo
   return r;
 }
 
+// With or without the hinge: the joint tells the two explanations apart on some epochs (the
+// wrong CLAS moves antenna 3 off the joint, three wrong baselines move it along), not on all.
 TEST(FaultSearchTest, TemporalMemoryDropsAWrongClasAcrossTheRigidPairNotItsBaselines) {
-  const SequenceResult with = WrongClasAcrossThePair(ProposedRobustMethod(), 100);
-  MethodOptions single = ProposedRobustMethod();
-  single.search_temporal = false;
-  single.search_hold = false;
-  const SequenceResult without = WrongClasAcrossThePair(single, 100);
-  std::printf("wrong CLAS 3 across the pair: CLAS excluded on %d / 100 epochs, worst articulation %.3f deg "
-              "(without memory %d / 100, %.3f deg)\n",
-              with.clas_excluded, with.worst_articulation_deg, without.clas_excluded, without.worst_articulation_deg);
-  EXPECT_EQ(with.clas_excluded, 100);
-  EXPECT_LT(with.worst_articulation_deg, 0.5);
-  // The single-epoch search cannot tell: it drops the baselines (the case the memory is for).
-  EXPECT_LT(without.clas_excluded, 50);
-  EXPECT_GT(without.worst_articulation_deg, 2.0);
+  for (const bool hinge : {false, true}) {
+    SCOPED_TRACE(hinge ? "with the hinge" : "without the hinge");
+    MethodOptions method = ProposedRobustMethod();
+    method.use_hinge = hinge;
+    const SequenceResult with = WrongClasAcrossThePair(method, 100);
+    MethodOptions single = method;
+    single.search_temporal = false;
+    single.search_hold = false;
+    const SequenceResult without = WrongClasAcrossThePair(single, 100);
+    std::printf("wrong CLAS 3 across the pair, hinge %s: CLAS excluded on %d / 100 epochs, worst articulation "
+                "%.3f deg (without memory %d / 100, %.3f deg)\n",
+                hinge ? "on" : "off", with.clas_excluded, with.worst_articulation_deg, without.clas_excluded,
+                without.worst_articulation_deg);
+    EXPECT_EQ(with.clas_excluded, 100);
+    EXPECT_LT(with.worst_articulation_deg, 0.5);
+    // The single-epoch search cannot always tell: it drops the baselines on some epochs (the case
+    // the memory is for), and the angle is then degrees off.
+    EXPECT_LT(without.clas_excluded, hinge ? 90 : 50);
+    EXPECT_GT(without.worst_articulation_deg, 2.0);
+  }
 }
 
 // Antenna 2's three baselines 19 cm off for 50 epochs; its CLAS turns float in the middle (20 cm
