@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -71,7 +72,7 @@ pid_t Spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
-// Processes (other than `except`) whose command line mentions `needle`: the sweep's run children.
+// Processes whose command line mentions `needle` (the sweep and its run children).
 std::vector<int> ProcessesMentioning(const std::string& needle) {
   std::vector<int> pids;
   for (const auto& e : fs::directory_iterator("/proc")) {
@@ -86,6 +87,22 @@ std::vector<int> ProcessesMentioning(const std::string& needle) {
     if (!zombie && cmdline.find(needle) != std::string::npos) pids.push_back(std::stoi(name));
   }
   return pids;
+}
+
+// What each process is (its parent and state tell the sweep, a run child and an orphan apart),
+// for a failure message.
+std::string Describe(const std::vector<int>& pids) {
+  std::string text;
+  for (const int pid : pids) {
+    const std::string stat = ReadFileText("/proc/" + std::to_string(pid) + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    std::istringstream rest(paren == std::string::npos ? std::string() : stat.substr(paren + 1));
+    std::string state;
+    int ppid = 0;
+    rest >> state >> ppid;
+    text += " [pid " + std::to_string(pid) + ", parent " + std::to_string(ppid) + ", state " + state + "]";
+  }
+  return text;
 }
 
 std::vector<int> WaitForNoProcesses(const std::string& needle, double timeout_sec) {
@@ -167,6 +184,11 @@ class Integrity : public ::testing::Test {
     // 90 s runs without figures: ~0.45 s of CPU each in Release, long enough to be killed mid-write.
     Write(dir_ + "/base.yaml", "name: b\nduration_sec: 90\nroute: {kind: figure8}\noutput: {plots: false}\n");
   }
+  // A failed test can leave its sweep or runs alive (an ASSERT returns before the kill); they are
+  // ended here so that they cannot write on, nor be counted by the next run of the test.
+  void TearDown() override {
+    for (const int pid : ProcessesMentioning(dir_)) ::kill(pid, SIGKILL);
+  }
   std::string dir_;
 };
 
@@ -182,11 +204,13 @@ TEST_F(Integrity, KillNineResumeKillAgainResumeEndsWithEveryChecksumVerified) {
   // writes nothing more); an orphan would still have most of a run (~0.45 s of CPU) to write.
   const auto grace = std::chrono::milliseconds(250);
   fs::file_time_type killed = KillWhileWriting(Spawn(args), out);
-  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after kill -9 of the sweep";
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after kill -9 of the sweep"
+                                                                  << Describe(ProcessesMentioning(out.string()));
   EXPECT_EQ(WrittenAfter(out, killed + grace), std::vector<std::string>{}) << "written after kill -9 of the sweep";
 
   killed = KillWhileWriting(Spawn(args), out);  // the resumed sweep, killed again
-  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after the second kill -9";
+  EXPECT_EQ(WaitForNoProcesses(out.string(), 10.0), std::vector<int>{}) << "orphans after the second kill -9"
+                                                                  << Describe(ProcessesMentioning(out.string()));
   EXPECT_EQ(WrittenAfter(out, killed + grace), std::vector<std::string>{}) << "written after the second kill -9";
 
   const Result final_resume = Adt(dir_, "sweep " + dir_ + "/s.yaml --out " + out.string() + " -j 2 -q");
@@ -382,7 +406,8 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
       ::waitpid(sweep, &status, 0);
     }
     ASSERT_EQ(done, sweep) << "the sweep still ran " << stop_sec << " s after the signal";
-    EXPECT_EQ(left, std::vector<int>{}) << "run processes still alive after the sweep exited";
+    EXPECT_EQ(left, std::vector<int>{}) << "run processes still alive after the sweep " << sweep << " exited"
+                                        << Describe(left);
     EXPECT_LE(stop_sec, 15.0);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "an interrupted sweep exits 1";
     // Nothing looks complete: no run.json (a 2 h run cannot have finished), no temporary left.
