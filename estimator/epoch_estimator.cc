@@ -506,12 +506,17 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
     if (!r.excluded[slot] || r.degraded || h.active) continue;
     const int k = full.Find(id);
     if (k < 0 || full.factors[k].SquaredNorm(x) <= search_chi2_.Quantile(full.factors[k].dim)) continue;
-    h = HeldFault{true, offset(id), epoch.t_sec, 0, false, Eigen::Vector3d::Zero()};
+    h = HeldFault{};
+    h.active = true;
+    h.offset_W = offset(id);
+    h.t_last_sec = epoch.t_sec;
     if (id.kind == FactorKind::kMovingBase && temporal != nullptr && temporal->valid) {
       // Against the predicted geometry: the solution that drops the baseline leaves its antenna
-      // to its CLAS (cm), the prediction from the last solutions is mm off over one epoch.
+      // to its CLAS (cm), the prediction from solutions tied by fixed baselines is mm off over
+      // one epoch; from float-CLAS solutions it is decimetres off, and its covariance says so.
       const AntennaPair& pair = kPairs[id.index];
       h.predicted_offset_W = epoch.moving_base[id.index].b_W - (temporal->p_pred[pair.rover] - temporal->p_pred[pair.base]);
+      h.predicted_offset_cov_W = PredictedBaselineCovariance(*temporal, pair.base, pair.rover);
       h.offset_predicted = true;
     }
   }
@@ -554,7 +559,10 @@ void EpochEstimator::CompensateHeldFaults(const adt::GnssEpoch& epoch, const Slo
     if (std::isfinite(b.age_sec) && b.age_sec > 0.0) continue;
     if (!problem->active[kPairs[m].base] || !problem->active[kPairs[m].rover]) continue;
     if (tied[kPairs[m].base] && tied[kPairs[m].rover]) continue;
-    if (!UsableBaseline(b, options_, &w[n])) continue;
+    // Corrected, the baseline is as uncertain as its measurement and the held offset together.
+    BaselineSolution corrected = b;
+    corrected.cov_W = b.cov_W + h.predicted_offset_cov_W;
+    if (!UsableBaseline(corrected, options_, &w[n])) continue;
     candidates[n++] = m;
   }
   if (n == 0) return;

@@ -177,6 +177,8 @@ class EpochEstimator {
     // the hold itself keeps offset_W, against the solution it is compared with).
     bool offset_predicted = false;
     Eigen::Vector3d predicted_offset_W = Eigen::Vector3d::Zero();
+    // Its covariance (m^2): the prediction's, as uncertain as the solutions it came from.
+    Eigen::Matrix3d predicted_offset_cov_W = Eigen::Matrix3d::Zero();
   };
   std::array<HeldFault, kNumFactorSlots> held_{};
   void UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochProblem& full, const StateVector& x,

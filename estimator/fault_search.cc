@@ -122,6 +122,15 @@ double TemporalStatistic(const TemporalPrior& prior, const StateVector& x) {
   return r.dot(prior.llt.solve(r));
 }
 
+Eigen::Matrix3d PredictedBaselineCovariance(const TemporalPrior& prior, int base, int rover) {
+  // p_rover - p_base = d_rover - d_base with d_i = p_i - p_1 (d_1 = 0).
+  Eigen::Matrix<double, 3, 9> s = Eigen::Matrix<double, 3, 9>::Zero();
+  if (rover > 0) s.block<3, 3>(0, 3 * (rover - 1)) += Eigen::Matrix3d::Identity();
+  if (base > 0) s.block<3, 3>(0, 3 * (base - 1)) -= Eigen::Matrix3d::Identity();
+  const Eigen::Matrix<double, 9, 9> c = prior.llt.reconstructedMatrix();
+  return s * c * s.transpose();
+}
+
 FaultSearchResult SearchFaults(const EpochProblem& full, const StateVector& x0, const FaultPriors& priors,
                                const ChiSquareTable& chi2, double cost_per_dim, const EstimatorOptions& options,
                                EpochProblem* chosen, StateVector* x, const TemporalPrior* temporal) {

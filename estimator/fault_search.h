@@ -65,6 +65,9 @@ bool MakeTemporalPrior(const std::array<Eigen::Vector3d, kNumAntennas>& p_pred, 
                        double sigma_m, TemporalPrior* prior);
 // D of the solution x (all four antennas active) against the prior.
 double TemporalStatistic(const TemporalPrior& prior, const StateVector& x);
+// Covariance (m^2) of the predicted baseline p_rover - p_base: what an offset taken against the
+// prediction is uncertain by.
+Eigen::Matrix3d PredictedBaselineCovariance(const TemporalPrior& prior, int base, int rover);
 
 struct FaultSearchResult {
   SlotMask excluded{};     // factors the chosen hypothesis drops

@@ -7,7 +7,8 @@
 // proposed_robust rows: the fault search on clean epochs and with one planted fault per epoch
 // (wrong pair, antenna slip, wrong CLAS); there "mean iter" is hypotheses solved per epoch and
 // "not converged" counts epochs whose verdicts are wrong in kind (clean: an exclusion; fault: none).
-// The last two rows repeat clean and wrong pair with use_hinge (the optional joint factor).
+// proposed_robust carries the hinge (joint) factor; the last two rows repeat clean and wrong pair
+// without it.
 //
 // Usage: solve_benchmark [num_epochs=20000] [jump_m=0]
 //   jump_m > 0 adds 15 cm-style per-antenna CLAS jumps (pinwheel) so Huber is active everywhere.
@@ -155,12 +156,12 @@ int main(int argc, char** argv) {
     options.clas_shared_fraction = options.clas_shared_fraction_moving = 0.7;
     options.moving_base_antenna_fraction = 0.0;
     const char* labels[4] = {"clean", "wrong pair", "antenna slip", "wrong CLAS"};
-    // The four classes, then (use_hinge, the optional joint factor) clean and wrong pair again.
+    // The four classes, then clean and wrong pair again without the hinge.
     for (int run = 0; run < 6; ++run) {
-      const bool hinge = run >= 4;
-      const int fault = hinge ? run - 4 : run;
+      const bool no_hinge = run >= 4;
+      const int fault = no_hinge ? run - 4 : run;
       adt::est::MethodOptions method = adt::est::ProposedRobustMethod();
-      method.use_hinge = hinge;
+      if (no_hinge) method.use_hinge = false;
       EpochEstimator estimator(method, options, layout);
       adt::RandomStream frng(7, "solve_benchmark/faults");
       std::vector<double> t_us(n);
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
       }
       // "not converged" column: epochs whose verdicts are wrong in kind (clean: any exclusion;
       // fault: none); "mean iter": hypotheses solved per epoch.
-      rows.push_back(Summarise(std::string(hinge ? "proposed_robust + hinge, " : "proposed_robust full, ") + labels[fault],
+      rows.push_back(Summarise(std::string(no_hinge ? "proposed_robust no hinge, " : "proposed_robust full, ") + labels[fault],
                                t_us, NAN, iters / n, n - found));
     }
   }

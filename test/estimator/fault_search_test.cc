@@ -501,7 +501,10 @@ TEST(FaultSearchTest, HeldWrongFixIsUsedCorrectedByItsOnsetOffset) {
   EXPECT_EQ(without.wrong_used, 0);
   EXPECT_GE(with.compensated, 45);  // all but the onset's
   EXPECT_EQ(without.compensated, 0);
-  EXPECT_LT(with.worst_heading_deg, 0.25);
+  // Weighted by its offset's uncertainty (the prediction's: search_temporal_sigma_m, 1 cm per
+  // antenna, so 1.4 cm on the pair) against the 2.5 cm CLAS error, the corrected baseline takes
+  // antenna 2 most of the way back, not all of it (0.32 against 0.57 deg measured).
+  EXPECT_LT(with.worst_heading_deg, 0.6 * without.worst_heading_deg);
   // Without it, antenna 2 is left to its CLAS (the failure this fixes).
   EXPECT_GT(without.worst_heading_deg, 0.4);
 }
@@ -589,6 +592,29 @@ TEST(FaultSearchTest, StaleBaseIsCompensatedByTheBasesOwnDisplacement) {
     EXPECT_LT(with.worst_heading_deg, 0.25) << reported;
     // Without it, antenna 1 is left to its CLAS (the failure this fixes).
     EXPECT_GT(without.worst_heading_deg, 0.4) << reported;
+  }
+}
+
+// The covariance of a predicted baseline is that of the difference of its two antennas'
+// positions plus the prediction's per-antenna sigma on each: closed form on a random covariance,
+// every pair, antenna 1 (the reference of the prior's differences) as base or not.
+TEST(FaultSearchTest, PredictedBaselineCovarianceIsThatOfTheDifference) {
+  RandomStream rng(46, "fs/predicted_cov");
+  Eigen::Matrix<double, 12, 12> g;
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < 12; ++j) g(i, j) = 0.01 * rng.Normal();
+  }
+  const StateMatrix cov = g * g.transpose() + 1e-6 * StateMatrix::Identity();
+  std::array<Eigen::Vector3d, kNumAntennas> p_pred{};
+  constexpr double kSigma = 0.02;
+  TemporalPrior prior;
+  ASSERT_TRUE(MakeTemporalPrior(p_pred, cov, kSigma, &prior));
+  for (int m = 0; m < kNumPairs; ++m) {
+    const int b = kPairs[m].base, r = kPairs[m].rover;
+    const Eigen::Matrix3d expected = cov.block<3, 3>(3 * r, 3 * r) + cov.block<3, 3>(3 * b, 3 * b) -
+                                     cov.block<3, 3>(3 * r, 3 * b) - cov.block<3, 3>(3 * b, 3 * r) +
+                                     2.0 * kSigma * kSigma * Eigen::Matrix3d::Identity();
+    EXPECT_LT((PredictedBaselineCovariance(prior, b, r) - expected).norm(), 1e-12 * expected.norm()) << "pair " << m;
   }
 }
 
