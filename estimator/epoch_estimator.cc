@@ -418,7 +418,7 @@ bool EpochEstimator::SolveSearch(const adt::GnssEpoch& epoch, const FactorMask& 
   for (bool v : est->antenna_valid) all = all && v;
   if (all) {
     chosen_history_[0] = chosen_history_[1];
-    chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov};
+    chosen_history_[1] = ChosenSolution{true, epoch.t_sec, est->p_WA_W, cov, BaselineComponents(*problem)};
   }
   if (method_.search_stale_base_compensation) UpdateBaseTracks(epoch, mask, *problem, *est, compensated, age_used);
   // Held baseline faults corrected by their offset enter the output only: the memory above
@@ -510,11 +510,15 @@ void EpochEstimator::UpdateHeldFaults(const adt::GnssEpoch& epoch, const EpochPr
     h.active = true;
     h.offset_W = offset(id);
     h.t_last_sec = epoch.t_sec;
-    if (id.kind == FactorKind::kMovingBase && temporal != nullptr && temporal->valid) {
+    if (id.kind != FactorKind::kMovingBase || temporal == nullptr || !temporal->valid) continue;
+    const AntennaPair& pair = kPairs[id.index];
+    const std::array<int, kNumAntennas>& tied = chosen_history_[1].component;
+    if (tied[pair.base] == tied[pair.rover]) {
       // Against the predicted geometry: the solution that drops the baseline leaves its antenna
       // to its CLAS (cm), the prediction from solutions tied by fixed baselines is mm off over
-      // one epoch; from float-CLAS solutions it is decimetres off, and its covariance says so.
-      const AntennaPair& pair = kPairs[id.index];
+      // one epoch; with float CLAS beside them it is less sure, and its covariance says so.
+      // Two antennas no baseline tied in the last solution are predicted by their CLAS: an
+      // offset against that is CLAS's error again (slow: the same one), not a measurement.
       h.predicted_offset_W = epoch.moving_base[id.index].b_W - (temporal->p_pred[pair.rover] - temporal->p_pred[pair.base]);
       h.predicted_offset_cov_W = PredictedBaselineCovariance(*temporal, pair.base, pair.rover);
       h.offset_predicted = true;

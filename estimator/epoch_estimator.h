@@ -164,6 +164,9 @@ class EpochEstimator {
     double t_sec = 0.0;
     std::array<Eigen::Vector3d, kNumAntennas> p_WA_W{};
     StateMatrix cov = StateMatrix::Identity();
+    // Antennas its baselines tied together (BaselineComponents): where two were not, their
+    // relative position is CLAS's, and an offset taken against it re-uses that CLAS error.
+    std::array<int, kNumAntennas> component = {0, 1, 2, 3};
   };
   std::array<ChosenSolution, 2> chosen_history_{};
   // Held faults: a measurement the search excluded for an offset beyond its test stays excluded

@@ -57,26 +57,37 @@ FaultPriors MakeFaultPriors(const adt::GnssEpoch& epoch, const MethodOptions& me
   return p;
 }
 
-void Restrict(const EpochProblem& full, const SlotMask& excluded, EpochProblem* out) {
-  out->origin_W = full.origin_W;
-  out->num_factors = 0;
+std::array<int, kNumAntennas> BaselineComponents(const EpochProblem& p, const SlotMask& excluded) {
   std::array<int, kNumAntennas> component = {0, 1, 2, 3};
   auto find = [&](int a) {
     while (component[a] != a) a = component[a];
     return a;
   };
+  for (int k = 0; k < p.num_factors; ++k) {
+    const Factor& f = p.factors[k];
+    if (f.id.kind == FactorKind::kMovingBase && !excluded[SlotIndex(f.id)]) {
+      component[find(f.variables[0])] = find(f.variables[1]);
+    }
+  }
+  for (int i = 0; i < kNumAntennas; ++i) component[i] = find(i);
+  return component;
+}
+
+void Restrict(const EpochProblem& full, const SlotMask& excluded, EpochProblem* out) {
+  out->origin_W = full.origin_W;
+  out->num_factors = 0;
+  const std::array<int, kNumAntennas> component = BaselineComponents(full, excluded);
   std::array<bool, kNumAntennas> absolute{};
   for (int k = 0; k < full.num_factors; ++k) {
     const Factor& f = full.factors[k];
     if (excluded[SlotIndex(f.id)]) continue;
     if (f.id.kind == FactorKind::kClas || f.id.kind == FactorKind::kRtk) absolute[f.variables[0]] = true;
-    if (f.id.kind == FactorKind::kMovingBase) component[find(f.variables[0])] = find(f.variables[1]);
   }
   std::array<bool, kNumAntennas> component_absolute{};
   for (int i = 0; i < kNumAntennas; ++i) {
-    if (absolute[i]) component_absolute[find(i)] = true;
+    if (absolute[i]) component_absolute[component[i]] = true;
   }
-  for (int i = 0; i < kNumAntennas; ++i) out->active[i] = full.active[i] && component_absolute[find(i)];
+  for (int i = 0; i < kNumAntennas; ++i) out->active[i] = full.active[i] && component_absolute[component[i]];
   for (int k = 0; k < full.num_factors; ++k) {
     const Factor& f = full.factors[k];
     if (excluded[SlotIndex(f.id)]) continue;

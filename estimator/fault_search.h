@@ -80,6 +80,10 @@ struct FaultSearchResult {
   double temporal_statistic = 0;  // its D at the chosen solution (0 without one)
 };
 
+// Each antenna's component (its smallest member) in the graph of the moving-base factors of `p`
+// not in `excluded`: antennas the baselines tie together share one.
+std::array<int, kNumAntennas> BaselineComponents(const EpochProblem& p, const SlotMask& excluded = SlotMask{});
+
 // The factors of `full` without `excluded`, with antennas no longer tied to an absolute factor
 // made inactive (and the factors touching them dropped).
 void Restrict(const EpochProblem& full, const SlotMask& excluded, EpochProblem* out);

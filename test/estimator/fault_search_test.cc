@@ -509,6 +509,37 @@ TEST(FaultSearchTest, HeldWrongFixIsUsedCorrectedByItsOnsetOffset) {
   EXPECT_GT(without.worst_heading_deg, 0.4);
 }
 
+// Before the onset every baseline is float, so the last solution has antennas 1 and 4 where
+// their CLAS puts them; then a lone 1-4 fixes wrong by a cycle. Held, it is not used corrected:
+// an offset against a CLAS-only prediction is that CLAS error again (slow: the same one), so
+// "correcting" by it would count the CLAS twice. Its verdict stays rejected (reason temporal).
+TEST(FaultSearchTest, HeldWrongFixBetweenAntennasNoBaselineTiedIsNotCompensated) {
+  const AntennaLayout layout;
+  EpochEstimator est(ProposedRobustMethod(), ModelOptions(), layout);
+  RandomStream rng(47, "fs/held_untied");
+  const int m14 = PairIndex(0, 3);
+  int excluded = 0, compensated = 0, used = 0;
+  for (int k = 0; k < 80; ++k) {
+    const SyntheticPose pose = DrivingPose(k);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, ModelNoise(), &rng);
+    epoch.t_sec = 0.1 * k;
+    for (int m = 0; m < kNumPairs; ++m) {
+      if (m != m14 || k < 30) epoch.moving_base[m].status = FixStatus::kFloat;
+    }
+    if (k >= 30) epoch.moving_base[m14].b_W += Eigen::Vector3d(0.0, 0.1903, 0.0);
+    const StateEstimate e = est.Solve(epoch);
+    if (k < 31) continue;
+    excluded += e.moving_base_verdict[m14] == FactorVerdict::kRejected;
+    compensated += e.moving_base_verdict[m14] == FactorVerdict::kDownWeighted;
+    used += e.moving_base_verdict[m14] == FactorVerdict::kUsed;
+  }
+  std::printf("lone wrong 1-4 after CLAS-only epochs: rejected on %d / 49, compensated %d, used %d\n", excluded,
+              compensated, used);
+  EXPECT_EQ(compensated, 0);
+  EXPECT_EQ(used, 0);
+  EXPECT_EQ(excluded, 49);
+}
+
 // A stale base at antenna 1 on a 20 m circle at 2.78 m/s, 20 Hz: from epoch 40 on, the three
 // pairs with base 1 are computed against where antenna 1 was age_sec earlier (offset ~0.55 m
 // along the track), as the emulator and RTKLIB make them. Antenna 1's CLAS carries a steady
