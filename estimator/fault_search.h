@@ -80,8 +80,8 @@ struct FaultSearchResult {
   double temporal_statistic = 0;  // its D at the chosen solution (0 without one)
 };
 
-// Each antenna's component (its smallest member) in the graph of the moving-base factors of `p`
-// not in `excluded`: antennas the baselines tie together share one.
+// Each antenna's component label in the graph of the moving-base factors of `p` not in
+// `excluded`: antennas the baselines tie together share one (only equality is meaningful).
 std::array<int, kNumAntennas> BaselineComponents(const EpochProblem& p, const SlotMask& excluded = SlotMask{});
 
 // The factors of `full` without `excluded`, with antennas no longer tied to an absolute factor

@@ -108,6 +108,7 @@ TEST(AntennaLayoutRuns, ZeroNoiseRecoversTheTruckForEveryLayoutAndMethod) {
         worst_cp_model_m = std::max(worst_cp_model_m, (formula - t.p_WC_W).norm());
         if (hinge) {
           const double heading_sd = std::sqrt(e.heading_var_rad2), articulation_sd = std::sqrt(e.articulation_var_rad2);
+          ASSERT_TRUE(heading_sd > 0.0 && articulation_sd > 0.0) << "epoch " << k;  // NaN fails too
           worst_hinge_bias_of_sigma = std::max({worst_hinge_bias_of_sigma, std::abs(heading_err) / heading_sd,
                                                 std::abs(articulation_err) / articulation_sd,
                                                 std::abs(azimuth_12_err) / heading_sd});

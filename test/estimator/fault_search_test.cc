@@ -302,11 +302,13 @@ TEST(FaultSearchTest, CleanEpochsExcludeAtMostOnePerMille) {
 
 // Every baseline wrong in its own way: nothing consistent, so the CLAS-only answer (with the
 // exact length priors), flagged degraded, valid wherever clas_only is.
-// With use_hinge the fallback is the same answer: the joint is left out with the baselines
-// (scored with every hypothesis, kept only beside a baseline).
+// With the hinge (proposed_robust's default) the fallback is the same answer as without it: the
+// joint is left out with the baselines (scored with every hypothesis, kept only beside a baseline).
 TEST(FaultSearchTest, NothingConsistentFallsBackToClasAndFlagsDegraded) {
   const AntennaLayout layout;
-  EpochEstimator est(ProposedRobustMethod(), ModelOptions(), layout);
+  MethodOptions no_hinge_method = ProposedRobustMethod();
+  no_hinge_method.use_hinge = false;
+  EpochEstimator est(no_hinge_method, ModelOptions(), layout);
   MethodOptions hinge_method = ProposedRobustMethod();
   hinge_method.use_hinge = true;
   EpochEstimator hinge(hinge_method, ModelOptions(), layout);

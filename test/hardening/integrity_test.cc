@@ -185,9 +185,16 @@ class Integrity : public ::testing::Test {
     Write(dir_ + "/base.yaml", "name: b\nduration_sec: 90\nroute: {kind: figure8}\noutput: {plots: false}\n");
   }
   // A failed test can leave its sweep or runs alive (an ASSERT returns before the kill); they are
-  // ended here so that they cannot write on, nor be counted by the next run of the test.
+  // ended here so that they cannot write on, nor be counted by the next run of the test. Only
+  // adtbench processes working under this test's own directory, never this process.
   void TearDown() override {
-    for (const int pid : ProcessesMentioning(dir_)) ::kill(pid, SIGKILL);
+    if (dir_.empty()) return;
+    for (const int pid : ProcessesMentioning(dir_ + "/")) {
+      if (pid == ::getpid()) continue;
+      std::string cmdline = ReadFileText("/proc/" + std::to_string(pid) + "/cmdline");
+      if (cmdline.compare(0, Exe().size() + 1, Exe() + std::string(1, '\0')) != 0) continue;
+      ::kill(pid, SIGKILL);
+    }
   }
   std::string dir_;
 };
