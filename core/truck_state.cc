@@ -261,18 +261,25 @@ double InSectionAngle(const AntennaLayout& layout, int section) {
   return std::atan2(delta.y(), delta.x());
 }
 
-Eigen::Vector3d SectionJoint(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, const AntennaLayout& layout,
-                             int section, Eigen::Matrix<double, 3, 6>* jac) {
+SectionLever SectionLeverOf(const AntennaLayout& layout, int section) {
+  SectionLever lever;
+  lever.m_m = -0.5 * (layout.p_JA(2 * section) + layout.p_JA(2 * section + 1));
+  lever.alpha_rad = InSectionAngle(layout, section);
+  return lever;
+}
+
+Eigen::Vector3d SectionJoint(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, const SectionLever& lever,
+                             Eigen::Matrix<double, 3, 6>* jac) {
   const Eigen::Vector3d d = p_b - p_a;
   if (!(d.head<2>().norm() > kMinHorizontalPairSeparationM)) {
     if (jac != nullptr) jac->setConstant(kNaN);
     return Eigen::Vector3d::Constant(kNaN);
   }
   Eigen::Vector3d g_theta;
-  const double psi = Azimuth(d, &g_theta) - InSectionAngle(layout, section);
+  const double psi = Azimuth(d, &g_theta) - lever.alpha_rad;
   const double c = std::cos(psi), s = std::sin(psi);
   // Mean lever arm antenna -> joint in the section frame, rotated by Rz(psi), and its psi derivative.
-  const Eigen::Vector3d m = -0.5 * (layout.p_JA(2 * section) + layout.p_JA(2 * section + 1));
+  const Eigen::Vector3d& m = lever.m_m;
   const Eigen::Vector3d rm(c * m.x() - s * m.y(), s * m.x() + c * m.y(), m.z());
   const Eigen::Vector3d drm(-rm.y(), rm.x(), 0.0);
   if (jac != nullptr) {

@@ -128,13 +128,27 @@ TruckState TruckStateFromAntennas(const std::array<Eigen::Vector3d, kNumAntennas
 // In-section angle alpha of a section's pair (0: front 1->2, 1: rear 3->4), rad.
 double InSectionAngle(const AntennaLayout& layout, int section);
 
+// What SectionJoint needs of the layout for one section (0 front, 1 rear): the mean lever arm
+// antenna -> joint in the section frame and the in-section angle of its pair. Fixed by the
+// layout, so a factor computes it once.
+struct SectionLever {
+  Eigen::Vector3d m_m = Eigen::Vector3d::Zero();
+  double alpha_rad = 0.0;
+};
+SectionLever SectionLeverOf(const AntennaLayout& layout, int section);
+
 // The joint J as one section's two antennas put it under kYaw (the section level, its yaw from
 // the pair): J_s = mean over the section's antennas of p_WA(i) + Rz(psi_s) (-p_JA(i)); the
 // control point of kYaw is (J_F + J_R) / 2. Both sections put the joint at one place on a rigid
 // truck up to the tilts kYaw ignores, which is what the estimator's hinge factor uses.
 // `jac` (may be null) receives dJ/dp_a and dJ/dp_b, a and b the section's antennas (2s, 2s+1).
 // p_a and p_b must be horizontally separated (kMinHorizontalPairSeparationM); else NaN.
-Eigen::Vector3d SectionJoint(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, const AntennaLayout& layout,
-                             int section, Eigen::Matrix<double, 3, 6>* jac = nullptr);
+Eigen::Vector3d SectionJoint(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b, const SectionLever& lever,
+                             Eigen::Matrix<double, 3, 6>* jac = nullptr);
+inline Eigen::Vector3d SectionJoint(const Eigen::Vector3d& p_a, const Eigen::Vector3d& p_b,
+                                    const AntennaLayout& layout, int section,
+                                    Eigen::Matrix<double, 3, 6>* jac = nullptr) {
+  return SectionJoint(p_a, p_b, SectionLeverOf(layout, section), jac);
+}
 
 }  // namespace adt

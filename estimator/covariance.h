@@ -61,14 +61,14 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
                                             double heading_front_rad, double heading_rear_rad,
                                             const SectionTiltSigmas& sigma_rad, double correlation);
 
-// The tilt sigmas at a measured speed: standing below, moving at clas_moving_speed_mps and above,
-// linear in between; an unknown speed (NaN) takes the larger of the two per entry.
 // Covariance (m^2) of the hinge factor's joint mismatch J_F - J_R (SectionJoint) on a rigid
 // truck: what the sections' tilts (TiltSigmasAt, at the measured speed) do to two level
 // sections' joints, plus options.hinge_sigma_m^2 per axis.
 Eigen::Matrix3d HingeMismatchCovariance(const EstimatorOptions& options, const AntennaLayout& layout,
                                         double heading_front_rad, double heading_rear_rad, double speed_mps);
 
+// The tilt sigmas at a measured speed: standing below, moving at clas_moving_speed_mps and above,
+// linear in between; an unknown speed (NaN) takes the larger of the two per entry.
 SectionTiltSigmas TiltSigmasAt(const EstimatorOptions& options, double speed_mps);
 
 // The control-point model error a method reports (per-epoch methods and smoothers alike): the

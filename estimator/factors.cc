@@ -6,8 +6,6 @@
 #include <cmath>
 #include <limits>
 
-#include "core/truck_state.h"
-
 namespace adt::est {
 
 CovarianceCheck SqrtInformation(const Eigen::Matrix3d& cov, const EstimatorOptions& options,
@@ -177,8 +175,8 @@ void Factor::Evaluate(const StateVector& x, double* r, Eigen::Matrix3d* j) const
     }
     case FactorKind::kHinge: {
       Eigen::Matrix<double, 3, 6> jf, jr;
-      const Eigen::Vector3d d = adt::SectionJoint(x.segment<3>(0), x.segment<3>(3), layout, 0, j != nullptr ? &jf : nullptr) -
-                                adt::SectionJoint(x.segment<3>(6), x.segment<3>(9), layout, 1, j != nullptr ? &jr : nullptr);
+      const Eigen::Vector3d d = adt::SectionJoint(x.segment<3>(0), x.segment<3>(3), levers[0], j != nullptr ? &jf : nullptr) -
+                                adt::SectionJoint(x.segment<3>(6), x.segment<3>(9), levers[1], j != nullptr ? &jr : nullptr);
       Eigen::Map<Eigen::Vector3d> rv(r);
       rv = sqrt_info * d;
       if (j != nullptr) {
@@ -245,7 +243,7 @@ Factor HingeFactor(const adt::AntennaLayout& layout, const Eigen::Matrix3d& sqrt
   f.num_variables = kNumAntennas;
   f.variables = {0, 1, 2, 3};
   f.sqrt_info = sqrt_info;
-  f.layout = layout;
+  f.levers = {adt::SectionLeverOf(layout, 0), adt::SectionLeverOf(layout, 1)};
   f.kernel = kernel;
   return f;
 }

@@ -28,6 +28,7 @@
 #include <string_view>
 
 #include "core/antenna_layout.h"
+#include "core/truck_state.h"
 #include "core/types.h"
 #include "estimator/estimator_options.h"
 #include "estimator/robust_kernel.h"
@@ -100,7 +101,7 @@ struct Factor {
   Eigen::Matrix3d sqrt_info = Eigen::Matrix3d::Identity();
   double length_m = 1.0;
   double inv_sigma = 1.0;
-  adt::AntennaLayout layout;  // kHinge: the lever arms
+  std::array<adt::SectionLever, 2> levers{};  // kHinge: front and rear (SectionLeverOf)
   RobustKernel kernel;
   // Error model of the measurement in whitened units (covariance.h): total sd error_scale (0 for
   // an exact prior such as a rigid length), of which the variance fraction source_coef[k]^2 comes
