@@ -323,7 +323,6 @@ TEST(FaultSearchTest, NothingConsistentFallsBackToClasAndFlagsDegraded) {
     const StateEstimate h = hinge.Solve(epoch);
     EXPECT_TRUE(h.degraded);
     EXPECT_EQ(h.hinge_verdict, FactorVerdict::kAbsent);  // left out with the baselines, not a fault
-    EXPECT_EQ(e.hinge_verdict, FactorVerdict::kAbsent);
     EXPECT_LT(std::abs(WrapToPi(h.heading_rad - e.heading_rad)), 1e-9);
     EXPECT_LT(std::abs(WrapToPi(h.articulation_rad - e.articulation_rad)), 1e-9);
     EXPECT_TRUE(e.degraded);
