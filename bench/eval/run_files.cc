@@ -198,9 +198,17 @@ struct CellParser {
   }
 };
 
-// Checks every column up front so a file missing one fails before any row is parsed.
-void RequireColumns(const CsvTable& table, const std::vector<std::string>& columns) {
-  for (const auto& name : columns) table.Column(name);
+// Checks the header up front: a file missing a column fails before any row is parsed, and so
+// does one with a column this version does not write (another version's file, or a typo), which
+// would otherwise be ignored without a word.
+void RequireColumns(const CsvTable& table, const std::vector<std::string>& required,
+                    const std::vector<std::string>& known) {
+  for (const auto& name : required) table.Column(name);
+  for (const auto& name : table.header()) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      throw InputError(table.source() + ": header: unknown column '" + name + "' (not one adtbench writes)");
+    }
+  }
 }
 
 }  // namespace
@@ -259,7 +267,7 @@ std::vector<TruthSample> TruthFromTable(const CsvTable& table) {
   NameCollector collect{&stored};
   TruthSample dummy;
   VisitTruth(dummy, collect);
-  RequireColumns(table, stored);
+  RequireColumns(table, stored, TruthColumns());
   std::vector<TruthSample> samples(table.rows());
   for (std::size_t row = 0; row < table.rows(); ++row) {
     CellParser parse{&table, row};
@@ -269,7 +277,8 @@ std::vector<TruthSample> TruthFromTable(const CsvTable& table) {
 }
 
 MethodEstimates EstimatesFromTable(const CsvTable& table) {
-  RequireColumns(table, EstimatesColumns());
+  const std::vector<std::string> columns = EstimatesColumns();
+  RequireColumns(table, columns, columns);
   const std::size_t method_column = table.Column("method");
   MethodEstimates out;
   for (std::size_t row = 0; row < table.rows(); ++row) {

@@ -251,6 +251,11 @@ TEST(EstimatesCsv, ErrorsNameFileLineAndColumn) {
   std::string missing = good;
   missing.replace(missing.find("len34_verdict"), 13, "len34_verdicx");
   EXPECT_EQ(ErrorOf(missing), "est.csv: missing column 'len34_verdict'");
+  // A column this version does not write (another version's file): refused, not ignored.
+  std::string extra = good;
+  extra.insert(extra.find('\n'), ",bogus");
+  extra.insert(extra.find('\n', extra.find('\n') + 1), ",1");
+  EXPECT_EQ(ErrorOf(extra), "est.csv: header: unknown column 'bogus' (not one adtbench writes)");
 }
 
 TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
@@ -269,6 +274,20 @@ TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "truth.csv:3: column 't_sec': 'x' is not a number");
+  }
+  // The yaw/pitch/roll columns the writer adds are known; a column it does not write is refused.
+  std::string good = ReadFileText(dir + "/truth.csv");
+  EXPECT_EQ(ParseTruthCsv(good, "truth.csv").size(), 2u);
+  std::string extra;
+  for (std::size_t start = 0, end; start < good.size(); start = end + 1) {
+    end = good.find('\n', start);
+    extra += good.substr(start, end - start) + (start == 0 ? ",bogus" : ",0") + "\n";
+  }
+  try {
+    ParseTruthCsv(extra, "truth.csv");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "truth.csv: header: unknown column 'bogus' (not one adtbench writes)");
   }
 }
 
