@@ -415,6 +415,7 @@ CsvTable CsvTable::Parse(std::string_view text, std::string source_name) {
     line_number += lines;
     if (!have_header) {
       t.header_ = cells;
+      t.header_line_ = first_line;
       for (std::size_t i = 0; i < cells.size(); ++i) {
         if (cells[i].empty()) {
           throw InputError(t.source_ + ":" + std::to_string(first_line) + ": empty column name in the header");
@@ -435,6 +436,22 @@ CsvTable CsvTable::Parse(std::string_view text, std::string source_name) {
   }
   if (!have_header) throw InputError(t.source_ + ": empty file, expected a header line");
   return t;
+}
+
+void CsvTable::RejectUnknownColumns(const std::vector<std::string>& known,
+                                    const std::function<std::string(const std::string&)>& hint) const {
+  auto is_known = [&](const std::string& n) { return std::find(known.begin(), known.end(), n) != known.end(); };
+  for (std::size_t c = 0; c < header_.size(); ++c) {
+    const std::string& name = header_[c];
+    if (is_known(name)) continue;
+    const std::size_t unknown = static_cast<std::size_t>(
+        std::count_if(header_.begin(), header_.end(), [&](const std::string& n) { return !is_known(n); }));
+    std::string more;
+    if (unknown > 1) more = " (" + std::to_string(unknown - 1) + " more unknown column" + (unknown > 2 ? "s" : "") + " follow)";
+    throw InputError(source_ + ":" + std::to_string(header_line_) + ": unknown column '" + name + "' (column " +
+                     std::to_string(c + 1) + " of the header): " +
+                     (hint ? hint(name) : std::string("not a column adtbench writes")) + more);
+  }
 }
 
 std::size_t CsvTable::Column(std::string_view name) const {

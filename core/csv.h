@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -137,11 +138,19 @@ class CsvTable {
   const std::string& Text(std::size_t row, std::size_t column) const { return cells_[row][column]; }
   // Parses a number; throws InputError "<file>:<line>: column 'x': 'abc' is not a number".
   double Number(std::size_t row, std::size_t column) const;
-  // 1-based line number of data row `row` in the file.
+  // 1-based line number of data row `row` in the file, and of the header.
   std::size_t LineOf(std::size_t row) const { return lines_[row]; }
+  std::size_t HeaderLine() const { return header_line_; }
+  // Every header column must be in `known`: an unknown one (a misspelt optional column, another
+  // version's file) would otherwise be ignored without a word. Throws InputError
+  // "<file>:<line>: unknown column 'x' (column N of the header): <hint(x)>", the hint saying
+  // what was probably meant (default: not a column adtbench writes).
+  void RejectUnknownColumns(const std::vector<std::string>& known,
+                            const std::function<std::string(const std::string&)>& hint = nullptr) const;
 
  private:
   std::string source_;
+  std::size_t header_line_ = 0;
   std::vector<std::string> header_;
   std::unordered_map<std::string, std::size_t> index_;
   std::vector<std::vector<std::string>> cells_;

@@ -101,18 +101,9 @@ struct Loaded {
 };
 
 Loaded Load(const std::string& path) {
-  const std::string text = ReadTextFile(path);  // a directory is an error, not an empty file
-  std::size_t line = 0, pos = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    ++line;
-    std::string_view l(text.data() + pos, end - pos);
-    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-    if (!l.empty() && l.front() != '#') break;
-    pos = end + 1;
-  }
-  return {CsvTable::Parse(text, path), line};
+  CsvTable table = CsvTable::Read(path);  // a directory is an error, not an empty file
+  const std::size_t header_line = table.HeaderLine();
+  return {std::move(table), header_line};
 }
 
 std::string Where(const CsvTable& t, std::size_t row, const std::string& column) {
@@ -244,17 +235,7 @@ std::string UnknownColumnHint(const std::string& name, const std::vector<std::st
 // Every header column must be one the format knows: a misspelt optional column would otherwise
 // read as "not reported" without a word, and a misnamed group as status none throughout.
 void RejectUnknownColumns(const Loaded& f, const std::vector<std::string>& known) {
-  const std::vector<std::string>& header = f.table.header();
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    const std::string& name = header[c];
-    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
-    std::size_t unknown = 0;
-    for (const auto& n : header) unknown += std::find(known.begin(), known.end(), n) == known.end();
-    std::string more;
-    if (unknown > 1) more = " (" + std::to_string(unknown - 1) + " more unknown column" + (unknown > 2 ? "s" : "") + " follow)";
-    throw InputError(f.table.source() + ":" + std::to_string(f.header_line) + ": unknown column '" + name + "' (column " +
-                     std::to_string(c + 1) + " of the header): " + UnknownColumnHint(name, known) + more);
-  }
+  f.table.RejectUnknownColumns(known, [&](const std::string& name) { return UnknownColumnHint(name, known); });
 }
 
 // Index of an optional column, or -1.

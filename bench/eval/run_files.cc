@@ -204,11 +204,7 @@ struct CellParser {
 void RequireColumns(const CsvTable& table, const std::vector<std::string>& required,
                     const std::vector<std::string>& known) {
   for (const auto& name : required) table.Column(name);
-  for (const auto& name : table.header()) {
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw InputError(table.source() + ": header: unknown column '" + name + "' (not one adtbench writes)");
-    }
-  }
+  table.RejectUnknownColumns(known);
 }
 
 }  // namespace

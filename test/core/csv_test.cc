@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -123,6 +124,27 @@ std::string ParseError(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+// The header's line counts the comment and blank lines before it; every unknown column is
+// counted in the message, the first is named with its position, and the caller's hint is used.
+TEST(Csv, UnknownColumnsAreRefusedAtTheHeaderLine) {
+  const CsvTable t = CsvTable::Parse("# c\n\na,x,b,y\n1,2,3,4\n", "f.csv");
+  EXPECT_EQ(t.HeaderLine(), 3u);
+  EXPECT_NO_THROW(t.RejectUnknownColumns({"a", "b", "x", "y"}));
+  auto error = [&](const std::function<std::string(const std::string&)>& hint) {
+    try {
+      t.RejectUnknownColumns({"a", "b"}, hint);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error(nullptr),
+            "f.csv:3: unknown column 'x' (column 2 of the header): not a column adtbench writes (1 more unknown column "
+            "follow)");
+  EXPECT_EQ(error([](const std::string& n) { return "did you mean '" + n + "1'?"; }),
+            "f.csv:3: unknown column 'x' (column 2 of the header): did you mean 'x1'? (1 more unknown column follow)");
 }
 
 TEST(Csv, TableErrorsNameFileLineAndColumn) {

@@ -255,7 +255,8 @@ TEST(EstimatesCsv, ErrorsNameFileLineAndColumn) {
   std::string extra = good;
   extra.insert(extra.find('\n'), ",bogus");
   extra.insert(extra.find('\n', extra.find('\n') + 1), ",1");
-  EXPECT_EQ(ErrorOf(extra), "est.csv: header: unknown column 'bogus' (not one adtbench writes)");
+  EXPECT_EQ(ErrorOf(extra), "est.csv:1: unknown column 'bogus' (column " + std::to_string(EstimatesColumns().size() + 1) +
+                                " of the header): not a column adtbench writes");
 }
 
 TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
@@ -287,7 +288,9 @@ TEST(TruthCsv, ErrorsNameFileLineAndColumn) {
     ParseTruthCsv(extra, "truth.csv");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "truth.csv: header: unknown column 'bogus' (not one adtbench writes)");
+    EXPECT_EQ(std::string(e.what()), "truth.csv:1: unknown column 'bogus' (column " +
+                                         std::to_string(TruthColumns().size() + 1) +
+                                         " of the header): not a column adtbench writes");
   }
 }
 
