@@ -1,11 +1,11 @@
 # Covariance honesty of every method on the figure8 test: NEES of heading, articulation and control
-# point over 50 seeds (one run holds only a few independent samples of the 2-minute common CLAS
+# point over 250 seeds (one run holds only a few independent samples of the 2-minute common CLAS
 # error, so a single run cannot judge it). Honest: mean = dof (1, 1, 3), ~95 % inside the bound.
 # Run: adtbench sweep scenarios/sweeps/nees_figure8.yaml --out results/nees_figure8 --jobs 2 && adtbench merge results/nees_figure8
 name: nees_figure8
 base: ../figure8.yaml
 seed: 4242
-repetitions: 50
+repetitions: 250
 set:
   duration_sec: 120
   output: {plots: false, write_gnss: false, write_truth: false, write_estimates: false}
