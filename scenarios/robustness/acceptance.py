@@ -7,7 +7,10 @@
 #   worst over fault epochs <= max(1 deg, clas_only's), RMS <= clas_only's, no such invalid epoch.
 # Usage: [SEEDS=1,2,3] [RERUN=1] python3 scenarios/robustness/acceptance.py build/apps/adtbench OUT_DIR SCENARIO.yaml...
 # (existing run directories under OUT_DIR are reused unless RERUN is set).
+# Comparisons allow TIE_DEG: where proposed_robust falls back to the CLAS-only answer, its angle is
+# clas_only's computed along another path, equal to within rounding (seen: 1 ulp above it).
 import csv, json, math, os, subprocess, sys
+TIE_DEG = 1e-9
 bench = sys.argv[1]; outroot = sys.argv[2]; scen = sys.argv[3:]
 seeds = [int(s) for s in os.environ.get('SEEDS', '').split(',') if s]
 rows = []
@@ -34,10 +37,10 @@ for path in scen:
         for q in ('heading', 'articulation'):
             co, pr, pp = g('clas_only', q, 'max'), g('proposed_robust', q, 'max'), g('proposed', q, 'max')
             r[q + '_fault_max'] = (co, pp, pr)
-            r[q + '_ok'] = (not math.isfinite(pr) and not math.isfinite(co)) or (pr <= max(1.0, co) if math.isfinite(pr) else False) if f.get('faults.spans', 0) else True
+            r[q + '_ok'] = (not math.isfinite(pr) and not math.isfinite(co)) or (pr <= max(1.0, co) + TIE_DEG if math.isfinite(pr) else False) if f.get('faults.spans', 0) else True
             rc, rp, rr = m['clas_only'][q + '_deg']['rms'], m['proposed'][q + '_deg']['rms'], m['proposed_robust'][q + '_deg']['rms']
             r[q + '_rms'] = (rc, rp, rr)
-            r[q + '_rms_ok'] = rc is None or (rr is not None and rr <= rc)
+            r[q + '_rms_ok'] = rc is None or (rr is not None and rr <= rc + TIE_DEG)
         r['invalid'] = inv
         r['excluded'] = f.get('faults.proposed_robust.clean.false_reject_pct', float('nan'))
         r['flag'] = f.get('faults.proposed_robust.clean.false_flag_pct', float('nan'))
