@@ -13,14 +13,16 @@
 
 #include <unistd.h>
 
+#include "test/support/test_files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-// Below the GoogleTest temporary directory, one per test: ctest runs the tests of this file as
+// Below this process's temporary root, one per test: ctest runs the tests of this file as
 // parallel processes, so a shared name would let one test remove the other's files.
 fs::path Root() {
-  return fs::path(::testing::TempDir()) /
+  return adt::test::ProcessTempRoot() /
          ("adt-hardening-det-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
 }
 

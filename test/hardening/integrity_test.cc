@@ -57,7 +57,8 @@ Result Adt(const std::string& dir, const std::string& args, const std::string& o
 void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 // Starts `adtbench <args...>` as a child (not in a shell, so its pid is adtbench's).
-pid_t Spawn(const std::vector<std::string>& args) {
+// Runs adtbench with `args`, stdout to /dev/null, stderr to `err_path` (/dev/null if empty).
+pid_t Spawn(const std::vector<std::string>& args, const std::string& err_path = "") {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -65,7 +66,8 @@ pid_t Spawn(const std::vector<std::string>& args) {
     argv.push_back(const_cast<char*>(exe.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr) _exit(127);
+    const char* err = err_path.empty() ? "/dev/null" : err_path.c_str();
+    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen(err, "w", stderr) == nullptr) _exit(127);
     execv(argv[0], argv.data());
     _exit(127);
   }
@@ -390,12 +392,21 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
     const fs::path out = fs::path(dir_) / ("out_" + std::to_string(sig));
     Write(dir_ + "/long.yaml", "base: base.yaml\nseed: 9\nrepetitions: 4\nset: {duration_sec: 7200}\n"
                                "metrics: [truth.proposed.heading_deg.rms]\n");
-    const pid_t sweep = Spawn({"sweep", dir_ + "/long.yaml", "--out", out.string(), "-j", "2", "-q"});
+    const std::string err_path = dir_ + "/sweep_" + std::to_string(sig) + ".err";
+    const pid_t sweep = Spawn({"sweep", dir_ + "/long.yaml", "--out", out.string(), "-j", "2", "-q"}, err_path);
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    int early_status = 0;
+    pid_t early = 0;
     while (!SweepIsWriting(out) && std::chrono::steady_clock::now() < until) {
+      // A sweep that ended before writing says why on stderr: fail with that, not after 120 s.
+      if ((early = ::waitpid(sweep, &early_status, WNOHANG)) == sweep) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    ASSERT_TRUE(SweepIsWriting(out)) << "the sweep never started writing";
+    ASSERT_NE(early, sweep) << "the sweep ended before writing (exit "
+                            << (WIFEXITED(early_status) ? WEXITSTATUS(early_status) : -1) << ", signal "
+                            << (WIFSIGNALED(early_status) ? WTERMSIG(early_status) : 0) << "): " << ReadFileText(err_path);
+    ASSERT_TRUE(SweepIsWriting(out)) << "the sweep never started writing; its stderr: " << ReadFileText(err_path)
+                                     << Describe(ProcessesMentioning(out.string()));
     const auto sent = std::chrono::steady_clock::now();
     ::kill(sweep, sig);
     int status = 0;

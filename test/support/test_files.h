@@ -9,11 +9,37 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace adt::test {
 
-// An empty directory `<gtest temp dir>/<name>`, removed first if a previous run left it.
+// This process's own root below the GoogleTest temporary directory, `adtbench_test.<pid>`: two
+// test processes at once (two checkouts, a CI run beside a developer's) never share a scratch
+// directory, nor delete each other's. Removed when the process that made it exits (a forked child
+// that exits does not remove it).
+inline const std::filesystem::path& ProcessTempRoot() {
+  struct Root {
+    std::filesystem::path path;
+    pid_t owner;
+    Root()
+        : path(std::filesystem::path(::testing::TempDir()) / ("adtbench_test." + std::to_string(::getpid()))),
+          owner(::getpid()) {
+      std::filesystem::remove_all(path);  // a crashed process of the same pid left it
+      std::filesystem::create_directories(path);
+    }
+    ~Root() {
+      if (::getpid() != owner) return;
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Root root;
+  return root.path;
+}
+
+// An empty directory `<ProcessTempRoot()>/<name>`, removed first if this process made it before.
 inline std::string FreshTempDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / name;
+  const std::filesystem::path dir = ProcessTempRoot() / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
