@@ -390,7 +390,10 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
   for (const int sig : {SIGTERM, SIGINT}) {
     SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGINT");
     const fs::path out = fs::path(dir_) / ("out_" + std::to_string(sig));
-    Write(dir_ + "/long.yaml", "base: base.yaml\nseed: 9\nrepetitions: 4\nset: {duration_sec: 7200}\n"
+    // Only estimates.csv is written (its temporary shows the runs are writing): with every stream
+    // on, the sweep's free-space check wants ~5 GB for four 2 h runs and refuses on a full disk.
+    Write(dir_ + "/long.yaml", "base: base.yaml\nseed: 9\nrepetitions: 4\n"
+                               "set: {duration_sec: 7200, output: {write_gnss: false, write_truth: false}}\n"
                                "metrics: [truth.proposed.heading_deg.rms]\n");
     const std::string err_path = dir_ + "/sweep_" + std::to_string(sig) + ".err";
     const pid_t sweep = Spawn({"sweep", dir_ + "/long.yaml", "--out", out.string(), "-j", "2", "-q"}, err_path);
