@@ -666,6 +666,17 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
     std::array<Eigen::Matrix3d, kNumPairs> w{};
     int n = 0;
     bool stale_pattern = true;
+    // Where the rovers put the base (q_then below) is only as good as their tie to the solution
+    // the base's track came from: a rover that no kept baseline ties to another antenna is left
+    // to its CLAS, and a displacement measured from it restates that CLAS error (float: decimetres)
+    // as the base's motion. Such pairs stay excluded.
+    const std::array<int, kNumAntennas> tied = BaselineComponents(*problem);
+    auto rover_tied = [&](int r) {
+      for (int o = 0; o < kNumAntennas; ++o) {
+        if (o != r && tied[o] == tied[r]) return true;
+      }
+      return false;
+    };
     for (int m = 0; m < kNumPairs; ++m) {
       if (kPairs[m].base != a && kPairs[m].rover != a) continue;
       Eigen::Matrix3d wm;
@@ -675,7 +686,7 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
         stale_pattern = stale_pattern && kept;
       } else if (kept) {
         stale_pattern = false;
-      } else if (problem->active[kPairs[m].rover]) {
+      } else if (problem->active[kPairs[m].rover] && rover_tied(kPairs[m].rover)) {
         w[n] = wm;
         pairs[n++] = m;
       }

@@ -627,6 +627,72 @@ TEST(FaultSearchTest, StaleBaseIsCompensatedByTheBasesOwnDisplacement) {
   }
 }
 
+// Frozen base data, as RTKLIB makes them when one receiver's epochs stop: the age grows from one
+// epoch (0.05 s) to 0.75 s while the fix holds. Antenna 2 is the base, and the lone fixed pair from
+// it is 2-4. Pair 1-2 has no solution while 2's data stop, and every other pair is float. Antennas 2
+// and 4 have float CLAS (reported sd 0.3 m; antenna 4's solution is 0.2 m off, a float error).
+// Before the event, 1-2 and 2-4 are fixed and correct. No kept baseline ties rover 4 to another
+// antenna, so where it puts the base is its CLAS: a displacement measured from it (the
+// compensation) restates that error as antenna 2's motion. The pair must stay excluded, and the
+// heading be no worse than clas_only's on the same epochs.
+TEST(FaultSearchTest, FrozenBaseOnALonePairToAnUntiedRoverStaysExcluded) {
+  const AntennaLayout layout;
+  EpochEstimator robust(ProposedRobustMethod(), ModelOptions(), layout);
+  EpochEstimator clas_only(ClasOnlyMethod(), ModelOptions(), layout);
+  RandomStream rng(47, "fs/frozen_base");
+  constexpr double kRadius = 20.0, kSpeed = 2.78, kDt = 0.05;
+  auto pose_at = [&](double t) {
+    SyntheticPose pose;
+    const double phi = kSpeed / kRadius * t;
+    pose.p_WJ_W = Eigen::Vector3d(kRadius * std::cos(phi), kRadius * std::sin(phi), 0.0);
+    pose.heading_front_rad = phi + 0.5 * kPi;
+    pose.articulation_rad = DegToRad(5.0);
+    return pose;
+  };
+  const int m12 = PairIndex(0, 1), m24 = PairIndex(1, 3);
+  double worst_deg = 0.0, worst_clas_deg = 0.0;
+  int used = 0, frozen = 0;
+  for (int k = 0; k < 200; ++k) {
+    const double t = kDt * k;
+    const SyntheticPose pose = pose_at(t);
+    SyntheticNoise noise = ModelNoise();
+    noise.noise_scale = 0.1;
+    noise.clas_jump_W = Eigen::Vector3d(0.03 * std::sin(0.3 * t), 0.03 * std::cos(0.2 * t), 0.05 * std::sin(0.1 * t));
+    noise.clas_fault_W[3] = Eigen::Vector3d(0.2, -0.2, 0.0);
+    GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
+    epoch.t_sec = t;
+    for (int i : {1, 3}) {
+      epoch.clas[i].status = FixStatus::kFloat;
+      epoch.clas[i].cov_W = 0.09 * Eigen::Matrix3d::Identity();
+    }
+    for (int m = 0; m < kNumPairs; ++m) {
+      if (m != m12 && m != m24) epoch.moving_base[m].status = FixStatus::kFloat;
+    }
+    // Frozen from epoch 80 to 94 and from 140 to 154: the base data of the epoch before.
+    const int onset = k >= 140 ? 140 : 80;
+    const bool fault = k - onset >= 0 && k - onset < 15;
+    if (fault) {
+      const double age = kDt * (k - onset + 1);
+      epoch.moving_base[m12].status = FixStatus::kNone;
+      epoch.moving_base[m24].b_W +=
+          SyntheticAntennaPositions(layout, pose)[1] - SyntheticAntennaPositions(layout, pose_at(t - age))[1];
+      epoch.moving_base[m24].age_sec = age;
+    }
+    const StateEstimate e = robust.Solve(epoch);
+    const StateEstimate c = clas_only.Solve(epoch);
+    ASSERT_TRUE(e.heading_valid && c.heading_valid) << "epoch " << k;
+    if (!fault) continue;
+    ++frozen;
+    used += e.moving_base_verdict[m24] != FactorVerdict::kRejected;
+    worst_deg = std::max(worst_deg, std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))));
+    worst_clas_deg = std::max(worst_clas_deg, std::abs(RadToDeg(WrapToPi(c.heading_rad - pose.heading_front_rad))));
+  }
+  std::printf("frozen base 2 on the lone pair 2-4: worst heading %.3f deg (clas_only %.3f), 2-4 used on %d / %d\n",
+              worst_deg, worst_clas_deg, used, frozen);
+  EXPECT_EQ(used, 0);
+  EXPECT_LE(worst_deg, worst_clas_deg);
+}
+
 // The covariance of a predicted baseline is that of the difference of its two antennas'
 // positions plus the prediction's per-antenna sigma on each: closed form on a random covariance,
 // every pair, antenna 1 (the reference of the prior's differences) as base or not.
