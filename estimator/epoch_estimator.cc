@@ -666,12 +666,14 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
     std::array<Eigen::Matrix3d, kNumPairs> w{};
     int n = 0;
     bool stale_pattern = true;
-    // Where the rovers put the base (q_then below) is only as good as their tie to the solution
-    // the base's track came from: a rover that no kept baseline ties to another antenna is left
-    // to its CLAS, and a displacement measured from it restates that CLAS error (float: decimetres)
-    // as the base's motion. Such pairs stay excluded.
+    // Where the rovers put the base (q_then below) is only as good as the rovers' positions: a
+    // rover that no kept baseline ties to another antenna is left to its CLAS, and a displacement
+    // measured from a float CLAS restates its error (decimetres) as the base's motion. q_then comes
+    // from rovers tied by a kept baseline or with a used fixed CLAS (cm), and without one the pairs
+    // stay excluded; the displacement, the base's own, then corrects every pair of the base.
     const std::array<int, kNumAntennas> tied = BaselineComponents(*problem);
-    auto rover_tied = [&](int r) {
+    auto rover_anchors = [&](int r) {
+      if (epoch.clas[r].status == adt::FixStatus::kFix && problem->Find(FactorId{FactorKind::kClas, r}) >= 0) return true;
       for (int o = 0; o < kNumAntennas; ++o) {
         if (o != r && tied[o] == tied[r]) return true;
       }
@@ -686,7 +688,7 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
         stale_pattern = stale_pattern && kept;
       } else if (kept) {
         stale_pattern = false;
-      } else if (problem->active[kPairs[m].rover] && rover_tied(kPairs[m].rover)) {
+      } else if (problem->active[kPairs[m].rover]) {
         w[n] = wm;
         pairs[n++] = m;
       }
@@ -702,10 +704,12 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     for (int j = 0; j < n; ++j) {
       const int m = pairs[j];
+      if (!rover_anchors(kPairs[m].rover)) continue;
       const Eigen::Matrix3d wtw = w[j].transpose() * w[j];
       info += wtw;
       rhs += wtw * (x->segment<3>(3 * kPairs[m].rover) - epoch.moving_base[m].b_W);
     }
+    if (info.isZero()) continue;
     const Eigen::Vector3d q_then = info.ldlt().solve(rhs);
     // The trajectory's points of the last kFitWindowSec, relative to the origin, sorted by time.
     std::array<TrackPoint, kTrackLength> pts{};

@@ -551,11 +551,13 @@ TEST(FaultSearchTest, HeldWrongFixBetweenAntennasNoBaselineTiedIsNotCompensated)
 // estimator's own track (the age as reported, or fitted along the track when not reported).
 struct StaleBaseResult {
   double worst_heading_deg = 0.0;  // over the fault epochs
+  double worst_articulation_deg = 0.0;
   int compensated = 0;             // fault epochs with all three pairs used corrected (base_age)
   int clean_flagged = 0;           // pairs of base 1 flagged on clean epochs
 };
 
-StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported) {
+// rover_4_untied: pairs 2-4 and 3-4 are float, so no kept baseline ties antenna 4 during the fault.
+StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported, bool rover_4_untied = false) {
   const AntennaLayout layout;
   EpochEstimator est(method, ModelOptions(), layout);
   RandomStream rng(45, "fs/stale_base");
@@ -581,6 +583,10 @@ StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported) {
     noise.clas_fault_W[0] = 0.025 * Eigen::Vector3d(std::cos(across), std::sin(across), 0.0);
     GnssEpoch epoch = MakeSyntheticEpoch(layout, pose, noise, &rng);
     epoch.t_sec = t;
+    if (rover_4_untied) {
+      epoch.moving_base[PairIndex(1, 3)].status = FixStatus::kFloat;
+      epoch.moving_base[PairIndex(2, 3)].status = FixStatus::kFloat;
+    }
     const bool fault = k >= 40;
     if (fault) {
       const Eigen::Vector3d offset =
@@ -605,6 +611,8 @@ StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported) {
     EXPECT_TRUE(e.heading_valid) << "epoch " << k;
     r.compensated += used == 3;
     r.worst_heading_deg = std::max(r.worst_heading_deg, std::abs(RadToDeg(WrapToPi(e.heading_rad - pose.heading_front_rad))));
+    r.worst_articulation_deg =
+        std::max(r.worst_articulation_deg, std::abs(RadToDeg(WrapToPi(e.articulation_rad - pose.articulation_rad))));
   }
   return r;
 }
@@ -625,6 +633,24 @@ TEST(FaultSearchTest, StaleBaseIsCompensatedByTheBasesOwnDisplacement) {
     // Without it, antenna 1 is left to its CLAS (the failure this fixes).
     EXPECT_GT(without.worst_heading_deg, 0.4) << reported;
   }
+}
+
+// The displacement is the base's own: measured where the tied rovers 2 and 3 put antenna 1, it
+// corrects 1-4 as well, though no kept baseline ties antenna 4 (2-4 and 3-4 float). Left out, 1-4
+// would leave antenna 4 to its CLAS, and the articulation with it.
+TEST(FaultSearchTest, StaleBaseDisplacementFromTiedRoversCorrectsThePairToAnUntiedOne) {
+  MethodOptions off = ProposedRobustMethod();
+  off.search_stale_base_compensation = false;
+  const StaleBaseResult with = StaleBaseOnACircle(ProposedRobustMethod(), true, true);
+  const StaleBaseResult without = StaleBaseOnACircle(off, true, true);
+  std::printf("stale base 1, antenna 4 untied: worst heading %.3f / articulation %.3f deg, all three pairs "
+              "compensated on %d / 120 (without compensation %.3f / %.3f deg)\n",
+              with.worst_heading_deg, with.worst_articulation_deg, with.compensated, without.worst_heading_deg,
+              without.worst_articulation_deg);
+  EXPECT_EQ(with.clean_flagged, 0);
+  EXPECT_GE(with.compensated, 115);
+  EXPECT_LT(with.worst_heading_deg, 0.25);
+  EXPECT_LT(with.worst_articulation_deg, 0.5 * without.worst_articulation_deg);
 }
 
 // Frozen base data, as RTKLIB makes them when one receiver's epochs stop: the age grows from one
