@@ -666,19 +666,6 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
     std::array<Eigen::Matrix3d, kNumPairs> w{};
     int n = 0;
     bool stale_pattern = true;
-    // Where the rovers put the base (q_then below) is only as good as the rovers' positions: a
-    // rover that no kept baseline ties to another antenna is left to its CLAS, and a displacement
-    // measured from a float CLAS restates its error (decimetres) as the base's motion. q_then comes
-    // from rovers tied by a kept baseline or with a used fixed CLAS (cm), and without one the pairs
-    // stay excluded; the displacement, the base's own, then corrects every pair of the base.
-    const std::array<int, kNumAntennas> tied = BaselineComponents(*problem);
-    auto rover_anchors = [&](int r) {
-      if (epoch.clas[r].status == adt::FixStatus::kFix && problem->Find(FactorId{FactorKind::kClas, r}) >= 0) return true;
-      for (int o = 0; o < kNumAntennas; ++o) {
-        if (o != r && tied[o] == tied[r]) return true;
-      }
-      return false;
-    };
     for (int m = 0; m < kNumPairs; ++m) {
       if (kPairs[m].base != a && kPairs[m].rover != a) continue;
       Eigen::Matrix3d wm;
@@ -699,6 +686,19 @@ void EpochEstimator::CompensateStaleBases(const adt::GnssEpoch& epoch, const Fac
       if (std::isfinite(epoch.moving_base[pairs[k]].age_sec)) age_sec = epoch.moving_base[pairs[k]].age_sec;
     }
     if (std::isfinite(age_sec) && !(age_sec > 0.0)) continue;  // the receiver says its base data is current
+    // Where the rovers put the base (q_then below) is only as good as the rovers' positions: a
+    // rover that no kept baseline ties to another antenna is left to its CLAS, and a displacement
+    // measured from a float CLAS restates its error (decimetres) as the base's motion. q_then comes
+    // from rovers tied by a kept baseline or with a used fixed CLAS (cm), and without one the pairs
+    // stay excluded; the displacement, the base's own, then corrects every pair of the base.
+    const std::array<int, kNumAntennas> tied = BaselineComponents(*problem);
+    auto rover_anchors = [&](int r) {
+      if (epoch.clas[r].status == adt::FixStatus::kFix && problem->Find(FactorId{FactorKind::kClas, r}) >= 0) return true;
+      for (int o = 0; o < kNumAntennas; ++o) {
+        if (o != r && tied[o] == tied[r]) return true;
+      }
+      return false;
+    };
     // Where the rovers put the base now (weighted mean of x_rover - b), relative to the origin.
     Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();

@@ -556,24 +556,27 @@ struct StaleBaseResult {
   int clean_flagged = 0;           // pairs of base 1 flagged on clean epochs
 };
 
+// The truck on a 20 m circle at 2.78 m/s, articulated 5 deg, at time t.
+SyntheticPose PoseOnACircle(double t) {
+  constexpr double kRadius = 20.0, kSpeed = 2.78;
+  SyntheticPose pose;
+  const double phi = kSpeed / kRadius * t;
+  pose.p_WJ_W = Eigen::Vector3d(kRadius * std::cos(phi), kRadius * std::sin(phi), 0.0);
+  pose.heading_front_rad = phi + 0.5 * kPi;
+  pose.articulation_rad = DegToRad(5.0);
+  return pose;
+}
+
 // rover_4_untied: pairs 2-4 and 3-4 are float, so no kept baseline ties antenna 4 during the fault.
 StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported, bool rover_4_untied = false) {
   const AntennaLayout layout;
   EpochEstimator est(method, ModelOptions(), layout);
   RandomStream rng(45, "fs/stale_base");
-  constexpr double kRadius = 20.0, kSpeed = 2.78, kAge = 0.2;
-  auto pose_at = [&](double t) {
-    SyntheticPose pose;
-    const double phi = kSpeed / kRadius * t;
-    pose.p_WJ_W = Eigen::Vector3d(kRadius * std::cos(phi), kRadius * std::sin(phi), 0.0);
-    pose.heading_front_rad = phi + 0.5 * kPi;
-    pose.articulation_rad = DegToRad(5.0);
-    return pose;
-  };
+  constexpr double kAge = 0.2;
   StaleBaseResult r;
   for (int k = 0; k < 160; ++k) {
     const double t = 0.05 * k;
-    const SyntheticPose pose = pose_at(t);
+    const SyntheticPose pose = PoseOnACircle(t);
     // CLAS errors as the emulator makes them: slow (a drifting common part, antenna 1's steady
     // offset), epoch-to-epoch white of a few mm.
     SyntheticNoise noise = ModelNoise();
@@ -590,7 +593,7 @@ StaleBaseResult StaleBaseOnACircle(const MethodOptions& method, bool reported, b
     const bool fault = k >= 40;
     if (fault) {
       const Eigen::Vector3d offset =
-          SyntheticAntennaPositions(layout, pose)[0] - SyntheticAntennaPositions(layout, pose_at(t - kAge))[0];
+          SyntheticAntennaPositions(layout, pose)[0] - SyntheticAntennaPositions(layout, PoseOnACircle(t - kAge))[0];
       for (int m = 0; m < kNumPairs; ++m) {
         if (kPairs[m].base != 0) continue;
         epoch.moving_base[m].b_W += offset;
@@ -636,8 +639,9 @@ TEST(FaultSearchTest, StaleBaseIsCompensatedByTheBasesOwnDisplacement) {
 }
 
 // The displacement is the base's own: measured where the tied rovers 2 and 3 put antenna 1, it
-// corrects 1-4 as well, though no kept baseline ties antenna 4 (2-4 and 3-4 float). Left out, 1-4
-// would leave antenna 4 to its CLAS, and the articulation with it.
+// corrects 1-4 as well, though no kept baseline ties antenna 4 (2-4 and 3-4 float). Here antenna
+// 4's CLAS is good, so leaving 1-4 out would cost little (0.19 deg articulation); on real output
+// with a worse CLAS it did (stale_base_1_and_3 seed 9: 1.64 deg).
 TEST(FaultSearchTest, StaleBaseDisplacementFromTiedRoversCorrectsThePairToAnUntiedOne) {
   MethodOptions off = ProposedRobustMethod();
   off.search_stale_base_compensation = false;
@@ -666,21 +670,13 @@ TEST(FaultSearchTest, FrozenBaseOnALonePairToAnUntiedRoverStaysExcluded) {
   EpochEstimator robust(ProposedRobustMethod(), ModelOptions(), layout);
   EpochEstimator clas_only(ClasOnlyMethod(), ModelOptions(), layout);
   RandomStream rng(47, "fs/frozen_base");
-  constexpr double kRadius = 20.0, kSpeed = 2.78, kDt = 0.05;
-  auto pose_at = [&](double t) {
-    SyntheticPose pose;
-    const double phi = kSpeed / kRadius * t;
-    pose.p_WJ_W = Eigen::Vector3d(kRadius * std::cos(phi), kRadius * std::sin(phi), 0.0);
-    pose.heading_front_rad = phi + 0.5 * kPi;
-    pose.articulation_rad = DegToRad(5.0);
-    return pose;
-  };
+  constexpr double kDt = 0.05;
   const int m12 = PairIndex(0, 1), m24 = PairIndex(1, 3);
   double worst_deg = 0.0, worst_clas_deg = 0.0;
   int used = 0, frozen = 0;
   for (int k = 0; k < 200; ++k) {
     const double t = kDt * k;
-    const SyntheticPose pose = pose_at(t);
+    const SyntheticPose pose = PoseOnACircle(t);
     SyntheticNoise noise = ModelNoise();
     noise.noise_scale = 0.1;
     noise.clas_jump_W = Eigen::Vector3d(0.03 * std::sin(0.3 * t), 0.03 * std::cos(0.2 * t), 0.05 * std::sin(0.1 * t));
@@ -701,7 +697,7 @@ TEST(FaultSearchTest, FrozenBaseOnALonePairToAnUntiedRoverStaysExcluded) {
       const double age = kDt * (k - onset + 1);
       epoch.moving_base[m12].status = FixStatus::kNone;
       epoch.moving_base[m24].b_W +=
-          SyntheticAntennaPositions(layout, pose)[1] - SyntheticAntennaPositions(layout, pose_at(t - age))[1];
+          SyntheticAntennaPositions(layout, pose)[1] - SyntheticAntennaPositions(layout, PoseOnACircle(t - age))[1];
       epoch.moving_base[m24].age_sec = age;
     }
     const StateEstimate e = robust.Solve(epoch);
