@@ -9,6 +9,7 @@
 #include "core/truck_state.h"
 #include "estimator/covariance.h"
 #include "estimator/cpu_clock.h"
+#include "estimator/fault_search.h"
 
 namespace adt::est {
 namespace {
@@ -76,6 +77,12 @@ double MovingBaseInformationScale(const EpochProblem& p, double antenna_fraction
   const double info_fraction = std::min(1.0, static_cast<double>(nodes - 1) / edges);
   // Variance of a baseline under the model: antenna part / info_fraction + pair part.
   return 1.0 / std::sqrt(antenna_fraction / info_fraction + (1.0 - antenna_fraction));
+}
+
+double CorrelatedAverageInflation(double n_eff, double phi, double correlated_fraction) {
+  const double n = std::max(n_eff, 1.0);
+  const double a = (n - 1.0) / (n + 1.0);
+  return (1.0 - correlated_fraction) + correlated_fraction * (1.0 + a * phi) / (1.0 - a * phi);
 }
 
 SmootherKind SmootherKindOf(std::string_view name) {
@@ -294,6 +301,18 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     const FactorId id = SlotId(slot);
     if (mask.Has(id)) ReasonOf(&record.verdicts, id) = ReasonOf(&e0, id);
   }
+  // The per-epoch angle variances where the epoch's own baselines hold the angle: a section's
+  // azimuth needs its two antennas tied (lengths do not fix a direction).
+  if (record.any_factor) {
+    const std::array<int, kNumAntennas> tied = BaselineComponents(p);
+    const bool front = tied[0] == tied[1], rear = tied[2] == tied[3];
+    if (front && e0.heading_valid && std::isfinite(e0.heading_var_rad2)) epoch_heading_var_ = e0.heading_var_rad2;
+    if (front && rear && e0.articulation_valid && std::isfinite(e0.articulation_var_rad2)) {
+      epoch_articulation_var_ = e0.articulation_var_rad2;
+    }
+  }
+  record.epoch_heading_var_rad2 = epoch_heading_var_;
+  record.epoch_articulation_var_rad2 = epoch_articulation_var_;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   bool all = true;
   for (int i = 0; i < kNumAntennas; ++i) {
@@ -428,6 +447,16 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   records_.push_back(record);
 }
 
+double Smoother::MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const {
+  const double c = smoother_.moving_base_correlated_fraction;
+  if (!(c > 0.0) || !std::isfinite(epoch_var) || !(smoothed_var > 0.0) || chain_.size() < 2) return 1.0;
+  // The epoch interval around k: the spacing of the samples the average runs over.
+  const int a = k > 0 ? k - 1 : 0, b = k > 0 ? k : 1;
+  const double dt = chain_.epoch(b).t_sec - chain_.epoch(a).t_sec;
+  if (!(dt > 0.0)) return 1.0;
+  return CorrelatedAverageInflation(epoch_var / smoothed_var, std::exp(-dt / smoother_.moving_base_tau_sec), c);
+}
+
 adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const EpochRecord& record) const {
   adt::StateEstimate est = record.verdicts;
   const ChainEpoch& e = chain_.epoch(k);
@@ -462,12 +491,21 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
       adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac, AttitudeOptionsOf(options_, &cov));
   est.heading_valid = state.front_valid;
   est.heading_rad = state.front_valid ? state.heading_rad : kNaN;
-  est.heading_var_rad2 = state.front_valid ? (jac.heading * cov * jac.heading.transpose())(0, 0) : kNaN;
+  // The smoothed angles average the baselines of neighbouring epochs as if their errors were
+  // white; the multipath they carry is not (MovingBaseTimeInflation).
+  est.heading_var_rad2 = kNaN;
+  if (state.front_valid) {
+    const double v = (jac.heading * cov * jac.heading.transpose())(0, 0);
+    est.heading_var_rad2 = v * MovingBaseTimeInflation(k, record.epoch_heading_var_rad2, v);
+  }
   est.antenna_azimuth_12_rad = state.front_valid ? state.antenna_azimuth_12_rad : kNaN;
   est.articulation_valid = state.front_valid && state.rear_valid;
   est.articulation_rad = est.articulation_valid ? state.articulation_rad : kNaN;
-  est.articulation_var_rad2 =
-      est.articulation_valid ? (jac.articulation * cov * jac.articulation.transpose())(0, 0) : kNaN;
+  est.articulation_var_rad2 = kNaN;
+  if (est.articulation_valid) {
+    const double v = (jac.articulation * cov * jac.articulation.transpose())(0, 0);
+    est.articulation_var_rad2 = v * MovingBaseTimeInflation(k, record.epoch_articulation_var_rad2, v);
+  }
   est.antenna_azimuth_diff_rad = est.articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
   est.control_point_valid = est.articulation_valid;
   est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);

@@ -24,6 +24,7 @@
 
 #include <array>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -50,6 +51,15 @@ MethodOptions SmootherFixedLagMethod();  // "smoother_fixed_lag"
 // for E baselines over V antennas (1 for a spanning tree, 1/2 for the six of four antennas),
 // a = EstimatorOptions::moving_base_antenna_fraction.
 double MovingBaseInformationScale(const EpochProblem& problem, double antenna_fraction);
+
+// The variance of an average of samples whose errors are correlated in time, over the variance
+// the same average has if they were white: (1 - c) + c (1 + a phi) / (1 - a phi), for a share c
+// of each sample's variance that is first-order Gauss-Markov with correlation phi between
+// consecutive samples (the rest white), averaged by an exponential filter of weights
+// (1 - a) a^l, a = (n - 1) / (n + 1), whose white-noise variance is 1 / n of a sample's
+// (n >= 1 samples' worth). A two-sided exponential of the same n gives within 2 % of it up to
+// n = 18 and 7 % at n = 78 (phi 0.99, computed), so it serves the batch too.
+double CorrelatedAverageInflation(double n_eff, double phi, double correlated_fraction);
 
 struct SmootherReport {
   int epochs = 0;
@@ -84,9 +94,16 @@ class Smoother {
     bool any_factor = false;
     double speed_mps = 0.0;  // of the per-epoch solution (the control-point model error's tilts)
     bool standing = false;   // the per-epoch solution stood still up to this epoch (Standing)
+    // The per-epoch solution's angle variances at the last epoch (this one or earlier) whose
+    // angle its baselines held (NaN before one): how much one epoch of baselines tells.
+    double epoch_heading_var_rad2 = std::numeric_limits<double>::quiet_NaN();
+    double epoch_articulation_var_rad2 = std::numeric_limits<double>::quiet_NaN();
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
+  // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
+  // baselines (1 where there is none, or the smoothed variance is not smaller).
+  double MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const;
   double SpeedAt(double t_sec, const Eigen::Vector3d& mean_W, bool valid);
   // After SpeedAt: the per-epoch solution's mean antenna position moved slower than
   // standstill_speed_mps horizontally over the last speed_window_sec and over its last half.
@@ -126,6 +143,9 @@ class Smoother {
   std::deque<std::pair<double, Eigen::Vector3d>> speed_history_;
   std::deque<std::pair<double, std::array<Eigen::Vector3d, kNumAntennas>>> guess_history_;  // batch guesses
   double speed_mps_ = 0.0;
+  // The last per-epoch angle variances its baselines held (EpochRecord).
+  double epoch_heading_var_ = std::numeric_limits<double>::quiet_NaN();
+  double epoch_articulation_var_ = std::numeric_limits<double>::quiet_NaN();
   // Motion learnt from the per-epoch solution: per section the slip-gain least-squares sums
   // (sum x^2, sum x y with x = u^2 omega, y the lateral axle velocity) and the gains the
   // non-holonomic factors read; the speed and |acceleration| histories (centre time, value).

@@ -9,7 +9,7 @@ bool SmootherOptions::IsValid(std::string* why) const {
                    clas_correlated_sigma_v_m, clas_white_sigma_h_m, clas_white_sigma_v_m, clas_moving_common_factor_h,
                    clas_moving_common_factor_v, clas_moving_independent_factor_h, clas_moving_independent_factor_v, clas_moving_speed_mps, clas_common_tau_h_sec, clas_common_tau_v_sec,
                    clas_antenna_tau_sec, speed_window_sec, window_sec, step_tolerance_m, front_axle_from_joint_m,
-                   rear_axle_from_joint_m}) {
+                   rear_axle_from_joint_m, moving_base_tau_sec}) {
     if (!(x > 0.0) || !(x < 1e12)) {
       *why = "smoother: sigmas, densities, times and tolerances must be positive and finite";
       return false;
@@ -22,6 +22,10 @@ bool SmootherOptions::IsValid(std::string* why) const {
              "axle_slip_gain_sigma_s2pm must be >= 0 and finite";
       return false;
     }
+  }
+  if (!(moving_base_correlated_fraction >= 0.0 && moving_base_correlated_fraction <= 1.0)) {
+    *why = "smoother: moving_base_correlated_fraction must be in [0, 1]";
+    return false;
   }
   if (fixed_lag_iterations < 1 || max_iterations < 1 || motion_relinearisations < 0) {
     *why = "smoother: iteration counts must be >= 1 (motion_relinearisations >= 0)";

@@ -88,6 +88,16 @@ struct SmootherOptions {
   double clas_common_tau_h_sec = 30.0;
   double clas_common_tau_v_sec = 30.0;
   double clas_antenna_tau_sec = 30.0;
+  // Moving-base errors correlated in time: the per-antenna carrier multipath is a Gauss-Markov
+  // process of this correlation time, carrying this share of a fixed baseline's variance (the
+  // rest white: per pair, and the carrier noise). The smoothers keep one baseline factor per
+  // epoch as if independent, so the angle variance they report is that of an average of white
+  // samples; the reported variance is inflated by what the correlation adds to such an average
+  // (CorrelatedAverageInflation). Defaults: the emulator's gnss.moving_base calibration,
+  // fixed_tau_sec 5 s and (1 - white_variance_fraction 0.2) (1 - pair_sigma^2 / fixed_sigma_h^2)
+  // = 0.8 (1 - 1.5^2 / 2.51^2) = 0.514. 0: the baselines' errors are white (no inflation).
+  double moving_base_tau_sec = 5.0;
+  double moving_base_correlated_fraction = 0.514;
   // Speed used for the moving fractions: the per-epoch solution's mean antenna position over
   // this span (causal, so batch and fixed-lag see the same weights).
   double speed_window_sec = 1.0;
@@ -155,6 +165,12 @@ struct SmootherOptions {
     v("clas_common_tau_h_sec", clas_common_tau_h_sec, Field("s", "common bias correlation time, horizontal (default scenarios 30)").Positive());
     v("clas_common_tau_v_sec", clas_common_tau_v_sec, Field("s", "common bias correlation time, vertical (default scenarios 30)").Positive());
     v("clas_antenna_tau_sec", clas_antenna_tau_sec, Field("s", "per-antenna bias correlation time (emulator 30)").Positive());
+    v("moving_base_tau_sec", moving_base_tau_sec,
+      Field("s", "correlation time of the moving-base baseline errors (emulator fixed_tau_sec 5)").Positive());
+    v("moving_base_correlated_fraction", moving_base_correlated_fraction,
+      Field("-", "share of a fixed baseline's variance correlated in time (emulator 0.514; 0 = white, no "
+                 "inflation of the reported angle variances)")
+          .Fraction());
     v("speed_window_sec", speed_window_sec, Field("s", "span of the speed that selects the moving fractions").Positive());
     v("window_sec", window_sec, Field("s", "fixed-lag smoother: window length (older states are marginalised)").Positive());
     v("fixed_lag_iterations", fixed_lag_iterations, Field("-", "fixed-lag: Gauss-Newton iterations per epoch").Min(1));

@@ -57,5 +57,8 @@ estimator:
     # The smoothers with the same defence inside their window (docs/SMOOTHER.md).
     - {name: smoother_fixed_lag_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
     - {name: smoother_batch_robust, use_clas: true, use_moving_base: true, use_baseline_length: true, moving_base_loss: huber, fault_search: true}
+  # RTKLIB's baseline errors in this pit are correlated longer and more than the solution-level
+  # emulator's (5 s, 0.514): fitted on seed 1 by scenarios/smoother/mb_correlation.py.
+  smoother: {moving_base_correlated_fraction: 0.78, moving_base_tau_sec: 11}
 output:
   table: kinematic

@@ -440,3 +440,78 @@ TEST(Smoother, MovingBaseInformationScaleCountsEachAntennaOnce) {
 
 }  // namespace
 }  // namespace adt::est
+
+namespace adt::est {
+namespace {
+
+// The closed form against a Monte Carlo of the model it states: a share c of each sample's
+// variance first-order Gauss-Markov (phi 0.99: 5 s at 20 Hz), the rest white, averaged by the
+// exponential filter of n samples' worth. 2e6 samples: the variance's relative standard error is
+// about 2 % (correlation time of the filtered sequence ~ 100 samples); without the correlation
+// the ratio would be 1, against 2.9 and 8.9 here.
+TEST(Smoother, CorrelatedAverageInflationMatchesMonteCarlo) {
+  const double phi = 0.99;
+  EXPECT_DOUBLE_EQ(CorrelatedAverageInflation(1.0, phi, 0.5), 1.0);  // one sample: no average
+  EXPECT_DOUBLE_EQ(CorrelatedAverageInflation(0.3, phi, 0.5), 1.0);  // never below one sample
+  EXPECT_DOUBLE_EQ(CorrelatedAverageInflation(40.0, phi, 0.0), 1.0);  // white errors
+  EXPECT_NEAR(CorrelatedAverageInflation(1e12, phi, 0.5), 0.5 + 0.5 * (1.0 + phi) / (1.0 - phi), 1e-6);
+  for (const auto& [n, c] : {std::pair{5.0, 0.5}, std::pair{40.0, 0.8}}) {
+    RandomStream rng(31, "smoother/correlated_average");
+    const double a = (n - 1.0) / (n + 1.0), step = std::sqrt(1.0 - phi * phi);
+    double correlated = rng.Normal() * std::sqrt(c), y = 0.0, sum = 0.0, sum2 = 0.0;
+    constexpr int kBurnIn = 5000, kSamples = 2000000;
+    for (int k = 0; k < kBurnIn + kSamples; ++k) {
+      correlated = phi * correlated + step * std::sqrt(c) * rng.Normal();
+      const double x = correlated + std::sqrt(1.0 - c) * rng.Normal();  // unit variance per sample
+      y = a * y + (1.0 - a) * x;
+      if (k < kBurnIn) continue;
+      sum += y;
+      sum2 += y * y;
+    }
+    const double var = sum2 / kSamples - (sum / kSamples) * (sum / kSamples);
+    const double ratio = var / (1.0 / n);  // over the white average's variance
+    const double expected = CorrelatedAverageInflation(n, phi, c);
+    EXPECT_NEAR(ratio / expected, 1.0, 0.06) << "n " << n << " c " << c << ": " << ratio << " vs " << expected;
+  }
+}
+
+// The smoothed angle variances are inflated by exactly CorrelatedAverageInflation of the
+// per-epoch variance over the smoothed one where the epoch's baselines hold the angle, and not
+// at all where no baseline ever did (angles from CLAS alone).
+TEST(Smoother, AngleVarianceInflatedWhereBaselinesHoldTheAngle) {
+  std::vector<SyntheticPose> poses;
+  const std::vector<GnssEpoch> epochs = Drive(200, 1.0, &poses);
+  const EstimatorOptions options;
+  auto solve = [&](const std::vector<GnssEpoch>& in, double fraction) {
+    SmootherOptions so;
+    so.moving_base_correlated_fraction = fraction;
+    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), options, so, AntennaLayout{});
+    for (const GnssEpoch& e : in) s.Push(e);
+    return s.Finish();
+  };
+  const std::vector<StateEstimate> white = solve(epochs, 0.0), correlated = solve(epochs, 0.514);
+  EpochEstimator per_epoch(SmootherBatchMethod(), options, AntennaLayout{});
+  StateEstimate e100;  // in sequence: the per-epoch covariance follows the speed it has seen
+  for (int k = 0; k <= 100; ++k) e100 = per_epoch.Solve(epochs[k]);
+  ASSERT_TRUE(e100.heading_valid && e100.articulation_valid);
+  const double phi = std::exp(-0.05 / SmootherOptions{}.moving_base_tau_sec);
+  const double vh = white[100].heading_var_rad2, va = white[100].articulation_var_rad2;
+  const double ih = CorrelatedAverageInflation(e100.heading_var_rad2 / vh, phi, 0.514);
+  const double ia = CorrelatedAverageInflation(e100.articulation_var_rad2 / va, phi, 0.514);
+  ASSERT_GT(ih, 1.05);  // the smoother averages more than one epoch: the check can fail
+  EXPECT_NEAR(correlated[100].heading_var_rad2 / vh, ih, 1e-9);
+  EXPECT_NEAR(correlated[100].articulation_var_rad2 / va, ia, 1e-9);
+  EXPECT_EQ(correlated[100].heading_rad, white[100].heading_rad);  // the estimate is untouched
+
+  std::vector<GnssEpoch> no_baselines = epochs;
+  for (GnssEpoch& e : no_baselines) {
+    for (auto& b : e.moving_base) b.status = FixStatus::kNone;
+  }
+  const std::vector<StateEstimate> w0 = solve(no_baselines, 0.0), c0 = solve(no_baselines, 0.514);
+  ASSERT_TRUE(c0[100].heading_valid);
+  EXPECT_EQ(c0[100].heading_var_rad2, w0[100].heading_var_rad2);
+  EXPECT_EQ(c0[100].articulation_var_rad2, w0[100].articulation_var_rad2);
+}
+
+}  // namespace
+}  // namespace adt::est
