@@ -49,6 +49,12 @@ namespace {
 // G_s^T of section s alone and the cross block X = G_F S_FR G_R^T, with G_s = Rz(heading_s)
 // [m_s]x (m_s: the section's mean lever arm) and S_s, S_FR the tilt covariances in the section
 // frames (the tilt axes the model ignores: `projection`).
+// G_s = Rz(heading_s) [m_s]x: the joint displacement per tilt (section frame) of section s.
+Eigen::Matrix3d TiltToJoint(const AntennaLayout& layout, double heading_rad, int s) {
+  const Eigen::Vector3d m = 0.5 * (layout.p_JA(2 * s) + layout.p_JA(2 * s + 1));
+  return Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
+}
+
 struct TiltBlocks {
   Eigen::Matrix3d a[2];
   Eigen::Matrix3d cross;
@@ -60,9 +66,7 @@ TiltBlocks SectionTiltBlocks(ControlPointModel model, const AntennaLayout& layou
   Eigen::Vector3d sd[2];  // roll, pitch, (yaw: estimated) sd of each section
   Eigen::Matrix3d p[2];   // projection onto the rotation axes the model ignores (section frame)
   for (int s = 0; s < 2; ++s) {
-    const int a = 2 * s, b = 2 * s + 1;
-    const Eigen::Vector3d m = 0.5 * (layout.p_JA(a) + layout.p_JA(b));
-    g[s] = Eigen::AngleAxisd(heading[s], Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
+    g[s] = TiltToJoint(layout, heading[s], s);
     sd[s] = Eigen::Vector3d(sigma_rad[2 * s], sigma_rad[2 * s + 1], 0.0);
     if (model == ControlPointModel::kYawPitch) {
       const double alpha = InSectionAngle(layout, s);
@@ -91,6 +95,14 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
   const TiltBlocks t = SectionTiltBlocks(model, layout, heading_front_rad, heading_rear_rad, sigma_rad, correlation);
   const Eigen::Matrix3d cov = 0.25 * (t.a[0] + t.a[1] + t.cross + t.cross.transpose());
   return 0.5 * (cov + cov.transpose());
+}
+
+Eigen::Vector3d ControlPointRollCorrection(const AntennaLayout& layout, double heading_front_rad,
+                                          double heading_rear_rad, const std::array<double, 2>& roll_rad) {
+  const double heading[2] = {heading_front_rad, heading_rear_rad};
+  Eigen::Vector3d move = Eigen::Vector3d::Zero();
+  for (int s = 0; s < 2; ++s) move += 0.5 * TiltToJoint(layout, heading[s], s) * Eigen::Vector3d(roll_rad[s], 0.0, 0.0);
+  return move;
 }
 
 Eigen::Matrix3d HingeMismatchCovariance(const EstimatorOptions& o, const AntennaLayout& layout,

@@ -61,6 +61,12 @@ Eigen::Matrix3d ControlPointModelCovariance(ControlPointModel model, const Anten
                                             double heading_front_rad, double heading_rear_rad,
                                             const SectionTiltSigmas& sigma_rad, double correlation);
 
+// The control point of the yaw model (kYaw) corrected for known section rolls (rad, about each
+// section's own x axis): by the first-order model above, C - J = -(1/2) sum_s G_s theta_s, so
+// rolls phi_s move it by +(1/2) sum_s G_s (phi_s, 0, 0). The returned vector is that move (W).
+Eigen::Vector3d ControlPointRollCorrection(const AntennaLayout& layout, double heading_front_rad,
+                                          double heading_rear_rad, const std::array<double, 2>& roll_rad);
+
 // Covariance (m^2) of the hinge factor's joint mismatch J_F - J_R (SectionJoint) on a rigid
 // truck: what the sections' tilts (TiltSigmasAt, at the measured speed) do to two level
 // sections' joints, plus options.hinge_sigma_m^2 per axis.

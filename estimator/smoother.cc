@@ -108,13 +108,17 @@ std::string SmootherReport::BriefReport() const {
   std::ostringstream os;
   os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
      << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU, slip gains front " << slip_gain_s2pm[0]
-     << " rear " << slip_gain_s2pm[1] << " s^2/m, standing " << standing_transitions << " transitions";
+     << " rear " << slip_gain_s2pm[1] << " s^2/m, roll gains front " << roll_gain_radpmps2[0] << " rear "
+     << roll_gain_radpmps2[1] << " rad/(m/s^2), standing " << standing_transitions << " transitions";
   return os.str();
 }
 
 SmootherReport Smoother::report() const {
   SmootherReport r = report_;
-  for (int section = 0; section < 2; ++section) r.slip_gain_s2pm[section] = slip_[section]->gain_s2pm;
+  for (int section = 0; section < 2; ++section) {
+    r.slip_gain_s2pm[section] = slip_[section]->gain_s2pm;
+    r.roll_gain_radpmps2[section] = roll_gain_[section];
+  }
   return r;
 }
 
@@ -447,6 +451,54 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   records_.push_back(record);
 }
 
+bool Smoother::RollModelOn() const {
+  return smoother_.body_roll_gain_sigma_radpmps2 > 0.0 && options_.control_point_model == ControlPointModel::kYaw;
+}
+
+std::array<double, 2> Smoother::LateralAccelerations(int k) const {
+  std::array<double, 2> a{};
+  // kYawSpanSec centred on k where the chain reaches (the fixed lag's newest: the last span).
+  const double t = chain_.epoch(k).t_sec;
+  int lo = k, hi = k;
+  while (lo > 0 && t - chain_.epoch(lo - 1).t_sec <= 0.5 * kYawSpanSec + 1e-9) --lo;
+  while (hi + 1 < chain_.size() && chain_.epoch(hi + 1).t_sec - t <= 0.5 * kYawSpanSec + 1e-9) ++hi;
+  while (lo > 0 && chain_.epoch(hi).t_sec - chain_.epoch(lo - 1).t_sec <= kYawSpanSec + 1e-9) --lo;
+  if (hi == lo) return a;
+  const std::array<double, 2> omega = YawRates(lo, hi);
+  const SmootherState& x = chain_.epoch(k).x;
+  for (int section = 0; section < 2; ++section) {
+    const int i = 2 * section;
+    const Eigen::Vector2d v = 0.5 * (x.segment<2>(kVelOffset + 3 * i) + x.segment<2>(kVelOffset + 3 * i + 3));
+    const double psi = SectionHeading(x, section);
+    const double u = v.x() * std::cos(psi) + v.y() * std::sin(psi);
+    a[section] = std::isfinite(u * omega[section]) ? u * omega[section] : 0.0;
+  }
+  return a;
+}
+
+void Smoother::LearnRoll(int k, const PositionCovariance& cov) {
+  if (!RollModelOn() || !cov.allFinite()) return;
+  std::array<Eigen::Vector3d, kNumAntennas> p_A;
+  for (int i = 0; i < kNumAntennas; ++i) p_A[i] = chain_.epoch(k).x.segment<3>(kPosOffset + 3 * i);
+  const adt::TruckState att =
+      adt::TruckStateFromAntennas(p_A, layout_, adt::ControlPointRotation::kAttitude, nullptr, AttitudeOptionsOf(options_, &cov));
+  const double w = att.roll_observability_m_per_rad * att.roll_observability_m_per_rad;
+  if (!att.front_valid || !att.rear_valid || !(w > 0.0)) return;
+  const std::array<double, 2> a = LateralAccelerations(k);
+  const std::array<double, 2> roll = {std::atan2(att.R_WF(2, 1), att.R_WF(2, 2)),
+                                      std::atan2(att.R_WR(2, 1), att.R_WR(2, 2))};
+  // The prior: one sample's roll noise (the joint's ~5 mm per epoch over the observability) against
+  // the gain's sigma.
+  constexpr double kJointNoiseM = 0.005;
+  const double prior = std::pow(kJointNoiseM / smoother_.body_roll_gain_sigma_radpmps2, 2);
+  for (int section = 0; section < 2; ++section) {
+    if (!std::isfinite(roll[section]) || std::abs(roll[section]) > 0.2) continue;  // a roll solve gone astray
+    roll_aa_[section] += w * a[section] * a[section];
+    roll_ap_[section] += w * a[section] * roll[section];
+    roll_gain_[section] = roll_ap_[section] / (roll_aa_[section] + prior);
+  }
+}
+
 double Smoother::MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const {
   const double c = smoother_.moving_base_correlated_fraction;
   if (!(c > 0.0) || !std::isfinite(epoch_var) || !(smoothed_var > 0.0) || chain_.size() < 2) return 1.0;
@@ -516,6 +568,19 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
                                        ControlPointModelCovarianceAt(options_, layout_, state.heading_rad,
                                                                      state.heading_rear_rad, record.speed_mps))
                      : Eigen::Matrix3d::Constant(kNaN);
+  if (est.control_point_valid && RollModelOn()) {
+    // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
+    // model's control point moved by it, and only the roll it leaves in the model error.
+    const std::array<double, 2> a = LateralAccelerations(k);
+    const std::array<double, 2> roll = {roll_gain_[0] * a[0], roll_gain_[1] * a[1]};
+    est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
+    SectionTiltSigmas tilt = TiltSigmasAt(options_, record.speed_mps);
+    tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
+    tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
+    est.cov_WC_W = jac.control_point * cov * jac.control_point.transpose() +
+                   ControlPointModelCovariance(ControlPointModel::kYaw, layout_, state.heading_rad,
+                                               state.heading_rear_rad, tilt, options_.control_point_tilt_correlation);
+  }
   return est;
 }
 
@@ -542,6 +607,7 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   const bool cov_ok = !r.failed && r.iterations > 0;
   const PositionCovariance pos =
       cov_ok ? PositionCovariance(cov.topLeftCorner<12, 12>()) : PositionCovariance::Constant(kNaN);
+  LearnRoll(chain_.size() - 1, pos);
   out = Output(chain_.size() - 1, pos, records_.back());
   out.report.iterations = r.iterations;
   out.report.initial_cost = r.initial_cost;
@@ -625,6 +691,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
     out.push_back(records_[k].verdicts);
     InvalidateOutputs(&out.back());
   }
+  for (int k = 0; k < chain_.size(); ++k) LearnRoll(k, cov[k]);  // the gains of the whole run
   for (int k = 0; k < chain_.size(); ++k) {
     out.push_back(Output(k, cov[k], records_[leading + k]));
     out.back().report.iterations = r.iterations;

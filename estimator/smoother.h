@@ -69,6 +69,8 @@ struct SmootherReport {
   double solve_sec = 0.0;  // CPU
   // The identified tyre-slip gains (AxleSlip) of the front and rear sections at the end.
   std::array<double, 2> slip_gain_s2pm{};
+  // The identified body-roll gains (rad per m/s^2 of lateral acceleration), front and rear.
+  std::array<double, 2> roll_gain_radpmps2{};
   int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
   std::string BriefReport() const;
 };
@@ -101,6 +103,15 @@ class Smoother {
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
+  // Each section's lateral acceleration u omega at chain epoch k: its forward speed from the
+  // velocity states, its yaw rate from the heading change over kYawSpanSec around k (positions,
+  // which the baselines hold).
+  std::array<double, 2> LateralAccelerations(int k) const;
+  // One sample of the body-roll identification: the attitude form's rolls at epoch k (smoothed
+  // positions, covariance `cov`) against the lateral accelerations, weighted by the observability
+  // squared.
+  void LearnRoll(int k, const PositionCovariance& cov);
+  bool RollModelOn() const;
   // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
   // baselines (1 where there is none, or the smoothed variance is not smaller).
   double MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const;
@@ -152,6 +163,7 @@ class Smoother {
   std::array<std::shared_ptr<AxleSlip>, 2> slip_;
   std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
   std::array<double, 2> slip_xx_{}, slip_xy_{};
+  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_gain_{};  // body roll: sums and gains
   std::deque<std::pair<double, double>> motion_speed_;
   std::deque<std::pair<double, double>> acceleration_;  // fixed lag: the last seconds; batch: all
   // Batch: the transitions' sigmas and steps, built into factors in Finish() (their along PSD

@@ -9,17 +9,17 @@ bool SmootherOptions::IsValid(std::string* why) const {
                    clas_correlated_sigma_v_m, clas_white_sigma_h_m, clas_white_sigma_v_m, clas_moving_common_factor_h,
                    clas_moving_common_factor_v, clas_moving_independent_factor_h, clas_moving_independent_factor_v, clas_moving_speed_mps, clas_common_tau_h_sec, clas_common_tau_v_sec,
                    clas_antenna_tau_sec, speed_window_sec, window_sec, step_tolerance_m, front_axle_from_joint_m,
-                   rear_axle_from_joint_m, moving_base_tau_sec}) {
+                   rear_axle_from_joint_m, moving_base_tau_sec, body_roll_residual_sigma_rad}) {
     if (!(x > 0.0) || !(x < 1e12)) {
       *why = "smoother: sigmas, densities, times and tolerances must be positive and finite";
       return false;
     }
   }
   for (double x : {nonholonomic_sigma_mps, accel_psd_along_m2ps3, acceleration_persistence_sec,
-                   axle_slip_gain_sigma_s2pm}) {
+                   axle_slip_gain_sigma_s2pm, body_roll_gain_sigma_radpmps2}) {
     if (!(x >= 0.0) || !(x < 1e12)) {
-      *why = "smoother: nonholonomic_sigma_mps, accel_psd_along_m2ps3, acceleration_persistence_sec and "
-             "axle_slip_gain_sigma_s2pm must be >= 0 and finite";
+      *why = "smoother: nonholonomic_sigma_mps, accel_psd_along_m2ps3, acceleration_persistence_sec, "
+             "axle_slip_gain_sigma_s2pm and body_roll_gain_sigma_radpmps2 must be >= 0 and finite";
       return false;
     }
   }

@@ -73,6 +73,17 @@ struct SmootherOptions {
   // emulated truck on the flat figure-8: the mean of its antenna heights moves at 0.3 mm/s RMS
   // (1 mm/s at most; body roll and pitch). 0: off (a site with grades; the default).
   double level_ground_sigma_mps = 0.0;
+  // Body roll in turns: each section rolls by k a (a its lateral acceleration u omega, as a linear
+  // suspension gives), and the yaw model's control point, which takes the sections level, is
+  // corrected by that roll (ControlPointRollCorrection). k is identified per section from the
+  // attitude form's rolls (core/truck_state.h; the joint shows them where the truck articulates),
+  // weighted by their observability squared, by least squares on a over the run so far, with a
+  // zero-mean prior of this sigma (rad per m/s^2; 0: off, the paper's level sections). The
+  // emulated truck: front 0.0611, rear 0.0016 rad per m/s^2 (truth, figure-8), residual 0.139 deg.
+  // The rolls the model leaves enter the control point's covariance with body_roll_residual_sigma_rad
+  // in place of the tilt sigmas' roll. Only with control_point_model yaw.
+  double body_roll_gain_sigma_radpmps2 = 0.1;
+  double body_roll_residual_sigma_rad = 0.003;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
@@ -143,6 +154,12 @@ struct SmootherOptions {
       Field("m/s", "motion: a level site: the mean antenna height of a transition changes by at most this times its "
                    "dt (0 = off, for sites with grades)")
           .NonNegative());
+    v("body_roll_gain_sigma_radpmps2", body_roll_gain_sigma_radpmps2,
+      Field("rad/(m/s^2)", "control point: prior sigma of each section's identified roll per lateral acceleration "
+                           "(0 = off: level sections, the paper's formula)")
+          .NonNegative());
+    v("body_roll_residual_sigma_rad", body_roll_residual_sigma_rad,
+      Field("rad", "control point: sigma of the roll the body-roll model leaves (emulated truck 0.0024)").Positive());
     v("front_axle_from_joint_m", front_axle_from_joint_m,
       Field("m", "motion: front axle ahead of the articulation joint (the truck's l_f)").Positive());
     v("rear_axle_from_joint_m", rear_axle_from_joint_m,

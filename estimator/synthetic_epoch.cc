@@ -11,10 +11,12 @@ std::array<Eigen::Vector3d, kNumAntennas> SyntheticAntennaPositions(const adt::A
   std::array<Eigen::Vector3d, kNumAntennas> p;
   const double yaw[2] = {pose.heading_front_rad, pose.heading_front_rad - pose.articulation_rad};
   const double pitch[2] = {pose.pitch_front_rad, pose.pitch_rear_rad};
+  const double roll[2] = {pose.roll_front_rad, pose.roll_rear_rad};
   for (int i = 0; i < kNumAntennas; ++i) {
     const int s = i < 2 ? 0 : 1;
     const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw[s], Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(-pitch[s], Eigen::Vector3d::UnitY()))
+                               Eigen::AngleAxisd(-pitch[s], Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll[s], Eigen::Vector3d::UnitX()))
                                   .toRotationMatrix();
     p[i] = pose.p_WJ_W + r * layout.p_JA(i);
   }

@@ -1,4 +1,4 @@
-// Synthetic GNSS epochs from an analytic truck pose (yaw, articulation, optional pitch), for the estimator's tests and
+// Synthetic GNSS epochs from an analytic truck pose (yaw, articulation, optional pitch and roll), for the estimator's tests and
 // benchmark (the full emulator lives in sim/gnss, which the estimator may not link). Noise is
 // drawn from the reported covariances, scaled by noise_scale (0 gives exact measurements with
 // honest, non-zero reported covariances).
@@ -24,6 +24,8 @@ struct SyntheticPose {
   double articulation_rad = 0.0;                     // front yaw - rear yaw
   double pitch_front_rad = 0.0;                      // nose-up positive; rotation Rz(yaw) Ry(-pitch)
   double pitch_rear_rad = 0.0;
+  double roll_front_rad = 0.0;                       // about the section's x axis: Rz Ry(-pitch) Rx(roll)
+  double roll_rear_rad = 0.0;
 };
 
 struct SyntheticNoise {

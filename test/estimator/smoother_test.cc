@@ -165,6 +165,67 @@ TEST(Smoother, IdentifiesAPlantedAxleSlipGain) {
   EXPECT_EQ(rolling.report().slip_gain_s2pm[0], 0.0);
 }
 
+// A steady turn (lateral acceleration ~0.4 m/s^2, articulation ~20 deg, so the joint shows the
+// rolls) with the front section rolled by a planted 0.06 rad per m/s^2 (the emulated truck's
+// 0.0611): the gain is identified from the attitude form's rolls (0.0597), the rear's is ~0, and
+// the control point, which the level-section formula puts 28.7 mm off laterally (h 2.5 m x roll
+// 1.3 deg / 2), comes back to where the same noise puts it without any roll (3.0 mm: the batch's
+// own bias in this turn; 0.005 mm apart); with the model off it stays off.
+TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
+  double articulation = 0.0;
+  const std::vector<SyntheticPose> level_poses = SteadyTurn(1200, 0.0, &articulation);
+  const AntennaLayout layout;
+  constexpr double kGain = 0.06, kDt = 0.05;
+  std::vector<SyntheticPose> rolled = level_poses;
+  double planted = 0.0;
+  for (std::size_t k = 0; k + 1 < rolled.size(); ++k) {
+    // u omega of the front antennas' midpoint (level geometry), as the smoother measures it.
+    const auto p0 = SyntheticAntennaPositions(layout, level_poses[k]);
+    const auto p1 = SyntheticAntennaPositions(layout, level_poses[k + 1]);
+    const Eigen::Vector3d v = 0.5 * ((p1[0] + p1[1]) - (p0[0] + p0[1])) / kDt;
+    const double psi = level_poses[k].heading_front_rad;
+    const double omega = (level_poses[k + 1].heading_front_rad - psi) / kDt;
+    planted = kGain * (v.x() * std::cos(psi) + v.y() * std::sin(psi)) * omega;
+    rolled[k].roll_front_rad = planted;
+  }
+  rolled.back().roll_front_rad = planted;
+  ASSERT_GT(planted, 0.015);  // ~1.3 deg
+  // Mean lateral control-point error away from the batch's ends; the same noise draws for every
+  // run (the noise does not depend on the pose).
+  auto lateral_error = [&](const std::vector<SyntheticPose>& poses, double gain_sigma, SmootherReport* report) {
+    RandomStream rng(6, "smoother/roll");
+    SyntheticNoise noise;
+    noise.noise_scale = 0.3;
+    SmootherOptions so;
+    so.body_roll_gain_sigma_radpmps2 = gain_sigma;
+    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, so, layout);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+      e.t_sec = kDt * static_cast<double>(k);
+      s.Push(e);
+    }
+    const std::vector<StateEstimate> est = s.Finish();
+    *report = s.report();
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t k = 200; k + 200 < est.size(); ++k) {
+      const double psi = poses[k].heading_front_rad;
+      const Eigen::Vector3d d = est[k].p_WC_W - poses[k].p_WJ_W;
+      sum += -std::sin(psi) * d.x() + std::cos(psi) * d.y();
+      ++n;
+    }
+    return sum / n;
+  };
+  SmootherReport on, off, reference;
+  const double with_model = lateral_error(rolled, 0.1, &on), level = lateral_error(rolled, 0.0, &off);
+  const double no_roll = lateral_error(level_poses, 0.0, &reference);
+  EXPECT_NEAR(on.roll_gain_radpmps2[0], kGain, 0.006);
+  EXPECT_NEAR(on.roll_gain_radpmps2[1], 0.0, 0.006);
+  EXPECT_EQ(off.roll_gain_radpmps2[0], 0.0);
+  EXPECT_GT(std::abs(level - no_roll), 0.02) << "the level-section formula is off by the roll";
+  EXPECT_LT(std::abs(with_model - no_roll), 0.001) << with_model << " against " << no_roll;
+}
+
 // A start from rest (1 m/s^2 for 3 s, then constant speed), exact data: with the along-heading
 // PSD fixed at its cruise value the motion prior fights the acceleration and the batch's
 // antennas leave the truth by centimetres; with the PSD raised by the measured acceleration they
@@ -409,10 +470,13 @@ TEST(Smoother, ControlPointCovarianceCarriesTheModelError) {
   const std::vector<StateEstimate> a = solve(tilted), b = solve(level);
   const StateEstimate& e = a[150];
   ASSERT_TRUE(e.control_point_valid);
+  // The body-roll model (on by default) leaves only its residual roll in the model error.
+  SectionTiltSigmas tilt = TiltSigmasAt(tilted, std::sqrt(5.0));
+  tilt[0] = std::min(tilt[0], SmootherOptions{}.body_roll_residual_sigma_rad);
+  tilt[2] = std::min(tilt[2], SmootherOptions{}.body_roll_residual_sigma_rad);
   const Eigen::Matrix3d expected =
       ControlPointModelCovariance(tilted.control_point_model, AntennaLayout{}, e.heading_rad,
-                                  e.heading_rad - e.articulation_rad, TiltSigmasAt(tilted, std::sqrt(5.0)),
-                                  tilted.control_point_tilt_correlation);
+                                  e.heading_rad - e.articulation_rad, tilt, tilted.control_point_tilt_correlation);
   ASSERT_GT(expected.trace(), 1e-5);  // centimetres: the check can fail
   EXPECT_LT((a[150].cov_WC_W - b[150].cov_WC_W - expected).cwiseAbs().maxCoeff(), 1e-9);
 }
