@@ -310,6 +310,7 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   if (record.any_factor) {
     const std::array<int, kNumAntennas> tied = BaselineComponents(p);
     const bool front = tied[0] == tied[1], rear = tied[2] == tied[3];
+    record.baselines_tie_all = front && rear && tied[0] == tied[2];
     if (front && e0.heading_valid && std::isfinite(e0.heading_var_rad2)) epoch_heading_var_ = e0.heading_var_rad2;
     if (front && rear && e0.articulation_valid && std::isfinite(e0.articulation_var_rad2)) {
       epoch_articulation_var_ = e0.articulation_var_rad2;
@@ -476,8 +477,8 @@ std::array<double, 2> Smoother::LateralAccelerations(int k) const {
   return a;
 }
 
-void Smoother::LearnRoll(int k, const PositionCovariance& cov) {
-  if (!RollModelOn() || !cov.allFinite()) return;
+void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record) {
+  if (!RollModelOn() || !cov.allFinite() || !record.baselines_tie_all) return;
   std::array<Eigen::Vector3d, kNumAntennas> p_A;
   for (int i = 0; i < kNumAntennas; ++i) p_A[i] = chain_.epoch(k).x.segment<3>(kPosOffset + 3 * i);
   const adt::TruckState att =
@@ -562,25 +563,23 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   est.control_point_valid = est.articulation_valid;
   est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
   // Propagated antenna errors plus the attitude the control-point model ignores, as the
-  // per-epoch methods report it (EpochEstimator::Evaluate).
-  est.cov_WC_W = est.control_point_valid
-                     ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
-                                       ControlPointModelCovarianceAt(options_, layout_, state.heading_rad,
-                                                                     state.heading_rear_rad, record.speed_mps))
-                     : Eigen::Matrix3d::Constant(kNaN);
+  // per-epoch methods report it (EpochEstimator::Evaluate: ControlPointModelCovarianceAt).
+  SectionTiltSigmas tilt = TiltSigmasAt(options_, record.speed_mps);
   if (est.control_point_valid && RollModelOn()) {
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
     const std::array<double, 2> a = LateralAccelerations(k);
     const std::array<double, 2> roll = {roll_gain_[0] * a[0], roll_gain_[1] * a[1]};
     est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
-    SectionTiltSigmas tilt = TiltSigmasAt(options_, record.speed_mps);
     tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
     tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
-    est.cov_WC_W = jac.control_point * cov * jac.control_point.transpose() +
-                   ControlPointModelCovariance(ControlPointModel::kYaw, layout_, state.heading_rad,
-                                               state.heading_rear_rad, tilt, options_.control_point_tilt_correlation);
   }
+  est.cov_WC_W = est.control_point_valid
+                     ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
+                                       ControlPointModelCovariance(options_.control_point_model, layout_,
+                                                                   state.heading_rad, state.heading_rear_rad, tilt,
+                                                                   options_.control_point_tilt_correlation))
+                     : Eigen::Matrix3d::Constant(kNaN);
   return est;
 }
 
@@ -607,7 +606,7 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   const bool cov_ok = !r.failed && r.iterations > 0;
   const PositionCovariance pos =
       cov_ok ? PositionCovariance(cov.topLeftCorner<12, 12>()) : PositionCovariance::Constant(kNaN);
-  LearnRoll(chain_.size() - 1, pos);
+  LearnRoll(chain_.size() - 1, pos, records_.back());
   out = Output(chain_.size() - 1, pos, records_.back());
   out.report.iterations = r.iterations;
   out.report.initial_cost = r.initial_cost;
@@ -691,7 +690,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
     out.push_back(records_[k].verdicts);
     InvalidateOutputs(&out.back());
   }
-  for (int k = 0; k < chain_.size(); ++k) LearnRoll(k, cov[k]);  // the gains of the whole run
+  for (int k = 0; k < chain_.size(); ++k) LearnRoll(k, cov[k], records_[leading + k]);  // the whole run's gains
   for (int k = 0; k < chain_.size(); ++k) {
     out.push_back(Output(k, cov[k], records_[leading + k]));
     out.back().report.iterations = r.iterations;

@@ -100,6 +100,7 @@ class Smoother {
     // angle its baselines held (NaN before one): how much one epoch of baselines tells.
     double epoch_heading_var_rad2 = std::numeric_limits<double>::quiet_NaN();
     double epoch_articulation_var_rad2 = std::numeric_limits<double>::quiet_NaN();
+    bool baselines_tie_all = false;  // the epoch's own baselines tie all four antennas together
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
@@ -109,8 +110,9 @@ class Smoother {
   std::array<double, 2> LateralAccelerations(int k) const;
   // One sample of the body-roll identification: the attitude form's rolls at epoch k (smoothed
   // positions, covariance `cov`) against the lateral accelerations, weighted by the observability
-  // squared.
-  void LearnRoll(int k, const PositionCovariance& cov);
+  // squared; only where the epoch's own baselines tie the four antennas (the joint's mismatch is
+  // then millimetres; float pairs make it centimetres and the rolls follow their errors).
+  void LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record);
   bool RollModelOn() const;
   // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
   // baselines (1 where there is none, or the smoothed variance is not smaller).
