@@ -477,7 +477,8 @@ std::array<double, 2> Smoother::LateralAccelerations(int k) const {
   return a;
 }
 
-void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record) {
+void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record,
+                         const std::array<double, 2>& a) {
   if (!RollModelOn() || !cov.allFinite() || !record.baselines_tie_all) return;
   std::array<Eigen::Vector3d, kNumAntennas> p_A;
   for (int i = 0; i < kNumAntennas; ++i) p_A[i] = chain_.epoch(k).x.segment<3>(kPosOffset + 3 * i);
@@ -485,7 +486,6 @@ void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord
       adt::TruckStateFromAntennas(p_A, layout_, adt::ControlPointRotation::kAttitude, nullptr, AttitudeOptionsOf(options_, &cov));
   const double w = att.roll_observability_m_per_rad * att.roll_observability_m_per_rad;
   if (!att.front_valid || !att.rear_valid || !(w > 0.0)) return;
-  const std::array<double, 2> a = LateralAccelerations(k);
   const std::array<double, 2> roll = {std::atan2(att.R_WF(2, 1), att.R_WF(2, 2)),
                                       std::atan2(att.R_WR(2, 1), att.R_WR(2, 2))};
   // The prior: one sample's roll noise (the joint's ~5 mm per epoch over the observability) against
@@ -510,7 +510,8 @@ double Smoother::MovingBaseTimeInflation(int k, double epoch_var, double smoothe
   return CorrelatedAverageInflation(epoch_var / smoothed_var, std::exp(-dt / smoother_.moving_base_tau_sec), c);
 }
 
-adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const EpochRecord& record) const {
+adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const EpochRecord& record,
+                                   const std::array<double, 2>& a) const {
   adt::StateEstimate est = record.verdicts;
   const ChainEpoch& e = chain_.epoch(k);
   est.t_sec = e.t_sec;
@@ -568,7 +569,6 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   if (est.control_point_valid && RollModelOn()) {
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
-    const std::array<double, 2> a = LateralAccelerations(k);
     const std::array<double, 2> roll = {roll_gain_[0] * a[0], roll_gain_[1] * a[1]};
     est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
     tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
@@ -606,8 +606,10 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   const bool cov_ok = !r.failed && r.iterations > 0;
   const PositionCovariance pos =
       cov_ok ? PositionCovariance(cov.topLeftCorner<12, 12>()) : PositionCovariance::Constant(kNaN);
-  LearnRoll(chain_.size() - 1, pos, records_.back());
-  out = Output(chain_.size() - 1, pos, records_.back());
+  const int newest = chain_.size() - 1;
+  const std::array<double, 2> accel = RollModelOn() ? LateralAccelerations(newest) : std::array<double, 2>{};
+  LearnRoll(newest, pos, records_.back(), accel);
+  out = Output(newest, pos, records_.back(), accel);
   out.report.iterations = r.iterations;
   out.report.initial_cost = r.initial_cost;
   out.report.final_cost = r.final_cost;
@@ -690,9 +692,14 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
     out.push_back(records_[k].verdicts);
     InvalidateOutputs(&out.back());
   }
-  for (int k = 0; k < chain_.size(); ++k) LearnRoll(k, cov[k], records_[leading + k]);  // the whole run's gains
+  // The body-roll gains of the whole run first, then every output with them.
+  std::vector<std::array<double, 2>> accel(chain_.size());
+  for (int k = 0; k < chain_.size() && RollModelOn(); ++k) {
+    accel[k] = LateralAccelerations(k);
+    LearnRoll(k, cov[k], records_[leading + k], accel[k]);
+  }
   for (int k = 0; k < chain_.size(); ++k) {
-    out.push_back(Output(k, cov[k], records_[leading + k]));
+    out.push_back(Output(k, cov[k], records_[leading + k], accel[k]));
     out.back().report.iterations = r.iterations;
     out.back().report.final_cost = r.final_cost;
     out.back().report.termination = r.failed      ? SolveTermination::kFailed

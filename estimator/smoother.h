@@ -103,7 +103,9 @@ class Smoother {
     bool baselines_tie_all = false;  // the epoch's own baselines tie all four antennas together
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
-  adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record) const;
+  // lateral_accel: LateralAccelerations(k) (read only with the body-roll model on).
+  adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record,
+                            const std::array<double, 2>& lateral_accel) const;
   // Each section's lateral acceleration u omega at chain epoch k: its forward speed from the
   // velocity states, its yaw rate from the heading change over kYawSpanSec around k (positions,
   // which the baselines hold).
@@ -112,7 +114,8 @@ class Smoother {
   // positions, covariance `cov`) against the lateral accelerations, weighted by the observability
   // squared; only where the epoch's own baselines tie the four antennas (the joint's mismatch is
   // then millimetres; float pairs make it centimetres and the rolls follow their errors).
-  void LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record);
+  void LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record,
+                 const std::array<double, 2>& lateral_accel);
   bool RollModelOn() const;
   // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
   // baselines (1 where there is none, or the smoothed variance is not smaller).
