@@ -81,7 +81,9 @@ struct SmootherOptions {
   // zero-mean prior of this sigma (rad per m/s^2; 0: off, the paper's level sections). The
   // emulated truck: front 0.0611, rear 0.0016 rad per m/s^2 (truth, figure-8), residual 0.139 deg.
   // The rolls the model leaves enter the control point's covariance with body_roll_residual_sigma_rad
-  // in place of the tilt sigmas' roll. Only with control_point_model yaw.
+  // in place of the tilt sigmas' roll. Only with control_point_model yaw. First order, and for
+  // pairs level in their section: a pair with a lateral or height difference turns its azimuth
+  // when rolled, which the yaw formula reads as heading and the correction does not undo.
   double body_roll_gain_sigma_radpmps2 = 0.1;
   double body_roll_residual_sigma_rad = 0.003;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)

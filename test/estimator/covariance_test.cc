@@ -233,6 +233,39 @@ TEST(CovarianceTest, YawControlPointModelErrorMatchesMonteCarlo) {
   ExpectTiltHonest(c, 42, "yaw, standing, rho 1");
 }
 
+// Known rolls move the yaw model's control point by the first-order tilt model's own G_s: on a
+// truck rolled 0.02 / 0.015 rad (no pitch) the uncorrected formula is centimetres off, the
+// corrected one within the second order (|m| phi^2 ~ 1 mm); a sign error would double the miss.
+// Each pair stays level in its section, as the tilt model assumes (a pair with a lateral or
+// height difference turns its azimuth when rolled, which the yaw formula reads as heading).
+TEST(CovarianceTest, RollCorrectionCancelsTheYawModelsRollError) {
+  AntennaLayout offset;  // the sections' antennas off the centreline, at different heights
+  offset.p_JA1_F_m = {0.6, 0.4, 2.6};
+  offset.p_JA2_F_m = {3.4, 0.4, 2.6};
+  offset.p_JA3_R_m = {-5.6, -0.5, 2.1};
+  offset.p_JA4_R_m = {-1.4, -0.5, 2.1};
+  for (const AntennaLayout& layout : {AntennaLayout{}, offset}) {
+    const double heading = DegToRad(35), articulation = DegToRad(-28);
+    const double yaw[2] = {heading, heading - articulation};
+    const std::array<double, 2> roll = {0.02, 0.015};
+    const Eigen::Vector3d p_WJ(10.0, -4.0, 0.3);
+    std::array<Eigen::Vector3d, kNumAntennas> p_A;
+    for (int i = 0; i < kNumAntennas; ++i) {
+      const int s = AntennaLayout::OnFront(i) ? 0 : 1;
+      const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw[s], Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(roll[s], Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+      p_A[i] = p_WJ + r * layout.p_JA(i);
+    }
+    const TruckState state = TruckStateFromAntennas(p_A, layout, ControlPointRotation::kYaw);
+    const Eigen::Vector3d level = state.p_WC_W - p_WJ;
+    const Eigen::Vector3d corrected =
+        level + ControlPointRollCorrection(layout, state.heading_rad, state.heading_rear_rad, roll);
+    EXPECT_GT(level.norm(), 0.02);
+    EXPECT_LT(corrected.norm(), 1e-3) << level.transpose() << " -> " << corrected.transpose();
+  }
+}
+
 TEST(CovarianceTest, YawPitchModelKeepsOnlyTheRotationAboutEachPair) {
   // Pairs not along x (in-section angles ~18 and ~-11 deg): the ignored axis is the pair's own.
   TiltCase c;

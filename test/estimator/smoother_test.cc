@@ -219,6 +219,9 @@ TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
   SmootherReport on, off, reference;
   const double with_model = lateral_error(rolled, 0.1, &on), level = lateral_error(rolled, 0.0, &off);
   const double no_roll = lateral_error(level_poses, 0.0, &reference);
+  std::printf("body roll: gains front %.4f rear %.4f rad/(m/s^2); mean lateral control-point error %.2f mm with the "
+              "model, %.2f mm without, %.2f mm with no roll planted\n",
+              on.roll_gain_radpmps2[0], on.roll_gain_radpmps2[1], 1e3 * with_model, 1e3 * level, 1e3 * no_roll);
   EXPECT_NEAR(on.roll_gain_radpmps2[0], kGain, 0.006);
   EXPECT_NEAR(on.roll_gain_radpmps2[1], 0.0, 0.006);
   EXPECT_EQ(off.roll_gain_radpmps2[0], 0.0);
