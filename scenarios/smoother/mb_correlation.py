@@ -15,6 +15,10 @@ The runs' truth serves the calibration only, as the emulator's calibration serve
 the estimator never reads it.
 
 Usage: mb_correlation.py RUN_DIR [RUN_DIR ...]   (directories written by `adtbench run`)
+
+A missing or unreadable file (a directory included), an empty file, a missing column, a row with
+too few or too many cells, a non-numeric cell or the two files' times disagreeing stops it with
+the file, line and column named; extra columns are ignored.
 """
 import csv
 import math
@@ -24,33 +28,61 @@ PAIRS = ["12", "13", "14", "23", "24", "34"]
 LAGS_SEC = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0]
 
 
-def read(path):
+def fail(msg):
+    sys.exit(f"mb_correlation.py: {msg}")
+
+
+def read(path, columns):
+    """The rows of a CSV with every one of `columns`; a short row or a missing column is an error."""
     try:
         with open(path, newline="") as f:
-            return list(csv.DictReader(f))
+            reader = csv.DictReader(f)
+            missing = [c for c in columns if c not in (reader.fieldnames or [])]
+            if missing:
+                fail(f"{path}: no column {missing[0]}" + ("" if reader.fieldnames else " (empty file)"))
+            rows = []
+            for row in reader:
+                if None in row.values() or None in row:
+                    cells = sum(v is not None for k, v in row.items() if k is not None) + len(row.get(None) or [])
+                    fail(f"{path}:{reader.line_num}: the row has {cells} cells, the header {len(reader.fieldnames)}")
+                rows.append(row)
+            return rows
     except OSError as e:
-        sys.exit(f"mb_correlation.py: {path}: {e.strerror}")
+        fail(f"{path}: {e.strerror}")
+
+
+def number(path, line, row, column):
+    try:
+        return float(row[column])
+    except ValueError:
+        fail(f"{path}:{line}: {column}: not a number: {row[column]!r}")
 
 
 def series(run_dir):
     """Per (pair, axis): {epoch index: error} over fixed, not wrong epochs; and the epoch interval."""
-    status = read(f"{run_dir}/gnss.csv")
-    errors = read(f"{run_dir}/gnss_errors.csv")
-    if len(status) != len(errors) or len(errors) < 2:
-        sys.exit(f"mb_correlation.py: {run_dir}: gnss.csv and gnss_errors.csv differ in length or are empty")
-    times = [float(r["t_sec"]) for r in errors]
+    status_path, errors_path = f"{run_dir}/gnss.csv", f"{run_dir}/gnss_errors.csv"
+    status = read(status_path, ["t_sec"] + [f"mb{p}_status" for p in PAIRS])
+    errors = read(errors_path, ["t_sec"] + [f"mb{p}_{c}" for p in PAIRS for c in ("total_e_m", "total_n_m", "wrong_fix")])
+    if len(status) != len(errors):
+        fail(f"{run_dir}: gnss.csv has {len(status)} rows, gnss_errors.csv {len(errors)}")
+    if len(errors) < 2:
+        fail(f"{errors_path}: fewer than two epochs")
+    # Line k + 2 of each file: the header is line 1.
+    times = [number(errors_path, k + 2, r, "t_sec") for k, r in enumerate(errors)]
+    for k, r in enumerate(status):
+        if number(status_path, k + 2, r, "t_sec") != times[k]:
+            fail(f"{status_path}:{k + 2}: t_sec {r['t_sec']} where gnss_errors.csv has {errors[k]['t_sec']}")
     dt = (times[-1] - times[0]) / (len(times) - 1)
+    if not dt > 0.0:
+        fail(f"{errors_path}: t_sec does not increase")
     out = {}
     for pair in PAIRS:
-        key = f"mb{pair}_total_e_m"
-        if key not in errors[0]:
-            sys.exit(f"mb_correlation.py: {run_dir}/gnss_errors.csv: no column {key}")
         for axis in "en":
             s = {}
             for k, (st, er) in enumerate(zip(status, errors)):
                 if st[f"mb{pair}_status"] != "fix" or er[f"mb{pair}_wrong_fix"] not in ("0", "false"):
                     continue
-                v = float(er[f"mb{pair}_total_{axis}_m"])
+                v = number(errors_path, k + 2, er, f"mb{pair}_total_{axis}_m")
                 if math.isfinite(v):
                     s[round((times[k] - times[0]) / dt)] = v
             out[(pair, axis)] = s
@@ -81,7 +113,7 @@ def main(dirs):
                         products[lag][0] += (v - mean) * (w - mean)
                         products[lag][1] += 1
     if variance[1] == 0:
-        sys.exit("mb_correlation.py: no series of 100 or more fixed epochs")
+        fail("no series of 100 or more fixed epochs")
     var = variance[0] / variance[1]
     print(f"runs {len(dirs)}, epoch interval {sorted(intervals)} s, fixed samples {variance[1]}, sd {1000 * math.sqrt(var):.2f} mm")
     points = []
@@ -95,7 +127,7 @@ def main(dirs):
         if rho > 0.05:
             points.append((lag, math.log(rho)))
     if len(points) < 2:
-        sys.exit("mb_correlation.py: fewer than two lags with rho > 0.05: no fit")
+        fail("fewer than two lags with rho > 0.05: no fit")
     mx = sum(p[0] for p in points) / len(points)
     my = sum(p[1] for p in points) / len(points)
     slope = sum((p[0] - mx) * (p[1] - my) for p in points) / sum((p[0] - mx) ** 2 for p in points)
