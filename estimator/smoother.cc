@@ -109,7 +109,9 @@ std::string SmootherReport::BriefReport() const {
   os << epochs << " epochs, " << iterations << " iterations, " << (converged ? "converged" : "not converged")
      << (failed ? ", failed" : "") << ", " << solve_sec << " s CPU, slip gains front " << slip_gain_s2pm[0]
      << " rear " << slip_gain_s2pm[1] << " s^2/m, roll gains front " << roll_gain_radpmps2[0] << " rear "
-     << roll_gain_radpmps2[1] << " rad/(m/s^2), standing " << standing_transitions << " transitions";
+     << roll_gain_radpmps2[1] << " rad/(m/s^2) (residual " << roll_residual_ratio[0] << " / " << roll_residual_ratio[1]
+     << " x the noise model's; applied " << (roll_applied[0] ? "front" : "-") << "/" << (roll_applied[1] ? "rear" : "-")
+     << "), standing " << standing_transitions << " transitions";
   return os.str();
 }
 
@@ -118,6 +120,8 @@ SmootherReport Smoother::report() const {
   for (int section = 0; section < 2; ++section) {
     r.slip_gain_s2pm[section] = slip_[section]->gain_s2pm;
     r.roll_gain_radpmps2[section] = roll_gain_[section];
+    r.roll_residual_ratio[section] = roll_ratio_[section];
+    r.roll_applied[section] = roll_passes_[section];
   }
   return r;
 }
@@ -496,7 +500,15 @@ void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord
     if (!std::isfinite(roll[section]) || std::abs(roll[section]) > 0.2) continue;  // a roll solve gone astray
     roll_aa_[section] += w * a[section] * a[section];
     roll_ap_[section] += w * a[section] * roll[section];
-    roll_gain_[section] = roll_ap_[section] / (roll_aa_[section] + prior);
+    roll_pp_[section] += w * roll[section] * roll[section];
+    ++roll_samples_[section];
+    const double k_gain = roll_ap_[section] / (roll_aa_[section] + prior);
+    // Mean of w (r - k a)^2 over the samples, against the noise model's kJointNoiseM^2.
+    const double residual = roll_pp_[section] - 2.0 * k_gain * roll_ap_[section] + k_gain * k_gain * roll_aa_[section];
+    roll_gain_[section] = k_gain;
+    roll_ratio_[section] = std::max(residual, 0.0) / (roll_samples_[section] * kJointNoiseM * kJointNoiseM);
+    roll_passes_[section] = roll_ratio_[section] <= smoother_.body_roll_max_residual_ratio;
+    roll_applied_[section] = roll_passes_[section] ? k_gain : 0.0;
   }
 }
 
@@ -569,10 +581,11 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   if (est.control_point_valid && RollModelOn()) {
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
-    const std::array<double, 2> roll = {roll_gain_[0] * a[0], roll_gain_[1] * a[1]};
+    // A section whose gain fails the self-check keeps the level formula and the full roll sigma.
+    const std::array<double, 2> roll = {roll_applied_[0] * a[0], roll_applied_[1] * a[1]};
     est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
-    tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
-    tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
+    if (roll_applied_[0] != 0.0) tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
+    if (roll_applied_[1] != 0.0) tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
   }
   est.cov_WC_W = est.control_point_valid
                      ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +

@@ -71,6 +71,10 @@ struct SmootherReport {
   std::array<double, 2> slip_gain_s2pm{};
   // The identified body-roll gains (rad per m/s^2 of lateral acceleration), front and rear.
   std::array<double, 2> roll_gain_radpmps2{};
+  // Their samples' mean-square residual over the noise model's, and whether the gains are applied
+  // (that ratio at most body_roll_max_residual_ratio).
+  std::array<double, 2> roll_residual_ratio{};
+  std::array<bool, 2> roll_applied{};
   int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
   std::string BriefReport() const;
 };
@@ -168,7 +172,11 @@ class Smoother {
   std::array<std::shared_ptr<AxleSlip>, 2> slip_;
   std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
   std::array<double, 2> slip_xx_{}, slip_xy_{};
-  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_gain_{};  // body roll: sums and gains
+  // Body roll, per section: the weighted sums of a^2, a r and r^2, the sample count, the gain and
+  // the gain applied to the control point (0 where the self-check fails).
+  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{}, roll_applied_{}, roll_ratio_{};
+  std::array<int, 2> roll_samples_{};
+  std::array<bool, 2> roll_passes_{};
   std::deque<std::pair<double, double>> motion_speed_;
   std::deque<std::pair<double, double>> acceleration_;  // fixed lag: the last seconds; batch: all
   // Batch: the transitions' sigmas and steps, built into factors in Finish() (their along PSD

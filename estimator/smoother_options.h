@@ -86,6 +86,13 @@ struct SmootherOptions {
   // when rolled, which the yaw formula reads as heading and the correction does not undo.
   double body_roll_gain_sigma_radpmps2 = 0.1;
   double body_roll_residual_sigma_rad = 0.003;
+  // A self-check of the identification: a section's gain is applied only while its samples'
+  // weighted mean-square residual about k a is at most this times their noise model's (5 mm of
+  // joint mismatch over the observability); 1: no more than that noise. A real roll leaves noise
+  // (emulated figure-8 0.4-0.8, real RTKLIB on open sky 0.66-0.90); rolls that baseline multipath
+  // makes, following the truck's orientation, leave more (real RTKLIB in the degraded pit:
+  // 1.1-11, with gains up to twice the truth's).
+  double body_roll_max_residual_ratio = 1.0;
   double front_axle_from_joint_m = 3.4;  // the truck's l_f (sim/truck GeometryOptions default)
   double rear_axle_from_joint_m = 3.45;  // the truck's l_r
   // CLAS bias processes (the emulator's calibration, see above).
@@ -162,6 +169,10 @@ struct SmootherOptions {
           .NonNegative());
     v("body_roll_residual_sigma_rad", body_roll_residual_sigma_rad,
       Field("rad", "control point: sigma of the roll the body-roll model leaves (emulated truck 0.0024)").Positive());
+    v("body_roll_max_residual_ratio", body_roll_max_residual_ratio,
+      Field("-", "control point: a roll gain is applied only while its samples' mean-square residual is at most this "
+                 "times their noise model's")
+          .Positive());
     v("front_axle_from_joint_m", front_axle_from_joint_m,
       Field("m", "motion: front axle ahead of the articulation joint (the truck's l_f)").Positive());
     v("rear_axle_from_joint_m", rear_axle_from_joint_m,

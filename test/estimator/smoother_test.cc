@@ -171,62 +171,102 @@ TEST(Smoother, IdentifiesAPlantedAxleSlipGain) {
 // the control point, which the level-section formula puts 28.7 mm off laterally (h 2.5 m x roll
 // 1.3 deg / 2), comes back to where the same noise puts it without any roll (3.0 mm: the batch's
 // own bias in this turn; 0.005 mm apart); with the model off it stays off.
-TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
-  double articulation = 0.0;
-  const std::vector<SyntheticPose> level_poses = SteadyTurn(1200, 0.0, &articulation);
+// The poses of a steady turn whose front section rolls by kGain a plus `wobble_rad` sin(2 pi t /
+// 20 s): a roll the lateral acceleration does not explain, as baseline multipath that follows
+// the truck's orientation makes the attitude rolls.
+std::vector<SyntheticPose> RolledTurn(const std::vector<SyntheticPose>& level_poses, double gain, double dt,
+                                      double wobble_rad, double* last_roll) {
   const AntennaLayout layout;
-  constexpr double kGain = 0.06, kDt = 0.05;
   std::vector<SyntheticPose> rolled = level_poses;
   double planted = 0.0;
   for (std::size_t k = 0; k + 1 < rolled.size(); ++k) {
     // u omega of the front antennas' midpoint (level geometry), as the smoother measures it.
     const auto p0 = SyntheticAntennaPositions(layout, level_poses[k]);
     const auto p1 = SyntheticAntennaPositions(layout, level_poses[k + 1]);
-    const Eigen::Vector3d v = 0.5 * ((p1[0] + p1[1]) - (p0[0] + p0[1])) / kDt;
+    const Eigen::Vector3d v = 0.5 * ((p1[0] + p1[1]) - (p0[0] + p0[1])) / dt;
     const double psi = level_poses[k].heading_front_rad;
-    const double omega = (level_poses[k + 1].heading_front_rad - psi) / kDt;
-    planted = kGain * (v.x() * std::cos(psi) + v.y() * std::sin(psi)) * omega;
-    rolled[k].roll_front_rad = planted;
+    const double omega = (level_poses[k + 1].heading_front_rad - psi) / dt;
+    planted = gain * (v.x() * std::cos(psi) + v.y() * std::sin(psi)) * omega;
+    rolled[k].roll_front_rad = planted + wobble_rad * std::sin(2.0 * M_PI * dt * static_cast<double>(k) / 20.0);
   }
-  rolled.back().roll_front_rad = planted;
+  rolled.back().roll_front_rad = rolled[rolled.size() - 2].roll_front_rad;
+  *last_roll = planted;
+  return rolled;
+}
+
+// Mean lateral control-point error of the batch away from its ends; the same noise draws for
+// every run (the noise does not depend on the pose).
+double BatchLateralControlPointError(const std::vector<SyntheticPose>& poses, double dt, double gain_sigma,
+                                     SmootherReport* report) {
+  const AntennaLayout layout;
+  RandomStream rng(6, "smoother/roll");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.3;
+  SmootherOptions so;
+  so.body_roll_gain_sigma_radpmps2 = gain_sigma;
+  Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, so, layout);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+    e.t_sec = dt * static_cast<double>(k);
+    s.Push(e);
+  }
+  const std::vector<StateEstimate> est = s.Finish();
+  *report = s.report();
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 200; k + 200 < est.size(); ++k) {
+    const double psi = poses[k].heading_front_rad;
+    const Eigen::Vector3d d = est[k].p_WC_W - poses[k].p_WJ_W;
+    sum += -std::sin(psi) * d.x() + std::cos(psi) * d.y();
+    ++n;
+  }
+  return sum / n;
+}
+
+TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
+  double articulation = 0.0;
+  const std::vector<SyntheticPose> level_poses = SteadyTurn(1200, 0.0, &articulation);
+  constexpr double kGain = 0.06, kDt = 0.05;
+  double planted = 0.0;
+  const std::vector<SyntheticPose> rolled = RolledTurn(level_poses, kGain, kDt, 0.0, &planted);
   ASSERT_GT(planted, 0.015);  // ~1.3 deg
-  // Mean lateral control-point error away from the batch's ends; the same noise draws for every
-  // run (the noise does not depend on the pose).
-  auto lateral_error = [&](const std::vector<SyntheticPose>& poses, double gain_sigma, SmootherReport* report) {
-    RandomStream rng(6, "smoother/roll");
-    SyntheticNoise noise;
-    noise.noise_scale = 0.3;
-    SmootherOptions so;
-    so.body_roll_gain_sigma_radpmps2 = gain_sigma;
-    Smoother s(SmootherKind::kBatch, SmootherBatchMethod(), EstimatorOptions{}, so, layout);
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
-      e.t_sec = kDt * static_cast<double>(k);
-      s.Push(e);
-    }
-    const std::vector<StateEstimate> est = s.Finish();
-    *report = s.report();
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = 200; k + 200 < est.size(); ++k) {
-      const double psi = poses[k].heading_front_rad;
-      const Eigen::Vector3d d = est[k].p_WC_W - poses[k].p_WJ_W;
-      sum += -std::sin(psi) * d.x() + std::cos(psi) * d.y();
-      ++n;
-    }
-    return sum / n;
-  };
   SmootherReport on, off, reference;
-  const double with_model = lateral_error(rolled, 0.1, &on), level = lateral_error(rolled, 0.0, &off);
-  const double no_roll = lateral_error(level_poses, 0.0, &reference);
-  std::printf("body roll: gains front %.4f rear %.4f rad/(m/s^2); mean lateral control-point error %.2f mm with the "
-              "model, %.2f mm without, %.2f mm with no roll planted\n",
-              on.roll_gain_radpmps2[0], on.roll_gain_radpmps2[1], 1e3 * with_model, 1e3 * level, 1e3 * no_roll);
+  const double with_model = BatchLateralControlPointError(rolled, kDt, 0.1, &on);
+  const double level = BatchLateralControlPointError(rolled, kDt, 0.0, &off);
+  const double no_roll = BatchLateralControlPointError(level_poses, kDt, 0.0, &reference);
+  std::printf("body roll: gains front %.4f rear %.4f rad/(m/s^2), residual %.2f / %.2f x the noise model's; mean "
+              "lateral control-point error %.2f mm with the model, %.2f mm without, %.2f mm with no roll planted\n",
+              on.roll_gain_radpmps2[0], on.roll_gain_radpmps2[1], on.roll_residual_ratio[0], on.roll_residual_ratio[1],
+              1e3 * with_model, 1e3 * level, 1e3 * no_roll);
   EXPECT_NEAR(on.roll_gain_radpmps2[0], kGain, 0.006);
   EXPECT_NEAR(on.roll_gain_radpmps2[1], 0.0, 0.006);
+  EXPECT_TRUE(on.roll_applied[0] && on.roll_applied[1]);
   EXPECT_EQ(off.roll_gain_radpmps2[0], 0.0);
   EXPECT_GT(std::abs(level - no_roll), 0.02) << "the level-section formula is off by the roll";
   EXPECT_LT(std::abs(with_model - no_roll), 0.001) << with_model << " against " << no_roll;
+}
+
+// The self-check: the same turn with a roll that k a does not explain (a 0.02 rad wobble, twice
+// the samples' noise) leaves residuals beyond the noise model, so the gain is not applied and
+// the control point is the level formula's.
+TEST(Smoother, RollTheLateralAccelerationDoesNotExplainIsNotApplied) {
+  double articulation = 0.0;
+  const std::vector<SyntheticPose> level_poses = SteadyTurn(1200, 0.0, &articulation);
+  constexpr double kDt = 0.05;
+  double planted = 0.0;
+  const std::vector<SyntheticPose> wobbling = RolledTurn(level_poses, 0.06, kDt, 0.02, &planted);
+  SmootherReport on, off;
+  const double with_model = BatchLateralControlPointError(wobbling, kDt, 0.1, &on);
+  const double level = BatchLateralControlPointError(wobbling, kDt, 0.0, &off);
+  std::printf("wobbling roll: gains front %.4f rear %.4f, residual %.2f / %.2f x the noise model's, applied %d / %d; "
+              "mean lateral control-point error %.3f mm with the model, %.3f mm without\n",
+              on.roll_gain_radpmps2[0], on.roll_gain_radpmps2[1], on.roll_residual_ratio[0], on.roll_residual_ratio[1],
+              on.roll_applied[0] ? 1 : 0, on.roll_applied[1] ? 1 : 0, 1e3 * with_model, 1e3 * level);
+  EXPECT_GT(on.roll_residual_ratio[0], SmootherOptions{}.body_roll_max_residual_ratio);
+  EXPECT_FALSE(on.roll_applied[0]);
+  // The rear's gain (near zero, its samples pass) is all that is left of the model.
+  EXPECT_LT(std::abs(on.roll_gain_radpmps2[1]), 0.002);
+  EXPECT_NEAR(with_model, level, 1e-4);
 }
 
 // A start from rest (1 m/s^2 for 3 s, then constant speed), exact data: with the along-heading
