@@ -574,11 +574,24 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   }
   est.antenna_azimuth_diff_rad = est.articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
   est.control_point_valid = est.articulation_valid;
-  est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
+  // Standing: the control point of the yaw_pitch formula (smoother_options.h, standing_pitch); the
+  // angles stay those of the configured model.
+  const bool standing_pitch = smoother_.standing_pitch && record.standing &&
+                              options_.control_point_model == ControlPointModel::kYaw;
+  const ControlPointModel cp_model = standing_pitch ? ControlPointModel::kYawPitch : options_.control_point_model;
+  adt::TruckStateJacobian jac_pitch;
+  const adt::TruckState state_pitch =
+      standing_pitch ? adt::TruckStateFromAntennas(p_A, layout_, RotationOf(cp_model), &jac_pitch,
+                                                   AttitudeOptionsOf(options_, &cov))
+                     : adt::TruckState{};
+  const adt::TruckState& cp_state = standing_pitch ? state_pitch : state;
+  const adt::TruckStateJacobian& cp_jac = standing_pitch ? jac_pitch : jac;
+  est.p_WC_W =
+      est.control_point_valid ? Eigen::Vector3d(cp_state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
   // Propagated antenna errors plus the attitude the control-point model ignores, as the
   // per-epoch methods report it (EpochEstimator::Evaluate: ControlPointModelCovarianceAt).
   SectionTiltSigmas tilt = TiltSigmasAt(options_, record.speed_mps);
-  if (est.control_point_valid && RollModelOn()) {
+  if (est.control_point_valid && RollModelOn() && !standing_pitch) {
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
     // A section whose gain fails the self-check keeps the level formula and the full roll sigma.
@@ -588,8 +601,8 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
     if (roll_applied_[1] != 0.0) tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
   }
   est.cov_WC_W = est.control_point_valid
-                     ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
-                                       ControlPointModelCovariance(options_.control_point_model, layout_,
+                     ? Eigen::Matrix3d(cp_jac.control_point * cov * cp_jac.control_point.transpose() +
+                                       ControlPointModelCovariance(cp_model, layout_,
                                                                    state.heading_rad, state.heading_rear_rad, tilt,
                                                                    options_.control_point_tilt_correlation))
                      : Eigen::Matrix3d::Constant(kNaN);

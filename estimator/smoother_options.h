@@ -73,6 +73,14 @@ struct SmootherOptions {
   // emulated truck on the flat figure-8: the mean of its antenna heights moves at 0.3 mm/s RMS
   // (1 mm/s at most; body roll and pitch). 0: off (a site with grades; the default).
   double level_ground_sigma_mps = 0.0;
+  // Control point while the truck stands (the Standing test above), with control_point_model
+  // yaw: each section's pitch along its pair from the smoothed antenna heights (the yaw_pitch
+  // formula), in place of the level sections the yaw formula takes. A standing truck's pitch is
+  // that of the ground under it (the emulated one stands pitched 0.52 deg on both sections),
+  // and its antennas, 2.3-2.5 m up, carry the yaw formula's control point 2.2 cm along the
+  // heading per 0.52 deg. Averaged over the standstill, the pair heights give the pitch to a
+  // fraction of a milliradian; one moving epoch's do not, so moving epochs keep the yaw formula.
+  bool standing_pitch = true;
   // Body roll in turns: each section rolls by k a (a its lateral acceleration u omega, as a linear
   // suspension gives), and the yaw model's control point, which takes the sections level, is
   // corrected by that roll (ControlPointRollCorrection). k is identified per section from the
@@ -163,6 +171,9 @@ struct SmootherOptions {
       Field("m/s", "motion: a level site: the mean antenna height of a transition changes by at most this times its "
                    "dt (0 = off, for sites with grades)")
           .NonNegative());
+    v("standing_pitch", standing_pitch,
+      Field("", "control point (control_point_model yaw): while standing, each section's pitch from its smoothed pair "
+                "heights (the yaw_pitch formula)"));
     v("body_roll_gain_sigma_radpmps2", body_roll_gain_sigma_radpmps2,
       Field("rad/(m/s^2)", "control point: prior sigma of each section's identified roll per lateral acceleration "
                            "(0 = off: level sections, the paper's formula)")

@@ -269,6 +269,47 @@ TEST(Smoother, RollTheLateralAccelerationDoesNotExplainIsNotApplied) {
   EXPECT_NEAR(with_model, level, 1e-4);
 }
 
+// A truck standing pitched on a grade (0.01 rad both sections; the emulated one stands at
+// 0.0091), exact data: the yaw formula takes the sections level and puts the control point
+// 2.5 cm along the heading; with standing_pitch the pair heights give the pitch and the control
+// point lands on the joint. Both smoothers; the worst control-point error after the first
+// second (the standstill test needs one).
+TEST(Smoother, StandingPitchPutsTheControlPointOfAPitchedTruckOnTheJoint) {
+  const AntennaLayout layout;
+  SyntheticPose pose{{3.0, -2.0, 0.4}, 0.5, 0.2};
+  pose.pitch_front_rad = 0.01;
+  pose.pitch_rear_rad = 0.01;
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  RandomStream rng(9, "smoother/pitch");
+  std::vector<GnssEpoch> epochs;
+  for (int k = 0; k < 200; ++k) {
+    epochs.push_back(MakeSyntheticEpoch(layout, pose, noise, &rng));
+    epochs.back().t_sec = 0.05 * k;
+  }
+  auto worst = [&](SmootherKind kind, bool standing_pitch) {
+    SmootherOptions o;
+    o.standing_pitch = standing_pitch;
+    Smoother s(kind, SmootherBatchMethod(), EstimatorOptions{}, o, layout);
+    std::vector<StateEstimate> est;
+    for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
+    if (kind == SmootherKind::kBatch) est = s.Finish();
+    double w = 0.0;
+    for (std::size_t k = 20; k < est.size(); ++k) {
+      EXPECT_TRUE(est[k].control_point_valid) << k;
+      w = std::max(w, (est[k].p_WC_W - pose.p_WJ_W).norm());
+    }
+    return w;
+  };
+  for (SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    const double with_m = worst(kind, true), without_m = worst(kind, false);
+    std::printf("standing pitched 0.01 rad, %s: control point %.3f mm off with standing_pitch, %.1f mm without\n",
+                kind == SmootherKind::kBatch ? "batch" : "fixed lag", 1e3 * with_m, 1e3 * without_m);
+    EXPECT_LT(with_m, 5e-4);
+    EXPECT_GT(without_m, 0.02);  // 2.4 m of antenna height times 0.01 rad, about
+  }
+}
+
 // A start from rest (1 m/s^2 for 3 s, then constant speed), exact data: with the along-heading
 // PSD fixed at its cruise value the motion prior fights the acceleration and the batch's
 // antennas leave the truth by centimetres; with the PSD raised by the measured acceleration they
