@@ -502,13 +502,17 @@ void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord
     roll_ap_[section] += w * a[section] * roll[section];
     roll_pp_[section] += w * roll[section] * roll[section];
     ++roll_samples_[section];
-    const double k_gain = roll_ap_[section] / (roll_aa_[section] + prior);
-    // Mean of w (r - k a)^2 over the samples, against the noise model's kJointNoiseM^2.
-    const double residual = roll_pp_[section] - 2.0 * k_gain * roll_ap_[section] + k_gain * k_gain * roll_aa_[section];
-    roll_gain_[section] = k_gain;
-    roll_ratio_[section] = std::max(residual, 0.0) / (roll_samples_[section] * kJointNoiseM * kJointNoiseM);
+    const double gain_radpmps2 = roll_ap_[section] / (roll_aa_[section] + prior);
+    // Sum of w (r - k a)^2 (m^2: w is the observability squared), per degree of freedom (one
+    // gain fitted), against the noise model's kJointNoiseM^2; undefined with one sample.
+    const double residual_m2 = roll_pp_[section] - 2.0 * gain_radpmps2 * roll_ap_[section] +
+                               gain_radpmps2 * gain_radpmps2 * roll_aa_[section];
+    roll_gain_[section] = gain_radpmps2;
+    roll_ratio_[section] = roll_samples_[section] < 2 ? kNaN
+                                                      : std::max(residual_m2, 0.0) /
+                                                            ((roll_samples_[section] - 1) * kJointNoiseM * kJointNoiseM);
     roll_passes_[section] = roll_ratio_[section] <= smoother_.body_roll_max_residual_ratio;
-    roll_applied_[section] = roll_passes_[section] ? k_gain : 0.0;
+    roll_gain_applied_radpmps2_[section] = roll_passes_[section] ? gain_radpmps2 : 0.0;
   }
 }
 
@@ -523,7 +527,7 @@ double Smoother::MovingBaseTimeInflation(int k, double epoch_var, double smoothe
 }
 
 adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const EpochRecord& record,
-                                   const std::array<double, 2>& a) const {
+                                   const std::array<double, 2>& a, bool standing) const {
   adt::StateEstimate est = record.verdicts;
   const ChainEpoch& e = chain_.epoch(k);
   est.t_sec = e.t_sec;
@@ -576,7 +580,7 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   est.control_point_valid = est.articulation_valid;
   // Standing: the control point of the yaw_pitch formula (smoother_options.h, standing_pitch); the
   // angles stay those of the configured model.
-  const bool standing_pitch = smoother_.standing_pitch && record.standing &&
+  const bool standing_pitch = smoother_.standing_pitch && standing &&
                               options_.control_point_model == ControlPointModel::kYaw;
   const ControlPointModel cp_model = standing_pitch ? ControlPointModel::kYawPitch : options_.control_point_model;
   adt::TruckStateJacobian jac_pitch;
@@ -595,10 +599,10 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
     // A section whose gain fails the self-check keeps the level formula and the full roll sigma.
-    const std::array<double, 2> roll = {roll_applied_[0] * a[0], roll_applied_[1] * a[1]};
+    const std::array<double, 2> roll = {roll_gain_applied_radpmps2_[0] * a[0], roll_gain_applied_radpmps2_[1] * a[1]};
     est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
-    if (roll_applied_[0] != 0.0) tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
-    if (roll_applied_[1] != 0.0) tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
+    if (roll_passes_[0]) tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
+    if (roll_passes_[1]) tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
   }
   est.cov_WC_W = est.control_point_valid
                      ? Eigen::Matrix3d(cp_jac.control_point * cov * cp_jac.control_point.transpose() +
@@ -635,7 +639,7 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   const int newest = chain_.size() - 1;
   const std::array<double, 2> accel = RollModelOn() ? LateralAccelerations(newest) : std::array<double, 2>{};
   LearnRoll(newest, pos, records_.back(), accel);
-  out = Output(newest, pos, records_.back(), accel);
+  out = Output(newest, pos, records_.back(), accel, records_.back().standing);
   out.report.iterations = r.iterations;
   out.report.initial_cost = r.initial_cost;
   out.report.final_cost = r.final_cost;
@@ -725,7 +729,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
     LearnRoll(k, cov[k], records_[leading + k], accel[k]);
   }
   for (int k = 0; k < chain_.size(); ++k) {
-    out.push_back(Output(k, cov[k], records_[leading + k], accel[k]));
+    out.push_back(Output(k, cov[k], records_[leading + k], accel[k], stands[k]));
     out.back().report.iterations = r.iterations;
     out.back().report.final_cost = r.final_cost;
     out.back().report.termination = r.failed      ? SolveTermination::kFailed

@@ -71,8 +71,8 @@ struct SmootherReport {
   std::array<double, 2> slip_gain_s2pm{};
   // The identified body-roll gains (rad per m/s^2 of lateral acceleration), front and rear.
   std::array<double, 2> roll_gain_radpmps2{};
-  // Their samples' mean-square residual over the noise model's, and whether the gains are applied
-  // (that ratio at most body_roll_max_residual_ratio).
+  // Their samples' mean-square residual over the noise model's (NaN before two samples), and
+  // whether the gains are applied (that ratio at most body_roll_max_residual_ratio).
   std::array<double, 2> roll_residual_ratio{};
   std::array<bool, 2> roll_applied{};
   int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
@@ -108,8 +108,9 @@ class Smoother {
   };
   void AddEpoch(const adt::GnssEpoch& epoch);
   // lateral_accel: LateralAccelerations(k) (read only with the body-roll model on).
+  // standing: the standstill verdict of epoch k (the fixed lag's causal one, the batch's centred).
   adt::StateEstimate Output(int k, const PositionCovariance& cov, const EpochRecord& record,
-                            const std::array<double, 2>& lateral_accel) const;
+                            const std::array<double, 2>& lateral_accel, bool standing) const;
   // Each section's lateral acceleration u omega at chain epoch k: its forward speed from the
   // velocity states, its yaw rate from the heading change over kYawSpanSec around k (positions,
   // which the baselines hold).
@@ -174,7 +175,8 @@ class Smoother {
   std::array<double, 2> slip_xx_{}, slip_xy_{};
   // Body roll, per section: the weighted sums of a^2, a r and r^2, the sample count, the gain and
   // the gain applied to the control point (0 where the self-check fails).
-  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{}, roll_applied_{}, roll_ratio_{};
+  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{}, roll_gain_applied_radpmps2_{};
+  std::array<double, 2> roll_ratio_ = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::array<int, 2> roll_samples_{};
   std::array<bool, 2> roll_passes_{};
   std::deque<std::pair<double, double>> motion_speed_;

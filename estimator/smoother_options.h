@@ -73,13 +73,16 @@ struct SmootherOptions {
   // emulated truck on the flat figure-8: the mean of its antenna heights moves at 0.3 mm/s RMS
   // (1 mm/s at most; body roll and pitch). 0: off (a site with grades; the default).
   double level_ground_sigma_mps = 0.0;
-  // Control point while the truck stands (the Standing test above), with control_point_model
-  // yaw: each section's pitch along its pair from the smoothed antenna heights (the yaw_pitch
-  // formula), in place of the level sections the yaw formula takes. A standing truck's pitch is
-  // that of the ground under it (the emulated one stands pitched 0.52 deg on both sections),
-  // and its antennas, 2.3-2.5 m up, carry the yaw formula's control point 2.2 cm along the
-  // heading per 0.52 deg. Averaged over the standstill, the pair heights give the pitch to a
-  // fraction of a milliradian; one moving epoch's do not, so moving epochs keep the yaw formula.
+  // Control point while the truck stands (the standstill verdict above: the fixed lag's causal,
+  // the batch's centred), with control_point_model yaw: each section's pitch along its pair from
+  // the smoothed antenna heights (the yaw_pitch formula and its covariance), in place of the level
+  // sections the yaw formula takes; the body-roll correction is not applied then (no lateral
+  // acceleration). A standing truck's pitch is that of the ground under it (the emulated one
+  // stands pitched 0.52 deg on both sections), and its antennas, 2.3-2.5 m up, carry the yaw
+  // formula's control point 2.2 cm along the heading per 0.52 deg. The smoother ties a standing
+  // truck's epochs together (the held mean displacement, the motion prior at rest), so its pair
+  // heights there average many epochs' baselines; one moving epoch's pitch carries its baselines'
+  // vertical noise, and a moving truck's pitch changes, so moving epochs keep the yaw formula.
   bool standing_pitch = true;
   // Body roll in turns: each section rolls by k a (a its lateral acceleration u omega, as a linear
   // suspension gives), and the yaw model's control point, which takes the sections level, is

@@ -165,13 +165,7 @@ TEST(Smoother, IdentifiesAPlantedAxleSlipGain) {
   EXPECT_EQ(rolling.report().slip_gain_s2pm[0], 0.0);
 }
 
-// A steady turn (lateral acceleration ~0.4 m/s^2, articulation ~20 deg, so the joint shows the
-// rolls) with the front section rolled by a planted 0.06 rad per m/s^2 (the emulated truck's
-// 0.0611): the gain is identified from the attitude form's rolls (0.0597), the rear's is ~0, and
-// the control point, which the level-section formula puts 28.7 mm off laterally (h 2.5 m x roll
-// 1.3 deg / 2), comes back to where the same noise puts it without any roll (3.0 mm: the batch's
-// own bias in this turn; 0.005 mm apart); with the model off it stays off.
-// The poses of a steady turn whose front section rolls by kGain a plus `wobble_rad` sin(2 pi t /
+// The poses of a steady turn whose front section rolls by gain a plus `wobble_rad` sin(2 pi t /
 // 20 s): a roll the lateral acceleration does not explain, as baseline multipath that follows
 // the truck's orientation makes the attitude rolls.
 std::vector<SyntheticPose> RolledTurn(const std::vector<SyntheticPose>& level_poses, double gain, double dt,
@@ -223,6 +217,12 @@ double BatchLateralControlPointError(const std::vector<SyntheticPose>& poses, do
   return sum / n;
 }
 
+// A steady turn (lateral acceleration ~0.4 m/s^2, articulation ~20 deg, so the joint shows the
+// rolls) with the front section rolled by a planted 0.06 rad per m/s^2 (the emulated truck's
+// 0.0611): the gain is identified from the attitude form's rolls (0.0597), the rear's is ~0, and
+// the control point, which the level-section formula puts 28.7 mm off laterally (h 2.5 m x roll
+// 1.3 deg / 2), comes back to where the same noise puts it without any roll (3.0 mm: the batch's
+// own bias in this turn; 0.005 mm apart); with the model off it stays off.
 TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
   double articulation = 0.0;
   const std::vector<SyntheticPose> level_poses = SteadyTurn(1200, 0.0, &articulation);
@@ -287,26 +287,39 @@ TEST(Smoother, StandingPitchPutsTheControlPointOfAPitchedTruckOnTheJoint) {
     epochs.push_back(MakeSyntheticEpoch(layout, pose, noise, &rng));
     epochs.back().t_sec = 0.05 * k;
   }
-  auto worst = [&](SmootherKind kind, bool standing_pitch) {
+  auto run = [&](SmootherKind kind, bool standing_pitch) {
     SmootherOptions o;
     o.standing_pitch = standing_pitch;
     Smoother s(kind, SmootherBatchMethod(), EstimatorOptions{}, o, layout);
     std::vector<StateEstimate> est;
     for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
     if (kind == SmootherKind::kBatch) est = s.Finish();
-    double w = 0.0;
-    for (std::size_t k = 20; k < est.size(); ++k) {
-      EXPECT_TRUE(est[k].control_point_valid) << k;
-      w = std::max(w, (est[k].p_WC_W - pose.p_WJ_W).norm());
-    }
-    return w;
+    return est;
   };
   for (SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
-    const double with_m = worst(kind, true), without_m = worst(kind, false);
-    std::printf("standing pitched 0.01 rad, %s: control point %.3f mm off with standing_pitch, %.1f mm without\n",
-                kind == SmootherKind::kBatch ? "batch" : "fixed lag", 1e3 * with_m, 1e3 * without_m);
+    const std::vector<StateEstimate> with = run(kind, true), without = run(kind, false);
+    ASSERT_EQ(with.size(), without.size());
+    double with_m = 0.0, without_m = 0.0, along_var_with_m2 = 0.0, along_var_without_m2 = 0.0;
+    const Eigen::Vector3d along(std::cos(pose.heading_front_rad), std::sin(pose.heading_front_rad), 0.0);
+    for (std::size_t k = 20; k < with.size(); ++k) {
+      ASSERT_TRUE(with[k].control_point_valid && without[k].control_point_valid) << k;
+      with_m = std::max(with_m, (with[k].p_WC_W - pose.p_WJ_W).norm());
+      without_m = std::max(without_m, (without[k].p_WC_W - pose.p_WJ_W).norm());
+      // The angles are the configured model's either way.
+      EXPECT_EQ(with[k].heading_rad, without[k].heading_rad) << k;
+      EXPECT_EQ(with[k].articulation_rad, without[k].articulation_rad) << k;
+      along_var_with_m2 = std::max(along_var_with_m2, along.dot(with[k].cov_WC_W * along));
+      along_var_without_m2 = std::max(along_var_without_m2, along.dot(without[k].cov_WC_W * along));
+    }
+    std::printf("standing pitched 0.01 rad, %s: control point %.3f mm off with standing_pitch, %.1f mm without; "
+                "sigma along the heading %.2f / %.2f mm\n",
+                kind == SmootherKind::kBatch ? "batch" : "fixed lag", 1e3 * with_m, 1e3 * without_m,
+                1e3 * std::sqrt(along_var_with_m2), 1e3 * std::sqrt(along_var_without_m2));
     EXPECT_LT(with_m, 5e-4);
     EXPECT_GT(without_m, 0.02);  // 2.4 m of antenna height times 0.01 rad, about
+    // The pitch it now models leaves the covariance (the yaw formula's carries the standing
+    // truck's pitch sigma along the heading).
+    EXPECT_LT(along_var_with_m2, 0.75 * along_var_without_m2);  // measured 0.54 (batch), 0.57 (fixed lag)
   }
 }
 
