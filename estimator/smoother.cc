@@ -111,7 +111,8 @@ std::string SmootherReport::BriefReport() const {
      << " rear " << slip_gain_s2pm[1] << " s^2/m, roll gains front " << roll_gain_radpmps2[0] << " rear "
      << roll_gain_radpmps2[1] << " rad/(m/s^2) (residual " << roll_residual_ratio[0] << " / " << roll_residual_ratio[1]
      << " x the noise model's; applied " << (roll_applied[0] ? "front" : "-") << "/" << (roll_applied[1] ? "rear" : "-")
-     << "), standing " << standing_transitions << " transitions";
+     << " at the end, on " << roll_applied_epochs[0] << " / " << roll_applied_epochs[1] << " of " << control_point_epochs
+     << " control-point epochs), standing " << standing_transitions << " transitions";
   return os.str();
 }
 
@@ -516,6 +517,17 @@ void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord
   }
 }
 
+bool Smoother::StandingPitchAt(bool standing) const {
+  return smoother_.standing_pitch && standing && options_.control_point_model == ControlPointModel::kYaw;
+}
+
+void Smoother::CountControlPoint(const adt::StateEstimate& est, bool standing) {
+  if (!est.control_point_valid) return;
+  ++report_.control_point_epochs;
+  if (!RollModelOn() || StandingPitchAt(standing)) return;
+  for (int section = 0; section < 2; ++section) report_.roll_applied_epochs[section] += roll_passes_[section];
+}
+
 double Smoother::MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const {
   const double c = smoother_.moving_base_correlated_fraction;
   if (!(c > 0.0) || !std::isfinite(epoch_var) || !(smoothed_var > 0.0) || chain_.size() < 2) return 1.0;
@@ -580,8 +592,7 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   est.control_point_valid = est.articulation_valid;
   // Standing: the control point of the yaw_pitch formula (smoother_options.h, standing_pitch); the
   // angles stay those of the configured model.
-  const bool standing_pitch = smoother_.standing_pitch && standing &&
-                              options_.control_point_model == ControlPointModel::kYaw;
+  const bool standing_pitch = StandingPitchAt(standing);
   const ControlPointModel cp_model = standing_pitch ? ControlPointModel::kYawPitch : options_.control_point_model;
   adt::TruckStateJacobian jac_pitch;
   const adt::TruckState state_pitch =
@@ -640,6 +651,7 @@ adt::StateEstimate Smoother::Push(const adt::GnssEpoch& epoch) {
   const std::array<double, 2> accel = RollModelOn() ? LateralAccelerations(newest) : std::array<double, 2>{};
   LearnRoll(newest, pos, records_.back(), accel);
   out = Output(newest, pos, records_.back(), accel, records_.back().standing);
+  CountControlPoint(out, records_.back().standing);
   out.report.iterations = r.iterations;
   out.report.initial_cost = r.initial_cost;
   out.report.final_cost = r.final_cost;
@@ -730,6 +742,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   }
   for (int k = 0; k < chain_.size(); ++k) {
     out.push_back(Output(k, cov[k], records_[leading + k], accel[k], stands[k]));
+    CountControlPoint(out.back(), stands[k]);
     out.back().report.iterations = r.iterations;
     out.back().report.final_cost = r.final_cost;
     out.back().report.termination = r.failed      ? SolveTermination::kFailed

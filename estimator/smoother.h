@@ -75,6 +75,10 @@ struct SmootherReport {
   // whether the gains are applied (that ratio at most body_roll_max_residual_ratio).
   std::array<double, 2> roll_residual_ratio{};
   std::array<bool, 2> roll_applied{};
+  // Output epochs whose control point a section's gain corrected (the fixed lag's test is that
+  // of the run so far, so it can pass on part of a run only).
+  std::array<int, 2> roll_applied_epochs{};
+  int control_point_epochs = 0;  // output epochs with a control point
   int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
   std::string BriefReport() const;
 };
@@ -122,6 +126,10 @@ class Smoother {
   void LearnRoll(int k, const PositionCovariance& cov, const EpochRecord& record,
                  const std::array<double, 2>& lateral_accel);
   bool RollModelOn() const;
+  // The control point of epoch k is the yaw_pitch formula's (smoother_options.h, standing_pitch).
+  bool StandingPitchAt(bool standing) const;
+  // Adds an output epoch to the report's control-point and roll-applied counts.
+  void CountControlPoint(const adt::StateEstimate& est, bool standing);
   // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
   // baselines (1 where there is none, or the smoothed variance is not smaller).
   double MovingBaseTimeInflation(int k, double epoch_var, double smoothed_var) const;

@@ -241,6 +241,9 @@ TEST(Smoother, IdentifiesAPlantedBodyRollAndCorrectsTheControlPoint) {
   EXPECT_NEAR(on.roll_gain_radpmps2[0], kGain, 0.006);
   EXPECT_NEAR(on.roll_gain_radpmps2[1], 0.0, 0.006);
   EXPECT_TRUE(on.roll_applied[0] && on.roll_applied[1]);
+  // The batch applies its final gains to every output epoch.
+  EXPECT_GT(on.control_point_epochs, 1000);
+  EXPECT_EQ(on.roll_applied_epochs[0], on.control_point_epochs);
   EXPECT_EQ(off.roll_gain_radpmps2[0], 0.0);
   EXPECT_GT(std::abs(level - no_roll), 0.02) << "the level-section formula is off by the roll";
   EXPECT_LT(std::abs(with_model - no_roll), 0.001) << with_model << " against " << no_roll;
@@ -264,6 +267,8 @@ TEST(Smoother, RollTheLateralAccelerationDoesNotExplainIsNotApplied) {
               on.roll_applied[0] ? 1 : 0, on.roll_applied[1] ? 1 : 0, 1e3 * with_model, 1e3 * level);
   EXPECT_GT(on.roll_residual_ratio[0], SmootherOptions{}.body_roll_max_residual_ratio);
   EXPECT_FALSE(on.roll_applied[0]);
+  EXPECT_EQ(on.roll_applied_epochs[0], 0);
+  EXPECT_EQ(on.roll_applied_epochs[1], on.control_point_epochs);
   // The rear's gain (near zero, its samples pass) is all that is left of the model.
   EXPECT_LT(std::abs(on.roll_gain_radpmps2[1]), 0.002);
   EXPECT_NEAR(with_model, level, 1e-4);
