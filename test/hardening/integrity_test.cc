@@ -118,11 +118,15 @@ std::vector<int> WaitForNoProcesses(const std::string& needle, double timeout_se
 }
 
 // True once some run directory holds a file being written (a temporary) or a finished run.
-bool SweepIsWriting(const fs::path& out) {
+// A temporary under out/runs (the bench writes FILE.PID-N.tmp and renames it); with `file`, only
+// that file's. A run's small files (resolved_scenario.yaml, run.json) are temporaries for an
+// instant, so a check that must still hold a moment later names the long-written file.
+bool SweepIsWriting(const fs::path& out, const std::string& file = "") {
   std::error_code ec;
   if (!fs::exists(out / "runs", ec)) return false;
   for (fs::recursive_directory_iterator it(out / "runs", ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().extension() == ".tmp") return true;
+    if (it->path().extension() != ".tmp") continue;
+    if (file.empty() || it->path().filename().string().rfind(file + ".", 0) == 0) return true;
   }
   return false;
 }
@@ -400,7 +404,7 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     int early_status = 0;
     pid_t early = 0;
-    while (!SweepIsWriting(out) && std::chrono::steady_clock::now() < until) {
+    while (!SweepIsWriting(out, "estimates.csv") && std::chrono::steady_clock::now() < until) {
       // A sweep that ended before writing says why on stderr: fail with that, not after 120 s.
       if ((early = ::waitpid(sweep, &early_status, WNOHANG)) == sweep) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -408,7 +412,7 @@ TEST_F(Integrity, SigtermOrSigintStopsTheSweepsRunsWithin15Seconds) {
     ASSERT_NE(early, sweep) << "the sweep ended before writing (exit "
                             << (WIFEXITED(early_status) ? WEXITSTATUS(early_status) : -1) << ", signal "
                             << (WIFSIGNALED(early_status) ? WTERMSIG(early_status) : 0) << "): " << ReadFileText(err_path);
-    ASSERT_TRUE(SweepIsWriting(out)) << "the sweep never started writing; its stderr: " << ReadFileText(err_path)
+    ASSERT_TRUE(SweepIsWriting(out, "estimates.csv")) << "the sweep never started writing; its stderr: " << ReadFileText(err_path)
                                      << Describe(ProcessesMentioning(out.string()));
     const auto sent = std::chrono::steady_clock::now();
     ::kill(sweep, sig);
