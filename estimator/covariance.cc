@@ -45,16 +45,16 @@ Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
 
 namespace {
 
-// The joint displacement each section's unmodelled tilts make, as covariance blocks: A_s = G_s S_s
-// G_s^T of section s alone and the cross block X = G_F S_FR G_R^T, with G_s = Rz(heading_s)
-// [m_s]x (m_s: the section's mean lever arm) and S_s, S_FR the tilt covariances in the section
-// frames (the tilt axes the model ignores: `projection`).
 // G_s = Rz(heading_s) [m_s]x: the joint displacement per tilt (section frame) of section s.
 Eigen::Matrix3d TiltToJoint(const AntennaLayout& layout, double heading_rad, int s) {
   const Eigen::Vector3d m = 0.5 * (layout.p_JA(2 * s) + layout.p_JA(2 * s + 1));
   return Eigen::AngleAxisd(heading_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * Cross(m);
 }
 
+// The joint displacement each section's unmodelled tilts make, as covariance blocks: A_s = G_s S_s
+// G_s^T of section s alone and the cross block X = G_F S_FR G_R^T, with G_s = Rz(heading_s)
+// [m_s]x (m_s: the section's mean lever arm) and S_s, S_FR the tilt covariances in the section
+// frames (the tilt axes the model ignores: `projection`).
 struct TiltBlocks {
   Eigen::Matrix3d a[2];
   Eigen::Matrix3d cross;

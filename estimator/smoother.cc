@@ -513,7 +513,6 @@ void Smoother::LearnRoll(int k, const PositionCovariance& cov, const EpochRecord
                                                       : std::max(residual_m2, 0.0) /
                                                             ((roll_samples_[section] - 1) * kJointNoiseM * kJointNoiseM);
     roll_passes_[section] = roll_ratio_[section] <= smoother_.body_roll_max_residual_ratio;
-    roll_gain_applied_radpmps2_[section] = roll_passes_[section] ? gain_radpmps2 : 0.0;
   }
 }
 
@@ -521,10 +520,12 @@ bool Smoother::StandingPitchAt(bool standing) const {
   return smoother_.standing_pitch && standing && options_.control_point_model == ControlPointModel::kYaw;
 }
 
+bool Smoother::RollCorrectionAt(bool standing) const { return RollModelOn() && !StandingPitchAt(standing); }
+
 void Smoother::CountControlPoint(const adt::StateEstimate& est, bool standing) {
   if (!est.control_point_valid) return;
   ++report_.control_point_epochs;
-  if (!RollModelOn() || StandingPitchAt(standing)) return;
+  if (!RollCorrectionAt(standing)) return;
   for (int section = 0; section < 2; ++section) report_.roll_applied_epochs[section] += roll_passes_[section];
 }
 
@@ -567,10 +568,14 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
     est.antenna_valid[i] = true;
     est.p_WA_W[i] = p_A[i] + origin_W_;
   }
-  const adt::ControlPointRotation rotation = RotationOf(options_.control_point_model);
+  // Standing: the yaw_pitch formula's control point (smoother_options.h, standing_pitch). Its
+  // angles are the yaw formula's to the bit (TruckStateFromAntennas takes both from the pairs'
+  // azimuths), so one state serves both.
+  const bool standing_pitch = StandingPitchAt(standing);
+  const ControlPointModel cp_model = standing_pitch ? ControlPointModel::kYawPitch : options_.control_point_model;
   adt::TruckStateJacobian jac;
   const adt::TruckState state =
-      adt::TruckStateFromAntennas(p_A, layout_, rotation, &jac, AttitudeOptionsOf(options_, &cov));
+      adt::TruckStateFromAntennas(p_A, layout_, RotationOf(cp_model), &jac, AttitudeOptionsOf(options_, &cov));
   est.heading_valid = state.front_valid;
   est.heading_rad = state.front_valid ? state.heading_rad : kNaN;
   // The smoothed angles average the baselines of neighbouring epochs as if their errors were
@@ -590,33 +595,22 @@ adt::StateEstimate Smoother::Output(int k, const PositionCovariance& cov, const 
   }
   est.antenna_azimuth_diff_rad = est.articulation_valid ? state.antenna_azimuth_diff_rad : kNaN;
   est.control_point_valid = est.articulation_valid;
-  // Standing: the control point of the yaw_pitch formula (smoother_options.h, standing_pitch); the
-  // angles stay those of the configured model.
-  const bool standing_pitch = StandingPitchAt(standing);
-  const ControlPointModel cp_model = standing_pitch ? ControlPointModel::kYawPitch : options_.control_point_model;
-  adt::TruckStateJacobian jac_pitch;
-  const adt::TruckState state_pitch =
-      standing_pitch ? adt::TruckStateFromAntennas(p_A, layout_, RotationOf(cp_model), &jac_pitch,
-                                                   AttitudeOptionsOf(options_, &cov))
-                     : adt::TruckState{};
-  const adt::TruckState& cp_state = standing_pitch ? state_pitch : state;
-  const adt::TruckStateJacobian& cp_jac = standing_pitch ? jac_pitch : jac;
-  est.p_WC_W =
-      est.control_point_valid ? Eigen::Vector3d(cp_state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
+  est.p_WC_W = est.control_point_valid ? Eigen::Vector3d(state.p_WC_W + origin_W_) : Eigen::Vector3d::Constant(kNaN);
   // Propagated antenna errors plus the attitude the control-point model ignores, as the
   // per-epoch methods report it (EpochEstimator::Evaluate: ControlPointModelCovarianceAt).
   SectionTiltSigmas tilt = TiltSigmasAt(options_, record.speed_mps);
-  if (est.control_point_valid && RollModelOn() && !standing_pitch) {
+  if (est.control_point_valid && RollCorrectionAt(standing)) {
     // The body roll of the turn (the identified gains times the lateral accelerations): the yaw
     // model's control point moved by it, and only the roll it leaves in the model error.
     // A section whose gain fails the self-check keeps the level formula and the full roll sigma.
-    const std::array<double, 2> roll = {roll_gain_applied_radpmps2_[0] * a[0], roll_gain_applied_radpmps2_[1] * a[1]};
+    std::array<double, 2> roll{};
+    for (int s = 0; s < 2; ++s) roll[s] = roll_passes_[s] ? roll_gain_[s] * a[s] : 0.0;
     est.p_WC_W += ControlPointRollCorrection(layout_, state.heading_rad, state.heading_rear_rad, roll);
     if (roll_passes_[0]) tilt[0] = std::min(tilt[0], smoother_.body_roll_residual_sigma_rad);
     if (roll_passes_[1]) tilt[2] = std::min(tilt[2], smoother_.body_roll_residual_sigma_rad);
   }
   est.cov_WC_W = est.control_point_valid
-                     ? Eigen::Matrix3d(cp_jac.control_point * cov * cp_jac.control_point.transpose() +
+                     ? Eigen::Matrix3d(jac.control_point * cov * jac.control_point.transpose() +
                                        ControlPointModelCovariance(cp_model, layout_,
                                                                    state.heading_rad, state.heading_rear_rad, tilt,
                                                                    options_.control_point_tilt_correlation))

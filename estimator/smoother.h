@@ -128,6 +128,8 @@ class Smoother {
   bool RollModelOn() const;
   // The control point of epoch k is the yaw_pitch formula's (smoother_options.h, standing_pitch).
   bool StandingPitchAt(bool standing) const;
+  // The body-roll correction (gains that pass their self-check) applies to the control point.
+  bool RollCorrectionAt(bool standing) const;
   // Adds an output epoch to the report's control-point and roll-applied counts.
   void CountControlPoint(const adt::StateEstimate& est, bool standing);
   // CorrelatedAverageInflation of a smoothed angle variance against the per-epoch one of the
@@ -181,9 +183,9 @@ class Smoother {
   std::array<std::shared_ptr<AxleSlip>, 2> slip_;
   std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
   std::array<double, 2> slip_xx_{}, slip_xy_{};
-  // Body roll, per section: the weighted sums of a^2, a r and r^2, the sample count, the gain and
-  // the gain applied to the control point (0 where the self-check fails).
-  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{}, roll_gain_applied_radpmps2_{};
+  // Body roll, per section: the weighted sums of a^2, a r and r^2, the gain, the self-check's
+  // ratio, the sample count and whether the gain passes (is applied to the control point).
+  std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{};
   std::array<double, 2> roll_ratio_ = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::array<int, 2> roll_samples_{};
   std::array<bool, 2> roll_passes_{};

@@ -9,7 +9,8 @@ bool SmootherOptions::IsValid(std::string* why) const {
                    clas_correlated_sigma_v_m, clas_white_sigma_h_m, clas_white_sigma_v_m, clas_moving_common_factor_h,
                    clas_moving_common_factor_v, clas_moving_independent_factor_h, clas_moving_independent_factor_v, clas_moving_speed_mps, clas_common_tau_h_sec, clas_common_tau_v_sec,
                    clas_antenna_tau_sec, speed_window_sec, window_sec, step_tolerance_m, front_axle_from_joint_m,
-                   rear_axle_from_joint_m, moving_base_tau_sec, body_roll_residual_sigma_rad}) {
+                   rear_axle_from_joint_m, moving_base_tau_sec, body_roll_residual_sigma_rad,
+                   body_roll_max_residual_ratio}) {
     if (!(x > 0.0) || !(x < 1e12)) {
       *why = "smoother: sigmas, densities, times and tolerances must be positive and finite";
       return false;
