@@ -15,6 +15,7 @@ namespace adt::est {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 // Span of the heading difference that gives a transition's yaw rate: the heading's noise
 // (~0.05 deg per epoch from the baselines) over 0.25 s is ~5e-3 rad/s.
 constexpr double kYawSpanSec = 0.25;
@@ -112,7 +113,9 @@ std::string SmootherReport::BriefReport() const {
      << roll_gain_radpmps2[1] << " rad/(m/s^2) (residual " << roll_residual_ratio[0] << " / " << roll_residual_ratio[1]
      << " x the noise model's; applied " << (roll_applied[0] ? "front" : "-") << "/" << (roll_applied[1] ? "rear" : "-")
      << " at the end, on " << roll_applied_epochs[0] << " / " << roll_applied_epochs[1] << " of " << control_point_epochs
-     << " control-point epochs), standing " << standing_transitions << " transitions";
+     << " control-point epochs), crab on " << crab_epochs[0] << " / " << crab_epochs[1] << " epochs, at most "
+     << crab_max_mps[0] << " / " << crab_max_mps[1] << " m/s, standing "
+     << standing_transitions << " transitions";
   return os.str();
 }
 
@@ -141,12 +144,71 @@ Smoother::Smoother(SmootherKind kind, const MethodOptions& method, const Estimat
   for (int section = 0; section < 2; ++section) {
     const bool rear = section == 1;
     slip_[section] = std::make_shared<AxleSlip>();
-    const Eigen::Vector2d p_JP_S(rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0);
     if (smoother_.nonholonomic_sigma_mps > 0.0) {
-      nonholonomic_[section] =
-          std::make_shared<NonholonomicCost>(layout_, rear, p_JP_S, smoother_.nonholonomic_sigma_mps, slip_[section]);
+      nonholonomic_[section] = std::make_shared<NonholonomicCost>(layout_, rear, AxlePoint(rear),
+                                                                  smoother_.nonholonomic_sigma_mps, slip_[section]);
     }
   }
+}
+
+Eigen::Vector2d Smoother::AxlePoint(bool rear) const {
+  return {rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0};
+}
+
+double Smoother::CrabNoiseSigma(int section) const {
+  // The samples' lateral velocity over a window is about the lateral displacement of the per-epoch
+  // track over their span, over that span: its CLAS error is the difference of the section's mean
+  // position error at the two ends (common bias and the pair's mean of the per-antenna ones, the
+  // current epoch's sigmas), taken uncorrelated (the lateral direction turns with the truck).
+  const int a = 2 * section, b = a + 1;
+  const double var = sigmas_.common_sigma(0) * sigmas_.common_sigma(0) +
+                     0.25 * (sigmas_.antenna_sigma[a](0) * sigmas_.antenna_sigma[a](0) +
+                             sigmas_.antenna_sigma[b](0) * sigmas_.antenna_sigma[b](0));
+  return std::sqrt(2.0 * var);
+}
+
+AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double sigma_m,
+                            const AxleCrab& fallback) const {
+  const std::deque<CrabSample>& samples = crab_samples_[section];
+  auto it = std::lower_bound(samples.begin(), samples.end(), from_sec,
+                             [](const CrabSample& c, double t) { return c.t_sec < t; });
+  const double k = slip_[section]->gain_s2pm;
+  // The median of the samples' lateral velocity beyond the slip model: a creep moves every
+  // sample, a CLAS jump (a re-fix decimetres off) only the few whose span straddles it, which
+  // the mean would spread over the window as a creep of jump / window.
+  std::vector<double>& beyond = crab_scratch_;
+  beyond.clear();
+  double mean_regressor = 0.0;
+  // The track the samples cover: each is a difference over its span, centred on its time.
+  const double from_track_sec = it != samples.end() ? it->t_sec - 0.5 * it->span_sec : 0.0;
+  double to_track_sec = from_track_sec;
+  for (; it != samples.end() && it->t_sec <= to_sec; ++it) {
+    beyond.push_back(it->lateral_mps - k * it->regressor_m2ps3);
+    mean_regressor += it->regressor_m2ps3;
+    to_track_sec = it->t_sec + 0.5 * it->span_sec;
+  }
+  const int n = static_cast<int>(beyond.size());
+  if (n == 0) return fallback;
+  mean_regressor /= n;
+  std::nth_element(beyond.begin(), beyond.begin() + n / 2, beyond.end());
+  double crab_mps = beyond[n / 2];
+  if (n % 2 == 0) crab_mps = 0.5 * (crab_mps + *std::max_element(beyond.begin(), beyond.begin() + n / 2));
+  const double sigma_mps = sigma_m / (to_track_sec - from_track_sec);
+  if (!(std::abs(crab_mps) > smoother_.crab_min_sigmas * sigma_mps)) return AxleCrab{};
+  AxleCrab crab;
+  // Held as means so that the factor reads the same crab with this gain, and follows a later one.
+  crab.mean_regressor_m2ps3 = mean_regressor;
+  crab.mean_lateral_mps = crab_mps + k * mean_regressor;
+  const double sigma = smoother_.nonholonomic_sigma_mps;
+  crab.sigma_scale = std::sqrt(1.0 + n * sigma_mps * sigma_mps / (sigma * sigma));
+  return crab;
+}
+
+void Smoother::NoteCrab(int section, const AxleCrab& crab) {
+  last_crab_[section] = crab;
+  const double crab_mps = std::abs(CrabOf(crab, slip_[section]->gain_s2pm));
+  report_.crab_max_mps[section] = std::max(report_.crab_max_mps[section], crab_mps);
+  report_.crab_epochs[section] += crab_mps > 0.0;
 }
 
 double Smoother::SectionHeading(const SmootherState& x, int section) const {
@@ -205,7 +267,7 @@ void Smoother::SetTruckMotion(const SmootherState& from, const std::array<double
 }
 
 void Smoother::LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,
-                           const std::array<Eigen::Vector3d, kNumAntennas>& now_W) {
+                           const std::array<Eigen::Vector3d, kNumAntennas>& now_W, const std::array<bool, 2>& crab_sample) {
   // Positions at the middle of the span and velocities over it: over one epoch the CLAS noise
   // would dominate the velocity; over 0.5 s the slip (cm/s) and accelerations stand out.
   std::array<Eigen::Vector2d, kNumAntennas> x, v;
@@ -215,13 +277,22 @@ void Smoother::LearnMotion(double t_sec, double span_sec, const std::array<Eigen
     v[i] = (now_W[i] - then_W[i]).head<2>() / span_sec;
     mean_v += v[i] / kNumAntennas;
   }
-  for (int section = 0; section < 2 && smoother_.axle_slip_gain_sigma_s2pm > 0.0 && nonholonomic_[section]; ++section) {
+  const double t_mid = t_sec - 0.5 * span_sec;
+  for (int section = 0; section < 2 && nonholonomic_[section]; ++section) {
     const int a = 2 * section, b = a + 1;
     double u, lateral, omega;
     nonholonomic_[section]->kinematics().Evaluate(x[a].data(), x[b].data(), v[a].data(), v[b].data(), &u, &lateral,
                                                   &omega);
     const double regressor = u * u * omega;
     if (!std::isfinite(regressor) || !std::isfinite(lateral)) continue;
+    if (smoother_.crab_window_sec > 0.0 && crab_sample[section]) {
+      std::deque<CrabSample>& samples = crab_samples_[section];
+      samples.push_back({t_mid, span_sec, lateral, regressor});
+      while (kind_ != SmootherKind::kBatch && t_mid - samples.front().t_sec > smoother_.crab_window_sec) {
+        samples.pop_front();
+      }
+    }
+    if (!(smoother_.axle_slip_gain_sigma_s2pm > 0.0)) continue;
     slip_xx_[section] += regressor * regressor;
     slip_xy_[section] += regressor * lateral;
     // The prior: one sample's noise (the factor's sigma) against the gain's sigma.
@@ -229,7 +300,6 @@ void Smoother::LearnMotion(double t_sec, double span_sec, const std::array<Eigen
     slip_[section]->gain_s2pm = slip_xy_[section] / (slip_xx_[section] + ratio * ratio);
   }
   if (smoother_.acceleration_persistence_sec <= 0.0) return;
-  const double t_mid = t_sec - 0.5 * span_sec;
   const double speed = mean_v.norm();
   while (motion_speed_.size() >= 2 && t_mid - motion_speed_[1].first >= span_sec - 1e-9) motion_speed_.pop_front();
   if (!motion_speed_.empty()) {
@@ -312,13 +382,22 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   }
   // The per-epoch angle variances where the epoch's own baselines hold the angle: a section's
   // azimuth needs its two antennas tied (lengths do not fix a direction).
+  std::array<bool, 2> pair_tied{};
   if (record.any_factor) {
     const std::array<int, kNumAntennas> tied = BaselineComponents(p);
     const bool front = tied[0] == tied[1], rear = tied[2] == tied[3];
+    pair_tied = {front, rear};
     record.baselines_tie_all = front && rear && tied[0] == tied[2];
     if (front && e0.heading_valid && std::isfinite(e0.heading_var_rad2)) epoch_heading_var_ = e0.heading_var_rad2;
     if (front && rear && e0.articulation_valid && std::isfinite(e0.articulation_var_rad2)) {
       epoch_articulation_var_ = e0.articulation_var_rad2;
+    }
+  }
+  for (int section = 0; section < 2; ++section) {
+    if (!pair_tied[section]) {
+      tied_since_sec_[section] = kInf;
+    } else if (tied_since_sec_[section] == kInf) {
+      tied_since_sec_[section] = epoch.t_sec;
     }
   }
   record.epoch_heading_var_rad2 = epoch_heading_var_;
@@ -393,7 +472,11 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
           x.segment<3>(kVelOffset + 3 * i) = (p_now[i] - guess_history_.front().second[i]) / span;
         }
       }
-      LearnMotion(epoch.t_sec, span, guess_history_.front().second, p_now);
+      std::array<bool, 2> crab_sample{};
+      for (int section = 0; section < 2; ++section) {
+        crab_sample[section] = pair_tied[section] && tied_since_sec_[section] <= guess_history_.front().first;
+      }
+      LearnMotion(epoch.t_sec, span, guess_history_.front().second, p_now, crab_sample);
     }
     guess_history_.emplace_back(epoch.t_sec, p_now);
   }
@@ -419,10 +502,27 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     chain_.AddUnary(k, prior);
   }
 
-  for (const auto& nonholonomic : nonholonomic_) {
-    if (!nonholonomic) continue;
+  for (int section = 0; section < 2; ++section) {
+    if (!nonholonomic_[section]) continue;
     ChainUnary u;
-    u.motion = nonholonomic;
+    u.motion = nonholonomic_[section];
+    if (smoother_.crab_window_sec > 0.0) {
+      // The fixed lag: the last window's mean, held while the per-epoch solution gives none (a
+      // CLAS outage); the batch's is set in Finish(), centred.
+      std::shared_ptr<AxleCrab> crab;
+      if (kind_ == SmootherKind::kBatch) {
+        crab = std::make_shared<AxleCrab>();
+        batch_crabs_[section].push_back(crab);
+        batch_crab_sigma_[section].push_back(CrabNoiseSigma(section));
+      } else {
+        crab = std::make_shared<AxleCrab>(CrabOver(section, epoch.t_sec - smoother_.crab_window_sec, epoch.t_sec,
+                                                   CrabNoiseSigma(section), last_crab_[section]));
+        NoteCrab(section, *crab);
+      }
+      const bool rear = section == 1;
+      u.motion = std::make_shared<NonholonomicCost>(layout_, rear, AxlePoint(rear), smoother_.nonholonomic_sigma_mps,
+                                                    slip_[section], crab);
+    }
     chain_.AddUnary(k, u);
   }
 
@@ -706,6 +806,15 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
     const bool standing = stands[k] && stands[k + 1];
     pending_[k].sigmas.mean_displacement_sigma_mps = HeldDisplacementSigmas(standing);
     report_.standing_transitions += standing;
+  }
+  // Each epoch's crab from the window centred on it (the slip gain is the whole run's by now).
+  for (int section = 0; section < 2; ++section) {
+    for (std::size_t k = 0; k < batch_crabs_[section].size(); ++k) {
+      const double t = chain_.epoch(static_cast<int>(k)).t_sec, half = 0.5 * smoother_.crab_window_sec;
+      *batch_crabs_[section][k] =
+          CrabOver(section, t - half, t + half, batch_crab_sigma_[section][k], last_crab_[section]);
+      NoteCrab(section, *batch_crabs_[section][k]);
+    }
   }
   build_transitions(/*from_guesses=*/true);
   ChainSolveReport r = chain_.Solve(smoother_.max_iterations, smoother_.step_tolerance_m, false);

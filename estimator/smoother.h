@@ -78,6 +78,11 @@ struct SmootherReport {
   // Output epochs whose control point a section's gain corrected (the fixed lag's test is that
   // of the run so far, so it can pass on part of a run only).
   std::array<int, 2> roll_applied_epochs{};
+  // The largest crab (lateral axle velocity beyond the slip model, m/s) a section's
+  // non-holonomic factors allowed, front and rear (0 with crab_window_sec 0; the fixed lag's
+  // as set, the batch's with the final slip gain).
+  std::array<double, 2> crab_max_mps{};
+  std::array<int, 2> crab_epochs{};  // epochs whose factor allowed a crab, front and rear
   int control_point_epochs = 0;  // output epochs with a control point
   int standing_transitions = 0;  // transitions of a standing truck (their mean displacement held)
   std::string BriefReport() const;
@@ -146,14 +151,18 @@ class Smoother {
   void SetTruckMotion(const SmootherState& from, const std::array<double, 2>& yaw_rate_radps, double along_psd,
                       TransitionSigmas* sigmas) const;
   double SectionHeading(const SmootherState& x, int section) const;
+  Eigen::Vector2d AxlePoint(bool rear) const;  // p_JP_S of the section's axle point
   // Front and rear yaw rates from the heading change between chain epochs from and to.
   std::array<double, 2> YawRates(int from, int to) const;
   // Front and rear yaw rates from a state's antenna velocities.
   std::array<double, 2> VelocityYawRates(const SmootherState& x) const;
   // From the per-epoch positions now and `span` earlier (all four antennas): the slip-gain
-  // sums of both sections and the acceleration history.
+  // sums of both sections, the acceleration history and, per section where crab_sample, a crab
+  // sample (only where the epoch's baselines held the pair over the span: a pair heading from
+  // CLAS alone swings the axle point sideways by its lever arm, which the crab's gate, counting
+  // position errors only, would take for a creep).
   void LearnMotion(double t_sec, double span_sec, const std::array<Eigen::Vector3d, kNumAntennas>& then_W,
-                   const std::array<Eigen::Vector3d, kNumAntennas>& now_W);
+                   const std::array<Eigen::Vector3d, kNumAntennas>& now_W, const std::array<bool, 2>& crab_sample);
   // The along-heading PSD of a transition starting at t_sec: causal for the fixed lag (the
   // largest acceleration centred within the last second), centred for the batch.
   double AlongPsd(double t_sec, bool centred) const;
@@ -183,6 +192,26 @@ class Smoother {
   std::array<std::shared_ptr<AxleSlip>, 2> slip_;
   std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
   std::array<double, 2> slip_xx_{}, slip_xy_{};
+  // Crab, per section: the per-epoch solution's axle-point samples (centre time, lateral velocity,
+  // slip regressor u^2 omega; the fixed lag keeps the last crab window, the batch all), the last
+  // crab set, and the batch's crab of every chain epoch (filled in Finish(), centred).
+  struct CrabSample {
+    double t_sec, span_sec, lateral_mps, regressor_m2ps3;
+  };
+  std::array<std::deque<CrabSample>, 2> crab_samples_;
+  std::array<AxleCrab, 2> last_crab_{};
+  // Since when each section's pair has been tied by the epoch's baselines without a break (inf: not now).
+  std::array<double, 2> tied_since_sec_ = {std::numeric_limits<double>::infinity(),
+                                           std::numeric_limits<double>::infinity()};
+  std::array<std::vector<std::shared_ptr<AxleCrab>>, 2> batch_crabs_;
+  // The median of the samples with centre times in [from, to] (none: `fallback`), or no crab where
+  // it is within crab_min_sigmas of what the per-epoch track's CLAS errors alone give over the
+  // samples' span (sigma_m over the span; CrabNoiseSigma: the error of a displacement, m).
+  AxleCrab CrabOver(int section, double from_sec, double to_sec, double sigma_m, const AxleCrab& fallback) const;
+  mutable std::vector<double> crab_scratch_;  // CrabOver's samples (kept to spare an allocation per epoch)
+  double CrabNoiseSigma(int section) const;
+  void NoteCrab(int section, const AxleCrab& crab);
+  std::array<std::vector<double>, 2> batch_crab_sigma_;  // the batch: CrabNoiseSigma at each epoch
   // Body roll, per section: the weighted sums of a^2, a r and r^2, the gain, the self-check's
   // ratio, the sample count and whether the gain passes (is applied to the control point).
   std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{};

@@ -250,8 +250,9 @@ AxleKinematics::AxleKinematics(const adt::AntennaLayout& layout, bool rear, cons
 }
 
 NonholonomicCost::NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S,
-                                   double sigma_mps, std::shared_ptr<const AxleSlip> slip)
-    : kinematics_(layout, rear, p_JP_S), slip_(std::move(slip)), inv_sigma_(1.0 / sigma_mps) {
+                                   double sigma_mps, std::shared_ptr<const AxleSlip> slip,
+                                   std::shared_ptr<const AxleCrab> crab)
+    : kinematics_(layout, rear, p_JP_S), slip_(std::move(slip)), crab_(std::move(crab)), inv_sigma_(1.0 / sigma_mps) {
   const int a = kinematics_.antenna_a(), b = a + 1;
   groups_ = {kPosOffset + 3 * a, kPosOffset + 3 * b, kVelOffset + 3 * a, kVelOffset + 3 * b};
 }
@@ -261,7 +262,8 @@ T NonholonomicCost::Residual(const T* xa, const T* xb, const T* va, const T* vb)
   T u, lateral, omega;
   kinematics_.Evaluate(xa, xb, va, vb, &u, &lateral, &omega);
   const double k = slip_ ? slip_->gain_s2pm : 0.0;
-  return (lateral - T(k) * u * u * omega) * T(inv_sigma_);
+  if (!crab_) return (lateral - T(k) * u * u * omega) * T(inv_sigma_);
+  return (lateral - T(k) * u * u * omega - T(CrabOf(*crab_, k))) * T(inv_sigma_ / crab_->sigma_scale);
 }
 
 bool NonholonomicCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {

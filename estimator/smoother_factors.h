@@ -159,6 +159,22 @@ struct AxleSlip {
   double gain_s2pm = 0.0;
 };
 
+// A section's crab at one epoch, from a window of the per-epoch solution: the lateral velocity of
+// its axle point beyond the slip model, held as a lateral velocity and a slip regressor u^2 omega
+// such that the factor allows mean_lateral - k mean_regressor (with the smoother's gain k that
+// is the window's figure; a later k moves it as the regressor says). A truck on a crossfall
+// creeps downhill: the tyres hold the slope's lateral force by the slip angle a turn's would
+// take. Set by the smoother (the batch after the last epoch), read at each evaluation.
+struct AxleCrab {
+  double mean_lateral_mps = 0.0;
+  double mean_regressor_m2ps3 = 0.0;
+  // The factor's sigma over its own: the crab's error, common to the window's epochs, counts
+  // once per epoch of the window (1: no crab).
+  double sigma_scale = 1.0;
+};
+// The crab those means give with slip gain k_s2pm (m/s).
+inline double CrabOf(const AxleCrab& c, double k_s2pm) { return c.mean_lateral_mps - k_s2pm * c.mean_regressor_m2ps3; }
+
 // The axle point's velocity of one section (horizontal) from its two antennas' positions and
 // velocities, in the section frame: longitudinal (forward) and lateral (left), and the pair's
 // yaw rate cross(d, v_b - v_a) / |d|^2. The section's heading is the azimuth of its antenna pair
@@ -190,13 +206,13 @@ class AxleKinematics {
 };
 
 // Lateral velocity of a section's axle point less its slip k u^2 omega (AxleSlip, read at each
-// evaluation and held constant in the Jacobian), whitened by sigma_mps (1 residual).
-// Horizontal: heights and vertical velocities do not enter.
+// evaluation and held constant in the Jacobian) and less its crab (AxleCrab, when given),
+// whitened by sigma_mps (1 residual). Horizontal: heights and vertical velocities do not enter.
 class NonholonomicCost final : public ceres::SizedCostFunction<1, kStateDim> {
  public:
-  // rear: the section of antennas 3, 4 (else 1, 2). slip: null = pure rolling.
+  // rear: the section of antennas 3, 4 (else 1, 2). slip: null = pure rolling; crab: null = none.
   NonholonomicCost(const adt::AntennaLayout& layout, bool rear, const Eigen::Vector2d& p_JP_S, double sigma_mps,
-                   std::shared_ptr<const AxleSlip> slip = nullptr);
+                   std::shared_ptr<const AxleSlip> slip = nullptr, std::shared_ptr<const AxleCrab> crab = nullptr);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   int num_groups() const { return 4; }
   int group(int g) const { return groups_[g]; }
@@ -208,6 +224,7 @@ class NonholonomicCost final : public ceres::SizedCostFunction<1, kStateDim> {
 
   AxleKinematics kinematics_;
   std::shared_ptr<const AxleSlip> slip_;
+  std::shared_ptr<const AxleCrab> crab_;
   std::array<int, 4> groups_{};
   double inv_sigma_;
 };

@@ -59,6 +59,18 @@ struct SmootherOptions {
   // zero-mean prior of this sigma. 0: pure rolling (k = 0). An ADT's front axle slides out in a
   // turn (the emulated truck: k ~ -0.035 s^2/m, 3 cm/s at 2.8 m/s on a 20 m radius).
   double axle_slip_gain_sigma_s2pm = 0.1;
+  // Crab: each section's non-holonomic factor allows the lateral axle velocity the slip model
+  // leaves in the per-epoch solution: its median over this window (s; the fixed lag the last
+  // window, the batch the window centred on each epoch; AxleCrab), from samples where the
+  // epoch's baselines held the section's pair, its sigma widened by that median's error once per
+  // sample of the window (the error is common to them). A truck on a crossfall creeps downhill:
+  // the emulated ADT on the haul road's 6 % crossfall by 3-4 cm/s, which the factor, held at
+  // zero, turned into 10-20 cm of horizontal antenna error. 0: off.
+  double crab_window_sec = 10.0;
+  // ... and only where that median exceeds this many sigmas of what the per-epoch track's CLAS
+  // errors give over the samples' span (the difference of its mean position error at the two
+  // ends, over the span: 4.6 mm/s over 10 s moving): a level site's track shows noise, not a crab.
+  double crab_min_sigmas = 3.0;
   // Standstill: where the per-epoch solution's mean antenna position moved horizontally slower
   // than standstill_speed_mps over the last speed_window_sec and over its last half (the batch:
   // at every epoch of the next speed_window_sec too), the transition holds the mean of the four
@@ -160,6 +172,14 @@ struct SmootherOptions {
     v("axle_slip_gain_sigma_s2pm", axle_slip_gain_sigma_s2pm,
       Field("s^2/m", "motion: prior sigma of each section's identified tyre-slip gain (lateral axle velocity = "
                      "gain * speed^2 * yaw rate; 0 = pure rolling)")
+          .NonNegative());
+    v("crab_window_sec", crab_window_sec,
+      Field("s", "motion: window of the per-epoch solution's lateral axle velocity beyond the slip model that the "
+                 "non-holonomic factor allows (a crossfall's crab; 0 = none)")
+          .NonNegative());
+    v("crab_min_sigmas", crab_min_sigmas,
+      Field("-", "motion: a crab is allowed only where it exceeds this many sigmas of the per-epoch track's CLAS noise "
+                 "over the window")
           .NonNegative());
     v("nonholonomic_sigma_mps", nonholonomic_sigma_mps,
       Field("m/s", "motion: lateral velocity sigma of each section's axle point (0 = no non-holonomic factor)")

@@ -88,7 +88,7 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "2e3d9d054af5734c", lines: 521, blocks: ["2e3d9d054af5734c"]}
+        resolved_scenario.yaml: {hash: "434c0dd10f7658da", lines: 523, blocks: ["434c0dd10f7658da"]}
         truth.csv: {hash: "9490b7ffc8ec3d50", lines: 12002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "9a6dc69f908ce9f1", "5384b597017dbea5", "75ccd6d9f403dda1", "0fdb7498b8828105", "b30953907eecfd38", "4d24e4897e0b201d", "1e596c710d613325"]}
         gnss.csv: {hash: "f4725c03cc0d671d", lines: 12002, blocks: ["d1066e3970b6baae", "d0e8b4d1d2b8a87a", "e97a1b84a7369e8f", "0b94a704102da646", "314914bac8ee5bd7", "0743d2c651584433", "04cc93ed4d078c92", "ee8aa50a9c6d25d0", "e2ae924cb3186348", "8af039e2d4034cd4", "90918c2ed320fd66", "75182533685d4ba1", "10ff336cb0d04c99"]}
         gnss_errors.csv: {hash: "5cb1fcd34a32ad1e", lines: 12002, blocks: ["d8045e5a3bc9e2ce", "792056c1fd7874ec", "fd12f62c465968a1", "ac92c84d501f8ad9", "064dfc85cae191b8", "e479b56e4fddebd0", "7be5cdcc90082eee", "e9bd11ca43467ca1", "1c5528b2b19de1fd", "16eaeb996d5f006a", "af57bc3a3203475a", "60922c2abb5e4198", "53378e43801633dc"]}
@@ -144,7 +144,7 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "c154c0ad385a02fe", lines: 521, blocks: ["c154c0ad385a02fe"]}
+        resolved_scenario.yaml: {hash: "cda68c2383007c2a", lines: 523, blocks: ["cda68c2383007c2a"]}
         truth.csv: {hash: "a805623143343300", lines: 6002, blocks: ["21422f980b841a2b", "bd1786084f327190", "ff085d849f2cd4d5", "c25824fa17dc82c3", "01eb72ffd27aa23f", "112c00819215da28", "04034ff430d6c70a"]}
         gnss.csv: {hash: "c55f762ae86f0402", lines: 6002, blocks: ["dc80ca79795325ab", "b08e849639f7ea1f", "33083e5f56b79b32", "9e3f7666e02b8461", "1d82c8dfc527cdc0", "03adf6d41e624fb2", "58b77b2bea17cafd"]}
         gnss_errors.csv: {hash: "46e2935d421a96fb", lines: 6002, blocks: ["d68a6980df6a1613", "76b4b8d6451d86e4", "6440fcbef6c416e6", "dfa4808c40be3548", "b5a9075785e79d68", "94be9a7c30cf6507", "e3c420370a5eb819"]}
@@ -193,7 +193,7 @@ cases:
     exact:
       seed: 1
       files:
-        resolved_scenario.yaml: {hash: "ab2e71444cb2b584", lines: 526, blocks: ["ab2e71444cb2b584"]}
+        resolved_scenario.yaml: {hash: "dadcb01ae2954bd2", lines: 528, blocks: ["dadcb01ae2954bd2"]}
         truth.csv: {hash: "7971f6fb0d9c6e9a", lines: 6002, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "e52bc530f1094d49", "a8f7ece088129331", "83ab3bf2b7726c16", "c51c2871f9c2a1e9", "05cc070054c304fe"]}
         gnss.csv: {hash: "4869540f3769e3a5", lines: 6002, blocks: ["96115ed1a464fa4d", "cfd2131410cdc676", "04512498dfa984d5", "e9eb7a5c75f78f40", "550f13d1f32f78ed", "651b8a620d058b02", "d881fef431408bee"]}
         gnss_errors.csv: {hash: "2ac1091d20930990", lines: 6002, blocks: ["f04f1ce7bfb2842c", "68dc725352a06483", "f5138eae0fcc7f4d", "ea28eca8c721451c", "82b63abfc98d9c4e", "41ef1b48533a92b1", "b6f3b6a741417db1"]}
@@ -227,7 +227,7 @@ cases:
     exact:
       seed: 710
       files:
-        resolved_scenario.yaml: {hash: "30a83f210a9bd370", lines: 632, blocks: ["30a83f210a9bd370"]}
+        resolved_scenario.yaml: {hash: "48b297b6e6c944e0", lines: 634, blocks: ["48b297b6e6c944e0"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "6a04cac559796d45", lines: 2402, blocks: ["87fb8517e6b94aba", "78783ff51f895a26", "5c0f6d5958c85f4f"]}
         gnss_errors.csv: {hash: "439fed0e83cf5f52", lines: 2402, blocks: ["8e496ed98fee8ee8", "096e6621f026a7ca", "f16b519dbb16de96"]}
@@ -259,7 +259,7 @@ cases:
     exact:
       seed: 703
       files:
-        resolved_scenario.yaml: {hash: "6314c317c27423a9", lines: 577, blocks: ["6314c317c27423a9"]}
+        resolved_scenario.yaml: {hash: "6b0c16d0090085f7", lines: 579, blocks: ["6b0c16d0090085f7"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "f628360a632c4799", lines: 2402, blocks: ["2bfb0f9dd3823d3b", "8d42b8c937a68ab2", "9a323293626b2a24"]}
         gnss_errors.csv: {hash: "ec848f752334099f", lines: 2402, blocks: ["40acc9c1abe68c88", "d9192bc622294087", "62ce966736c23e22"]}
@@ -287,7 +287,7 @@ cases:
     exact:
       seed: 705
       files:
-        resolved_scenario.yaml: {hash: "46211055bdb8e212", lines: 577, blocks: ["46211055bdb8e212"]}
+        resolved_scenario.yaml: {hash: "d689d2d3e593bb5e", lines: 579, blocks: ["d689d2d3e593bb5e"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "dc5b6161c4bb643d", lines: 2402, blocks: ["a598804ab495f8b3", "453110c35c635e03", "2e529cd7a9386421"]}
         gnss_errors.csv: {hash: "a118881ddd3a7ac6", lines: 2402, blocks: ["13e27e91bb7b4a1e", "11007a68da6c0af9", "aa125dc9637869ed"]}
@@ -319,7 +319,7 @@ cases:
     exact:
       seed: 700
       files:
-        resolved_scenario.yaml: {hash: "ef76c67c1dda1fb7", lines: 566, blocks: ["ef76c67c1dda1fb7"]}
+        resolved_scenario.yaml: {hash: "03ae6846ccb0f9a9", lines: 568, blocks: ["03ae6846ccb0f9a9"]}
         truth.csv: {hash: "0a6c866421b48d4d", lines: 2402, blocks: ["2359c1f539c2574e", "d1e66ebb4112a5a1", "dc45a0ecda6277a8"]}
         gnss.csv: {hash: "39c313aee2f9644b", lines: 2402, blocks: ["be7da7ca29a7789a", "4da19feb95902ff4", "587051cb41aa4d65"]}
         gnss_errors.csv: {hash: "b54bf6f242f19ef1", lines: 2402, blocks: ["807cbd33b7e5aa5c", "8529180e438a4662", "52235a6b26173e57"]}

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -553,6 +554,101 @@ TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
     for (const GnssEpoch& e : epochs) s.Push(e);
     if (kind == SmootherKind::kBatch) s.Finish();
     EXPECT_EQ(s.report().standing_transitions, 0);
+  }
+}
+
+// A truck creeping sideways as on a crossfall (4 cm/s to the left of its heading, straight, exact
+// data): the non-holonomic factor, held at zero lateral velocity, pulls the antennas off the
+// exact CLAS track (149 / 81 mm, batch / fixed lag); with the crab it allows (the per-epoch
+// track's window mean) the batch follows it exactly and the fixed lag to 6.4 mm. The same drive without creep and with noise shows no crab: the window means stay
+// within the gate of the CLAS noise.
+std::vector<SyntheticPose> Creep(int n, double dt, double creep_mps) {
+  std::vector<SyntheticPose> poses;
+  const double psi = std::atan2(1.0, 2.0);
+  const Eigen::Vector3d along(std::cos(psi), std::sin(psi), 0.0), left(-std::sin(psi), std::cos(psi), 0.0);
+  for (int k = 0; k < n; ++k) {
+    const double t = dt * k;
+    poses.push_back({Eigen::Vector3d(5.0, -3.0, 0.3) + t * (2.2 * along + creep_mps * left), psi, 0.0});
+  }
+  return poses;
+}
+
+TEST(Smoother, CrabLetsTheTrackCreepSideways) {
+  const AntennaLayout layout;
+  const double dt = 0.05;
+  const std::vector<SyntheticPose> poses = Creep(800, dt, 0.04);
+  for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    std::array<double, 2> worst{};
+    for (const bool crab : {true, false}) {
+      SmootherOptions so;
+      if (!crab) so.crab_window_sec = 0.0;
+      Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+                 EstimatorOptions{}, so, layout);
+      RandomStream rng(7, "smoother/creep");
+      SyntheticNoise noise;
+      noise.noise_scale = 0.0;
+      std::vector<StateEstimate> est;
+      for (std::size_t k = 0; k < poses.size(); ++k) {
+        GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+        e.t_sec = dt * static_cast<double>(k);
+        est.push_back(s.Push(e));
+      }
+      if (kind == SmootherKind::kBatch) est = s.Finish();
+      // From 5 s on. The fixed lag's causal window needs about 2.5 s of track before a 4 cm/s
+      // creep stands out of the CLAS noise its gate assumes; what the factor pulled before that
+      // sits in the bias states and decays with their 30 s (6.4 mm at 5 s, 2.9 mm at 30 s).
+      const std::size_t from = 100;
+      for (std::size_t k = from; k < est.size(); ++k) {
+        const auto truth = SyntheticAntennaPositions(layout, poses[k]);
+        for (int i = 0; i < kNumAntennas; ++i) {
+          worst[crab] = std::max(worst[crab], (est[k].p_WA_W[i] - truth[i]).head<2>().norm());
+        }
+      }
+      if (crab) {
+        EXPECT_GT(s.report().crab_epochs[0], 700);
+        EXPECT_NEAR(s.report().crab_max_mps[0], 0.04, 1e-6);
+      }
+    }
+    std::printf("%s: worst horizontal antenna error %.3f mm with the crab, %.1f mm without\n",
+                kind == SmootherKind::kBatch ? "batch" : "fixed lag", 1e3 * worst[1], 1e3 * worst[0]);
+    EXPECT_LT(worst[1], kind == SmootherKind::kBatch ? 1e-4 : 1e-2);
+    EXPECT_GT(worst[0], 10.0 * worst[1]);
+  }
+  // No creep, CLAS noise: no crab.
+  const std::vector<GnssEpoch> level = Drive(800, 1.0, nullptr);
+  for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+               EstimatorOptions{}, SmootherOptions{}, layout);
+    for (const GnssEpoch& e : level) s.Push(e);
+    if (kind == SmootherKind::kBatch) s.Finish();
+    EXPECT_EQ(s.report().crab_epochs[0] + s.report().crab_epochs[1], 0);
+  }
+}
+
+// A CLAS re-fix 30 cm to the left of a straight, level drive (unreported, all antennas, exact data
+// otherwise) moves the per-epoch track sideways at one instant: a window mean would read it as a
+// creep of 30 cm / 10 s = 3 cm/s, above the gate; the median of the window's samples, of which only
+// those straddling the step move, allows none.
+TEST(Smoother, AClasJumpIsNotACrab) {
+  const AntennaLayout layout;
+  const double dt = 0.05;
+  const std::vector<SyntheticPose> poses = Creep(800, dt, 0.0);
+  const double psi = poses[0].heading_front_rad;
+  for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
+    Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+               EstimatorOptions{}, SmootherOptions{}, layout);
+    RandomStream rng(8, "smoother/jump");
+    SyntheticNoise noise;
+    noise.noise_scale = 0.0;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      noise.clas_jump_W = k >= 400 ? Eigen::Vector3d(-0.3 * std::sin(psi), 0.3 * std::cos(psi), 0.0)
+                                   : Eigen::Vector3d::Zero();
+      GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
+      e.t_sec = dt * static_cast<double>(k);
+      s.Push(e);
+    }
+    if (kind == SmootherKind::kBatch) s.Finish();
+    EXPECT_EQ(s.report().crab_epochs[0] + s.report().crab_epochs[1], 0);
   }
 }
 
