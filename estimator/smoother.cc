@@ -155,11 +155,12 @@ Eigen::Vector2d Smoother::AxlePoint(bool rear) const {
   return {rear ? -smoother_.rear_axle_from_joint_m : smoother_.front_axle_from_joint_m, 0.0};
 }
 
-double Smoother::CrabNoiseSigma(int section) const {
-  // The samples' lateral velocity over a window is about the lateral displacement of the per-epoch
-  // track over their span, over that span: its CLAS error is the difference of the section's mean
-  // position error at the two ends (common bias and the pair's mean of the per-antenna ones, the
-  // current epoch's sigmas), taken uncorrelated (the lateral direction turns with the truck).
+double Smoother::CrabDisplacementSigmaM(int section) const {
+  // Over a window the samples' lateral velocity is about the lateral displacement of the
+  // per-epoch track over their span, over that span: its slow CLAS error is the difference of
+  // the section's mean position error at the two ends (common bias and the pair's mean of the
+  // per-antenna ones, the current epoch's sigmas), taken uncorrelated (the lateral direction
+  // turns with the truck).
   const int a = 2 * section, b = a + 1;
   const double var = sigmas_.common_sigma(0) * sigmas_.common_sigma(0) +
                      0.25 * (sigmas_.antenna_sigma[a](0) * sigmas_.antenna_sigma[a](0) +
@@ -167,45 +168,58 @@ double Smoother::CrabNoiseSigma(int section) const {
   return std::sqrt(2.0 * var);
 }
 
-AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double sigma_m,
-                            const AxleCrab& fallback) const {
+AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double displacement_sigma_m) const {
   const std::deque<CrabSample>& samples = crab_samples_[section];
   auto it = std::lower_bound(samples.begin(), samples.end(), from_sec,
                              [](const CrabSample& c, double t) { return c.t_sec < t; });
   const double k = slip_[section]->gain_s2pm;
   // The median of the samples' lateral velocity beyond the slip model: a creep moves every
   // sample, a CLAS jump (a re-fix decimetres off) only the few whose span straddles it, which
-  // the mean would spread over the window as a creep of jump / window.
+  // the mean would spread over the window as a creep of jump / window. Its error is taken as
+  // the mean's: the track's slow CLAS error over the span.
   std::vector<double>& beyond = crab_scratch_;
   beyond.clear();
-  double mean_regressor = 0.0;
+  double regressor = 0.0, span_sum = 0.0, epoch_gap = kInf, last_t = kNaN;
   // The track the samples cover: each is a difference over its span, centred on its time.
   const double from_track_sec = it != samples.end() ? it->t_sec - 0.5 * it->span_sec : 0.0;
   double to_track_sec = from_track_sec;
   for (; it != samples.end() && it->t_sec <= to_sec; ++it) {
     beyond.push_back(it->lateral_mps - k * it->regressor_m2ps3);
-    mean_regressor += it->regressor_m2ps3;
+    regressor += it->regressor_m2ps3;
+    span_sum += it->span_sec;
+    const double epoch_t = it->t_sec + 0.5 * it->span_sec;  // the epoch the sample ends at
+    if (epoch_t > last_t) epoch_gap = std::min(epoch_gap, epoch_t - last_t);
+    last_t = epoch_t;
     to_track_sec = it->t_sec + 0.5 * it->span_sec;
   }
   const int n = static_cast<int>(beyond.size());
-  if (n == 0) return fallback;
-  mean_regressor /= n;
-  std::nth_element(beyond.begin(), beyond.begin() + n / 2, beyond.end());
-  double crab_mps = beyond[n / 2];
-  if (n % 2 == 0) crab_mps = 0.5 * (crab_mps + *std::max_element(beyond.begin(), beyond.begin() + n / 2));
-  const double sigma_mps = sigma_m / (to_track_sec - from_track_sec);
+  if (n == 0) return AxleCrab{};  // no tied track in the window (a CLAS outage, float pairs): none
+  regressor /= n;
+  auto median = [](std::vector<double>* v) {
+    const std::size_t m = v->size() / 2;
+    std::nth_element(v->begin(), v->begin() + m, v->end());
+    double x = (*v)[m];
+    if (v->size() % 2 == 0) x = 0.5 * (x + *std::max_element(v->begin(), v->begin() + m));
+    return x;
+  };
+  const double crab_mps = median(&beyond);
+  // Samples only near the window's ends (an untied stretch between) would make a long span of a
+  // few noisy samples: the samples must cover half the track they span (each epoch one).
+  const double track_sec = to_track_sec - from_track_sec;
+  const double epoch_sec = std::isfinite(epoch_gap) ? epoch_gap : span_sum / n;
+  if (n * epoch_sec < 0.5 * track_sec) return AxleCrab{};
+  const double sigma_mps = displacement_sigma_m / track_sec;
   if (!(std::abs(crab_mps) > smoother_.crab_min_sigmas * sigma_mps)) return AxleCrab{};
   AxleCrab crab;
-  // Held as means so that the factor reads the same crab with this gain, and follows a later one.
-  crab.mean_regressor_m2ps3 = mean_regressor;
-  crab.mean_lateral_mps = crab_mps + k * mean_regressor;
+  // With this gain the factor reads crab_mps; a later gain moves it by the window's mean regressor.
+  crab.regressor_m2ps3 = regressor;
+  crab.lateral_mps = crab_mps + k * regressor;
   const double sigma = smoother_.nonholonomic_sigma_mps;
   crab.sigma_scale = std::sqrt(1.0 + n * sigma_mps * sigma_mps / (sigma * sigma));
   return crab;
 }
 
 void Smoother::NoteCrab(int section, const AxleCrab& crab) {
-  last_crab_[section] = crab;
   const double crab_mps = std::abs(CrabOf(crab, slip_[section]->gain_s2pm));
   report_.crab_max_mps[section] = std::max(report_.crab_max_mps[section], crab_mps);
   report_.crab_epochs[section] += crab_mps > 0.0;
@@ -507,16 +521,15 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
     ChainUnary u;
     u.motion = nonholonomic_[section];
     if (smoother_.crab_window_sec > 0.0) {
-      // The fixed lag: the last window's mean, held while the per-epoch solution gives none (a
-      // CLAS outage); the batch's is set in Finish(), centred.
+      // The fixed lag: the last window's median; the batch's is set in Finish(), centred.
       std::shared_ptr<AxleCrab> crab;
       if (kind_ == SmootherKind::kBatch) {
         crab = std::make_shared<AxleCrab>();
         batch_crabs_[section].push_back(crab);
-        batch_crab_sigma_[section].push_back(CrabNoiseSigma(section));
+        batch_crab_displacement_sigma_m_[section].push_back(CrabDisplacementSigmaM(section));
       } else {
         crab = std::make_shared<AxleCrab>(CrabOver(section, epoch.t_sec - smoother_.crab_window_sec, epoch.t_sec,
-                                                   CrabNoiseSigma(section), last_crab_[section]));
+                                                   CrabDisplacementSigmaM(section)));
         NoteCrab(section, *crab);
       }
       const bool rear = section == 1;
@@ -811,8 +824,7 @@ std::vector<adt::StateEstimate> Smoother::Finish() {
   for (int section = 0; section < 2; ++section) {
     for (std::size_t k = 0; k < batch_crabs_[section].size(); ++k) {
       const double t = chain_.epoch(static_cast<int>(k)).t_sec, half = 0.5 * smoother_.crab_window_sec;
-      *batch_crabs_[section][k] =
-          CrabOver(section, t - half, t + half, batch_crab_sigma_[section][k], last_crab_[section]);
+      *batch_crabs_[section][k] = CrabOver(section, t - half, t + half, batch_crab_displacement_sigma_m_[section][k]);
       NoteCrab(section, *batch_crabs_[section][k]);
     }
   }

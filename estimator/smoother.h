@@ -192,26 +192,28 @@ class Smoother {
   std::array<std::shared_ptr<AxleSlip>, 2> slip_;
   std::array<std::shared_ptr<const NonholonomicCost>, 2> nonholonomic_;
   std::array<double, 2> slip_xx_{}, slip_xy_{};
-  // Crab, per section: the per-epoch solution's axle-point samples (centre time, lateral velocity,
-  // slip regressor u^2 omega; the fixed lag keeps the last crab window, the batch all), the last
-  // crab set, and the batch's crab of every chain epoch (filled in Finish(), centred).
+  // Crab, per section: the per-epoch solution's axle-point samples (centre time, span, lateral
+  // velocity, slip regressor u^2 omega; the fixed lag keeps the last crab window, the batch all),
+  // and the batch's crab of every chain epoch (filled in Finish(), centred) with the sigma of a
+  // displacement of the track at that epoch (CrabDisplacementSigmaM).
   struct CrabSample {
     double t_sec, span_sec, lateral_mps, regressor_m2ps3;
   };
   std::array<std::deque<CrabSample>, 2> crab_samples_;
-  std::array<AxleCrab, 2> last_crab_{};
+  std::array<std::vector<std::shared_ptr<AxleCrab>>, 2> batch_crabs_;
+  std::array<std::vector<double>, 2> batch_crab_displacement_sigma_m_;
   // Since when each section's pair has been tied by the epoch's baselines without a break (inf: not now).
   std::array<double, 2> tied_since_sec_ = {std::numeric_limits<double>::infinity(),
                                            std::numeric_limits<double>::infinity()};
-  std::array<std::vector<std::shared_ptr<AxleCrab>>, 2> batch_crabs_;
-  // The median of the samples with centre times in [from, to] (none: `fallback`), or no crab where
-  // it is within crab_min_sigmas of what the per-epoch track's CLAS errors alone give over the
-  // samples' span (sigma_m over the span; CrabNoiseSigma: the error of a displacement, m).
-  AxleCrab CrabOver(int section, double from_sec, double to_sec, double sigma_m, const AxleCrab& fallback) const;
+  // The median of the samples with centre times in [from, to], or no crab where there are none,
+  // they cover less than half their span, or it is within crab_min_sigmas of the track's slow
+  // CLAS error over the samples' span (displacement_sigma_m over the span).
+  AxleCrab CrabOver(int section, double from_sec, double to_sec, double displacement_sigma_m) const;
   mutable std::vector<double> crab_scratch_;  // CrabOver's samples (kept to spare an allocation per epoch)
-  double CrabNoiseSigma(int section) const;
+  // The sigma (m) of the difference of the section's mean CLAS position error between two times
+  // far apart, from the current epoch's bias sigmas.
+  double CrabDisplacementSigmaM(int section) const;
   void NoteCrab(int section, const AxleCrab& crab);
-  std::array<std::vector<double>, 2> batch_crab_sigma_;  // the batch: CrabNoiseSigma at each epoch
   // Body roll, per section: the weighted sums of a^2, a r and r^2, the gain, the self-check's
   // ratio, the sample count and whether the gain passes (is applied to the control point).
   std::array<double, 2> roll_aa_{}, roll_ap_{}, roll_pp_{}, roll_gain_{};

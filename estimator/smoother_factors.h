@@ -161,19 +161,20 @@ struct AxleSlip {
 
 // A section's crab at one epoch, from a window of the per-epoch solution: the lateral velocity of
 // its axle point beyond the slip model, held as a lateral velocity and a slip regressor u^2 omega
-// such that the factor allows mean_lateral - k mean_regressor (with the smoother's gain k that
-// is the window's figure; a later k moves it as the regressor says). A truck on a crossfall
-// creeps downhill: the tyres hold the slope's lateral force by the slip angle a turn's would
-// take. Set by the smoother (the batch after the last epoch), read at each evaluation.
+// such that the factor allows lateral_mps - k regressor_m2ps3 (with the smoother's gain k at the
+// time that is the window's figure; a later k moves it as the window's mean regressor says). A
+// truck on a crossfall creeps downhill: the tyres hold the slope's lateral force by the slip angle
+// a turn's would take. Set by the smoother (the batch after the last epoch), read at each
+// evaluation.
 struct AxleCrab {
-  double mean_lateral_mps = 0.0;
-  double mean_regressor_m2ps3 = 0.0;
-  // The factor's sigma over its own: the crab's error, common to the window's epochs, counts
-  // once per epoch of the window (1: no crab).
+  double lateral_mps = 0.0;
+  double regressor_m2ps3 = 0.0;
+  // The factor's sigma over its own: the crab's error, common to the window's samples, counts
+  // once per sample (1: no crab).
   double sigma_scale = 1.0;
 };
-// The crab those means give with slip gain k_s2pm (m/s).
-inline double CrabOf(const AxleCrab& c, double k_s2pm) { return c.mean_lateral_mps - k_s2pm * c.mean_regressor_m2ps3; }
+// The crab those give with slip gain k_s2pm (m/s).
+inline double CrabOf(const AxleCrab& c, double k_s2pm) { return c.lateral_mps - k_s2pm * c.regressor_m2ps3; }
 
 // The axle point's velocity of one section (horizontal) from its two antennas' positions and
 // velocities, in the section frame: longitudinal (forward) and lateral (left), and the pair's

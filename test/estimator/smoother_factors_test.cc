@@ -334,11 +334,11 @@ TEST(SmootherFactors, NonholonomicSubtractsTheTyreSlip) {
   EXPECT_NEAR(lateral, slide, 1e-9);
   EXPECT_NEAR(yaw_rate, omega, 1e-12);
 
-  // A crab: the window's means (lateral 0.03 m/s, regressor 0.5 m^2/s^3) allow 0.03 - k 0.5 on
+  // A crab (lateral 0.03 m/s, regressor 0.5 m^2/s^3) allows 0.03 - k 0.5 on
   // top of the slip, and the sigma is widened by sigma_scale (2).
   auto crab = std::make_shared<AxleCrab>();
-  crab->mean_lateral_mps = 0.03;
-  crab->mean_regressor_m2ps3 = 0.5;
+  crab->lateral_mps = 0.03;
+  crab->regressor_m2ps3 = 0.5;
   crab->sigma_scale = 2.0;
   EXPECT_NEAR(CrabOf(*crab, k), 0.03 - k * 0.5, 1e-15);
   const NonholonomicCost crabbing(layout, /*rear=*/false, p_JP_S, sigma, slip, crab);

@@ -557,11 +557,24 @@ TEST(Smoother, DrivingIsNeverTakenForAStandstill) {
   }
 }
 
+// A smoother of `kind` with `so` over `epochs`: its estimates (the batch's from Finish()) and report.
+std::vector<StateEstimate> RunSmoother(SmootherKind kind, const SmootherOptions& so,
+                                       const std::vector<GnssEpoch>& epochs, SmootherReport* report) {
+  Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
+             EstimatorOptions{}, so, AntennaLayout{});
+  std::vector<StateEstimate> est;
+  for (const GnssEpoch& e : epochs) est.push_back(s.Push(e));
+  if (kind == SmootherKind::kBatch) est = s.Finish();
+  *report = s.report();
+  return est;
+}
+
 // A truck creeping sideways as on a crossfall (4 cm/s to the left of its heading, straight, exact
 // data): the non-holonomic factor, held at zero lateral velocity, pulls the antennas off the
-// exact CLAS track (149 / 81 mm, batch / fixed lag); with the crab it allows (the per-epoch
-// track's window mean) the batch follows it exactly and the fixed lag to 6.4 mm. The same drive without creep and with noise shows no crab: the window means stay
-// within the gate of the CLAS noise.
+// exact CLAS track (149 / 81 mm, batch / fixed lag); with the crab it allows (the median of the
+// per-epoch track's window) the batch follows it exactly and the fixed lag to 6.4 mm. Without
+// creep, white CLAS noise and a slow common CLAS error across the track (3 cm, 60 s period: up
+// to 3 mm/s sideways) allow a crab on at most 1 % of the epochs; without the gate on half.
 std::vector<SyntheticPose> Creep(int n, double dt, double creep_mps) {
   std::vector<SyntheticPose> poses;
   const double psi = std::atan2(1.0, 2.0);
@@ -577,23 +590,21 @@ TEST(Smoother, CrabLetsTheTrackCreepSideways) {
   const AntennaLayout layout;
   const double dt = 0.05;
   const std::vector<SyntheticPose> poses = Creep(800, dt, 0.04);
+  std::vector<GnssEpoch> epochs;
+  RandomStream rng(7, "smoother/creep");
+  SyntheticNoise exact;
+  exact.noise_scale = 0.0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    epochs.push_back(MakeSyntheticEpoch(layout, poses[k], exact, &rng));
+    epochs.back().t_sec = dt * static_cast<double>(k);
+  }
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
     std::array<double, 2> worst{};
     for (const bool crab : {true, false}) {
       SmootherOptions so;
       if (!crab) so.crab_window_sec = 0.0;
-      Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
-                 EstimatorOptions{}, so, layout);
-      RandomStream rng(7, "smoother/creep");
-      SyntheticNoise noise;
-      noise.noise_scale = 0.0;
-      std::vector<StateEstimate> est;
-      for (std::size_t k = 0; k < poses.size(); ++k) {
-        GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
-        e.t_sec = dt * static_cast<double>(k);
-        est.push_back(s.Push(e));
-      }
-      if (kind == SmootherKind::kBatch) est = s.Finish();
+      SmootherReport report;
+      const std::vector<StateEstimate> est = RunSmoother(kind, so, epochs, &report);
       // From 5 s on. The fixed lag's causal window needs about 2.5 s of track before a 4 cm/s
       // creep stands out of the CLAS noise its gate assumes; what the factor pulled before that
       // sits in the bias states and decays with their 30 s (6.4 mm at 5 s, 2.9 mm at 30 s).
@@ -605,8 +616,8 @@ TEST(Smoother, CrabLetsTheTrackCreepSideways) {
         }
       }
       if (crab) {
-        EXPECT_GT(s.report().crab_epochs[0], 700);
-        EXPECT_NEAR(s.report().crab_max_mps[0], 0.04, 1e-6);
+        EXPECT_GT(report.crab_epochs[0], 700);
+        EXPECT_NEAR(report.crab_max_mps[0], 0.04, 1e-6);
       }
     }
     std::printf("%s: worst horizontal antenna error %.3f mm with the crab, %.1f mm without\n",
@@ -614,14 +625,33 @@ TEST(Smoother, CrabLetsTheTrackCreepSideways) {
     EXPECT_LT(worst[1], kind == SmootherKind::kBatch ? 1e-4 : 1e-2);
     EXPECT_GT(worst[0], 10.0 * worst[1]);
   }
-  // No creep, CLAS noise: no crab.
-  const std::vector<GnssEpoch> level = Drive(800, 1.0, nullptr);
+  // No creep: white CLAS noise and a slow common error across the track.
+  const double psi = poses[0].heading_front_rad;
+  const std::vector<SyntheticPose> straight = Creep(800, dt, 0.0);
+  std::vector<GnssEpoch> level;
+  RandomStream level_rng(9, "smoother/level");
+  SyntheticNoise noise;
+  for (std::size_t k = 0; k < straight.size(); ++k) {
+    const double t = dt * static_cast<double>(k), e = 0.03 * std::sin(2.0 * M_PI * t / 60.0);
+    noise.clas_jump_W = Eigen::Vector3d(-e * std::sin(psi), e * std::cos(psi), 0.0);
+    level.push_back(MakeSyntheticEpoch(layout, straight[k], noise, &level_rng));
+    level.back().t_sec = t;
+  }
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
-    Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
-               EstimatorOptions{}, SmootherOptions{}, layout);
-    for (const GnssEpoch& e : level) s.Push(e);
-    if (kind == SmootherKind::kBatch) s.Finish();
-    EXPECT_EQ(s.report().crab_epochs[0] + s.report().crab_epochs[1], 0);
+    std::array<int, 2> crabs{};
+    for (const bool gate : {true, false}) {
+      SmootherOptions so;
+      if (!gate) so.crab_min_sigmas = 0.0;
+      SmootherReport report;
+      RunSmoother(kind, so, level, &report);
+      crabs[gate] = report.crab_epochs[0] + report.crab_epochs[1];
+    }
+    std::printf("%s, no creep: crab on %d of 1600 section epochs, %d without the gate\n",
+                kind == SmootherKind::kBatch ? "batch" : "fixed lag", crabs[1], crabs[0]);
+    // The gate counts the track's slow CLAS error, not the white noise the median keeps, which
+    // the synthetic CLAS has at 2.5 cm per epoch (real CLAS: millimetres): a few epochs pass.
+    EXPECT_LE(crabs[1], 16);   // 1 %
+    EXPECT_GT(crabs[0], 800);  // the ungated median is never exactly zero
   }
 }
 
@@ -634,21 +664,20 @@ TEST(Smoother, AClasJumpIsNotACrab) {
   const double dt = 0.05;
   const std::vector<SyntheticPose> poses = Creep(800, dt, 0.0);
   const double psi = poses[0].heading_front_rad;
+  RandomStream rng(8, "smoother/jump");
+  SyntheticNoise noise;
+  noise.noise_scale = 0.0;
+  std::vector<GnssEpoch> epochs;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    noise.clas_jump_W = k >= 400 ? Eigen::Vector3d(-0.3 * std::sin(psi), 0.3 * std::cos(psi), 0.0)
+                                 : Eigen::Vector3d::Zero();
+    epochs.push_back(MakeSyntheticEpoch(layout, poses[k], noise, &rng));
+    epochs.back().t_sec = dt * static_cast<double>(k);
+  }
   for (const SmootherKind kind : {SmootherKind::kBatch, SmootherKind::kFixedLag}) {
-    Smoother s(kind, kind == SmootherKind::kBatch ? SmootherBatchMethod() : SmootherFixedLagMethod(),
-               EstimatorOptions{}, SmootherOptions{}, layout);
-    RandomStream rng(8, "smoother/jump");
-    SyntheticNoise noise;
-    noise.noise_scale = 0.0;
-    for (std::size_t k = 0; k < poses.size(); ++k) {
-      noise.clas_jump_W = k >= 400 ? Eigen::Vector3d(-0.3 * std::sin(psi), 0.3 * std::cos(psi), 0.0)
-                                   : Eigen::Vector3d::Zero();
-      GnssEpoch e = MakeSyntheticEpoch(layout, poses[k], noise, &rng);
-      e.t_sec = dt * static_cast<double>(k);
-      s.Push(e);
-    }
-    if (kind == SmootherKind::kBatch) s.Finish();
-    EXPECT_EQ(s.report().crab_epochs[0] + s.report().crab_epochs[1], 0);
+    SmootherReport report;
+    RunSmoother(kind, SmootherOptions{}, epochs, &report);
+    EXPECT_EQ(report.crab_epochs[0] + report.crab_epochs[1], 0);
   }
 }
 
