@@ -6,59 +6,97 @@ slope the yaw formula, which takes the sections level, errs by the antennas' hei
 tilt for every method alike). The antennas are what the estimator solves: this compares methods
 where the formula would hide the difference. Optionally only epochs with T0 <= t < T1.
 
+Input: a RUN_DIR that is not a directory, a missing or empty truth.csv / estimates.csv, a missing
+column, a short (truncated) or non-numeric row, or no estimate at a truth time is an error naming
+the file (and line and column); extra columns are ignored, and estimates at times truth.csv lacks
+are skipped and counted.
+
 Usage: antenna_rms.py RUN_DIR [T0 T1]   (a directory written by `adtbench run`, with truth.csv
                                          and estimates.csv)
 """
 import csv
 import math
+import os
 import sys
 
+AXES = "enu"
 
-def read(path):
+
+def fail(msg):
+    sys.exit(f"antenna_rms.py: {msg}")
+
+
+def read(path, needed):
+    """The rows of a CSV file as dicts, after checking its header holds `needed`."""
     try:
         with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
+            reader = csv.DictReader(f)
+            missing = [k for k in needed if k not in (reader.fieldnames or [])]
+            if reader.fieldnames is None:
+                fail(f"{path}: empty file")
+            if missing:
+                fail(f"{path}: missing column(s) {', '.join(missing)}")
+            rows = []
+            for row in reader:
+                if None in row or None in row.values():
+                    fail(f"{path}:{reader.line_num}: the row's field count differs from the header's "
+                         f"{len(reader.fieldnames)} (truncated, or extra fields)")
+                rows.append((reader.line_num, row))
     except OSError as e:
-        sys.exit(f"antenna_rms.py: {path}: {e.strerror}")
+        fail(f"{path}: {e.strerror}")
     if not rows:
-        sys.exit(f"antenna_rms.py: {path}: no data rows")
+        fail(f"{path}: no data rows")
     return rows
 
 
-def need(path, row, keys):
-    missing = [k for k in keys if k not in row]
-    if missing:
-        sys.exit(f"antenna_rms.py: {path}: missing column(s) {', '.join(missing)}")
+def number(path, line, row, key):
+    try:
+        return float(row[key])
+    except ValueError:
+        fail(f"{path}:{line}: column {key}: not a number: {row[key]!r}")
 
 
 def main(args):
     if len(args) not in (1, 3):
-        sys.exit(__doc__.strip())
+        fail(__doc__.strip())
     d = args[0]
-    t0, t1 = (float(args[1]), float(args[2])) if len(args) == 3 else (-math.inf, math.inf)
-    cols = [f"a{i}_{a}_m" for i in range(1, 5) for a in "enu"]
-    truth_rows = read(f"{d}/truth.csv")
-    need(f"{d}/truth.csv", truth_rows[0], ["t_sec"] + cols)
-    truth = {r["t_sec"]: r for r in truth_rows}
-    est = read(f"{d}/estimates.csv")
-    need(f"{d}/estimates.csv", est[0], ["method", "t_sec"] + cols + [f"a{i}_valid" for i in range(1, 5)])
-    acc = {}
-    for r in est:
+    if not os.path.isdir(d):
+        fail(f"{d}: not a directory (a run directory written by `adtbench run`)")
+    try:
+        t0, t1 = (float(args[1]), float(args[2])) if len(args) == 3 else (-math.inf, math.inf)
+    except ValueError:
+        fail(f"T0 and T1 must be numbers, got {args[1]!r} {args[2]!r}")
+    cols = [f"a{i}_{a}_m" for i in range(1, 5) for a in AXES]
+    truth_path, est_path = os.path.join(d, "truth.csv"), os.path.join(d, "estimates.csv")
+    truth = {}
+    for line, r in read(truth_path, ["t_sec"] + cols):
+        truth[r["t_sec"]] = [number(truth_path, line, r, k) for k in cols]
+    valid = [f"a{i}_valid" for i in range(1, 5)]
+    acc, skipped = {}, 0
+    for line, r in read(est_path, ["method", "t_sec"] + cols + valid):
         t = truth.get(r["t_sec"])
-        if t is None or not t0 <= float(r["t_sec"]) < t1:
+        if t is None:
+            skipped += 1
+            continue
+        if not t0 <= number(est_path, line, r, "t_sec") < t1:
             continue
         s = acc.setdefault(r["method"], [0.0, 0.0, 0.0, 0])
-        for i in range(1, 5):
-            if r[f"a{i}_valid"] != "1":
+        for i in range(4):
+            if r[valid[i]] != "1":
                 continue
-            for k, a in enumerate("enu"):
-                s[k] += (float(r[f"a{i}_{a}_m"]) - float(t[f"a{i}_{a}_m"])) ** 2
+            for k in range(3):
+                s[k] += (number(est_path, line, r, cols[3 * i + k]) - t[3 * i + k]) ** 2
             s[3] += 1
+    if not any(s[3] for s in acc.values()):
+        fail(f"{est_path}: no valid antenna estimate at a time of {truth_path}"
+             + (f" within [{t0}, {t1})" if len(args) == 3 else ""))
     print("method                      E cm    N cm    U cm  antenna epochs")
     for m, s in acc.items():
         if s[3]:
             print(f"{m:24s} {100 * math.sqrt(s[0] / s[3]):7.2f} {100 * math.sqrt(s[1] / s[3]):7.2f} "
                   f"{100 * math.sqrt(s[2] / s[3]):7.2f}  {s[3]}")
+    if skipped:
+        print(f"({skipped} estimate rows at times truth.csv does not have, skipped)")
 
 
 if __name__ == "__main__":
