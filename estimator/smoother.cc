@@ -179,18 +179,17 @@ AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double 
   // the mean's: the track's slow CLAS error over the span.
   std::vector<double>& beyond = crab_scratch_;
   beyond.clear();
-  double regressor = 0.0, span_sum = 0.0, epoch_gap = kInf, last_t = kNaN;
+  double regressor = 0.0, epoch_gap = kInf;
   // The track the samples cover: each is a difference over its span, centred on its time.
+  // Its end is an epoch's time (the sample's centre alternates with the span's rounding).
   const double from_track_sec = it != samples.end() ? it->t_sec - 0.5 * it->span_sec : 0.0;
-  double to_track_sec = from_track_sec;
+  double to_track_sec = kNaN;
   for (; it != samples.end() && it->t_sec <= to_sec; ++it) {
     beyond.push_back(it->lateral_mps - k * it->regressor_m2ps3);
     regressor += it->regressor_m2ps3;
-    span_sum += it->span_sec;
-    const double epoch_t = it->t_sec + 0.5 * it->span_sec;  // the epoch the sample ends at
-    if (epoch_t > last_t) epoch_gap = std::min(epoch_gap, epoch_t - last_t);
-    last_t = epoch_t;
-    to_track_sec = it->t_sec + 0.5 * it->span_sec;
+    const double end_sec = it->t_sec + 0.5 * it->span_sec;
+    if (end_sec > to_track_sec) epoch_gap = std::min(epoch_gap, end_sec - to_track_sec);
+    to_track_sec = end_sec;
   }
   const int n = static_cast<int>(beyond.size());
   if (n == 0) return AxleCrab{};  // no tied track in the window (a CLAS outage, float pairs): none
@@ -206,8 +205,7 @@ AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double 
   // Samples only near the window's ends (an untied stretch between) would make a long span of a
   // few noisy samples: the samples must cover half the track they span (each epoch one).
   const double track_sec = to_track_sec - from_track_sec;
-  const double epoch_sec = std::isfinite(epoch_gap) ? epoch_gap : span_sum / n;
-  if (n * epoch_sec < 0.5 * track_sec) return AxleCrab{};
+  if (n * epoch_gap < 0.5 * track_sec) return AxleCrab{};  // one sample (no gap) covers its own
   const double sigma_mps = displacement_sigma_m / track_sec;
   if (!(std::abs(crab_mps) > smoother_.crab_min_sigmas * sigma_mps)) return AxleCrab{};
   AxleCrab crab;
@@ -216,6 +214,19 @@ AxleCrab Smoother::CrabOver(int section, double from_sec, double to_sec, double 
   crab.lateral_mps = crab_mps + k * regressor;
   const double sigma = smoother_.nonholonomic_sigma_mps;
   crab.sigma_scale = std::sqrt(1.0 + n * sigma_mps * sigma_mps / (sigma * sigma));
+  return crab;
+}
+
+std::shared_ptr<const AxleCrab> Smoother::EpochCrab(int section, double t_sec) {
+  // The fixed lag: the last window's median; the batch's is set in Finish(), centred.
+  if (kind_ == SmootherKind::kBatch) {
+    batch_crabs_[section].push_back(std::make_shared<AxleCrab>());
+    batch_crab_displacement_sigma_m_[section].push_back(CrabDisplacementSigmaM(section));
+    return batch_crabs_[section].back();
+  }
+  auto crab = std::make_shared<const AxleCrab>(
+      CrabOver(section, t_sec - smoother_.crab_window_sec, t_sec, CrabDisplacementSigmaM(section)));
+  NoteCrab(section, *crab);
   return crab;
 }
 
@@ -519,23 +530,11 @@ void Smoother::AddEpoch(const adt::GnssEpoch& epoch) {
   for (int section = 0; section < 2; ++section) {
     if (!nonholonomic_[section]) continue;
     ChainUnary u;
-    u.motion = nonholonomic_[section];
-    if (smoother_.crab_window_sec > 0.0) {
-      // The fixed lag: the last window's median; the batch's is set in Finish(), centred.
-      std::shared_ptr<AxleCrab> crab;
-      if (kind_ == SmootherKind::kBatch) {
-        crab = std::make_shared<AxleCrab>();
-        batch_crabs_[section].push_back(crab);
-        batch_crab_displacement_sigma_m_[section].push_back(CrabDisplacementSigmaM(section));
-      } else {
-        crab = std::make_shared<AxleCrab>(CrabOver(section, epoch.t_sec - smoother_.crab_window_sec, epoch.t_sec,
-                                                   CrabDisplacementSigmaM(section)));
-        NoteCrab(section, *crab);
-      }
-      const bool rear = section == 1;
-      u.motion = std::make_shared<NonholonomicCost>(layout_, rear, AxlePoint(rear), smoother_.nonholonomic_sigma_mps,
-                                                    slip_[section], crab);
-    }
+    const bool rear = section == 1;
+    u.motion = smoother_.crab_window_sec > 0.0
+                   ? std::make_shared<NonholonomicCost>(layout_, rear, AxlePoint(rear), smoother_.nonholonomic_sigma_mps,
+                                                        slip_[section], EpochCrab(section, epoch.t_sec))
+                   : nonholonomic_[section];
     chain_.AddUnary(k, u);
   }
 

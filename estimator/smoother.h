@@ -213,6 +213,8 @@ class Smoother {
   // The sigma (m) of the difference of the section's mean CLAS position error between two times
   // far apart, from the current epoch's bias sigmas.
   double CrabDisplacementSigmaM(int section) const;
+  // The crab of a new chain epoch's non-holonomic factor (the batch: a placeholder Finish() fills).
+  std::shared_ptr<const AxleCrab> EpochCrab(int section, double t_sec);
   void NoteCrab(int section, const AxleCrab& crab);
   // Body roll, per section: the weighted sums of a^2, a r and r^2, the gain, the self-check's
   // ratio, the sample count and whether the gain passes (is applied to the control point).

@@ -64,12 +64,13 @@ struct SmootherOptions {
   // window, the batch the window centred on each epoch; AxleCrab), from samples where the
   // epoch's baselines held the section's pair, its sigma widened by that median's error once per
   // sample of the window (the error is common to them). A truck on a crossfall creeps downhill:
-  // the emulated ADT on the haul road's 6 % crossfall by 3-4 cm/s, which the factor, held at
+  // the emulated ADT on the haul road's 6 % crossfall by 1-4 cm/s, which the factor, held at
   // zero, turned into 10-20 cm of horizontal antenna error. 0: off.
   double crab_window_sec = 10.0;
   // ... and only where that median exceeds this many sigmas of what the per-epoch track's CLAS
   // errors give over the samples' span (the difference of its mean position error at the two
-  // ends, over the span: 4.6 mm/s over 10 s moving): a level site's track shows noise, not a crab.
+  // ends, over the span: sigma 4.6 mm/s over 10 s moving): a level site's track shows noise,
+  // not a crab.
   double crab_min_sigmas = 3.0;
   // Standstill: where the per-epoch solution's mean antenna position moved horizontally slower
   // than standstill_speed_mps over the last speed_window_sec and over its last half (the batch:

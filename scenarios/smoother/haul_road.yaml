@@ -1,6 +1,6 @@
 # The smoothers on a grade with crossfall (copy of ../haul_road.yaml plus the methods): a laden ADT up a
 # 10 % hillside on a switchback ramp, 8 % grade along the road, 6 % crossfall alternating sides,
-# 12 km/h. On the crossfall the truck creeps downhill by 3-4 cm/s, which the smoothers' crab
+# 12 km/h. On the crossfall the truck creeps downhill by 1-4 cm/s, which the smoothers' crab
 # allows (docs/SMOOTHER.md, "A grade and crossfall"). The control point keeps the paper's yaw
 # formula, which every method errs by on a slope (scenarios/README.md); compare antenna positions.
 # Run: adtbench run scenarios/smoother/haul_road.yaml --out results/smoother_haul_road

@@ -651,8 +651,6 @@ TEST(Smoother, CrabLetsTheTrackCreepSideways) {
     const int section_epochs = 2 * static_cast<int>(straight.size());
     std::printf("%s, no creep: crab on %d of %d section epochs, %d without the gate\n",
                 kind == SmootherKind::kBatch ? "batch" : "fixed lag", crabs[1], section_epochs, crabs[0]);
-    // The gate counts the track's slow CLAS error, not the white noise the median keeps, which
-    // the synthetic CLAS has at 2.5 cm per epoch (real CLAS: millimetres): a few epochs pass.
     EXPECT_LE(crabs[1], section_epochs / 50);      // 2 %
     EXPECT_GT(crabs[0], section_epochs / 2);       // the ungated median is never exactly zero
   }
